@@ -6,23 +6,23 @@ import re
 
 import pytest
 
-from docopt_cli import config as c
-
-from .conftest import ROOT
+from docopt_cli.config import plan as cp
+from docopt_cli.config import solve as cs
+from tests.problems import ROOT
 
 README = (ROOT / "README.md").read_text()
 REFERENCE = README[README.index("## Configs"):README.index("## Reproducing the paper")]
 
 
-@pytest.mark.parametrize("model", [c.AircraftConfig, c.CostsConfig, c.SolveMission,
-                                   c.PlanMission, c.SolverConfig, c.CityConfig,
-                                   c.PlannerConfig])
+@pytest.mark.parametrize("model", [cs.AircraftConfig, cs.CostsConfig, cs.SolveMission,
+                                   cp.PlanMission, cs.SolverConfig, cp.CityConfig,
+                                   cp.PlannerConfig])
 def test_every_field_is_documented(model):
     missing = [f for f in model.model_fields if f"`{f}`" not in REFERENCE]
     assert not missing, f"{model.__name__}: README config reference lacks {missing}"
 
 
-@pytest.mark.parametrize("model", [c.RandomCityConfig, c.ObstacleConfig])
+@pytest.mark.parametrize("model", [cp.RandomCityConfig, cp.ObstacleConfig])
 def test_nested_fields_are_documented(model):
     missing = [f for f in model.model_fields if not re.search(rf"\b{f}\b", REFERENCE)]
     assert not missing, f"{model.__name__}: README config reference lacks {missing}"

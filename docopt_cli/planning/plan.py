@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..aircraft import Aircraft, Costs, CruiseMission
-from ..cruise import CruiseProblem, CruiseSolution, solve_cruise
+from ..cruise import CruiseSolution, solve_cruise
+from ..model import Aircraft, Costs, CruiseMission, CruiseProblem
 from .city import City, blocking_disks, containing_disk, planning_area
 from .geometry import Disks
 from .result import PlanResult

@@ -12,7 +12,7 @@ from typing import Optional
 
 import typer
 
-from . import __version__
+from .. import __version__
 
 EXIT_OK, EXIT_BUG, EXIT_INVALID, EXIT_INFEASIBLE = 0, 1, 2, 3
 
@@ -45,7 +45,7 @@ def _fail(message: str, code: int):
 
 def run_guarded(body, debug: bool):
     """Run a command body, mapping the tool's errors to one-line messages and exit codes."""
-    from .loader import ConfigError
+    from ..config.errors import ConfigError
     from .plots import PlotUnavailable
     from .reports import ReportError
 
@@ -100,8 +100,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
     """Minimum-DOC airspeed profile over a route of given length at constant altitude."""
 
     def body():
-        from .config import SolveConfig, load_config
-        from .cruise import solve_cruise
+        from ..config import SolveConfig, load_config
+        from ..cruise import solve_cruise
         from .reports import profile_csv, solve_summary, summary_json
 
         if plot:
@@ -148,7 +148,7 @@ def validate(config: Path = ConfigArg, json_out: bool = JsonOpt, quiet: bool = Q
     def body():
         import json
 
-        from .config import config_model_for, load_config, resolved
+        from ..config import config_model_for, load_config, resolved
 
         model = config_model_for(config)
         data = resolved(load_config(config, model))
@@ -171,8 +171,8 @@ def schema(kind: str = typer.Argument("solve", help="solve or plan."), debug: bo
     def body():
         import json
 
-        from .config import PlanConfig, SolveConfig
-        from .loader import ConfigError
+        from ..config import PlanConfig, SolveConfig
+        from ..config.errors import ConfigError
 
         models = {"solve": SolveConfig, "plan": PlanConfig}
         if kind not in models:
@@ -188,8 +188,8 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
     """Minimum-DOC path through a city (RRT* or exact), then the optimal airspeed along it."""
 
     def body():
-        from .config import PlanConfig, load_config
-        from .planning.plan import PlanningError, plan_route
+        from ..config import PlanConfig, load_config
+        from ..planning.plan import PlanningError, plan_route
         from .reports import path_csv, plan_summary, profile_csv, summary_json
 
         if plot:

@@ -14,8 +14,7 @@ from typer.testing import CliRunner
 
 from docopt_cli.cli import app
 from docopt_cli.config import PlanConfig, SolveConfig
-
-from .conftest import CONFIGS, ROOT
+from tests.problems import CONFIGS, ROOT
 
 runner = CliRunner()
 
@@ -87,7 +86,7 @@ def test_plot_without_matplotlib_says_how_to_install(tmp_path):
 ])
 def test_every_subcommand_in_a_subprocess(args, tmp_path):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
-    result = subprocess.run([sys.executable, "-m", "docopt_cli.cli", *args], capture_output=True,
+    result = subprocess.run([sys.executable, "-m", "docopt_cli", *args], capture_output=True,
                             text=True, cwd=ROOT, env=dict(os.environ), timeout=120)
     assert result.returncode == 0, result.stderr
     assert "Traceback" not in result.stderr

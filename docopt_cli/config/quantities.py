@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from typing import Annotated
+
+from pydantic import BeforeValidator, WithJsonSchema
 
 #: SI unit of each kind of quantity the configs use, as pint understands it.
 SI_UNITS = {
@@ -120,3 +123,42 @@ def to_si(value, kind: str) -> float:
             pass
         return _parse(text, kind)
     raise UnitError(f"expected a number or a string with units, got {type(value).__name__}")
+
+
+# --------------------------------------------------------------------------- typed fields
+
+KWH = 3.6e6  # J
+
+
+def _quantity(kind: str):
+    unit = SI_UNITS[kind] or "1"
+
+    def convert(value):
+        return to_si(value, kind)
+
+    return Annotated[
+        float,
+        BeforeValidator(convert),
+        WithJsonSchema({
+            "anyOf": [{"type": "number"}, {"type": "string"}],
+            "description": f"number in {unit}, or a string with units",
+        }),
+    ]
+
+
+Length = _quantity("length")
+Area = _quantity("area")
+Mass = _quantity("mass")
+Force = _quantity("force")
+Density = _quantity("density")
+Acceleration = _quantity("acceleration")
+Voltage = _quantity("voltage")
+Charge = _quantity("charge")
+Energy = _quantity("energy")
+SpecificEnergy = _quantity("specific_energy")
+Tsfc = _quantity("tsfc")
+TimeCost = _quantity("time_cost")
+EnergyPrice = _quantity("energy_price")
+Fraction = _quantity("dimensionless")
+Velocity = _quantity("velocity")
+Power = _quantity("power")

@@ -11,9 +11,13 @@ from scipy.optimize import minimize
 
 from docopt_cli.atmosphere import speed_of_sound
 from docopt_cli.cruise import solve_cruise
-
-from .conftest import e430_problem, efanx_problem
-from .reference import params_from_problem, segment, solve_transcription, transcription_doc
+from tests.problems import e430_problem, efanx_problem
+from tests.reference import (
+    params_from_problem,
+    segment,
+    solve_transcription,
+    transcription_doc,
+)
 
 N = 24
 

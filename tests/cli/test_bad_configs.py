@@ -13,10 +13,9 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
-from docopt_cli.config import PlanConfig, SolveConfig, load_config
-from docopt_cli.loader import ConfigError
+from docopt_cli.config import ConfigError, PlanConfig, SolveConfig, load_config
 
-BAD = Path(__file__).parent / "data" / "bad"
+BAD = Path(__file__).parent.parent / "data" / "bad"
 FILES = sorted(BAD.glob("*.yaml"))
 runner = CliRunner()
 

@@ -12,20 +12,12 @@ from pathlib import Path
 
 import yaml
 
+from .errors import ConfigError
+
 #: Largest config file read [bytes].
 MAX_FILE_BYTES = 1_000_000
 #: Largest number of YAML nodes after expanding aliases (guards against alias bombs).
 MAX_NODES = 200_000
-
-
-class ConfigError(Exception):
-    """An invalid config: ``problems`` holds one line per problem, each naming its field."""
-
-    def __init__(self, problems):
-        if isinstance(problems, str):
-            problems = [problems]
-        self.problems = list(problems)
-        super().__init__("; ".join(self.problems))
 
 
 class _SafeLoader(yaml.SafeLoader):

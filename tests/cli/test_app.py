@@ -12,8 +12,7 @@ import pytest
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
-
-from .conftest import CONFIGS, ROOT
+from tests.problems import CONFIGS, ROOT
 
 runner = CliRunner()
 
@@ -118,7 +117,7 @@ def test_unwritable_output_is_a_clear_error(tmp_path):
 def test_real_subprocess(tmp_path):
     env = dict(os.environ)
     result = subprocess.run(
-        [sys.executable, "-m", "docopt_cli.cli", "solve", str(CONFIGS / "efanx.yaml"),
+        [sys.executable, "-m", "docopt_cli", "solve", str(CONFIGS / "efanx.yaml"),
          "--out", str(tmp_path), "--json"],
         capture_output=True, text=True, cwd=ROOT, env=env, timeout=60)
     assert result.returncode == 0, result.stderr

@@ -1,4 +1,5 @@
-"""The aircraft, its operating costs and a cruise mission, as frozen dataclasses in SI units.
+"""The aircraft, its operating costs, a cruise mission and the problem they make, as frozen
+dataclasses in SI units.
 
 These are the core's inputs. The configuration layer (``docopt_cli.config``) builds them from
 YAML after validation and unit conversion; nothing here parses units or checks ranges beyond
@@ -131,3 +132,12 @@ class CruiseMission:
     altitude: float | None = None
     reserve_charge: float = 0.0
     fuel_reserve: float = 0.0
+
+
+@dataclass(frozen=True)
+class CruiseProblem:
+    """An aircraft, its costs and a cruise mission: everything the optimum depends on."""
+
+    aircraft: Aircraft
+    costs: Costs
+    mission: CruiseMission

@@ -6,10 +6,9 @@ import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from docopt_cli.aircraft import Aircraft, Costs, CruiseMission
-from docopt_cli.cruise import CruiseProblem, positive_root, quintic_coefficients, solve_cruise
-
-from .reference import params_from_problem, solve_transcription
+from docopt_cli.cruise import positive_root, quintic_coefficients, solve_cruise
+from docopt_cli.model import Aircraft, Costs, CruiseMission, CruiseProblem
+from tests.reference import params_from_problem, solve_transcription
 
 KWH = 3.6e6
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from .. import __version__
 
 AMPERE_HOUR = 3600.0  # C
 
@@ -46,7 +46,7 @@ def mach_numbers(airspeed, altitude):
     """Mach number of each airspeed at the altitude (ISA), or None outside the ISA range."""
     if altitude is None:
         return None
-    from .atmosphere import MAX_ALTITUDE, speed_of_sound
+    from ..atmosphere import MAX_ALTITUDE, speed_of_sound
 
     if not -500.0 <= altitude <= MAX_ALTITUDE:
         return None
@@ -91,7 +91,7 @@ def warnings_for(solution, problem) -> list[str]:
         out.append(f"the {run['limit']} limit binds from {run['from_m'] / 1000:.1f} km to "
                    f"{run['to_m'] / 1000:.1f} km")
     ac, m = problem.aircraft, problem.mission
-    from .aerodynamics import lift_coefficient
+    from ..aerodynamics import lift_coefficient
 
     cl = lift_coefficient(solution.airspeed, solution.weight, m.air_density, ac.wing_area)
     if cl.max() > 1.4:

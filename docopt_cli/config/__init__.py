@@ -1,0 +1,68 @@
+"""The config edge: YAML files validated by pydantic models and converted to SI.
+
+``quantities`` parses numbers with units (pint) into typed fields, ``files`` reads YAML safely,
+``errors`` turns validation errors into one line per field, ``solve`` and ``plan`` hold the
+models of the two commands. :func:`load_config` ties them together.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from .errors import ConfigError, format_errors
+from .files import load_document
+from .plan import PlanConfig
+from .solve import SECTIONS, SolveConfig
+
+__all__ = ["ConfigError", "PlanConfig", "SolveConfig", "config_model_for", "load_config",
+           "resolved"]
+
+
+def load_config(path, model=None):
+    """Load, resolve and validate a config file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML file.
+    model : type
+        The pydantic model of the whole config (:class:`SolveConfig` for ``solve``).
+
+    Returns
+    -------
+    pydantic.BaseModel
+        The validated config.
+
+    Raises
+    ------
+    ConfigError
+        With one line per problem.
+    """
+    model = model or SolveConfig
+    data, sources = load_document(Path(path), SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_errors(exc, model, sources)) from None
+
+
+def config_model_for(path):
+    """The model of a config file: :class:`PlanConfig` when it has a ``city`` section."""
+    from .files import read_yaml
+
+    data = read_yaml(Path(path))
+    return PlanConfig if isinstance(data, dict) and "city" in data else SolveConfig
+
+
+def resolved(cfg) -> dict:
+    """The validated config as plain data in SI units (and USD), for ``doc-aero validate``."""
+    data = cfg.model_dump(mode="json")
+    mission = data["mission"]
+    mission["initial_weight"] = cfg.mission.weight
+    mission["air_density"] = cfg.mission.density
+    mission["initial_charge"], mission["reserve_charge"] = cfg._charges(cfg.mission)
+    for key in ("initial_mass", "initial_soc", "reserve_soc"):
+        mission.pop(key, None)
+    return data

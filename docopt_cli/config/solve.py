@@ -1,0 +1,256 @@
+"""Config models of ``doc-aero solve``: the aircraft, its costs, a cruise of given length and
+the solver's settings."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ..model import Aircraft, Costs, CruiseMission
+from .quantities import (
+    KWH,
+    Acceleration,
+    Area,
+    Charge,
+    Density,
+    Energy,
+    EnergyPrice,
+    Force,
+    Fraction,
+    Length,
+    Mass,
+    Power,
+    SpecificEnergy,
+    TimeCost,
+    Tsfc,
+    Velocity,
+    Voltage,
+)
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class AircraftConfig(_Model):
+    """An aircraft: airframe, drag polar, powertrain."""
+
+    name: str = Field("aircraft", description="Display name.", max_length=200)
+    wing_area: Area = Field(gt=0, description="Wing reference area S [m^2].")
+    cd0: Fraction = Field(gt=0, description="Zero-lift drag coefficient C_D0 [-].")
+    cd2: Fraction = Field(ge=0, description="Induced drag coefficient C_D2 [-].")
+    tsfc: Tsfc = Field(0.0, ge=0, description="Thrust-specific fuel consumption [kg/(N s)].")
+    battery_voltage: Voltage = Field(gt=0, description="Battery supply voltage U [V].")
+    battery_capacity: Energy = Field(gt=0, description="Usable battery energy [J].")
+    electrical_efficiency: Fraction = Field(
+        gt=0, le=1, description="Battery-to-thrust-power efficiency eta, in (0, 1] [-].")
+    hybridization: Fraction = Field(
+        ge=0, le=1, description="Fraction of thrust produced electrically, beta in [0, 1] [-].")
+    fuel_heating_value: SpecificEnergy = Field(
+        11.94 * KWH, gt=0,
+        description="Fuel lower heating value [J/kg]; default 11.94 kWh/kg (kerosene, paper).")
+    empty_mass: Mass | None = Field(None, gt=0, description="Empty mass [kg].")
+    max_takeoff_mass: Mass | None = Field(None, gt=0, description="Maximum take-off mass [kg].")
+    cl_max: Fraction | None = Field(None, gt=0, description="Maximum lift coefficient (clean); "
+                                    "sets the stall speed [-].")
+    stall_margin: Fraction = Field(1.2, ge=1, description="Minimum airspeed as a multiple of "
+                                   "the stall speed [-].")
+    max_mach: Fraction | None = Field(None, gt=0, description="Maximum operating Mach number.")
+    max_airspeed: Velocity | None = Field(None, gt=0, description="Maximum true airspeed "
+                                          "[m/s].")
+    max_power: Power | None = Field(None, gt=0, description="Largest propulsive power, drag "
+                                    "times airspeed, electric and thermal together [W].")
+    zero_fuel_mass: Mass | None = Field(None, gt=0, description="Mass without usable fuel "
+                                        "[kg].")
+
+    @model_validator(mode="after")
+    def _masses(self):
+        if (self.empty_mass is not None and self.max_takeoff_mass is not None
+                and self.empty_mass >= self.max_takeoff_mass):
+            raise ValueError("empty_mass must be below max_takeoff_mass")
+        if self.hybridization < 1 and self.tsfc == 0:
+            raise ValueError("tsfc: must be > 0 when hybridization < 1 (the engines burn fuel)")
+        return self
+
+    def to_core(self) -> Aircraft:
+        return Aircraft(**self.model_dump())
+
+
+class CostsConfig(_Model):
+    """Direct-operating-cost coefficients (paper eq. 9)."""
+
+    time: TimeCost = Field(ge=0, description="Time-related cost C_t [USD/s].")
+    electricity: EnergyPrice = Field(ge=0, description="Electricity price C_i [USD/J].")
+    fuel: EnergyPrice = Field(ge=0, description="Fuel energy price C_f [USD/J].")
+
+    @model_validator(mode="after")
+    def _some_energy_price(self):
+        if self.electricity == 0 and self.fuel == 0:
+            raise ValueError("electricity and fuel prices are both zero: the cheapest flight "
+                             "would be infinitely fast; give at least one energy price")
+        return self
+
+    def to_core(self) -> Costs:
+        return Costs(time=self.time, electricity=self.electricity, fuel=self.fuel)
+
+
+class MissionBase(_Model):
+    """What every mission has: altitude, air, initial weight and charge."""
+
+    altitude: Length = Field(ge=-500, le=20_000, description="Cruise altitude [m].")
+    air_density: Density | None = Field(
+        None, gt=0, description="Air density [kg/m^3]; ISA density at the altitude if omitted.")
+    initial_weight: Force | None = Field(None, gt=0, description="Initial weight W_0 [N].")
+    initial_mass: Mass | None = Field(None, gt=0, description="Initial mass [kg] (instead of "
+                                                              "initial_weight).")
+    initial_charge: Charge | None = Field(None, ge=0, description="Initial battery charge "
+                                          "Q_0 [C].")
+    initial_soc: Fraction | None = Field(None, ge=0, le=1, description="Initial state of "
+                                         "charge (instead of initial_charge) [-].")
+    reserve_soc: Fraction | None = Field(None, ge=0, lt=1, description="State of charge that "
+                                         "must remain at the destination [-].")
+    reserve_charge: Charge | None = Field(None, ge=0, description="Charge that must remain "
+                                          "at the destination (instead of reserve_soc) [C].")
+    fuel_mass: Mass | None = Field(None, ge=0, description="Usable fuel on board [kg] (else "
+                                   "initial mass minus aircraft.zero_fuel_mass).")
+    fuel_reserve: Mass = Field(0.0, ge=0, description="Fuel that must remain at the "
+                                                      "destination [kg].")
+    gravity: Acceleration = Field(9.80665, gt=0, description="Gravitational acceleration "
+                                                             "[m/s^2]; the paper uses 9.8.")
+
+    @model_validator(mode="after")
+    def _one_weight(self):
+        if (self.initial_weight is None) == (self.initial_mass is None):
+            raise ValueError("give exactly one of initial_weight and initial_mass")
+        if (self.initial_charge is None) == (self.initial_soc is None):
+            raise ValueError("give exactly one of initial_charge and initial_soc")
+        if self.reserve_soc is not None and self.reserve_charge is not None:
+            raise ValueError("give at most one of reserve_soc and reserve_charge")
+        return self
+
+    @property
+    def weight(self) -> float:
+        """Initial weight [N]."""
+        if self.initial_weight is not None:
+            return self.initial_weight
+        return self.initial_mass * self.gravity
+
+    @property
+    def density(self) -> float:
+        """Air density [kg/m^3], given or from ISA."""
+        if self.air_density is not None:
+            return self.air_density
+        from ..atmosphere import air_density
+
+        return air_density(self.altitude)
+
+
+class SolveMission(MissionBase):
+    """A cruise over a fixed distance."""
+
+    distance: Length = Field(gt=0, le=40_075_000, description="Route length [m].")
+
+
+class SolverConfig(_Model):
+    """Numerical settings of the minimum-DOC solver."""
+
+    steps: int | None = Field(None, ge=2, le=4096,
+                              description="RK4 steps along the route; automatic if omitted.")
+    points: int = Field(301, ge=2, le=100_000, description="Samples in profile.csv.")
+    rtol: float = Field(1e-12, gt=0, lt=1e-3, description="Relative tolerance of the shooting "
+                                                          "method and the integration.")
+    maxiter: int = Field(50, ge=2, le=1000, description="Largest number of shooting iterations.")
+
+
+class _MissionConfig(_Model):
+    aircraft: AircraftConfig
+    costs: CostsConfig
+    solver: SolverConfig = SolverConfig()
+
+    def _charges(self, mission: MissionBase):
+        """Initial and reserve charge [C], from charges or states of charge."""
+        capacity = self.aircraft.battery_capacity / self.aircraft.battery_voltage
+        q0 = mission.initial_charge if mission.initial_charge is not None else \
+            mission.initial_soc * capacity
+        reserve = mission.reserve_charge if mission.reserve_charge is not None else \
+            (mission.reserve_soc or 0.0) * capacity
+        return q0, reserve
+
+    def _zero_fuel_mass(self, mission: MissionBase):
+        if mission.fuel_mass is not None:
+            return mission.weight / mission.gravity - mission.fuel_mass
+        return self.aircraft.zero_fuel_mass
+
+    def _check_mission(self, mission: MissionBase):
+        problems = []
+        ac = self.aircraft
+        capacity = ac.battery_capacity / ac.battery_voltage
+        q0, reserve = self._charges(mission)
+        if reserve > q0:
+            problems.append(f"mission: the battery reserve ({reserve / 3600:.1f} Ah) exceeds "
+                            f"the initial charge ({q0 / 3600:.1f} Ah)")
+        zfm = self._zero_fuel_mass(mission)
+        mass0 = mission.weight / mission.gravity
+        if zfm is not None and zfm <= 0:
+            problems.append(f"mission.fuel_mass: {mission.fuel_mass:.1f} kg is not less than "
+                            f"the initial mass of {mass0:.1f} kg")
+        elif zfm is not None and zfm + mission.fuel_reserve > mass0:
+            problems.append(f"mission: the fuel on board ({mass0 - zfm:.1f} kg) is less than "
+                            f"the fuel reserve ({mission.fuel_reserve:.1f} kg)")
+        if q0 > capacity * (1 + 1e-9):
+            problems.append(
+                f"mission.initial_charge: {q0:.6g} C "
+                f"({q0 / 3600:.1f} Ah) exceeds the battery capacity of "
+                f"{capacity:.6g} C ({capacity / 3600:.1f} Ah at {ac.battery_voltage:g} V)")
+        mass = mission.weight / mission.gravity
+        if ac.max_takeoff_mass is not None and mass > ac.max_takeoff_mass * (1 + 1e-9):
+            problems.append(f"mission: initial mass {mass:.1f} kg exceeds the maximum take-off "
+                            f"mass of {ac.max_takeoff_mass:.1f} kg")
+        if ac.empty_mass is not None and mass < ac.empty_mass:
+            problems.append(f"mission: initial mass {mass:.1f} kg is below the empty mass of "
+                            f"{ac.empty_mass:.1f} kg")
+        if problems:
+            raise ValueError("\n".join(problems))
+
+    def cruise_mission(self, distance: float) -> CruiseMission:
+        m = self.mission
+        q0, reserve = self._charges(m)
+        return CruiseMission(distance=distance, air_density=m.density, initial_weight=m.weight,
+                             initial_charge=q0, gravity=m.gravity, altitude=m.altitude,
+                             reserve_charge=reserve, fuel_reserve=m.fuel_reserve)
+
+    def core_aircraft(self):
+        """The core aircraft, with the zero-fuel mass implied by ``mission.fuel_mass``."""
+        import dataclasses
+
+        return dataclasses.replace(self.aircraft.to_core(),
+                                   zero_fuel_mass=self._zero_fuel_mass(self.mission))
+
+    @property
+    def constrained(self) -> bool:
+        """Whether limits or reserves may change the paper's unconstrained optimum."""
+        ac, m = self.aircraft, self.mission
+        return any(x is not None for x in (ac.cl_max, ac.max_mach, ac.max_airspeed,
+                                           ac.max_power, ac.zero_fuel_mass, m.fuel_mass,
+                                           m.reserve_soc, m.reserve_charge)) or \
+            m.fuel_reserve > 0
+
+
+class SolveConfig(_MissionConfig):
+    """``doc-aero solve``: an aircraft, its costs and a cruise of given length."""
+
+    mission: SolveMission
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        self._check_mission(self.mission)
+        return self
+
+    def problem(self):
+        """The core problem, in SI."""
+        from ..model import CruiseProblem
+
+        return CruiseProblem(self.core_aircraft(), self.costs.to_core(),
+                             self.cruise_mission(self.mission.distance))
+
+
+SECTIONS = ("aircraft", "costs", "mission", "solver")

@@ -1,0 +1,95 @@
+"""The flight envelope: admissible airspeeds (stall, maximum airspeed or Mach, power) and the
+clip of the pointwise optimum to them."""
+
+from __future__ import annotations
+
+import math
+
+from ..model import CruiseProblem
+from .optimality import _Constants
+
+
+class _Limits:
+    """Admissible airspeeds at a weight: stall (weight-dependent), a fixed cap (maximum
+    airspeed, maximum Mach), and the power limit (both roots of ``D v = P``)."""
+
+    def __init__(self, problem: CruiseProblem, k: _Constants):
+        ac, m = problem.aircraft, problem.mission
+        rho, area = m.air_density, ac.wing_area
+        self.stall = None if ac.cl_max is None else \
+            ac.stall_margin * math.sqrt(2.0 / (rho * area * ac.cl_max))  # v_min = c sqrt(W)
+        cap, cap_name = math.inf, None
+        if ac.max_airspeed is not None:
+            cap, cap_name = ac.max_airspeed, "max_airspeed"
+        if ac.max_mach is not None:
+            if m.altitude is None:
+                raise ValueError("max_mach needs the mission altitude (speed of sound)")
+            from ..atmosphere import speed_of_sound
+
+            v_mach = ac.max_mach * speed_of_sound(m.altitude)
+            if v_mach < cap:
+                cap, cap_name = v_mach, "max_mach"
+        self.cap, self.cap_name = cap, cap_name
+        self.power = ac.max_power
+        self.drag_area, self.induced = k.drag_area, k.induced
+        self.active = self.stall is not None or cap < math.inf or self.power is not None
+
+    def _power_roots(self, w):
+        """Low and high airspeed at which ``D v`` equals the power limit, with their
+        derivatives in weight; None when even the minimum power exceeds the limit."""
+        a, b, p = self.drag_area, self.induced * w * w, self.power
+        v_mp = (b / (3.0 * a)) ** 0.25  # minimum-power airspeed
+        if a * v_mp ** 3 + b / v_mp >= p:
+            return None
+
+        def newton(v):  # f(v) = a v^4 - p v + b, convex: monotone from either side
+            for _ in range(100):
+                f = (a * v ** 3 - p) * v + b
+                dv = f / (4.0 * a * v ** 3 - p)
+                v -= dv
+                if abs(dv) <= 1e-14 * v:
+                    break
+            return v
+
+        lo = newton(b / p)
+        hi = newton((p / a) ** (1.0 / 3.0))
+
+        def dvdw(v):  # implicit derivative of a v^3 + K W^2 / v = P
+            return -(2.0 * self.induced * w / v) / (3.0 * a * v * v - self.induced * w * w / (v * v))
+
+        return lo, dvdw(lo), hi, dvdw(hi)
+
+    def bounds(self, w):
+        """``(lo, dlo/dW, lo name, hi, dhi/dW, hi name)`` at weight ``w``; lo > hi when no
+        airspeed is admissible."""
+        lo, dlo, lo_name = 0.0, 0.0, None
+        hi, dhi, hi_name = self.cap, 0.0, self.cap_name
+        if self.stall is not None:
+            lo, dlo, lo_name = self.stall * math.sqrt(w), 0.5 * self.stall / math.sqrt(w), \
+                "stall"
+        if self.power is not None:
+            roots = self._power_roots(w)
+            if roots is None:
+                return math.inf, 0.0, "max_power", 0.0, 0.0, "max_power"
+            plo, dplo, phi, dphi = roots
+            if plo > lo:
+                lo, dlo, lo_name = plo, dplo, "max_power"
+            if phi < hi:
+                hi, dhi, hi_name = phi, dphi, "max_power"
+        return lo, dlo, lo_name, hi, dhi, hi_name
+
+
+class _EnvelopeEmpty(Exception):
+    """No airspeed satisfies the limits (at distance ``args[0]``, weight ``args[1]``)."""
+
+
+def _clip(limits, w, v):
+    """Clip a pointwise optimum to the envelope: (v, dv/dW of the active bound, name)."""
+    lo, dlo, lo_name, hi, dhi, hi_name = limits.bounds(w)
+    if lo > hi:
+        return None, 0.0, lo_name or hi_name
+    if v < lo:
+        return lo, dlo, lo_name
+    if v > hi:
+        return hi, dhi, hi_name
+    return v, 0.0, None

@@ -1,0 +1,256 @@
+"""The pointwise optimum: the optimality quintic (paper eq. 10), its positive root, and the
+closed-form quartic of an all-electric aircraft (paper Remark 1).
+
+The problem is solved in the distance domain: the route length is fixed, the flight time is
+free. With the weight costate ``J_W`` (USD per newton) the cost per metre to minimize at each
+point is
+
+    g(v) = C_t / v + a D(v, W) + (c_w - J_W) s D(v, W) / v
+
+with ``a = C_i beta / eta`` (battery energy per metre of drag, priced), ``s = g S_fc (1 - beta)``
+(weight burnt per newton of drag per second) and ``c_w = C_f e / g`` (the price of a newton of
+fuel). ``dg/dv = 0`` times ``v^4`` is the quintic of paper eq. (10), scaled by ``C_mu / (rho S)``
+and with the two corrections of docs/paper-notes.md (``C_I = C_t / C_mu`` and
+``S_fc -> g S_fc``).
+
+Prices here are in USD and SI units, not normalized by ``C_mu``: that is the same optimum
+(normalizing scales the whole integrand) and stays defined when one of the prices is zero.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from ..model import CruiseProblem
+from ..propulsion import fuel_weight_rate
+
+
+class _Constants(NamedTuple):
+    rho: float
+    wing_area: float
+    cd0: float
+    cd2: float
+    beta: float
+    eta: float
+    voltage: float
+    tsfc: float
+    gravity: float
+    heating_value: float
+    time_cost: float
+    electricity_price: float
+    fuel_price: float
+    a: float  # (C_i + shadow) beta / eta [USD/J]: priced battery energy per joule of drag work
+    s: float  # g S_fc (1 - beta) [1/s]: weight burnt per newton of drag per second
+    c_w: float  # C_f e / g [USD/N]: the price of one newton of fuel
+    drag_area: float  # A = C_D0 rho S / 2, so that parasite drag is A v^2 [kg/m]
+    induced: float  # K = 2 C_D2 / (rho S), so that induced drag is K W^2 / v^2 [m/kg]
+
+
+def _constants(problem: CruiseProblem, battery_shadow_price: float = 0.0) -> _Constants:
+    ac, c, m = problem.aircraft, problem.costs, problem.mission
+    rho, area = m.air_density, ac.wing_area
+    return _Constants(
+        rho=rho,
+        wing_area=area,
+        cd0=ac.cd0,
+        cd2=ac.cd2,
+        beta=ac.hybridization,
+        eta=ac.electrical_efficiency,
+        voltage=ac.battery_voltage,
+        tsfc=ac.tsfc,
+        gravity=m.gravity,
+        heating_value=ac.fuel_heating_value,
+        time_cost=c.time,
+        electricity_price=c.electricity,
+        fuel_price=c.fuel,
+        a=(c.electricity + battery_shadow_price) * ac.hybridization / ac.electrical_efficiency,
+        s=fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, m.gravity),
+        c_w=c.fuel * ac.fuel_heating_value / m.gravity,
+        drag_area=0.5 * ac.cd0 * rho * area,
+        induced=2.0 * ac.cd2 / (rho * area),
+    )
+
+
+# --------------------------------------------------------------------------- the quintic
+
+
+def quintic_coefficients(weight, costate, problem: CruiseProblem) -> np.ndarray:
+    """Coefficients of the optimality quintic (paper eq. 10), highest power first.
+
+    ``p(v) = 2 a A v^5 + Jbar s A v^4 + 0 v^3 - C_t v^2 - 2 a B v - 3 Jbar s B`` with
+    ``A = C_D0 rho S / 2``, ``B = 2 C_D2 W^2 / (rho S)`` and ``Jbar = C_f e / g - J_W``
+    (paper eq. 11). It is ``v^4 dg/dv`` of the cost per metre ``g`` and equals the paper's
+    quintic times ``C_mu / (rho S)``.
+
+    Parameters
+    ----------
+    weight : float or array_like
+        Aircraft weight [N].
+    costate : float or array_like
+        Weight costate ``J_W`` [USD/N].
+    problem : CruiseProblem
+        Aircraft, costs and mission.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(6,) + broadcast shape``: coefficients of ``v^5 ... v^0`` [USD s^k / m^(k+1)].
+    """
+    weight = np.asarray(weight, dtype=float)
+    costate = np.asarray(costate, dtype=float)
+    weight, costate = np.broadcast_arrays(weight, costate)
+    return _coefficients(_constants(problem), weight, costate)
+
+
+def _h_terms(c5, c4, c2, c1, c0, v):
+    """``h(v) = p(v) / v^2`` and ``h'(v)``; ``h`` is increasing for v > 0 when c5, c4 >= 0 and
+    c2, c1, c0 <= 0, which is why the positive root is unique."""
+    iv = 1.0 / v
+    h = (c5 * v + c4) * v * v + c2 + (c1 + c0 * iv) * iv
+    dh = (3.0 * c5 * v + 2.0 * c4) * v - (c1 + 2.0 * c0 * iv) * iv * iv
+    return h, dh
+
+
+def _root_scalar(c5, c4, c2, c1, c0, v, rtol, maxiter):
+    """Safeguarded Newton iteration for the positive root, warm-started at ``v`` (the scalar,
+    inlined form of :func:`_h_terms`, for the integrator's inner loop)."""
+    lo, hi = 0.0, math.inf
+    for _ in range(maxiter):
+        iv = 1.0 / v
+        h = (c5 * v + c4) * v * v + c2 + (c1 + c0 * iv) * iv
+        if h > 0.0:
+            hi = v
+        elif h < 0.0:
+            lo = v
+        else:
+            return v
+        vn = v - h / ((3.0 * c5 * v + 2.0 * c4) * v - (c1 + 2.0 * c0 * iv) * iv * iv)
+        if abs(vn - v) <= rtol * vn:  # converged (test before the bracket: vn may equal v)
+            return vn
+        if not lo < vn < hi:
+            vn = 0.5 * (lo + hi) if hi < math.inf else 2.0 * v
+        v = vn
+    raise ArithmeticError("the optimality quintic has no positive root")
+
+
+def positive_root(coefficients, guess=None, *, rtol=1e-14, maxiter=200):
+    """The positive real root of ``c5 v^5 + c4 v^4 + c2 v^2 + c1 v + c0`` (no cube term).
+
+    With ``c5, c4 >= 0``, ``c2, c1, c0 <= 0`` and not all of either group zero, ``p(v)/v^2`` is
+    strictly increasing on ``v > 0``, so there is exactly one positive root (Descartes' rule
+    says the same). It is found by Newton's method on ``p(v)/v^2``, safeguarded by bisection.
+
+    Parameters
+    ----------
+    coefficients : array_like
+        Shape ``(6, ...)``: the coefficients of ``v^5 ... v^0``, as from
+        :func:`quintic_coefficients`; the ``v^3`` coefficient must be zero.
+    guess : float or array_like, optional
+        Starting airspeed [m/s]; 100 m/s when omitted.
+    rtol : float
+        Relative step size at which the iteration stops.
+    maxiter : int
+        Largest number of iterations.
+
+    Returns
+    -------
+    float or ndarray
+        The root [m/s].
+
+    Raises
+    ------
+    ValueError
+        If the coefficients do not have the signs that make the root unique, or the
+        iteration does not converge.
+    """
+    c = np.asarray(coefficients, dtype=float)
+    if c.shape[0] != 6:
+        raise ValueError("coefficients must have 6 rows (powers 5 to 0)")
+    c5, c4, c3, c2, c1, c0 = c
+    if np.any(c3 != 0.0):
+        raise ValueError("coefficients: the v^3 coefficient must be zero")
+    if np.any(c5 < 0) or np.any(c4 < 0) or np.any(c2 > 0) or np.any(c1 > 0) or np.any(c0 > 0):
+        raise ValueError("coefficients: signs must be (+, +, 0, -, -, -) for a unique root")
+    if np.any((c5 == 0) & (c4 == 0)) or np.any((c2 == 0) & (c1 == 0) & (c0 == 0)):
+        raise ValueError("coefficients: the quintic has no positive root")
+    shape = np.broadcast(c5, c4, c2, c1, c0).shape
+    v = np.broadcast_to(np.asarray(100.0 if guess is None else guess, dtype=float), shape).copy()
+    lo = np.zeros(shape)
+    hi = np.full(shape, np.inf)
+    active = np.ones(shape, dtype=bool)
+    for _ in range(maxiter):
+        h, dh = _h_terms(c5, c4, c2, c1, c0, v)
+        hi = np.where(h > 0, v, hi)
+        lo = np.where(h < 0, v, lo)
+        vn = v - h / dh
+        done = (np.abs(vn - v) <= rtol * np.abs(vn)) | (h == 0)
+        out = ~((vn > lo) & (vn < hi)) & ~done
+        vn = np.where(out, np.where(np.isfinite(hi), 0.5 * (lo + hi), 2.0 * v), vn)
+        v = np.where(active, np.where(h == 0, v, vn), v)
+        active &= ~done
+        if not active.any():
+            return float(v) if v.ndim == 0 else v
+    raise ValueError("the quintic root iteration did not converge")
+
+
+def electric_optimal_airspeed(weight, problem: CruiseProblem):
+    """Closed-form optimal airspeed of an all-electric aircraft (``beta = 1``).
+
+    With no fuel the quintic divided by ``v`` is the depressed quartic
+    ``v^4 + p v + q = 0`` with ``p = -C_t / (2 a A)`` and ``q = -B / A`` (paper Remark 1).
+    Ferrari's method: the resolvent cubic ``m^3 - q m - p^2/8 = 0`` has one real root
+    ``m > 0`` (Cardano; ``m = 0`` and ``v = (-q)^(1/4)`` without a time cost); then ``(v^2 + m)^2 = (sqrt(2m) v - p / (2 sqrt(2m)))^2`` and the
+    positive root is ``v = (sqrt(2m) + sqrt(-2m - 2p / sqrt(2m))) / 2``.
+
+    Parameters
+    ----------
+    weight : float or array_like
+        Aircraft weight [N].
+    problem : CruiseProblem
+        Aircraft, costs and mission; the hybridization must be 1 and the electricity price
+        positive.
+
+    Returns
+    -------
+    float or ndarray
+        Optimal airspeed [m/s].
+    """
+    k = _constants(problem)
+    if k.beta != 1.0 or k.a <= 0.0:
+        raise ValueError("the closed form needs hybridization 1 and a positive electricity price")
+    w = np.asarray(weight, dtype=float)
+    v = _quartic_root(-k.time_cost / (2.0 * k.a * k.drag_area),
+                      -k.induced * w * w / k.drag_area)
+    return float(v) if np.ndim(v) == 0 else v
+
+
+def _quartic_root(p, q):
+    """Positive root of ``v^4 + p v + q = 0`` with ``p <= 0``, ``q < 0`` (Ferrari, Cardano)."""
+    q = np.asarray(q, dtype=float)
+    if p == 0.0:  # no time cost: m = 0 and the quartic is v^4 = -q
+        return (-q) ** 0.25
+    # Cardano for m^3 + P m + Q = 0 with P = -q > 0, Q = -p^2 / 8 < 0: one real root m > 0.
+    big_p, big_q = -q, -p * p / 8.0
+    disc = np.sqrt((big_q / 2.0) ** 2 + (big_p / 3.0) ** 3)
+    m = np.cbrt(-big_q / 2.0 + disc) + np.cbrt(-big_q / 2.0 - disc)
+    # Cardano's sum cancels when P^3 dwarfs Q^2 (a small time cost); two Newton steps on the
+    # monotone cubic restore full precision.
+    for _ in range(2):
+        m = m - (m * (m * m + big_p) + big_q) / (3.0 * m * m + big_p)
+    r = np.sqrt(2.0 * m)
+    return 0.5 * (r + np.sqrt(-2.0 * m - 2.0 * p / r))
+
+
+
+def _coefficients(k: _Constants, w, lam):
+    """The quintic's coefficients (see :func:`quintic_coefficients`) from the constants."""
+    b = k.induced * w * w
+    jbar_s = (k.c_w - lam) * k.s
+    zero = np.zeros(np.shape(w))
+    return np.array([2.0 * k.a * k.drag_area + zero, jbar_s * k.drag_area + zero, zero,
+                     -k.time_cost + zero, -2.0 * k.a * b + zero, -3.0 * jbar_s * b + zero])
+
+

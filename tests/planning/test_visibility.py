@@ -1,0 +1,79 @@
+"""The exact planner against closed forms and brute force; walled-in goals."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from docopt_cli.planning.visibility import visibility_path
+from tests.planning.common import brute_force_length, disks, penetration
+
+
+def test_single_disk_closed_form():
+    # Tangent, arc, tangent: 2 sqrt(d^2 - r^2) + r (pi - 2 acos(r/d)) with d = 10, r = 5.
+    r = visibility_path([-10, 0], [10, 0], disks((0, 0, 5)))
+    assert r.success
+    assert r.optimal_length == pytest.approx(2 * math.sqrt(75) + 5 * (math.pi - 2 * math.acos(0.5)),
+                                             rel=1e-12)
+    assert penetration(r.waypoints, disks((0, 0, 5))) <= 1e-9
+    assert r.length == pytest.approx(r.optimal_length, rel=1e-4)
+
+
+def test_free_straight_line():
+    r = visibility_path([0, 0], [10, 0], disks((5, 5, 1)))
+    assert r.optimal_length == 10 and len(r.waypoints) == 2
+
+
+@pytest.mark.parametrize("rows", [
+    [(0, 0, 5), (12, 1, 4)],                      # two separate disks
+    [(0, 0, 5), (6, 2, 4)],                       # overlapping pair
+    [(0, 0, 5), (6, 2, 4), (3, -5, 3)],           # three overlapping
+    [(0, 3, 4), (0, -3, 4), (8, 0, 2), (-7, 6, 3)],  # a gap too narrow to pass
+])
+def test_exact_planner_matches_brute_force(rows):
+    d = disks(*rows)
+    s, g = (-15.0, 0.5), (18.0, -0.5)
+    r = visibility_path(s, g, d)
+    brute = brute_force_length(s, g, d)
+    assert r.optimal_length <= brute * (1 + 1e-12)
+    assert r.optimal_length == pytest.approx(brute, rel=2e-5)
+    assert penetration(r.waypoints, d) <= 1e-6
+    np.testing.assert_allclose(r.waypoints[0], s)
+    np.testing.assert_allclose(r.waypoints[-1], g)
+
+
+def test_walled_in_goal_is_reported():
+    ring = [(5 * math.cos(a), 5 * math.sin(a), 1.5) for a in np.linspace(0, 2 * math.pi, 13)[:-1]]
+    r = visibility_path([20, 0], [0, 0], disks(*ring))
+    assert not r.success and "cannot be reached" in r.message
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.tuples(st.floats(-8, 8), st.floats(-6, 6), st.floats(0.5, 4)),
+                min_size=1, max_size=5))
+def test_exact_planner_property(rows):
+    d = disks(*rows)
+    s, g = np.array([-15.0, 0.3]), np.array([15.0, -0.2])
+    r = visibility_path(s, g, d)
+    assert r.success
+    assert r.optimal_length >= math.hypot(*(g - s)) - 1e-9
+    assert penetration(r.waypoints, d, spacing=0.05) <= 1e-6
+    assert r.optimal_length <= brute_force_length(s, g, d, n=180) * (1 + 1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.floats(-6, 6), st.floats(-6, 6), st.floats(1.0, 3.5)),
+                min_size=3, max_size=9))
+def test_separation_agrees_with_the_exact_planner(rows):
+    from docopt_cli.planning.visibility import _graph, separated
+
+    d = disks(*rows)
+    s, g = np.array([0.0, 0.0]), np.array([20.0, 0.5])
+    if (np.hypot(*(d.centers - s).T) < d.radii).any():
+        return  # the start inside a disk is rejected before planning
+    # Reference: the complete tangent graph over all disks, no pruning.
+    assert separated(s, g, d) == (_graph(s, g, d, math.inf) is None)
