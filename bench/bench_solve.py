@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from docopt_cli import cruise  # noqa: E402
-from docopt_cli.cruise import integrate  # noqa: E402
+from docopt_cli.cruise import optimality  # noqa: E402
 from docopt_cli.config import SolveConfig, load_config  # noqa: E402
 
 
@@ -54,13 +54,13 @@ def main():
         sol = cruise.solve_cruise(problem)
         ref = cruise.solve_cruise(problem, steps=4096)
         fast = timed(lambda: cruise.solve_cruise(problem), repeat)
-        original = integrate._root_scalar
-        integrate._root_scalar = numpy_roots_root
+        original = optimality._root_scalar
+        optimality._root_scalar = numpy_roots_root
         try:
             slow = timed(lambda: cruise.solve_cruise(problem), max(5, repeat // 5))
             slow_sol = cruise.solve_cruise(problem)
         finally:
-            integrate._root_scalar = original
+            optimality._root_scalar = original
         rows.append((name, fast[0] * 1e3, slow[0] * 1e3, slow[0] / fast[0],
                      abs(sol.total_doc / ref.total_doc - 1),
                      abs(slow_sol.total_doc / sol.total_doc - 1), sol.steps, sol.iterations))

@@ -1,3 +1,75 @@
-"""doc-aero: minimum direct-operating-cost cruise for electric and hybrid-electric aircraft."""
+"""doc-aero: minimum direct-operating-cost cruise airspeed and routes for electric and
+hybrid-electric aircraft (after Li & Rodrigues), with flight-envelope limits and reserves.
 
-__version__ = "0.1.0"
+The public API, imported lazily (PEP 562) so that ``doc-aero --help`` stays fast::
+
+    import docopt_cli as d
+    s = d.solve_cruise(d.load_problem("configs/efanx.yaml"))
+    print(s.status, s.doc_usd, s.flight_time, s.fuel_mass, s.charge_used)
+
+Layers: the core (``model``, ``atmosphere``, ``aerodynamics``, ``propulsion``, ``cost``,
+``units``, ``cruise/``, ``planning/``) is plain functions and frozen dataclasses on SI floats;
+``config/`` validates YAML into it; ``runs`` turns a validated config into a result; ``cli/``
+renders and writes reports.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # for type checkers and editors; at run time __getattr__ imports lazily
+    from .config import ConfigError, load_config, load_problem
+    from .cruise import CruiseSolution, Status, solve_cruise
+    from .model import Aircraft, Costs, CruiseMission, CruiseProblem
+    from .planning.city import City
+    from .planning.plan import PlannerSettings, PlanningError, RoutePlan, plan_route
+    from .runs import SolveRun, run_plan, run_solve
+
+#: Public name -> the module that defines it.
+_EXPORTS = {
+    "Aircraft": "docopt_cli.model",
+    "Costs": "docopt_cli.model",
+    "CruiseMission": "docopt_cli.model",
+    "CruiseProblem": "docopt_cli.model",
+    "CruiseSolution": "docopt_cli.cruise",
+    "Status": "docopt_cli.cruise",
+    "solve_cruise": "docopt_cli.cruise",
+    "City": "docopt_cli.planning.city",
+    "PlannerSettings": "docopt_cli.planning.plan",
+    "PlanningError": "docopt_cli.planning.plan",
+    "RoutePlan": "docopt_cli.planning.plan",
+    "plan_route": "docopt_cli.planning.plan",
+    "ConfigError": "docopt_cli.config",
+    "load_config": "docopt_cli.config",
+    "load_problem": "docopt_cli.config",
+    "SolveRun": "docopt_cli.runs",
+    "run_solve": "docopt_cli.runs",
+    "run_plan": "docopt_cli.runs",
+}
+
+__all__ = sorted(_EXPORTS) + ["__version__"]
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("doc-aero")
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        return "0+unknown"
+
+
+def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        value = _version()
+    elif name in _EXPORTS:
+        value = getattr(import_module(_EXPORTS[name]), name)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

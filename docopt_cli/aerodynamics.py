@@ -79,3 +79,48 @@ def drag_weight_derivative(airspeed, weight, air_density, wing_area, cd2):
         ``dD/dW`` [N/N].
     """
     return 4.0 * cd2 * weight / (air_density * wing_area * airspeed * airspeed)
+
+
+def drag_factors(air_density, wing_area, cd0, cd2):
+    """The drag polar as ``D = A v^2 + K W^2 / v^2`` (paper eq. 8): ``(A, K)``.
+
+    ``A = C_D0 rho S / 2`` [kg/m] and ``K = 2 C_D2 / (rho S)`` [m/kg]; the solver and the flight
+    envelope work with these two numbers.
+
+    Parameters
+    ----------
+    air_density : float
+        Air density [kg/m^3].
+    wing_area : float
+        Wing reference area [m^2].
+    cd0, cd2 : float
+        Zero-lift and induced drag coefficients [-].
+
+    Returns
+    -------
+    tuple of float
+        ``(A, K)``.
+    """
+    return 0.5 * cd0 * air_density * wing_area, 2.0 * cd2 / (air_density * wing_area)
+
+
+def stall_speed(weight, air_density, wing_area, cl_max):
+    """Stall speed in level flight, ``sqrt(2 W / (rho S C_Lmax))`` (eq. 6 at ``C_L = C_Lmax``).
+
+    Parameters
+    ----------
+    weight : float or ndarray
+        Aircraft weight [N].
+    air_density : float
+        Air density [kg/m^3].
+    wing_area : float
+        Wing reference area [m^2].
+    cl_max : float
+        Maximum lift coefficient [-].
+
+    Returns
+    -------
+    float or ndarray
+        Stall speed [m/s].
+    """
+    return (2.0 * weight / (air_density * wing_area * cl_max)) ** 0.5

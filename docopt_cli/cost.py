@@ -36,5 +36,25 @@ def doc_rates(time_cost, electricity_price, fuel_price, electric_power, fuel_wei
     return (
         time_cost + 0.0 * electric_power,
         electricity_price * electric_power,
-        fuel_price * fuel_heating_value / gravity * fuel_weight_rate,
+        fuel_weight_price(fuel_price, fuel_heating_value, gravity) * fuel_weight_rate,
     )
+
+
+def fuel_weight_price(fuel_price, fuel_heating_value, gravity):
+    """The price of one newton of fuel, ``c_w = C_f e / g`` [USD/N] (``C_f kappa_f``, eq. 9).
+
+    Parameters
+    ----------
+    fuel_price : float
+        Price of fuel energy ``C_f`` [USD/J].
+    fuel_heating_value : float
+        Lower heating value ``e`` [J/kg].
+    gravity : float
+        Gravitational acceleration ``g`` [m/s^2].
+
+    Returns
+    -------
+    float
+        [USD/N].
+    """
+    return fuel_price * fuel_heating_value / gravity

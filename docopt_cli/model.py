@@ -78,7 +78,9 @@ class Aircraft:
     @property
     def battery_charge_capacity(self) -> float:
         """Battery capacity as charge, ``capacity / U`` [C]."""
-        return self.battery_capacity / self.battery_voltage
+        from .propulsion import charge_capacity
+
+        return charge_capacity(self.battery_capacity, self.battery_voltage)
 
 
 @dataclass(frozen=True)

@@ -54,3 +54,21 @@ def fuel_weight_rate(drag, tsfc, hybridization, gravity):
         ``-dW/dt`` [N/s].
     """
     return gravity * tsfc * (1.0 - hybridization) * drag
+
+
+def charge_capacity(battery_capacity, battery_voltage):
+    """Battery capacity as charge, ``E / U`` [C].
+
+    Parameters
+    ----------
+    battery_capacity : float
+        Usable battery energy [J].
+    battery_voltage : float
+        Supply voltage ``U`` [V].
+
+    Returns
+    -------
+    float
+        [C].
+    """
+    return battery_capacity / battery_voltage

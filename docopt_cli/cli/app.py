@@ -101,27 +101,15 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
 
     def body():
         from ..config import SolveConfig, load_config
-        from ..cruise import solve_cruise
+        from ..runs import run_solve
         from .reports import profile_csv, solve_summary, summary_json
 
         if plot:
             from .plots import _pyplot
 
             _pyplot()  # fail early, before any work, when matplotlib is missing
-        cfg = load_config(config, SolveConfig)
-        problem = cfg.problem()
-        s = cfg.solver
-        options = dict(steps=s.steps, points=s.points, rtol=s.rtol, maxiter=s.maxiter)
-        solution = solve_cruise(problem, **options)
-        unconstrained = None
-        if cfg.constrained:  # what the limits and reserves cost against the paper's optimum
-            import dataclasses
-
-            free = dataclasses.replace(problem, mission=dataclasses.replace(
-                problem.mission, reserve_charge=0.0, fuel_reserve=0.0))
-            free = dataclasses.replace(free, aircraft=dataclasses.replace(
-                free.aircraft, zero_fuel_mass=None))
-            unconstrained = solve_cruise(free, limits=False, **options)
+        run = run_solve(load_config(config, SolveConfig))
+        solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
         summary = solve_summary(solution, problem, config_path=config,
                                 unconstrained=unconstrained)
         if not solution.success:
@@ -189,7 +177,8 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
 
     def body():
         from ..config import PlanConfig, load_config
-        from ..planning.plan import PlanningError, plan_route
+        from ..planning.plan import PlanningError
+        from ..runs import run_plan
         from .reports import path_csv, plan_summary, profile_csv, summary_json
 
         if plot:
@@ -197,32 +186,23 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
 
             _pyplot()
         cfg = load_config(config, PlanConfig)
-        m = cfg.mission
-        city = cfg.city.to_core(config.parent)
-        settings = cfg.planner.to_core()
-        s = cfg.solver
-        options = dict(steps=s.steps, points=s.points, rtol=s.rtol, maxiter=s.maxiter)
         show = not (json_out or quiet) and sys.stdout.isatty()
         try:
-            if show and settings.algorithm != "visibility":
+            if show and cfg.planner.algorithm != "visibility":
                 from rich.progress import Progress
 
                 with Progress(transient=True) as bar:
-                    task = bar.add_task("planning", total=settings.samples)
-                    route = plan_route(
-                        cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
-                        m.start, m.goal, city, settings, clearance=cfg.city.clearance,
-                        solver_options=options,
-                        progress=lambda done, total: bar.update(task, completed=done))
+                    task = bar.add_task("planning", total=cfg.planner.samples)
+                    route = run_plan(cfg, progress=lambda done, total: bar.update(
+                        task, completed=done))
             else:
-                route = plan_route(cfg.core_aircraft(), cfg.costs.to_core(),
-                                   cfg.cruise_mission(1.0), m.start, m.goal, city, settings,
-                                   clearance=cfg.city.clearance, solver_options=options)
+                route = run_plan(cfg)
         except PlanningError as exc:
             if json_out:
-                sys.stdout.write(summary_json({"success": False, "status": "no_path",
+                sys.stdout.write(summary_json({"success": False, "status": exc.status,
                                                "message": str(exc)}))
-            _fail(f"no route: {exc}", EXIT_INFEASIBLE)
+            what = "no route" if exc.status == "no_path" else "infeasible mission"
+            _fail(f"{what}: {exc}", EXIT_INFEASIBLE)
         summary = plan_summary(route, config_path=config)
         if not route.cruise.success:
             if json_out:
@@ -235,13 +215,13 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
             "profile.csv": profile_csv(route.cruise, {"x_m": xy[:, 0], "y_m": xy[:, 1]}),
             "summary.json": summary_json(summary)}
         if plot:
-            files.update(_plan_figures(route, city, cfg))
+            files.update(_plan_figures(route))
         _finish(folder, files, summary, json_out, quiet, "print_plan_summary")
 
     run_guarded(body, debug)
 
 
-def _plan_figures(route, city, cfg) -> dict:
+def _plan_figures(route) -> dict:
     import numpy as np
 
     from .plots import convergence_png, path_png, profile_png
@@ -254,7 +234,7 @@ def _plan_figures(route, city, cfg) -> dict:
     figures = {
         "profile.png": profile_png(route.cruise, f"{name}: minimum-DOC cruise along the path",
                                    cum if len(wp) <= 60 else None),
-        "path.png": path_png(city, route.problem.mission.altitude, cfg.city.clearance, wp,
+        "path.png": path_png(route.city, route.problem.mission.altitude, route.clearance, wp,
                              wp[0], wp[-1], route.path.tree, optimal,
                              f"{route.path.planner}: {route.path.length / 1000:.3f} km"),
     }

@@ -57,7 +57,7 @@ def solver_diagnostics(solution) -> dict:
     """The solver block of ``summary.json``."""
     return {
         "success": solution.success,
-        "status": solution.status,
+        "status": solution.status.value,
         "message": solution.message,
         "initial_costate_usd_per_n": solution.initial_costate,
         "costate_residual": solution.costate_residual,
@@ -73,7 +73,7 @@ def solver_diagnostics(solution) -> dict:
 def warnings_for(solution, problem) -> list[str]:
     """Plain-language warnings about the validity of the model along the solution."""
     out = []
-    if solution.airspeed.size == 0:
+    if not solution.has_profile:
         return out
     mach = mach_numbers(solution.airspeed, problem.mission.altitude)
     if mach is not None and mach.max() > 0.8 and problem.aircraft.max_mach is None:
@@ -127,17 +127,17 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None) ->
         "config": str(config_path) if config_path is not None else None,
         "aircraft": problem.aircraft.name,
         "success": solution.success,
-        "status": solution.status,
+        "status": solution.status.value,
         "message": solution.message,
     }
-    if solution.airspeed.size:
+    if solution.has_profile:
         flight_time = solution.flight_time
         doc = solution.total_doc
         mach = mach_numbers(solution.airspeed, m.altitude)
         summary.update({
             "distance_m": float(solution.distance[-1]),
             "flight_time_s": flight_time,
-            "fuel_mass_kg": solution.fuel_mass(m.gravity),
+            "fuel_mass_kg": solution.fuel_mass,
             "charge_used_ah": solution.charge_used / AMPERE_HOUR,
             "final_charge_ah": float(solution.charge[-1]) / AMPERE_HOUR,
             "initial_weight_n": float(solution.weight[0]),
@@ -158,7 +158,7 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None) ->
         summary["limits_active"] = limits_active(solution)
         summary["battery_shadow_price_usd_per_kwh"] = solution.battery_shadow_price * 3.6e6
         summary["fuel_shadow_price_usd_per_kg"] = solution.fuel_shadow_price * m.gravity
-        if unconstrained is not None and unconstrained.airspeed.size:
+        if unconstrained is not None and unconstrained.has_profile:
             summary["unconstrained_doc_usd"] = unconstrained.total_doc
             summary["limits_cost_usd"] = solution.total_doc - unconstrained.total_doc
     summary["warnings"] = warnings_for(solution, problem)

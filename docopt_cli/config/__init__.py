@@ -17,7 +17,7 @@ from .plan import PlanConfig
 from .solve import SECTIONS, SolveConfig
 
 __all__ = ["ConfigError", "PlanConfig", "SolveConfig", "config_model_for", "load_config",
-           "resolved"]
+           "load_problem", "resolved"]
 
 
 def load_config(path, model=None):
@@ -41,9 +41,11 @@ def load_config(path, model=None):
         With one line per problem.
     """
     model = model or SolveConfig
-    data, sources = load_document(Path(path), SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
+    path = Path(path)
+    data, sources = load_document(path, SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
+    base_dirs = {name: Path(sources.get(name, path)).parent for name in data}
     try:
-        return model.model_validate(data)
+        return model.model_validate(data, context={"base_dirs": base_dirs})
     except ValidationError as exc:
         raise ConfigError(format_errors(exc, model, sources)) from None
 
@@ -66,3 +68,17 @@ def resolved(cfg) -> dict:
     for key in ("initial_mass", "initial_soc", "reserve_soc"):
         mission.pop(key, None)
     return data
+
+
+def load_problem(path):
+    """The cruise problem of a solve config, in SI: ``load_config(path).problem()``.
+
+    Raises
+    ------
+    ConfigError
+        When the config is invalid, or is a plan config (use :func:`docopt_cli.run_plan`).
+    """
+    if config_model_for(path) is not SolveConfig:
+        raise ConfigError(f"{path}: a plan config (it has a city) has no single cruise problem; "
+                          "use load_config and run_plan")
+    return load_config(path, SolveConfig).problem()

@@ -151,6 +151,8 @@ def load_document(path, sections):
         seen = [path.resolve()]
         where = path
         while isinstance(value, str):
+            if "\x00" in value or len(value) > 4096:
+                raise ConfigError(f"{name}: {value[:60]!r} is not a usable file name")
             ref = (where.parent / value)
             if ref.resolve() in seen:
                 raise ConfigError(f"{name}: {value!r} refers back to {where} (a reference loop)")

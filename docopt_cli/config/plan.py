@@ -5,9 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, ClassVar, Literal
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, PrivateAttr, ValidationError, ValidationInfo, model_validator
 
-from .errors import ConfigError
 from .quantities import Length
 from .solve import MissionBase, _MissionConfig, _Model
 
@@ -63,15 +62,22 @@ class CityConfig(_Model):
                                                    "the origin [m].")
     clearance: Length = Field(0.0, ge=0, description="Added to every blocking radius [m].")
 
+    _obstacles_from_file: list[ObstacleConfig] | None = PrivateAttr(None)
+
     @model_validator(mode="after")
-    def _one_source(self):
+    def _one_source(self, info: ValidationInfo):
         given = [n for n in ("obstacles", "obstacles_file", "random")
                  if getattr(self, n) is not None]
         if len(given) != 1:
             raise ValueError("give exactly one of obstacles, obstacles_file and random")
+        if self.obstacles_file is not None:
+            # Read and check the file now, so that ``validate`` and ``plan`` agree on it. The
+            # file is relative to the file that names it (the section file, if there is one).
+            base = (info.context or {}).get("base_dirs", {}).get("city", Path("."))
+            self._obstacles_from_file = read_obstacles_csv(Path(base) / self.obstacles_file)
         return self
 
-    def to_core(self, base_dir: Path):
+    def to_core(self):
         """The city as the core's :class:`~docopt_cli.planning.city.City`."""
         import numpy as np
 
@@ -84,38 +90,49 @@ class CityConfig(_Model):
                                np.random.default_rng(r.seed))
             return City(city.x, city.y, city.radius, city.height,
                         extent if extent is not None else tuple(r.extent))
-        rows = self.obstacles if self.obstacles is not None else \
-            read_obstacles_csv(base_dir / self.obstacles_file)
+        rows = self.obstacles if self.obstacles is not None else self._obstacles_from_file
+        if rows is None:
+            raise ValueError("the obstacles file was not read: validate the config with "
+                             "load_config")
         arr = np.array([[o.x, o.y, o.radius, o.height] for o in rows], dtype=float).reshape(-1, 4)
         return City(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3], extent)
 
 
-def read_obstacles_csv(path: Path):
-    """Cylinders from a CSV file with a header ``x,y,radius,height`` (metres)."""
+def read_obstacles_csv(path: Path) -> list[ObstacleConfig]:
+    """Cylinders from a CSV file with a header ``x,y,radius,height`` (metres).
+
+    Raises
+    ------
+    ValueError
+        With a message that starts with ``obstacles_file:`` (the field), for a missing or
+        unreadable file, missing columns or a bad row.
+    """
     import csv
 
     if not path.is_file():
-        raise ConfigError(f"city.obstacles_file: {path} not found")
+        raise ValueError(f"obstacles_file: {path} not found")
     rows = []
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             reader = csv.DictReader(fh)
             missing = {"x", "y", "radius", "height"} - set(reader.fieldnames or [])
             if missing:
-                raise ConfigError(f"city.obstacles_file: {path} lacks the column(s) "
-                                  f"{', '.join(sorted(missing))}")
+                raise ValueError(f"obstacles_file: {path} lacks the column(s) "
+                                 f"{', '.join(sorted(missing))}")
             for i, row in enumerate(reader, start=2):
                 try:
                     rows.append(ObstacleConfig.model_validate(
                         {k: row[k] for k in ("x", "y", "radius", "height")}))
                 except ValidationError as exc:
                     err = exc.errors(include_url=False)[0]
-                    raise ConfigError(f"city.obstacles_file: {path} line {i}: "
-                                      f"{err['loc'][0]}: {err['msg']}") from None
+                    raise ValueError(f"obstacles_file: {path} line {i}: "
+                                     f"{err['loc'][0]}: {err['msg']}") from None
                 if i > 1_000_001:
-                    raise ConfigError(f"city.obstacles_file: {path} has too many rows")
+                    raise ValueError(f"obstacles_file: {path} has too many rows")
     except UnicodeDecodeError:
-        raise ConfigError(f"city.obstacles_file: {path} is not UTF-8 text") from None
+        raise ValueError(f"obstacles_file: {path} is not UTF-8 text") from None
+    except OSError as exc:
+        raise ValueError(f"obstacles_file: {path}: cannot read ({exc.strerror})") from None
     return rows
 
 

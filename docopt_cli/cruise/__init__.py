@@ -8,8 +8,8 @@ and :func:`solve_cruise`, ``solution`` its result.
 
 from .costate import costate_rate, hamiltonian
 from .optimality import electric_optimal_airspeed, positive_root, quintic_coefficients
-from .solution import CruiseSolution
+from .solution import CruiseSolution, Status
 from .solve import solve_cruise
 
-__all__ = ["CruiseSolution", "costate_rate", "electric_optimal_airspeed", "hamiltonian",
+__all__ = ["CruiseSolution", "Status", "costate_rate", "electric_optimal_airspeed", "hamiltonian",
            "positive_root", "quintic_coefficients", "solve_cruise"]

@@ -5,27 +5,31 @@ from __future__ import annotations
 
 import math
 
+from ..aerodynamics import stall_speed
+from ..atmosphere import speed_of_sound
 from ..model import CruiseProblem
 from .optimality import _Constants
 
+#: Relative step at which the Newton iteration for the power-limit airspeeds stops.
+POWER_ROOT_RTOL = 1e-14
 
-class _Limits:
+
+class FlightEnvelope:
     """Admissible airspeeds at a weight: stall (weight-dependent), a fixed cap (maximum
     airspeed, maximum Mach), and the power limit (both roots of ``D v = P``)."""
 
     def __init__(self, problem: CruiseProblem, k: _Constants):
         ac, m = problem.aircraft, problem.mission
         rho, area = m.air_density, ac.wing_area
+        # v_min = stall_margin * stall_speed(W) = c sqrt(W)
         self.stall = None if ac.cl_max is None else \
-            ac.stall_margin * math.sqrt(2.0 / (rho * area * ac.cl_max))  # v_min = c sqrt(W)
+            ac.stall_margin * stall_speed(1.0, rho, area, ac.cl_max)
         cap, cap_name = math.inf, None
         if ac.max_airspeed is not None:
             cap, cap_name = ac.max_airspeed, "max_airspeed"
         if ac.max_mach is not None:
             if m.altitude is None:
                 raise ValueError("max_mach needs the mission altitude (speed of sound)")
-            from ..atmosphere import speed_of_sound
-
             v_mach = ac.max_mach * speed_of_sound(m.altitude)
             if v_mach < cap:
                 cap, cap_name = v_mach, "max_mach"
@@ -47,7 +51,7 @@ class _Limits:
                 f = (a * v ** 3 - p) * v + b
                 dv = f / (4.0 * a * v ** 3 - p)
                 v -= dv
-                if abs(dv) <= 1e-14 * v:
+                if abs(dv) <= POWER_ROOT_RTOL * v:
                     break
             return v
 
@@ -79,11 +83,24 @@ class _Limits:
         return lo, dlo, lo_name, hi, dhi, hi_name
 
 
-class _EnvelopeEmpty(Exception):
-    """No airspeed satisfies the limits (at distance ``args[0]``, weight ``args[1]``)."""
+class EnvelopeEmpty(Exception):
+    """No airspeed satisfies the limits.
+
+    Attributes
+    ----------
+    distance : float
+        Distance along the route where it happens [m].
+    weight : float
+        Weight there [N].
+    """
+
+    def __init__(self, distance: float, weight: float):
+        super().__init__(f"empty envelope at {distance:g} m, {weight:g} N")
+        self.distance = distance
+        self.weight = weight
 
 
-def _clip(limits, w, v):
+def clip(limits: FlightEnvelope, w: float, v: float):
     """Clip a pointwise optimum to the envelope: (v, dv/dW of the active bound, name)."""
     lo, dlo, lo_name, hi, dhi, hi_name = limits.bounds(w)
     if lo > hi:

@@ -7,58 +7,57 @@ import numpy as np
 
 from ..aerodynamics import drag
 from .costate import _costate_rate, _rates
-from .envelope import _clip, _EnvelopeEmpty, _Limits
-from .optimality import _Constants, _quartic_root, _root_scalar
+from .envelope import EnvelopeEmpty, FlightEnvelope, clip
+from .optimality import _Constants, cost_slope, optimal_airspeed
 
 
-class _NoOptimum(Exception):
-    pass
+class WeightExhausted(Exception):
+    """The integration burnt the whole weight.
 
+    Attributes
+    ----------
+    distance : float
+        Distance along the route where the weight reached zero [m].
+    """
 
-class _WeightExhausted(Exception):
-    """The integration burnt the whole weight (at distance ``args[0]``)."""
+    def __init__(self, distance: float):
+        super().__init__(f"the weight reaches zero at {distance:g} m")
+        self.distance = distance
 
 
 def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int, v0: float,
-               rtol: float, store: bool, limits: "_Limits | None" = None):
+               store: bool, limits: FlightEnvelope | None = None):
     """RK4 in distance on (W, J_W); with ``store`` also the time, charge and DOC quadratures.
+
+    At every stage the airspeed is the pointwise optimum (:func:`optimal_airspeed`),
+    warm-started at the previous one and clipped to the flight envelope.
 
     Returns the final ``(W, J_W)``, and with ``store`` the node values and derivatives (in
     distance) of ``[W, J_W, t, Q, doc_t, doc_e, doc_f]`` and the airspeed at the nodes.
+
+    Raises
+    ------
+    NoOptimum, WeightExhausted, EnvelopeEmpty
+        When the state leaves the region where the optimum exists.
     """
     h = length / steps
-    c5 = 2.0 * k.a * k.drag_area
-    ct = -k.time_cost
-    a2 = 2.0 * k.a
-    induced, s, c_w, area = k.induced, k.s, k.c_w, k.drag_area
     v = v0
-    maxiter = 100
-    quartic = k.beta == 1.0 and c5 > 0.0
 
     def stage(w, lam, v):
-        jbar_s = (c_w - lam) * s
-        if jbar_s < 0.0:
-            raise _NoOptimum(lam)
+        v = optimal_airspeed(k, w, lam, v)
         if w <= 0.0:
-            raise _WeightExhausted(j * h)
-        b = induced * w * w
-        c4, c1, c0 = jbar_s * area, -a2 * b, -3.0 * jbar_s * b
-        if quartic:  # all-electric: the closed form (paper Remark 1)
-            v = float(_quartic_root(ct / c5, c1 / c5))
-        else:
-            v = _root_scalar(c5, c4, ct, c1, c0, v, rtol, maxiter)
+            raise WeightExhausted(j * h)
         extra = 0.0
         if limits is not None:
-            v, slope, _ = _clip(limits, w, v)
+            v, slope, _ = clip(limits, w, v)
             if v is None:
-                raise _EnvelopeEmpty(j * h, w)
+                raise EnvelopeEmpty(j * h, w)
             if slope:
-                # The bound depends on W: dJ_W/dr gains -dH/dv dv_bound/dW, dH/dv = p(v)/v^4.
-                hv = ((c5 * v + c4) * v ** 4 + ct * v * v + c1 * v + c0) / v ** 4
-                extra = -hv * slope
+                # The bound depends on W: dJ_W/dr gains -dg/dv dv_bound/dW.
+                extra = -cost_slope(k, w, lam, v) * slope
         if not store:
             d = drag(v, w, k.rho, k.wing_area, k.cd0, k.cd2)
-            return v, (-s * d / v, _costate_rate(k, v, w, lam) / v + extra)
+            return v, (-k.s * d / v, _costate_rate(k, v, w, lam) / v + extra)
         d, current, f, dlam, rt, re, rf = _rates(k, v, w, lam)
         iv = 1.0 / v
         return v, (-f * iv, dlam * iv + extra, iv, -current * iv, rt * iv, re * iv, rf * iv)

@@ -24,8 +24,29 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..aerodynamics import drag_factors
+from ..cost import fuel_weight_price
 from ..model import CruiseProblem
 from ..propulsion import fuel_weight_rate
+
+#: Relative step at which the Newton iteration for the root stops.
+ROOT_RTOL = 1e-14
+#: Largest number of Newton steps per root.
+ROOT_MAXITER = 100
+
+
+class NoOptimum(Exception):
+    """The weight costate reached the fuel price: the cost per metre has no minimum.
+
+    Attributes
+    ----------
+    costate : float
+        The costate ``J_W`` at which it happened [USD/N].
+    """
+
+    def __init__(self, costate: float):
+        super().__init__(f"no optimum at J_W = {costate:g} USD/N")
+        self.costate = costate
 
 
 class _Constants(NamedTuple):
@@ -52,6 +73,7 @@ class _Constants(NamedTuple):
 def _constants(problem: CruiseProblem, battery_shadow_price: float = 0.0) -> _Constants:
     ac, c, m = problem.aircraft, problem.costs, problem.mission
     rho, area = m.air_density, ac.wing_area
+    drag_area, induced = drag_factors(rho, area, ac.cd0, ac.cd2)
     return _Constants(
         rho=rho,
         wing_area=area,
@@ -68,9 +90,9 @@ def _constants(problem: CruiseProblem, battery_shadow_price: float = 0.0) -> _Co
         fuel_price=c.fuel,
         a=(c.electricity + battery_shadow_price) * ac.hybridization / ac.electrical_efficiency,
         s=fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, m.gravity),
-        c_w=c.fuel * ac.fuel_heating_value / m.gravity,
-        drag_area=0.5 * ac.cd0 * rho * area,
-        induced=2.0 * ac.cd2 / (rho * area),
+        c_w=fuel_weight_price(c.fuel, ac.fuel_heating_value, m.gravity),
+        drag_area=drag_area,
+        induced=induced,
     )
 
 
@@ -102,7 +124,7 @@ def quintic_coefficients(weight, costate, problem: CruiseProblem) -> np.ndarray:
     weight = np.asarray(weight, dtype=float)
     costate = np.asarray(costate, dtype=float)
     weight, costate = np.broadcast_arrays(weight, costate)
-    return _coefficients(_constants(problem), weight, costate)
+    return _coefficient_array(_constants(problem), weight, costate)
 
 
 def _h_terms(c5, c4, c2, c1, c0, v):
@@ -115,19 +137,18 @@ def _h_terms(c5, c4, c2, c1, c0, v):
 
 
 def _root_scalar(c5, c4, c2, c1, c0, v, rtol, maxiter):
-    """Safeguarded Newton iteration for the positive root, warm-started at ``v`` (the scalar,
-    inlined form of :func:`_h_terms`, for the integrator's inner loop)."""
+    """Safeguarded Newton iteration on ``h = p / v^2`` for the positive root, warm-started at
+    ``v`` (scalars, for the integrator's inner loop)."""
     lo, hi = 0.0, math.inf
     for _ in range(maxiter):
-        iv = 1.0 / v
-        h = (c5 * v + c4) * v * v + c2 + (c1 + c0 * iv) * iv
+        h, dh = _h_terms(c5, c4, c2, c1, c0, v)
         if h > 0.0:
             hi = v
         elif h < 0.0:
             lo = v
         else:
             return v
-        vn = v - h / ((3.0 * c5 * v + 2.0 * c4) * v - (c1 + 2.0 * c0 * iv) * iv * iv)
+        vn = v - h / dh
         if abs(vn - v) <= rtol * vn:  # converged (test before the bracket: vn may equal v)
             return vn
         if not lo < vn < hi:
@@ -219,11 +240,9 @@ def electric_optimal_airspeed(weight, problem: CruiseProblem):
         Optimal airspeed [m/s].
     """
     k = _constants(problem)
-    if k.beta != 1.0 or k.a <= 0.0:
+    if not _closed_form(k):
         raise ValueError("the closed form needs hybridization 1 and a positive electricity price")
-    w = np.asarray(weight, dtype=float)
-    v = _quartic_root(-k.time_cost / (2.0 * k.a * k.drag_area),
-                      -k.induced * w * w / k.drag_area)
+    v = _electric_root(k, np.asarray(weight, dtype=float))
     return float(v) if np.ndim(v) == 0 else v
 
 
@@ -246,11 +265,74 @@ def _quartic_root(p, q):
 
 
 def _coefficients(k: _Constants, w, lam):
-    """The quintic's coefficients (see :func:`quintic_coefficients`) from the constants."""
+    """The quintic's coefficients ``(c5, c4, c2, c1, c0)`` (no cube term) at weight ``w`` and
+    costate ``lam``, floats or arrays alike (see :func:`quintic_coefficients`). The one place
+    where they are built."""
     b = k.induced * w * w
     jbar_s = (k.c_w - lam) * k.s
+    return (2.0 * k.a * k.drag_area, jbar_s * k.drag_area, -k.time_cost, -2.0 * k.a * b,
+            -3.0 * jbar_s * b)
+
+
+def _coefficient_array(k: _Constants, w, lam) -> np.ndarray:
+    """:func:`_coefficients` as an array of shape ``(6,) + shape of w``, highest power first."""
+    c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
     zero = np.zeros(np.shape(w))
-    return np.array([2.0 * k.a * k.drag_area + zero, jbar_s * k.drag_area + zero, zero,
-                     -k.time_cost + zero, -2.0 * k.a * b + zero, -3.0 * jbar_s * b + zero])
+    return np.array([c5 + zero, c4 + zero, zero, c2 + zero, c1 + zero, c0 + zero])
 
 
+def _electric_root(k: _Constants, w):
+    """The closed-form optimum of an all-electric aircraft at weight ``w`` (see
+    :func:`electric_optimal_airspeed`)."""
+    c5, _, c2, c1, _ = _coefficients(k, w, 0.0)
+    return _quartic_root(c2 / c5, c1 / c5)
+
+
+def _closed_form(k: _Constants) -> bool:
+    """Whether the optimum has the closed form: all-electric with priced electricity."""
+    return k.beta == 1.0 and k.a > 0.0
+
+
+def quintic_terms(k: _Constants, w, lam, v):
+    """``(p(v), sum of |terms|)``: the quintic at ``v`` and the magnitude of its terms, for a
+    relative residual."""
+    c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
+    terms = (c5 * v ** 5, c4 * v ** 4, c2 * v * v, c1 * v, c0 + 0.0 * v)
+    return sum(terms), sum(abs(x) for x in terms)
+
+
+def cost_slope(k: _Constants, w, lam, v):
+    """``dg/dv`` of the cost per metre at airspeed ``v`` [USD/m per m/s]: ``p(v) / v^4``.
+
+    Where a bound that depends on the weight clips the optimum, the costate equation gains
+    ``-dg/dv dv_bound/dW``.
+    """
+    h, _ = _h_terms(*_coefficients(k, w, lam), v)
+    return h / (v * v)
+
+
+def optimal_airspeed(k: _Constants, w: float, lam: float, guess: float) -> float:
+    """The pointwise optimum: the airspeed that minimizes the cost per metre at weight ``w``
+    [N] and costate ``lam`` [USD/N] (scalars), warm-started at ``guess`` [m/s].
+
+    This is the one function the integrator asks for the optimal airspeed; a different cost
+    per metre (wind, another drag model) changes this function and its helpers only.
+
+    Raises
+    ------
+    NoOptimum
+        When the costate has reached the fuel price (the quintic has no positive root).
+    """
+    c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
+    if c4 < 0.0:  # (c_w - J_W) s < 0
+        raise NoOptimum(lam)
+    if _closed_form(k):  # all-electric: the closed form (paper Remark 1)
+        return float(_quartic_root(c2 / c5, c1 / c5))
+    return _root_scalar(c5, c4, c2, c1, c0, guess, ROOT_RTOL, ROOT_MAXITER)
+
+
+def optimal_airspeeds(k: _Constants, w, lam, guess):
+    """:func:`optimal_airspeed` for arrays of weights and costates [m/s]."""
+    if _closed_form(k):
+        return _electric_root(k, np.asarray(w, dtype=float))
+    return positive_root(_coefficient_array(k, w, lam), guess)

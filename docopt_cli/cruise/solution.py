@@ -1,11 +1,100 @@
-"""The result of a cruise solve."""
+"""The result of a cruise solve, its status, and the one table of messages."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
+
+from ..units import AMPERE_HOUR, KILOMETRE
+
+
+class Status(str, Enum):
+    """How a solve ended. The values are the strings of ``summary.json``."""
+
+    #: The optimum was found and the mission is feasible.
+    OPTIMAL = "optimal"
+    #: The battery runs flat (or below its reserve) before the destination.
+    BATTERY_DEPLETED = "battery_depleted"
+    #: The weight falls below the empty or zero-fuel mass (plus fuel reserve).
+    BELOW_EMPTY_WEIGHT = "below_empty_weight"
+    #: The DOC has no minimum (free energy, free fuel burnt, weight dearer than fuel).
+    NO_OPTIMUM = "no_optimum"
+    #: The shooting method did not converge.
+    SHOOTING_FAILED = "shooting_failed"
+    #: No airspeed satisfies the aircraft's limits somewhere on the route.
+    ENVELOPE_EMPTY = "envelope_empty"
+
+    def __str__(self) -> str:
+        return self.value
+
+    @property
+    def has_profile(self) -> bool:
+        """Whether a solve with this status carries an airspeed profile (the optimum was found,
+        even if the mission turns out infeasible)."""
+        return self in (Status.OPTIMAL, Status.BATTERY_DEPLETED, Status.BELOW_EMPTY_WEIGHT)
+
+
+#: Every message a solve can end with, by reason; fields in braces are filled in by
+#: :func:`status_message`. Distances are shown in km, charges in Ah, weights in N, masses in kg.
+MESSAGES = {
+    "optimal": (Status.OPTIMAL, "optimal airspeed profile found"),
+    "free_energy": (Status.NO_OPTIMUM,
+                    "the energy this aircraft uses is free (no price for electricity at "
+                    "hybridization 1, or for fuel at hybridization 0): the cheapest flight is "
+                    "infinitely fast"),
+    "free_fuel": (Status.NO_OPTIMUM,
+                  "fuel is free but the aircraft burns it (hybridization < 1): burning fuel then "
+                  "only lightens the aircraft and the DOC has no minimum; set costs.fuel above "
+                  "zero"),
+    "infinitely_slow": (Status.NO_OPTIMUM,
+                        "with no time cost and no induced drag the cheapest flight is "
+                        "infinitely slow"),
+    "weight_dearer_than_fuel": (Status.NO_OPTIMUM,
+                                "carrying weight costs more than the fuel that could be burnt "
+                                "to shed it (the weight costate reaches the fuel price): the "
+                                "DOC has no minimum on this route"),
+    "shooting_failed": (Status.SHOOTING_FAILED,
+                        "shooting did not converge in {maxiter} iterations (terminal costate "
+                        "residual {residual:.2e} relative)"),
+    "envelope_empty": (Status.ENVELOPE_EMPTY,
+                       "no airspeed satisfies the aircraft's limits at {at_km:.1f} km (weight "
+                       "{weight:.0f} N): the minimum airspeed (stall or power) exceeds the "
+                       "maximum"),
+    "weight_exhausted": (Status.BELOW_EMPTY_WEIGHT,
+                         "the fuel burnt would exceed the aircraft's whole weight by about "
+                         "{at_km:.1f} km of {length_km:.1f} km"),
+    "battery_depleted": (Status.BATTERY_DEPLETED,
+                         "the battery {what} at {at_km:.3f} km of {length_km:.3f} km (it would "
+                         "need {need_ah:.1f} Ah, {have_ah:.1f} Ah on board)"),
+    "fuel_exhausted": (Status.BELOW_EMPTY_WEIGHT,
+                       "the fuel runs out at {at_km:.3f} km of {length_km:.3f} km (the weight "
+                       "falls below {floor})"),
+    "reserve_unreachable": (Status.BATTERY_DEPLETED,
+                            "at the minimum-DOC airspeed {base}; no airspeed profile keeps "
+                            "{keep} to the destination{frugal}"),
+    "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
+                          "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
+                          "profile would end at {end_kg:.0f} kg"),
+}
+
+
+def status_message(reason: str, **fields) -> tuple[Status, str]:
+    """The status and the message of ``reason`` (a key of :data:`MESSAGES`) with its fields."""
+    status, template = MESSAGES[reason]
+    return status, template.format(**fields)
+
+
+def km(metres: float) -> float:
+    """Metres as kilometres, for messages."""
+    return metres / KILOMETRE
+
+
+def ah(coulombs: float) -> float:
+    """Coulombs as ampere-hours, for messages."""
+    return coulombs / AMPERE_HOUR
 
 
 @dataclass(frozen=True)
@@ -16,11 +105,8 @@ class CruiseSolution:
 
     Attributes
     ----------
-    success : bool
-        True when the optimum was found and the mission is feasible.
-    status : str
-        ``"optimal"``, ``"battery_depleted"``, ``"below_empty_weight"``, ``"no_optimum"`` or
-        ``"shooting_failed"``.
+    status : Status
+        How the solve ended; ``success`` is ``status == Status.OPTIMAL``.
     message : str
         A sentence for the user.
     distance, time, airspeed, weight, charge, costate : ndarray
@@ -52,8 +138,7 @@ class CruiseSolution:
         Shadow price of fuel weight at the destination, ``-J_W(r_f)`` [USD/N].
     """
 
-    success: bool
-    status: str
+    status: Status
     message: str
     distance: np.ndarray = field(repr=False)
     time: np.ndarray = field(repr=False)
@@ -76,6 +161,17 @@ class CruiseSolution:
                                      repr=False)
     battery_shadow_price: float = 0.0
     fuel_shadow_price: float = 0.0
+    gravity: float = 9.80665
+
+    @property
+    def success(self) -> bool:
+        """True when the optimum was found and the mission is feasible."""
+        return self.status == Status.OPTIMAL
+
+    @property
+    def has_profile(self) -> bool:
+        """True when the solution carries an airspeed profile (see :attr:`Status.has_profile`)."""
+        return self.airspeed.size > 0
 
     @property
     def doc(self) -> np.ndarray:
@@ -83,26 +179,36 @@ class CruiseSolution:
         return self.doc_time + self.doc_electricity + self.doc_fuel
 
     @property
+    def doc_usd(self) -> float:
+        """DOC of the whole flight [USD] (NaN without a profile)."""
+        return float(self.doc[-1]) if self.has_profile else math.nan
+
+    @property
     def total_doc(self) -> float:
-        """DOC of the whole flight [USD]."""
-        return float(self.doc[-1])
+        """DOC of the whole flight [USD]; the same as :attr:`doc_usd`."""
+        return self.doc_usd
 
     @property
     def flight_time(self) -> float:
         """Flight time [s]."""
-        return float(self.time[-1])
+        return float(self.time[-1]) if self.has_profile else math.nan
 
     @property
     def charge_used(self) -> float:
         """Battery charge drawn [C]."""
-        return float(self.charge[0] - self.charge[-1])
+        return float(self.charge[0] - self.charge[-1]) if self.has_profile else math.nan
 
-    def fuel_mass(self, gravity: float) -> float:
-        """Fuel burnt [kg] for the mission's gravitational acceleration [m/s^2]."""
-        return float(self.weight[0] - self.weight[-1]) / gravity
+    @property
+    def fuel_mass(self) -> float:
+        """Fuel burnt [kg]."""
+        if not self.has_profile:
+            return math.nan
+        return float(self.weight[0] - self.weight[-1]) / self.gravity
 
 
-def _empty_solution(status, message, steps, iterations=0):
+def _empty_solution(reason: str, steps: int, iterations: int = 0, **fields) -> CruiseSolution:
+    """A solution without a profile, for ``reason`` (a key of :data:`MESSAGES`)."""
+    status, message = status_message(reason, **fields)
     empty = np.empty(0)
-    return CruiseSolution(False, status, message, empty, empty, empty, empty, empty, empty,
+    return CruiseSolution(status, message, empty, empty, empty, empty, empty, empty,
                           empty, empty, empty, iterations=iterations, steps=steps)

@@ -13,13 +13,20 @@ import numpy as np
 
 from ..model import CruiseProblem
 from .costate import _rates
-from .envelope import _clip, _EnvelopeEmpty, _Limits
-from .integrate import _first_crossing, _hermite, _integrate, _NoOptimum, _WeightExhausted
-from .optimality import _coefficients, _constants, _quartic_root, positive_root
-from .solution import CruiseSolution, _empty_solution
+from .envelope import EnvelopeEmpty, FlightEnvelope, clip
+from .integrate import WeightExhausted, _first_crossing, _hermite, _integrate
+from .optimality import NoOptimum, _constants, optimal_airspeeds, quintic_terms
+from .solution import CruiseSolution, Status, _empty_solution, ah, km, status_message
 
-
-_MAX_STEPS = 4096
+#: Largest number of RK4 steps of the automatic step doubling.
+MAX_STEPS = 4096
+#: First number of RK4 steps of the automatic step doubling.
+FIRST_STEPS = 16
+#: The reserve and the fuel floor are met to this fraction of the battery's charge capacity and
+#: of the initial weight.
+RESERVE_RTOL = 1e-10
+#: Relative width at which the shooting bracket counts as closed.
+BRACKET_RTOL = 1e-15
 
 
 def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
@@ -27,9 +34,9 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
     bracket (bisection when a step leaves it, expansion while one side is open).
 
     ``terminal`` is increasing in ``x`` (a larger initial costate ends larger) and raises
-    ``_NoOptimum`` where ``x`` is too large for the quintic to have a root. Returns
+    ``NoOptimum`` where ``x`` is too large for the quintic to have a root. Returns
     ``(x, iterations, |residual|)``; ``x`` is None when ``maxiter`` is reached, and
-    ``_NoOptimum`` is raised when the root would lie at or beyond ``upper_limit``.
+    ``NoOptimum`` is raised when the root would lie at or beyond ``upper_limit``.
     """
     xp, fp = 0.0, terminal(0.0)
     iterations = 1
@@ -45,7 +52,7 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
     while iterations < maxiter:
         try:
             fx = terminal(x)
-        except _NoOptimum:
+        except NoOptimum:
             fx = None
         iterations += 1
         if fx is not None and abs(fx) <= tol:
@@ -54,9 +61,9 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
             hi = x
         else:
             lo = x
-        if math.isfinite(hi) and math.isfinite(lo) and hi - lo <= 1e-15 * max(abs(hi), abs(lo)):
+        if math.isfinite(hi) and math.isfinite(lo) and hi - lo <= BRACKET_RTOL * max(abs(hi), abs(lo)):
             if hi >= upper_limit * (1.0 - 1e-9):
-                raise _NoOptimum(hi)
+                raise NoOptimum(hi)
             return x, iterations, abs(fx) if fx is not None else math.inf
         if fx is None:
             x_new = 0.5 * (lo + hi) if math.isfinite(lo) else hi - 2.0 * abs(hi)
@@ -81,22 +88,12 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
     k = _constants(problem, shadow)
     m = problem.mission
     if k.a == 0.0 and (k.s == 0.0 or k.c_w == 0.0):
-        return _empty_solution(
-            "no_optimum",
-            "the energy this aircraft uses is free (no price for electricity at hybridization 1, "
-            "or for fuel at hybridization 0): the cheapest flight is infinitely fast",
-            steps)
+        return _empty_solution("free_energy", steps)
     if k.s > 0.0 and k.c_w == 0.0:
-        return _empty_solution(
-            "no_optimum",
-            "fuel is free but the aircraft burns it (hybridization < 1): burning fuel then only "
-            "lightens the aircraft and the DOC has no minimum; set costs.fuel above zero",
-            steps)
+        return _empty_solution("free_fuel", steps)
     if k.time_cost == 0.0 and k.cd2 == 0.0:
-        return _empty_solution("no_optimum",
-                               "with no time cost and no induced drag the cheapest flight is "
-                               "infinitely slow", steps)
-    limits = _Limits(problem, k) if use_limits else None
+        return _empty_solution("infinitely_slow", steps)
+    limits = FlightEnvelope(problem, k) if use_limits else None
     if limits is not None and not limits.active:
         limits = None
 
@@ -108,11 +105,11 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
     iterations = 0
 
     auto = steps is None
-    steps = 16 if auto else steps
+    steps = FIRST_STEPS if auto else steps
     guess = None
     while True:
         def terminal(lam0, n=steps):
-            end = _integrate(k, w0, lam0, m.distance, n, v0, 1e-14, False, limits)[0][1]
+            end = _integrate(k, w0, lam0, m.distance, n, v0, False, limits)[0][1]
             return end - target
 
         # The scale of J_W: the fuel price per newton, or (all-electric) its decrease en route.
@@ -123,55 +120,39 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
             lam0, its, residual = _shoot(terminal, lam_max, rtol * scale, maxiter, guess)
             iterations += its
             if lam0 is None:
-                return _empty_solution(
-                    "shooting_failed",
-                    f"shooting did not converge in {maxiter} iterations (terminal costate "
-                    f"residual {residual / scale:.2e} relative)", steps, iterations)
+                return _empty_solution("shooting_failed", steps, iterations, maxiter=maxiter,
+                                       residual=residual / scale)
             (w_end, lam_end), (ys, dys, vs) = _integrate(k, w0, lam0, m.distance, steps, v0,
-                                                         1e-14, True, limits)
-            if not auto or steps >= _MAX_STEPS:
+                                                         True, limits)
+            if not auto or steps >= MAX_STEPS:
                 break
             # Step-doubling error estimate of RK4: compare with half the steps.
-            (w_half, lam_half), _ = _integrate(k, w0, lam0, m.distance, steps // 2, v0, 1e-14,
-                                               False, limits)
+            (w_half, lam_half), _ = _integrate(k, w0, lam0, m.distance, steps // 2, v0, False,
+                                               limits)
             error = max(abs(w_end - w_half) / w0, abs(lam_end - lam_half) / scale) / 15.0
             if error <= rtol:
                 break
             factor = max(2.0, 1.5 * (error / rtol) ** 0.25)
-            steps = min(_MAX_STEPS, 2 ** math.ceil(math.log2(steps * factor)))
+            steps = min(MAX_STEPS, 2 ** math.ceil(math.log2(steps * factor)))
             guess = lam0
-        except _EnvelopeEmpty as exc:
-            return _empty_solution(
-                "envelope_empty",
-                f"no airspeed satisfies the aircraft's limits at {exc.args[0] / 1000:.1f} km "
-                f"(weight {exc.args[1]:.0f} N): the minimum airspeed (stall or power) exceeds "
-                "the maximum", steps, iterations)
-        except _WeightExhausted as exc:
-            return _empty_solution(
-                "below_empty_weight",
-                f"the fuel burnt would exceed the aircraft's whole weight by about "
-                f"{exc.args[0] / 1000:.1f} km of {m.distance / 1000:.1f} km", steps, iterations)
-        except _NoOptimum:
-            return _empty_solution(
-                "no_optimum",
-                "carrying weight costs more than the fuel that could be burnt to shed it (the "
-                "weight costate reaches the fuel price): the DOC has no minimum on this route",
-                steps, iterations)
+        except EnvelopeEmpty as exc:
+            return _empty_solution("envelope_empty", steps, iterations, at_km=km(exc.distance),
+                                   weight=exc.weight)
+        except WeightExhausted as exc:
+            return _empty_solution("weight_exhausted", steps, iterations,
+                                   at_km=km(exc.distance), length_km=km(m.distance))
+        except NoOptimum:
+            return _empty_solution("weight_dearer_than_fuel", steps, iterations)
 
     nodes = np.linspace(0.0, m.distance, steps + 1)
     r = np.linspace(0.0, m.distance, points)
     w, lam, t, dq, ct_, ce_, cf_ = _hermite(nodes, ys, dys, r).T
     w[0], lam[0] = ys[0, 0], ys[0, 1]
-    coeffs = _coefficients(k, w, lam)
-    if k.beta == 1.0 and k.a > 0.0:
-        v = _quartic_root(-k.time_cost / (2.0 * k.a * k.drag_area),
-                          -k.induced * w * w / k.drag_area)
-    else:
-        v = positive_root(coeffs, np.interp(r, nodes, vs))
+    v = optimal_airspeeds(k, w, lam, np.interp(r, nodes, vs))
     active = np.full(points, "", dtype=object)
     if limits is not None:
         for i in range(points):
-            vi, _, name = _clip(limits, w[i], v[i])
+            vi, _, name = clip(limits, w[i], v[i])
             if name is not None and vi is not None and vi != v[i]:
                 v[i], active[i] = vi, name
     q = m.initial_charge + dq
@@ -179,9 +160,8 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
     # Diagnostics: terminal costate, quintic residual (where no limit binds), Hamiltonian.
     free = active == ""
     if free.any():
-        powers = v[None, free] ** np.arange(5, -1, -1)[:, None]
-        terms = coeffs[:, free] * powers
-        quintic_residual = float(np.max(np.abs(terms.sum(axis=0)) / np.abs(terms).sum(axis=0)))
+        p_v, magnitude = quintic_terms(k, w[free], lam[free], v[free])
+        quintic_residual = float(np.max(np.abs(p_v) / magnitude))
     else:
         quintic_residual = 0.0
     _, current, f, _, rt, re, rf = _rates(k, v, w, lam)
@@ -197,28 +177,27 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
                   costate_residual=abs(lam_end - target) / scale,
                   quintic_residual=quintic_residual, hamiltonian_max=h_max,
                   hamiltonian_relative=h_max / mean_rate, iterations=iterations, steps=steps,
-                  active_limit=active, battery_shadow_price=shadow, fuel_shadow_price=-target)
+                  active_limit=active, battery_shadow_price=shadow, fuel_shadow_price=-target,
+                  gravity=m.gravity)
 
     # Feasibility: the battery keeps its reserve, the weight stays above its floor.
     reserve = m.reserve_charge
     depleted = _first_crossing(r, q, reserve)
     if depleted is not None:
         what = "runs flat" if reserve == 0 else \
-            f"falls below its reserve of {reserve / 3600:.1f} Ah"
-        return CruiseSolution(
-            False, "battery_depleted",
-            f"the battery {what} at {depleted / 1000:.3f} km of {m.distance / 1000:.3f} km "
-            f"(it would need {(m.initial_charge - q[-1]) / 3600:.1f} Ah, "
-            f"{m.initial_charge / 3600:.1f} Ah on board)", infeasible_at=depleted, **common)
+            f"falls below its reserve of {ah(reserve):.1f} Ah"
+        status, message = status_message(
+            "battery_depleted", what=what, at_km=km(depleted), length_km=km(m.distance),
+            need_ah=ah(m.initial_charge - q[-1]), have_ah=ah(m.initial_charge))
+        return CruiseSolution(status, message, infeasible_at=depleted, **common)
     floor, floor_text = _weight_floor(problem)
     if floor is not None and k.s > 0:
         empty = _first_crossing(r, w, floor)
         if empty is not None:
-            return CruiseSolution(
-                False, "below_empty_weight",
-                f"the fuel runs out at {empty / 1000:.3f} km of {m.distance / 1000:.3f} km "
-                f"(the weight falls below {floor_text})", infeasible_at=empty, **common)
-    return CruiseSolution(True, "optimal", "optimal airspeed profile found", **common)
+            status, message = status_message("fuel_exhausted", at_km=km(empty),
+                                             length_km=km(m.distance), floor=floor_text)
+            return CruiseSolution(status, message, infeasible_at=empty, **common)
+    return CruiseSolution(*status_message("optimal"), **common)
 
 
 def _weight_floor(problem: CruiseProblem):
@@ -267,7 +246,7 @@ def _root_increasing(fn, scale, tol, max_doublings=40, maxiter=100):
         if fx is None:
             hi, fhi = x, abs(flo)
             continue
-        if abs(fx) <= tol or hi - lo <= 1e-15 * hi:
+        if abs(fx) <= tol or hi - lo <= BRACKET_RTOL * hi:
             return x
         if fx < 0:
             lo, flo = x, fx
@@ -336,29 +315,28 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
         return _solve_fixed(problem, steps, points, rtol, maxiter, shadow, target, limits)
 
     base = run()
-    if base.status not in ("optimal", "battery_depleted", "below_empty_weight") or \
-            base.airspeed.size == 0:
+    if not base.has_profile:
         return base
     floor, floor_text = _weight_floor(problem)
     s_fuel = ac.tsfc * (1.0 - ac.hybridization) > 0
-    charge_tol = 1e-10 * ac.battery_charge_capacity
-    weight_tol = 1e-10 * m.initial_weight
+    charge_tol = RESERVE_RTOL * ac.battery_charge_capacity
+    weight_tol = RESERVE_RTOL * m.initial_weight
+    c_w = _constants(problem).c_w
 
     def fuel_fix(shadow):
         """Solve at a battery shadow price, raising the fuel's shadow price if the weight
         floor needs it. None when the inner solve fails."""
         sol = run(shadow)
-        if sol.airspeed.size == 0:
+        if not sol.has_profile:
             return None
         if floor is None or not s_fuel or sol.weight[-1] >= floor - weight_tol:
             return sol
-        c_w = problem.costs.fuel * ac.fuel_heating_value / m.gravity
         cache = {}
 
         def excess(mu):
             r = run(shadow, -mu)
             cache[mu] = r
-            return None if r.airspeed.size == 0 else r.weight[-1] - floor
+            return r.weight[-1] - floor if r.has_profile else None
 
         mu = _root_increasing(excess, max(c_w, 1e-12), weight_tol)
         if mu is None:
@@ -393,12 +371,10 @@ def _infeasible_reserve(base: CruiseSolution, problem, which, floor_text, frugal
     if which == "battery":
         keep = "the battery reserve" if m.reserve_charge > 0 else "any charge"
         left = "" if frugal is None else \
-            f" (the most frugal profile would end with {frugal / 3600:.1f} Ah)"
-        msg = (f"at the minimum-DOC airspeed {base.message}; no airspeed profile keeps "
-               f"{keep} to the destination{left}")
-        status = "battery_depleted"
+            f" (the most frugal profile would end with {ah(frugal):.1f} Ah)"
+        status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
+                                     frugal=left)
     else:
-        msg = (f"no airspeed profile keeps the weight above {floor_text}: the minimum-DOC "
-               f"profile would end at {base.weight[-1] / m.gravity:.0f} kg")
-        status = "below_empty_weight"
-    return dataclasses.replace(base, success=False, status=status, message=msg)
+        status, msg = status_message("floor_unreachable", floor=floor_text,
+                                     end_kg=base.weight[-1] / m.gravity)
+    return dataclasses.replace(base, status=status, message=msg)

@@ -43,8 +43,18 @@ class PlannerSettings:
 
 
 class PlanningError(Exception):
-    """A route that cannot be planned: start or goal in restricted airspace, walled in, or no
-    path within the budget."""
+    """A route that cannot be planned: start or goal in restricted airspace, walled in, no path
+    within the budget, or no cruise optimum on the leg (an empty flight envelope, free energy).
+
+    Attributes
+    ----------
+    status : str
+        ``"no_path"`` for the planner's failures, else the cruise solver's status.
+    """
+
+    def __init__(self, message: str, status: str = "no_path"):
+        super().__init__(message)
+        self.status = status
 
 
 @dataclass(frozen=True)
@@ -58,6 +68,8 @@ class RoutePlan:
     disks: Disks
     reference: PlanResult | None
     doc_per_metre: float
+    city: City | None = None
+    clearance: float = 0.0
 
     @property
     def xy(self) -> np.ndarray:
@@ -144,9 +156,9 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     # The DOC rate of the optimal cruise over the straight line: the edge cost per metre.
     leg = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=straight))
     leg_solution = solve_cruise(leg, **solver_options)
-    if leg_solution.status in ("no_optimum", "shooting_failed"):
-        raise PlanningError(leg_solution.message)
-    per_metre = leg_solution.total_doc / straight
+    if not leg_solution.has_profile:
+        raise PlanningError(leg_solution.message, leg_solution.status.value)
+    per_metre = leg_solution.doc_usd / straight
     edge_cost = LengthCost(per_metre)
     path = run_planner(s, g, disks, area, settings, edge_cost, progress)
     reference = None
@@ -160,4 +172,5 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         raise PlanningError(path.message)
     problem = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=path.length))
     cruise = solve_cruise(problem, **solver_options)
-    return RoutePlan(path, cruise, problem, straight, disks, reference, per_metre)
+    return RoutePlan(path, cruise, problem, straight, disks, reference, per_metre, city,
+                     clearance)

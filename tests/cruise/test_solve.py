@@ -51,7 +51,7 @@ def test_international_scenario_printed_density():
     s = solve_cruise(efanx_problem(0.4135))
     assert s.success
     assert s.flight_time == pytest.approx(1740, rel=2e-3)
-    assert s.fuel_mass(9.8) == pytest.approx(1142, rel=2e-3)
+    assert s.fuel_mass == pytest.approx(1142, rel=2e-3)
 
 
 def test_international_scenario_reproduces_paper_results_at_0_3653():
@@ -60,7 +60,7 @@ def test_international_scenario_reproduces_paper_results_at_0_3653():
     s = solve_cruise(efanx_problem(0.3653))
     assert s.success
     assert s.flight_time == pytest.approx(1638, rel=1e-3)
-    assert s.fuel_mass(9.8) == pytest.approx(1072, rel=1e-3)
+    assert s.fuel_mass == pytest.approx(1072, rel=1e-3)
     assert s.charge_used / 3600 == pytest.approx(396, rel=1e-3)
     assert s.total_doc == pytest.approx(2362.16, rel=1e-3)
     assert s.total_doc / s.flight_time * 3600 == pytest.approx(5191.56, rel=1e-3)

@@ -1,0 +1,107 @@
+"""From a validated config to a result: the one function per command that the CLI, a notebook
+and a sweep worker all call. Nothing here reads or writes files, prints, or formats."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .config import PlanConfig, SolveConfig
+    from .cruise import CruiseSolution
+    from .model import CruiseProblem
+    from .planning.plan import RoutePlan
+
+
+@dataclass(frozen=True)
+class SolveRun:
+    """The result of a solve config.
+
+    Attributes
+    ----------
+    problem : CruiseProblem
+        The problem solved, in SI.
+    solution : CruiseSolution
+        The minimum-DOC cruise (within the limits and reserves the config sets).
+    unconstrained : CruiseSolution or None
+        With limits or reserves in the config, the paper's unconstrained optimum of the same
+        mission, so that a report can say what they cost.
+    """
+
+    problem: CruiseProblem
+    solution: CruiseSolution
+    unconstrained: CruiseSolution | None = None
+
+    @property
+    def success(self) -> bool:
+        """Whether the mission can be flown."""
+        return self.solution.success
+
+
+def solver_options(cfg: SolveConfig | PlanConfig) -> dict:
+    """The keyword arguments of :func:`~docopt_cli.cruise.solve_cruise` from the config."""
+    s = cfg.solver
+    return dict(steps=s.steps, points=s.points, rtol=s.rtol, maxiter=s.maxiter)
+
+
+def unconstrained_problem(problem: CruiseProblem) -> CruiseProblem:
+    """The same mission without battery reserve, fuel reserve or zero-fuel mass (the paper's
+    problem; the flight envelope is dropped by ``solve_cruise(..., limits=False)``)."""
+    mission = dataclasses.replace(problem.mission, reserve_charge=0.0, fuel_reserve=0.0)
+    aircraft = dataclasses.replace(problem.aircraft, zero_fuel_mass=None)
+    return dataclasses.replace(problem, aircraft=aircraft, mission=mission)
+
+
+def run_solve(cfg: SolveConfig) -> SolveRun:
+    """Solve a validated solve config.
+
+    Parameters
+    ----------
+    cfg : SolveConfig
+        From :func:`~docopt_cli.config.load_config`.
+
+    Returns
+    -------
+    SolveRun
+        Infeasible missions are results too (``success`` False), not exceptions.
+    """
+    from .cruise import solve_cruise
+
+    problem = cfg.problem()
+    options = solver_options(cfg)
+    solution = solve_cruise(problem, **options)
+    unconstrained = None
+    if cfg.constrained:  # what the limits and reserves cost against the paper's optimum
+        unconstrained = solve_cruise(unconstrained_problem(problem), limits=False, **options)
+    return SolveRun(problem, solution, unconstrained)
+
+
+def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:
+    """Plan the route of a validated plan config and solve the cruise along it.
+
+    Parameters
+    ----------
+    cfg : PlanConfig
+        From :func:`~docopt_cli.config.load_config`.
+    progress : callable, optional
+        ``progress(samples_done, samples)`` for the sampling planners.
+
+    Returns
+    -------
+    RoutePlan
+        The path, the cruise along it (``cruise.success`` False for an infeasible mission),
+        the city and the exact reference when asked for.
+
+    Raises
+    ------
+    PlanningError
+        When no route exists or none was found within the budget.
+    """
+    from .planning.plan import plan_route
+
+    m = cfg.mission
+    return plan_route(cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
+                      m.start, m.goal, cfg.city.to_core(), cfg.planner.to_core(),
+                      clearance=cfg.city.clearance, solver_options=solver_options(cfg),
+                      progress=progress)
