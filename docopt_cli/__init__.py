@@ -48,7 +48,27 @@ _EXPORTS = {
     "run_plan": "docopt_cli.runs",
 }
 
-__all__ = sorted(_EXPORTS) + ["__version__"]
+__all__ = [
+    "Aircraft",
+    "City",
+    "ConfigError",
+    "Costs",
+    "CruiseMission",
+    "CruiseProblem",
+    "CruiseSolution",
+    "PlannerSettings",
+    "PlanningError",
+    "RoutePlan",
+    "SolveRun",
+    "Status",
+    "__version__",
+    "load_config",
+    "load_problem",
+    "plan_route",
+    "run_plan",
+    "run_solve",
+    "solve_cruise",
+]
 
 
 def _version() -> str:

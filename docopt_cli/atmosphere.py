@@ -23,8 +23,9 @@ SEA_LEVEL_PRESSURE = 101_325.0
 LAPSE_RATE = -0.0065
 #: Earth radius used by the geopotential altitude (U.S. Standard Atmosphere 1976) [m].
 EARTH_RADIUS = 6_356_766.0
-#: Tropopause geopotential altitude [m] and the highest geometric altitude covered [m].
+#: Tropopause geopotential altitude [m]; lowest and highest geometric altitudes covered [m].
 TROPOPAUSE_ALTITUDE = 11_000.0
+MIN_ALTITUDE = -500.0
 MAX_ALTITUDE = 20_000.0
 
 _TROPOPAUSE_TEMPERATURE = SEA_LEVEL_TEMPERATURE + LAPSE_RATE * TROPOPAUSE_ALTITUDE
@@ -56,8 +57,9 @@ def _geopotential(z):
 def _check_altitude(altitude):
     """Geopotential altitude of a geometric one, after checking it is in the model's range."""
     z = np.asarray(altitude, dtype=float)
-    if np.any(~np.isfinite(z)) or np.any(z < -500.0) or np.any(z > MAX_ALTITUDE):
-        raise ValueError(f"altitude must be within [-500, {MAX_ALTITUDE:.0f}] m for the ISA model")
+    if np.any(~np.isfinite(z)) or np.any(z < MIN_ALTITUDE) or np.any(z > MAX_ALTITUDE):
+        raise ValueError(f"altitude must be within [{MIN_ALTITUDE:.0f}, {MAX_ALTITUDE:.0f}] m for "
+                         "the ISA model")
     return _geopotential(z)
 
 

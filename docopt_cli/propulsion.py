@@ -6,6 +6,11 @@ fed by the battery, the rest from fuel-burning engines.
 
 from __future__ import annotations
 
+from .units import KILOWATT_HOUR
+
+#: Lower heating value of kerosene, as in the paper: 11.94 kWh/kg [J/kg].
+KEROSENE_HEATING_VALUE = 11.94 * KILOWATT_HOUR
+
 
 def battery_current(drag, airspeed, hybridization, electrical_efficiency, battery_voltage):
     """Battery current, ``i = beta D v / (eta U)`` (paper eq. 4).

@@ -117,7 +117,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
                 sys.stdout.write(summary_json(summary))
             _fail(f"infeasible mission: {solution.message}", EXIT_INFEASIBLE)
         folder = out if out is not None else _default_out(config)
-        files = {"profile.csv": profile_csv(solution), "summary.json": summary_json(summary)}
+        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution),
+                                         "summary.json": summary_json(summary)}
         if plot:
             from .plots import profile_png
 
@@ -162,7 +163,8 @@ def schema(kind: str = typer.Argument("solve", help="solve or plan."), debug: bo
         from ..config import PlanConfig, SolveConfig
         from ..config.errors import ConfigError
 
-        models = {"solve": SolveConfig, "plan": PlanConfig}
+        models: dict[str, type[SolveConfig] | type[PlanConfig]] = {"solve": SolveConfig,
+                                                                   "plan": PlanConfig}
         if kind not in models:
             raise ConfigError(f"schema: unknown kind {kind!r}; use solve or plan")
         sys.stdout.write(json.dumps(models[kind].model_json_schema(), indent=2) + "\n")
@@ -210,7 +212,7 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
             _fail(f"infeasible mission: {route.cruise.message}", EXIT_INFEASIBLE)
         folder = out if out is not None else _default_out(config)
         xy = route.xy
-        files = {
+        files: dict[str, str | bytes] = {
             "path.csv": path_csv(route.path.waypoints),
             "profile.csv": profile_csv(route.cruise, {"x_m": xy[:, 0], "y_m": xy[:, 1]}),
             "summary.json": summary_json(summary)}
@@ -224,6 +226,7 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
 def _plan_figures(route) -> dict:
     import numpy as np
 
+    from ..units import KILOMETRE
     from .plots import convergence_png, path_png, profile_png
 
     wp = route.path.waypoints
@@ -236,7 +239,7 @@ def _plan_figures(route) -> dict:
                                    cum if len(wp) <= 60 else None),
         "path.png": path_png(route.city, route.problem.mission.altitude, route.clearance, wp,
                              wp[0], wp[-1], route.path.tree, optimal,
-                             f"{route.path.planner}: {route.path.length / 1000:.3f} km"),
+                             f"{route.path.planner}: {route.path.length / KILOMETRE:.3f} km"),
     }
     if len(route.path.history):
         opt_cost = None if ref is None or not ref.success else \

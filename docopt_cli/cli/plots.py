@@ -8,6 +8,8 @@ import io
 
 import numpy as np
 
+from ..units import AMPERE_HOUR, KILOMETRE, KILOMETRE_PER_HOUR
+
 
 class PlotUnavailable(Exception):
     """matplotlib is not installed."""
@@ -39,9 +41,10 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
     """Airspeed [km/h], weight [N] and battery charge [Ah] against distance [km]."""
     plt = _pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
-    r = solution.distance / 1000.0
-    series = [(solution.airspeed * 3.6, "airspeed [km/h]"), (solution.weight, "weight [N]"),
-              (solution.charge / 3600.0, "battery charge [Ah]")]
+    r = solution.distance / KILOMETRE
+    series = [(solution.airspeed / KILOMETRE_PER_HOUR, "airspeed [km/h]"),
+              (solution.weight, "weight [N]"),
+              (solution.charge / AMPERE_HOUR, "battery charge [Ah]")]
     for ax, (y, label) in zip(axes, series):
         ax.plot(r, y, color="tab:red", lw=1.8)
         ax.set_ylabel(label)
@@ -50,8 +53,8 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
             mid = float(np.mean(y))
             ax.set_ylim(mid - 0.05 * abs(mid) - 1e-9, mid + 0.05 * abs(mid) + 1e-9)
         if waypoint_distances is not None:
-            yw = np.interp(waypoint_distances / 1000.0, r, y)
-            ax.plot(waypoint_distances / 1000.0, yw, "o", ms=4, mfc="none", color="tab:green",
+            yw = np.interp(waypoint_distances / KILOMETRE, r, y)
+            ax.plot(waypoint_distances / KILOMETRE, yw, "o", ms=4, mfc="none", color="tab:green",
                     label="waypoints")
     if waypoint_distances is not None:
         axes[0].legend(loc="best", fontsize=8)

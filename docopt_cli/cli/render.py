@@ -5,6 +5,8 @@ from __future__ import annotations
 from rich.console import Console
 from rich.table import Table
 
+from ..units import KILOMETRE, KILOMETRE_PER_HOUR
+
 
 def _row(table, label, value, unit=""):
     table.add_row(label, value, unit)
@@ -19,13 +21,14 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     table.add_column("value", justify="right")
     table.add_column("unit")
     t = summary["flight_time_s"]
-    _row(table, "distance", f"{summary['distance_m'] / 1000:,.3f}", "km")
+    _row(table, "distance", f"{summary['distance_m'] / KILOMETRE:,.3f}", "km")
     _row(table, "flight time", f"{t:,.1f} ({t / 60:.1f} min)", "s")
     vmin, vmax = summary["min_airspeed_mps"], summary["max_airspeed_mps"]
     _row(table, "airspeed (start -> end)",
-         f"{summary['initial_airspeed_mps'] * 3.6:,.1f} -> {summary['final_airspeed_mps'] * 3.6:,.1f}",
-         "km/h")
-    _row(table, "airspeed range", f"{vmin * 3.6:,.1f} - {vmax * 3.6:,.1f}", "km/h")
+         f"{summary['initial_airspeed_mps'] / KILOMETRE_PER_HOUR:,.1f} -> "
+         f"{summary['final_airspeed_mps'] / KILOMETRE_PER_HOUR:,.1f}", "km/h")
+    _row(table, "airspeed range",
+         f"{vmin / KILOMETRE_PER_HOUR:,.1f} - {vmax / KILOMETRE_PER_HOUR:,.1f}", "km/h")
     if summary.get("max_mach") is not None:
         ratio = summary["max_mach"] / vmax
         _row(table, "Mach range", f"{vmin * ratio:.3f} - {summary['max_mach']:.3f}", "")
@@ -68,10 +71,10 @@ def print_plan_summary(summary: dict, written, console: Console | None = None):
     table.add_column("value", justify="right")
     table.add_column("unit")
     _row(table, "planner", summary["planner"], "")
-    _row(table, "path length", f"{summary['path_length_m'] / 1000:,.4f}", "km")
-    _row(table, "straight line", f"{summary['straight_line_m'] / 1000:,.4f}", "km")
+    _row(table, "path length", f"{summary['path_length_m'] / KILOMETRE:,.4f}", "km")
+    _row(table, "straight line", f"{summary['straight_line_m'] / KILOMETRE:,.4f}", "km")
     if "optimal_length_m" in summary:
-        _row(table, "exact optimum", f"{summary['optimal_length_m'] / 1000:,.4f}", "km")
+        _row(table, "exact optimum", f"{summary['optimal_length_m'] / KILOMETRE:,.4f}", "km")
         _row(table, "suboptimality", f"{summary['suboptimality'] * 100:.3f}", "%")
     _row(table, "samples / tree nodes", f"{summary['samples']} / {summary['tree_size']}", "")
     _row(table, "planning time", f"{summary['planning_time_s']:.3f}", "s")

@@ -16,8 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-
-AMPERE_HOUR = 3600.0  # C
+from ..units import AMPERE_HOUR, HOUR, KILOMETRE, KILOWATT_HOUR
 
 PROFILE_COLUMNS = ("distance_m", "time_s", "airspeed_mps", "weight_n", "charge_c",
                    "costate_jw", "doc_usd", "doc_time_usd", "doc_electricity_usd",
@@ -46,9 +45,9 @@ def mach_numbers(airspeed, altitude):
     """Mach number of each airspeed at the altitude (ISA), or None outside the ISA range."""
     if altitude is None:
         return None
-    from ..atmosphere import MAX_ALTITUDE, speed_of_sound
+    from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE, speed_of_sound
 
-    if not -500.0 <= altitude <= MAX_ALTITUDE:
+    if not MIN_ALTITUDE <= altitude <= MAX_ALTITUDE:
         return None
     return np.asarray(airspeed) / speed_of_sound(altitude)
 
@@ -72,7 +71,7 @@ def solver_diagnostics(solution) -> dict:
 
 def warnings_for(solution, problem) -> list[str]:
     """Plain-language warnings about the validity of the model along the solution."""
-    out = []
+    out: list[str] = []
     if not solution.has_profile:
         return out
     mach = mach_numbers(solution.airspeed, problem.mission.altitude)
@@ -83,13 +82,14 @@ def warnings_for(solution, problem) -> list[str]:
     if solution.battery_shadow_price > 0:
         out.append(f"the battery reserve binds: the optimum flies slower than it otherwise "
                    f"would, as if battery energy cost "
-                   f"{solution.battery_shadow_price * 3.6e6:.4f} USD/kWh more")
+                   f"{solution.battery_shadow_price * KILOWATT_HOUR:.4f} USD/kWh more")
     if solution.fuel_shadow_price > 0:
+        per_kg = solution.fuel_shadow_price * problem.mission.gravity
         out.append(f"the fuel on board binds: the optimum saves fuel as if each kg left at the "
-                   f"destination were worth {solution.fuel_shadow_price * problem.mission.gravity:.3f} USD")
+                   f"destination were worth {per_kg:.3f} USD")
     for run in limits_active(solution):
-        out.append(f"the {run['limit']} limit binds from {run['from_m'] / 1000:.1f} km to "
-                   f"{run['to_m'] / 1000:.1f} km")
+        out.append(f"the {run['limit']} limit binds from {run['from_m'] / KILOMETRE:.1f} km to "
+                   f"{run['to_m'] / KILOMETRE:.1f} km")
     ac, m = problem.aircraft, problem.mission
     from ..aerodynamics import lift_coefficient
 
@@ -102,7 +102,7 @@ def warnings_for(solution, problem) -> list[str]:
 
 def limits_active(solution) -> list[dict]:
     """Where each limit binds: ``[{"limit", "from_m", "to_m"}]`` over runs of samples."""
-    out = []
+    out: list[dict] = []
     names = solution.active_limit
     if names.size == 0:
         return out
@@ -146,7 +146,7 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None) ->
             "doc_time_usd": float(solution.doc_time[-1]),
             "doc_electricity_usd": float(solution.doc_electricity[-1]),
             "doc_fuel_usd": float(solution.doc_fuel[-1]),
-            "doc_per_hour_usd": doc / flight_time * 3600.0,
+            "doc_per_hour_usd": doc / flight_time * HOUR,
             "initial_airspeed_mps": float(solution.airspeed[0]),
             "final_airspeed_mps": float(solution.airspeed[-1]),
             "min_airspeed_mps": float(solution.airspeed.min()),
@@ -156,7 +156,7 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None) ->
             "altitude_m": m.altitude,
         })
         summary["limits_active"] = limits_active(solution)
-        summary["battery_shadow_price_usd_per_kwh"] = solution.battery_shadow_price * 3.6e6
+        summary["battery_shadow_price_usd_per_kwh"] = solution.battery_shadow_price * KILOWATT_HOUR
         summary["fuel_shadow_price_usd_per_kg"] = solution.fuel_shadow_price * m.gravity
         if unconstrained is not None and unconstrained.has_profile:
             summary["unconstrained_doc_usd"] = unconstrained.total_doc
@@ -205,11 +205,11 @@ def write_reports(folder, files: dict[str, str | bytes]) -> list[Path]:
         raise ReportError(f"cannot create output folder {folder}: {exc.strerror}") from None
     if not folder.is_dir():
         raise ReportError(f"output path {folder} exists and is not a folder")
-    temps = []
+    temps: list[tuple[Path, Path]] = []
     try:
         for name, text in files.items():
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
-            temps.append((Path(tmp), folder / name))
+            fd, tmp_name = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
+            temps.append((Path(tmp_name), folder / name))
             if isinstance(text, bytes):
                 with os.fdopen(fd, "wb") as fh:
                     fh.write(text)
@@ -240,9 +240,9 @@ def plan_summary(route, *, config_path=None) -> dict:
         "tree_size": p.tree_size,
         "planning_time_s": p.planning_time,
         "planner_message": p.message,
-        "waypoints": int(len(p.waypoints)),
-        "blocking_obstacles": int(len(route.disks)),
-        "doc_per_km_usd": route.doc_per_metre * 1000.0,
+        "waypoints": len(p.waypoints),
+        "blocking_obstacles": len(route.disks),
+        "doc_per_km_usd": route.doc_per_metre * KILOMETRE,
     })
     if route.reference is not None and route.reference.success:
         opt = route.reference.optimal_length

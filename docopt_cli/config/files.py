@@ -26,7 +26,7 @@ class _SafeLoader(yaml.SafeLoader):
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
             self.flatten_mapping(node)
-            seen = {}
+            seen: dict = {}
             for key_node, _ in node.value:
                 key = self.construct_object(key_node, deep=True)
                 try:

@@ -10,8 +10,6 @@ from pydantic import Field, PrivateAttr, ValidationError, ValidationInfo, model_
 from .quantities import Length
 from .solve import MissionBase, _MissionConfig, _Model
 
-
-
 Point = Annotated[list[Length], Field(min_length=2, max_length=2)]
 
 
@@ -83,13 +81,13 @@ class CityConfig(_Model):
 
         from ..planning.city import City, random_city
 
-        extent = tuple(self.extent) if self.extent is not None else None
+        extent = (self.extent[0], self.extent[1]) if self.extent is not None else None
         if self.random is not None:
             r = self.random
             city = random_city(r.buildings, r.extent, r.radius, r.height,
                                np.random.default_rng(r.seed))
             return City(city.x, city.y, city.radius, city.height,
-                        extent if extent is not None else tuple(r.extent))
+                        extent if extent is not None else (r.extent[0], r.extent[1]))
         rows = self.obstacles if self.obstacles is not None else self._obstacles_from_file
         if rows is None:
             raise ValueError("the obstacles file was not read: validate the config with "
@@ -155,6 +153,7 @@ class PlannerConfig(_Model):
     sigma: Length | None = Field(None, gt=0, description="Gaussian sampling spread [m].")
 
     def to_core(self):
+        """The core's planner settings."""
         from ..planning.plan import PlannerSettings
 
         return PlannerSettings(algorithm=self.algorithm, samples=self.samples,

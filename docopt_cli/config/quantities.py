@@ -2,8 +2,8 @@
 
 Every physical config field accepts a plain number, taken as SI (with US dollars for money),
 or a string such as ``"1800 USD/h"`` or ``"421 A*h"``. Currency is a pint dimension of its
-own, ``[currency]``, with ``USD`` as its unit. This module is the only place where units are
-converted; the core sees SI floats.
+own, ``[currency]``, with ``USD`` as its unit. This module is the only place where units written in
+configs are converted; the core sees SI floats (display units are in :mod:`docopt_cli.units`).
 
 pint is imported on the first string that needs it, so that configs written in SI numbers do
 not pay for its import.
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Annotated
+from typing import Annotated, Any
 
 from pydantic import BeforeValidator, WithJsonSchema
 
@@ -39,12 +39,12 @@ SI_UNITS = {
 
 
 @lru_cache(maxsize=1)
-def registry():
+def registry() -> Any:
     """The unit registry, with ``USD`` as the base unit of a ``[currency]`` dimension."""
     import pint
 
     try:  # the parsed definitions are cached in the user's cache folder: 3x faster starts
-        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+        ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
     except Exception:  # an unwritable cache folder must not stop the tool
         ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("USD = [currency] = usd = dollar")
@@ -126,39 +126,34 @@ def to_si(value, kind: str) -> float:
 
 
 # --------------------------------------------------------------------------- typed fields
-
-KWH = 3.6e6  # J
-
-
-def _quantity(kind: str):
-    unit = SI_UNITS[kind] or "1"
-
-    def convert(value):
-        return to_si(value, kind)
-
-    return Annotated[
-        float,
-        BeforeValidator(convert),
-        WithJsonSchema({
-            "anyOf": [{"type": "number"}, {"type": "string"}],
-            "description": f"number in {unit}, or a string with units",
-        }),
-    ]
+# Each alias is a float field that also takes a string with units, converted to the SI unit
+# of its kind before pydantic's own checks (``gt=0`` and so on) run on the float.
 
 
-Length = _quantity("length")
-Area = _quantity("area")
-Mass = _quantity("mass")
-Force = _quantity("force")
-Density = _quantity("density")
-Acceleration = _quantity("acceleration")
-Voltage = _quantity("voltage")
-Charge = _quantity("charge")
-Energy = _quantity("energy")
-SpecificEnergy = _quantity("specific_energy")
-Tsfc = _quantity("tsfc")
-TimeCost = _quantity("time_cost")
-EnergyPrice = _quantity("energy_price")
-Fraction = _quantity("dimensionless")
-Velocity = _quantity("velocity")
-Power = _quantity("power")
+def _to_si(kind: str) -> BeforeValidator:
+    return BeforeValidator(lambda value: to_si(value, kind))
+
+
+def _schema(kind: str) -> WithJsonSchema:
+    return WithJsonSchema({
+        "anyOf": [{"type": "number"}, {"type": "string"}],
+        "description": f"number in {SI_UNITS[kind] or '1'}, or a string with units",
+    })
+
+
+Length = Annotated[float, _to_si("length"), _schema("length")]
+Area = Annotated[float, _to_si("area"), _schema("area")]
+Mass = Annotated[float, _to_si("mass"), _schema("mass")]
+Force = Annotated[float, _to_si("force"), _schema("force")]
+Density = Annotated[float, _to_si("density"), _schema("density")]
+Acceleration = Annotated[float, _to_si("acceleration"), _schema("acceleration")]
+Voltage = Annotated[float, _to_si("voltage"), _schema("voltage")]
+Charge = Annotated[float, _to_si("charge"), _schema("charge")]
+Energy = Annotated[float, _to_si("energy"), _schema("energy")]
+SpecificEnergy = Annotated[float, _to_si("specific_energy"), _schema("specific_energy")]
+Tsfc = Annotated[float, _to_si("tsfc"), _schema("tsfc")]
+TimeCost = Annotated[float, _to_si("time_cost"), _schema("time_cost")]
+EnergyPrice = Annotated[float, _to_si("energy_price"), _schema("energy_price")]
+Fraction = Annotated[float, _to_si("dimensionless"), _schema("dimensionless")]
+Velocity = Annotated[float, _to_si("velocity"), _schema("velocity")]
+Power = Annotated[float, _to_si("power"), _schema("power")]

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
 from ..model import Aircraft, Costs, CruiseMission
+from ..propulsion import KEROSENE_HEATING_VALUE, charge_capacity
+from ..units import AMPERE_HOUR
 from .quantities import (
-    KWH,
     Acceleration,
     Area,
     Charge,
@@ -46,7 +48,7 @@ class AircraftConfig(_Model):
     hybridization: Fraction = Field(
         ge=0, le=1, description="Fraction of thrust produced electrically, beta in [0, 1] [-].")
     fuel_heating_value: SpecificEnergy = Field(
-        11.94 * KWH, gt=0,
+        KEROSENE_HEATING_VALUE, gt=0,
         description="Fuel lower heating value [J/kg]; default 11.94 kWh/kg (kerosene, paper).")
     empty_mass: Mass | None = Field(None, gt=0, description="Empty mass [kg].")
     max_takeoff_mass: Mass | None = Field(None, gt=0, description="Maximum take-off mass [kg].")
@@ -72,6 +74,7 @@ class AircraftConfig(_Model):
         return self
 
     def to_core(self) -> Aircraft:
+        """The core's aircraft, in SI."""
         return Aircraft(**self.model_dump())
 
 
@@ -90,13 +93,15 @@ class CostsConfig(_Model):
         return self
 
     def to_core(self) -> Costs:
+        """The core's costs, in SI and USD."""
         return Costs(time=self.time, electricity=self.electricity, fuel=self.fuel)
 
 
 class MissionBase(_Model):
     """What every mission has: altitude, air, initial weight and charge."""
 
-    altitude: Length = Field(ge=-500, le=20_000, description="Cruise altitude [m].")
+    altitude: Length = Field(ge=MIN_ALTITUDE, le=MAX_ALTITUDE,
+                             description="Cruise altitude [m].")
     air_density: Density | None = Field(
         None, gt=0, description="Air density [kg/m^3]; ISA density at the altitude if omitted.")
     initial_weight: Force | None = Field(None, gt=0, description="Initial weight W_0 [N].")
@@ -132,6 +137,7 @@ class MissionBase(_Model):
         """Initial weight [N]."""
         if self.initial_weight is not None:
             return self.initial_weight
+        assert self.initial_mass is not None  # one of the two, by _one_weight
         return self.initial_mass * self.gravity
 
     @property
@@ -163,12 +169,13 @@ class SolverConfig(_Model):
 
 class _MissionConfig(_Model):
     aircraft: AircraftConfig
+    mission: MissionBase
     costs: CostsConfig
     solver: SolverConfig = SolverConfig()
 
     def _charges(self, mission: MissionBase):
         """Initial and reserve charge [C], from charges or states of charge."""
-        capacity = self.aircraft.battery_capacity / self.aircraft.battery_voltage
+        capacity = charge_capacity(self.aircraft.battery_capacity, self.aircraft.battery_voltage)
         q0 = mission.initial_charge if mission.initial_charge is not None else \
             mission.initial_soc * capacity
         reserve = mission.reserve_charge if mission.reserve_charge is not None else \
@@ -183,11 +190,11 @@ class _MissionConfig(_Model):
     def _check_mission(self, mission: MissionBase):
         problems = []
         ac = self.aircraft
-        capacity = ac.battery_capacity / ac.battery_voltage
+        capacity = charge_capacity(ac.battery_capacity, ac.battery_voltage)
         q0, reserve = self._charges(mission)
         if reserve > q0:
-            problems.append(f"mission: the battery reserve ({reserve / 3600:.1f} Ah) exceeds "
-                            f"the initial charge ({q0 / 3600:.1f} Ah)")
+            problems.append(f"mission: the battery reserve ({reserve / AMPERE_HOUR:.1f} Ah) "
+                            f"exceeds the initial charge ({q0 / AMPERE_HOUR:.1f} Ah)")
         zfm = self._zero_fuel_mass(mission)
         mass0 = mission.weight / mission.gravity
         if zfm is not None and zfm <= 0:
@@ -199,8 +206,8 @@ class _MissionConfig(_Model):
         if q0 > capacity * (1 + 1e-9):
             problems.append(
                 f"mission.initial_charge: {q0:.6g} C "
-                f"({q0 / 3600:.1f} Ah) exceeds the battery capacity of "
-                f"{capacity:.6g} C ({capacity / 3600:.1f} Ah at {ac.battery_voltage:g} V)")
+                f"({q0 / AMPERE_HOUR:.1f} Ah) exceeds the battery capacity of "
+                f"{capacity:.6g} C ({capacity / AMPERE_HOUR:.1f} Ah at {ac.battery_voltage:g} V)")
         mass = mission.weight / mission.gravity
         if ac.max_takeoff_mass is not None and mass > ac.max_takeoff_mass * (1 + 1e-9):
             problems.append(f"mission: initial mass {mass:.1f} kg exceeds the maximum take-off "

@@ -42,6 +42,7 @@ class FlightEnvelope:
         """Low and high airspeed at which ``D v`` equals the power limit, with their
         derivatives in weight; None when even the minimum power exceeds the limit."""
         a, b, p = self.drag_area, self.induced * w * w, self.power
+        assert p is not None
         v_mp = (b / (3.0 * a)) ** 0.25  # minimum-power airspeed
         if a * v_mp ** 3 + b / v_mp >= p:
             return None
@@ -59,7 +60,8 @@ class FlightEnvelope:
         hi = newton((p / a) ** (1.0 / 3.0))
 
         def dvdw(v):  # implicit derivative of a v^3 + K W^2 / v = P
-            return -(2.0 * self.induced * w / v) / (3.0 * a * v * v - self.induced * w * w / (v * v))
+            k_w = self.induced * w
+            return -(2.0 * k_w / v) / (3.0 * a * v * v - k_w * w / (v * v))
 
         return lo, dvdw(lo), hi, dvdw(hi)
 

@@ -223,7 +223,8 @@ def electric_optimal_airspeed(weight, problem: CruiseProblem):
     With no fuel the quintic divided by ``v`` is the depressed quartic
     ``v^4 + p v + q = 0`` with ``p = -C_t / (2 a A)`` and ``q = -B / A`` (paper Remark 1).
     Ferrari's method: the resolvent cubic ``m^3 - q m - p^2/8 = 0`` has one real root
-    ``m > 0`` (Cardano; ``m = 0`` and ``v = (-q)^(1/4)`` without a time cost); then ``(v^2 + m)^2 = (sqrt(2m) v - p / (2 sqrt(2m)))^2`` and the
+    ``m > 0`` (Cardano; ``m = 0`` and ``v = (-q)^(1/4)`` without a time cost); then
+    ``(v^2 + m)^2 = (sqrt(2m) v - p / (2 sqrt(2m)))^2`` and the
     positive root is ``v = (sqrt(2m) + sqrt(-2m - 2p / sqrt(2m))) / 2``.
 
     Parameters
@@ -307,7 +308,8 @@ def cost_slope(k: _Constants, w, lam, v):
     Where a bound that depends on the weight clips the optimum, the costate equation gains
     ``-dg/dv dv_bound/dW``.
     """
-    h, _ = _h_terms(*_coefficients(k, w, lam), v)
+    c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
+    h, _ = _h_terms(c5, c4, c2, c1, c0, v)
     return h / (v * v)
 
 

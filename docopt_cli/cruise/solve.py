@@ -16,7 +16,7 @@ from .costate import _rates
 from .envelope import EnvelopeEmpty, FlightEnvelope, clip
 from .integrate import WeightExhausted, _first_crossing, _hermite, _integrate
 from .optimality import NoOptimum, _constants, optimal_airspeeds, quintic_terms
-from .solution import CruiseSolution, Status, _empty_solution, ah, km, status_message
+from .solution import CruiseSolution, _empty_solution, ah, km, status_message
 
 #: Largest number of RK4 steps of the automatic step doubling.
 MAX_STEPS = 4096
@@ -61,7 +61,8 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
             hi = x
         else:
             lo = x
-        if math.isfinite(hi) and math.isfinite(lo) and hi - lo <= BRACKET_RTOL * max(abs(hi), abs(lo)):
+        if math.isfinite(hi) and math.isfinite(lo) and \
+                hi - lo <= BRACKET_RTOL * max(abs(hi), abs(lo)):
             if hi >= upper_limit * (1.0 - 1e-9):
                 raise NoOptimum(hi)
             return x, iterations, abs(fx) if fx is not None else math.inf
@@ -217,8 +218,9 @@ def _weight_floor(problem: CruiseProblem):
 
 def _root_increasing(fn, scale, tol, max_doublings=40, maxiter=100):
     """The ``x >= 0`` where the increasing ``fn`` crosses zero, or None when it stays below
-    zero up to ``scale * 4**max_doublings`` or levels off below zero. ``fn`` returns None where it cannot be evaluated
-    (treated as "too far"). Bracket by doubling from ``scale``, then Illinois regula falsi."""
+    zero up to ``scale * 4**max_doublings`` or levels off below zero. ``fn`` returns None where
+    it cannot be evaluated (treated as "too far"). Bracket by doubling from ``scale``, then
+    Illinois regula falsi."""
     lo, flo = 0.0, fn(0.0)
     if flo is None:
         return None
