@@ -40,7 +40,7 @@ def fuel_weight_rate(drag, tsfc, hybridization, gravity):
     """Rate at which burning fuel lowers the weight, ``f = g S_fc (1 - beta) D`` (paper eq. 5).
 
     The paper prints ``S_fc (1 - beta) D``; with ``S_fc`` in kg/(N s) that is a mass flow, so
-    the weight rate needs the factor ``g`` (see PAPER-NOTES.md).
+    the weight rate needs the factor ``g`` (see docs/paper-notes.md).
 
     Parameters
     ----------
