@@ -57,7 +57,8 @@ def random_city(buildings, extent, radius, height, rng: np.random.Generator) -> 
 
 def blocking_disks(city: City, altitude: float, clearance: float = 0.0) -> Disks:
     """The disks that block a flight at ``altitude``: cylinders at least that tall, widened by
-    ``clearance`` [m]. Disks inside another disk are dropped (they change nothing)."""
+    ``clearance`` [m]. Disks inside another disk are dropped (they change nothing). The
+    planners see them through the :class:`~.geometry.Obstacles` interface."""
     mask = city.height >= altitude
     centers = np.column_stack([city.x[mask], city.y[mask]]).astype(float)
     radii = city.radius[mask].astype(float) + clearance
@@ -90,7 +91,11 @@ def planning_area(city: City, start, goal):
 
 
 def containing_disk(disks: Disks, point):
-    """Index (into the city) of a blocking disk that contains ``point``, or None."""
+    """Index (into the city) of a blocking disk that contains ``point``, or None.
+
+    Stricter than :meth:`Disks.contains` (no graze tolerance): a start or goal closer to a
+    centre than the radius by any margin is refused, with the disk named in the message.
+    """
     d = np.hypot(disks.centers[:, 0] - point[0], disks.centers[:, 1] - point[1])
     inside = np.nonzero(d < disks.radii)[0]
     return int(disks.index[inside[0]]) if inside.size else None

@@ -1,4 +1,9 @@
-"""Exact segment-versus-disk tests, vectorized with numpy.
+"""Obstacles at the flight altitude, and exact segment tests against them, vectorized with numpy.
+
+:class:`Obstacles` is what the planners ask of restricted airspace (point and segment tests,
+tangent points for the exact planner, bounding boxes); :class:`Disks`, the cross-sections of
+vertical cylinders, is its implementation today, and a polygon type (buildings with footprints)
+can be another.
 
 A point or segment collides with a disk when it comes strictly closer to the centre than the
 radius (less a relative tolerance of 1e-9, so that a path grazing a disk, as the exact planner's
@@ -7,6 +12,8 @@ tangents do, is free).
 
 from __future__ import annotations
 
+import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,9 +21,120 @@ import numpy as np
 #: Relative tolerance of the collision tests.
 GRAZE_TOLERANCE = 1e-9
 
+TWO_PI = 2.0 * math.pi
+
+
+class Obstacles(ABC):
+    """Restricted airspace at the flight altitude: closed regions of the plane.
+
+    The planners use obstacles only through these methods. A region's boundary is free (a
+    point on it, or a segment that grazes it, is outside, within :data:`GRAZE_TOLERANCE`), so
+    that shortest paths, which touch the boundaries, are collision-free.
+
+    A new kind of obstacle implements the abstract methods; the others have generic defaults
+    built on them, which an implementation may override with faster ones. The exact planner
+    (:mod:`.visibility`) also walks the boundaries between tangent points: for disks those are
+    arcs (disk-specific code there); polygons will bring their own walk along their edges.
+
+    Attributes
+    ----------
+    index : ndarray of int, shape (n,)
+        Index of each obstacle in the city, for messages.
+    """
+
+    index: np.ndarray
+
+    @abstractmethod
+    def __len__(self) -> int: ...
+
+    @abstractmethod
+    def contains(self, points) -> np.ndarray:
+        """Whether each point lies strictly inside some obstacle (shape (k,)).
+
+        Parameters
+        ----------
+        points : array_like, shape (k, 2) or (2,)
+            Points [m].
+        """
+
+    @abstractmethod
+    def segments_blocked(self, a, b) -> np.ndarray:
+        """Whether each segment ``a[k] -> b[k]`` enters some obstacle (shape (k,)), exactly.
+
+        Parameters
+        ----------
+        a, b : array_like, shape (k, 2) or (2,)
+            Segment ends [m].
+        """
+
+    @abstractmethod
+    def tangent_points(self, point):
+        """Points where lines from ``point`` touch the obstacles (the exact planner's nodes).
+
+        Parameters
+        ----------
+        point : array_like, shape (2,)
+            A point outside every obstacle [m].
+
+        Returns
+        -------
+        points : ndarray, shape (m, 2)
+            Tangent points [m].
+        owner : ndarray of int, shape (m,)
+            The obstacle each lies on (position in this set, not the city's ``index``).
+        position : ndarray, shape (m,)
+            Where on its owner's boundary each lies (for disks, the angle in [0, 2 pi) [rad]).
+        """
+
+    @abstractmethod
+    def bitangents(self):
+        """Segments that touch two obstacles and are tangent to both (the visibility graph's
+        edges between obstacles), whether or not a third obstacle blocks them.
+
+        Returns
+        -------
+        p, q : ndarray, shape (m, 2)
+            Ends [m].
+        owner_p, owner_q : ndarray of int, shape (m,)
+            The obstacles they touch (positions in this set).
+        position_p, position_q : ndarray, shape (m,)
+            Where on those boundaries the ends lie (as for :meth:`tangent_points`).
+        """
+
+    @abstractmethod
+    def subset(self, mask) -> Obstacles:
+        """The obstacles selected by a boolean mask or an array of positions."""
+
+    @abstractmethod
+    def bounds(self) -> np.ndarray:
+        """Bounding boxes, rows ``(xmin, ymin, xmax, ymax)`` [m] (shape (n, 4))."""
+
+    def widths(self) -> np.ndarray:
+        """Mean width of each obstacle, the average over directions of the length of its
+        projection (``2 r`` for a disk, ``perimeter / pi`` for a convex polygon) [m].
+
+        The default is the mean side of the bounding box (an upper bound of the mean width).
+        """
+        b = self.bounds()
+        return 0.5 * ((b[:, 2] - b[:, 0]) + (b[:, 3] - b[:, 1]))
+
+    def near_hull(self, points) -> Obstacles:
+        """A subset holding every obstacle that meets the convex hull of ``points`` [m] (it
+        may hold more). The default keeps the boxes that meet the points' bounding box."""
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        b = self.bounds()
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        meet = (b[:, 0] <= hi[0]) & (b[:, 2] >= lo[0]) & (b[:, 1] <= hi[1]) & (b[:, 3] >= lo[1])
+        return self.subset(meet)
+
+    def spatial_index(self) -> BoxIndex:
+        """An index for the sampling planners' many small queries near a point (see
+        :class:`BoxIndex` for its methods). The default is a :class:`BoxIndex`."""
+        return BoxIndex(self)
+
 
 @dataclass(frozen=True)
-class Disks:
+class Disks(Obstacles):
     """Blocking disks at the flight altitude.
 
     Attributes
@@ -36,8 +154,44 @@ class Disks:
     def __len__(self):
         return len(self.radii)
 
-    def subset(self, mask) -> "Disks":
+    def contains(self, points) -> np.ndarray:
+        """Whether each point lies strictly inside a disk (see :func:`points_in_disks`)."""
+        return points_in_disks(points, self.centers, self.radii).any(axis=1)
+
+    def segments_blocked(self, a, b) -> np.ndarray:
+        """Whether each segment enters a disk (see :func:`segments_collide`)."""
+        return segments_collide(a, b, self.centers, self.radii)
+
+    def tangent_points(self, point):
+        """Two tangent points on each disk that does not contain ``point`` (see
+        :func:`disk_point_tangents`)."""
+        return disk_point_tangents(np.asarray(point, dtype=float), self.centers, self.radii)
+
+    def bitangents(self):
+        """The four bitangents of every pair of disks, where they exist (see
+        :func:`disk_bitangents`)."""
+        return disk_bitangents(self.centers, self.radii)
+
+    def subset(self, mask) -> Disks:
+        """The disks selected by a boolean mask or an array of positions."""
         return Disks(self.centers[mask], self.radii[mask], self.index[mask])
+
+    def bounds(self) -> np.ndarray:
+        """Bounding squares ``(x - r, y - r, x + r, y + r)`` [m]."""
+        r = self.radii[:, None]
+        return np.concatenate([self.centers - r, self.centers + r], axis=1)
+
+    def widths(self) -> np.ndarray:
+        """Diameters [m]."""
+        return 2.0 * self.radii
+
+    def near_hull(self, points) -> Disks:
+        """Exactly the disks that meet the convex hull of ``points``."""
+        return _disks_near_hull(points, self)
+
+    def spatial_index(self) -> DiskIndex:
+        """A :class:`DiskIndex` (k-d tree on the centres)."""
+        return DiskIndex(self)
 
 
 def _limit(radii):
@@ -171,29 +325,152 @@ def _collide_windowed(a, b, centers, radii, lim, chunk):
     return out
 
 
+def disk_point_tangents(point, centers, radii):
+    """Tangent points from ``point`` to each circle that does not contain it.
+
+    Returns arrays (2m, 2) of points, (2m,) of circle positions and (2m,) of angles in
+    [0, 2 pi) [rad]: first the counter-clockwise tangent point of every such circle, then the
+    clockwise one.
+    """
+    d_vec = point[None, :] - centers
+    d = np.hypot(d_vec[:, 0], d_vec[:, 1])
+    ok = d > radii
+    base = np.arctan2(d_vec[:, 1], d_vec[:, 0])
+    half = np.arccos(np.clip(radii / np.where(ok, d, 1.0), -1.0, 1.0))
+    ids = np.nonzero(ok)[0]
+    ang = np.concatenate([base[ids] + half[ids], base[ids] - half[ids]])
+    cid = np.concatenate([ids, ids])
+    pts = centers[cid] + radii[cid, None] * np.column_stack([np.cos(ang), np.sin(ang)])
+    return pts, cid, np.mod(ang, TWO_PI)
+
+
+def disk_bitangents(centers, radii):
+    """The four bitangents of every pair of circles (where they exist).
+
+    Returns endpoints ``P, Q`` (m, 2), circle positions ``i, j`` and angles ``a_i, a_j`` of the
+    tangent points on their circles, in [0, 2 pi) [rad].
+    """
+    n = len(radii)
+    i, j = np.triu_indices(n, 1)
+    dv = centers[j] - centers[i]
+    d = np.hypot(dv[:, 0], dv[:, 1])
+    beta = np.arctan2(dv[:, 1], dv[:, 0])
+    out_i, out_j, out_ai, out_aj = [], [], [], []
+    ri, rj = radii[i], radii[j]
+    # Outer tangents: both tangent points at the same angle beta +- phi, cos phi = (ri-rj)/d.
+    ok = d > np.abs(ri - rj)
+    phi = np.arccos(np.clip((ri - rj) / np.where(ok, d, 1.0), -1.0, 1.0))
+    for sign in (1.0, -1.0):
+        a = beta[ok] + sign * phi[ok]
+        out_i.append(i[ok])
+        out_j.append(j[ok])
+        out_ai.append(a)
+        out_aj.append(a)
+    # Inner tangents: angle beta +- phi on i and beta +- phi + pi on j, cos phi = (ri+rj)/d.
+    ok = d > ri + rj
+    phi = np.arccos(np.clip((ri + rj) / np.where(ok, d, 1.0), -1.0, 1.0))
+    for sign in (1.0, -1.0):
+        a = beta[ok] + sign * phi[ok]
+        out_i.append(i[ok])
+        out_j.append(j[ok])
+        out_ai.append(a)
+        out_aj.append(a + math.pi)
+    ci, cj = np.concatenate(out_i), np.concatenate(out_j)
+    ai, aj = np.concatenate(out_ai), np.concatenate(out_aj)
+    p = centers[ci] + radii[ci, None] * np.column_stack([np.cos(ai), np.sin(ai)])
+    q = centers[cj] + radii[cj, None] * np.column_stack([np.cos(aj), np.sin(aj)])
+    return p, q, ci, cj, np.mod(ai, TWO_PI), np.mod(aj, TWO_PI)
+
+
+def _disks_near_hull(points, disks: Disks) -> Disks:
+    """The disks that meet the convex hull of ``points`` (shortcutting never leaves the hull:
+    every new vertex or segment is a convex combination of old vertices)."""
+    if len(disks) == 0:
+        return disks
+    pts = np.asarray(points, dtype=float)
+    try:
+        from scipy.spatial import ConvexHull
+
+        hull = pts[ConvexHull(pts).vertices]
+    except Exception:  # collinear or too few points: the hull is a segment
+        hull = pts[[np.argmin(pts[:, 0] + pts[:, 1]), np.argmax(pts[:, 0] + pts[:, 1])]]
+    a, b = hull, np.roll(hull, -1, axis=0)
+    near = (segment_distances(a, b, disks.centers) < disks.radii[None, :] + 1e-6).any(axis=0)
+    if len(hull) >= 3:  # centres inside the hull polygon (ray casting)
+        x, y = disks.centers[:, 0], disks.centers[:, 1]
+        inside = np.zeros(len(disks), dtype=bool)
+        for (x1, y1), (x2, y2) in zip(a, b):
+            cross = ((y1 > y) != (y2 > y)) & (x < (x2 - x1) * (y - y1) / (y2 - y1 + 1e-300) + x1)
+            inside ^= cross
+        near |= inside
+    return disks.subset(near)
+
+
 def path_length(waypoints) -> float:
     """Length of a polyline [m]."""
     w = np.asarray(waypoints, dtype=float)
     return float(np.sqrt((np.diff(w, axis=0) ** 2).sum(axis=1)).sum())
 
 
-class DiskIndex:
+class BoxIndex:
+    """Any :class:`Obstacles` with a k-d tree on the centres of their bounding boxes: the
+    local queries of the sampling planners, for short segments near a point.
+
+    Only the obstacles whose box may come within reach of the point are tested exactly
+    (through :meth:`Obstacles.subset`, :meth:`~Obstacles.contains` and
+    :meth:`~Obstacles.segments_blocked`).
+    """
+
+    def __init__(self, obstacles: Obstacles):
+        from scipy.spatial import cKDTree
+
+        self.obstacles = obstacles
+        if len(obstacles):
+            b = obstacles.bounds()
+            self.pad = 0.5 * float(np.hypot(b[:, 2] - b[:, 0], b[:, 3] - b[:, 1]).max())
+            self.tree = cKDTree(0.5 * (b[:, :2] + b[:, 2:]))
+        else:
+            self.pad, self.tree = 0.0, None
+
+    def near(self, point, reach):
+        """Positions of the obstacles that may meet the ball of radius ``reach`` [m] about
+        ``point``."""
+        if self.tree is None:
+            return np.empty(0, dtype=int)
+        return np.asarray(self.tree.query_ball_point(point, reach + self.pad), dtype=int)
+
+    def point_free(self, point) -> bool:
+        """Whether ``point`` lies outside every obstacle."""
+        idx = self.near(point, 0.0)
+        return idx.size == 0 or not self.obstacles.subset(idx).contains(point).any()
+
+    def segments_from_collide(self, origin, ends, reach):
+        """Whether each segment ``origin -> ends[k]`` (all within ``reach`` [m]) enters an
+        obstacle."""
+        ends = np.atleast_2d(ends)
+        idx = self.near(origin, reach)
+        if idx.size == 0:
+            return np.zeros(len(ends), dtype=bool)
+        return self.obstacles.subset(idx).segments_blocked(np.broadcast_to(origin, ends.shape),
+                                                           ends)
+
+    def segments_collide(self, a, b):
+        """Exact test of arbitrary segments against all obstacles."""
+        return self.obstacles.segments_blocked(a, b)
+
+
+class DiskIndex(BoxIndex):
     """Disks with a k-d tree on their centres, for tests of short segments near a point."""
 
     def __init__(self, disks: Disks):
         from scipy.spatial import cKDTree
 
-        self.disks = disks
-        self.max_radius = float(disks.radii.max()) if len(disks) else 0.0
+        self.obstacles = self.disks = disks
+        self.pad = self.max_radius = float(disks.radii.max()) if len(disks) else 0.0
         self.tree = cKDTree(disks.centers) if len(disks) else None
 
-    def near(self, point, reach):
-        """Indices of disks that may intersect the ball of radius ``reach`` about ``point``."""
-        if self.tree is None:
-            return np.empty(0, dtype=int)
-        return np.asarray(self.tree.query_ball_point(point, reach + self.max_radius), dtype=int)
-
     def point_free(self, point) -> bool:
+        """Whether ``point`` lies outside every disk."""
         idx = self.near(point, 0.0)
         if idx.size == 0:
             return True

@@ -1,4 +1,4 @@
-"""RRT* and informed RRT* in the plane among disks, and path shortcutting.
+"""RRT* and informed RRT* in the plane among obstacles (disks), and path shortcutting.
 
 RRT* (Karaman & Frazzoli 2011): each sample is steered from its nearest tree node by at most
 ``steer`` metres, joined to the cheapest collision-free neighbour within the shrinking radius
@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from .geometry import DiskIndex, Disks, path_length, segments_collide
+from .geometry import Obstacles, path_length
 from .result import PlanResult
 
 
@@ -33,6 +33,7 @@ class LengthCost:
         self.per_metre = float(per_metre)
 
     def __call__(self, a, b):
+        """Cost of the edges ``a -> b`` (arrays of points [m])."""
         d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
         return self.per_metre * np.sqrt((d * d).sum(axis=-1))
 
@@ -40,9 +41,9 @@ class LengthCost:
 def _sampler(kind, start, goal, area, rng, sigma):
     xmin, ymin, xmax, ymax = area
     if kind == "uniform":
-        def draw():
+        def draw_uniform():
             return np.array([rng.uniform(xmin, xmax), rng.uniform(ymin, ymax)])
-        return draw
+        return draw_uniform
     if kind != "gaussian":
         raise ValueError(f"sampling must be 'gaussian' or 'uniform', not {kind!r}")
     axis = goal - start
@@ -78,47 +79,20 @@ def _ellipse_sample(start, goal, c_best, area, rng):
     return None
 
 
-def _disks_near_hull(points, disks: Disks) -> Disks:
-    """The disks that meet the convex hull of ``points``: shortcutting never leaves the hull
-    (every new vertex or segment is a convex combination of old vertices)."""
-    if len(disks) == 0:
-        return disks
-    pts = np.asarray(points, dtype=float)
-    try:
-        from scipy.spatial import ConvexHull
-
-        hull = pts[ConvexHull(pts).vertices]
-    except Exception:  # collinear or too few points: the hull is a segment
-        hull = pts[[np.argmin(pts[:, 0] + pts[:, 1]), np.argmax(pts[:, 0] + pts[:, 1])]]
-    a, b = hull, np.roll(hull, -1, axis=0)
-    from .geometry import segment_distances
-
-    near = (segment_distances(a, b, disks.centers) < disks.radii[None, :] + 1e-6).any(axis=0)
-    if len(hull) >= 3:  # centres inside the hull polygon (ray casting)
-        x, y = disks.centers[:, 0], disks.centers[:, 1]
-        inside = np.zeros(len(disks), dtype=bool)
-        for (x1, y1), (x2, y2) in zip(a, b):
-            cross = ((y1 > y) != (y2 > y)) & (x < (x2 - x1) * (y - y1) / (y2 - y1 + 1e-300) + x1)
-            inside ^= cross
-        near |= inside
-    return disks.subset(near)
-
-
-def shortcut(waypoints, disks: Disks, *, rounds: int = 30, subdivide_rounds: int = 4,
+def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rounds: int = 4,
              max_vertices: int = 400, rtol: float = 1e-9, deadline: float | None = None
              ) -> np.ndarray:
-    """Shorten a collision-free polyline without making it collide.
+    """Shorten a collision-free polyline without making it collide with ``obstacles``.
 
     Repeats: a greedy line-of-sight pass (from each kept vertex, jump to the farthest visible
     one), then (in the first ``subdivide_rounds`` rounds) a subdivision, and a "pull tight"
     pass (each interior vertex moves as far as it stays free toward the segment joining its
     neighbours), until the length improves by less than ``rtol``. It converges to a locally
-    shortest path in the same homotopy class; vertices settle where segments graze disks.
+    shortest path in the same homotopy class; vertices settle where segments graze obstacles.
     ``deadline`` (a ``time.perf_counter()`` value) stops it after the current round.
     """
     wp = np.asarray(waypoints, dtype=float)
-    local = _disks_near_hull(wp, disks)
-    c, r = local.centers, local.radii
+    local = obstacles.near_hull(wp)  # shortening never leaves the convex hull
     fractions = np.linspace(1.0, 0.0, 17)
 
     def greedy(w):
@@ -127,7 +101,7 @@ def shortcut(waypoints, disks: Disks, *, rounds: int = 30, subdivide_rounds: int
         last = len(w) - 1
         while i < last:
             ends = w[i + 1:]
-            hit = segments_collide(np.broadcast_to(w[i], ends.shape), ends, c, r)
+            hit = local.segments_blocked(np.broadcast_to(w[i], ends.shape), ends)
             free = np.nonzero(~hit)[0]
             j = i + 1 + (int(free.max()) if free.size else 0)
             out.append(j)
@@ -143,8 +117,8 @@ def shortcut(waypoints, disks: Disks, *, rounds: int = 30, subdivide_rounds: int
             t = 0.0 if den == 0 else min(1.0, max(0.0, float((p - a) @ ab) / den))
             q = a + t * ab
             cand = p[None, :] + fractions[:, None] * (q - p)[None, :]
-            hit = segments_collide(np.broadcast_to(a, cand.shape), cand, c, r) | \
-                segments_collide(cand, np.broadcast_to(b, cand.shape), c, r)
+            hit = local.segments_blocked(np.broadcast_to(a, cand.shape), cand) | \
+                local.segments_blocked(cand, np.broadcast_to(b, cand.shape))
             free = np.nonzero(~hit)[0]
             if free.size:
                 w[k] = cand[free[0]]
@@ -168,20 +142,20 @@ def shortcut(waypoints, disks: Disks, *, rounds: int = 30, subdivide_rounds: int
     return wp
 
 
-def rrt_star(start, goal, disks: Disks, area, *, samples: int = 1000,
+def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
              rng: np.random.Generator | None = None, sampling: str = "gaussian",
              informed: bool = False, steer: float | None = None, rewire_factor: float = 1.1,
              sigma: float | None = None, goal_bias: float = 0.05,
              time_limit: float | None = None, do_shortcut: bool = False, edge_cost=None,
              batch: int = 25, progress=None, shortcut_candidates: int = 4) -> PlanResult:
-    """RRT* (or informed RRT*) from ``start`` to ``goal`` among ``disks``.
+    """RRT* (or informed RRT*) from ``start`` to ``goal`` among ``obstacles``.
 
     Parameters
     ----------
     start, goal : array_like, shape (2,)
-        End points [m], outside every disk.
-    disks : Disks
-        Blocking disks.
+        End points [m], outside every obstacle.
+    obstacles : Obstacles
+        Restricted airspace (blocking disks).
     area : (xmin, ymin, xmax, ymax)
         Planning area for the samples [m].
     samples : int
@@ -194,7 +168,7 @@ def rrt_star(start, goal, disks: Disks, area, *, samples: int = 1000,
         Sample only the improving ellipse once a path exists.
     steer : float, optional
         Longest new edge [m]; by default a tenth of the area's diagonal or the mean free path
-        among the disks (area over number times mean diameter) twice, whichever is shorter.
+        among the obstacles (area over number times mean width) twice, whichever is shorter.
     rewire_factor : float
         Multiplier of the RRT* radius constant ``gamma`` (above 1 for asymptotic optimality).
     sigma : float, optional
@@ -230,16 +204,16 @@ def rrt_star(start, goal, disks: Disks, area, *, samples: int = 1000,
     xmin, ymin, xmax, ymax = area
     diag = math.hypot(xmax - xmin, ymax - ymin)
     if steer is None:
-        # A tenth of the diagonal, or twice the mean free path among the disks if shorter: edges
-        # much longer than the free path are mostly blocked.
+        # A tenth of the diagonal, or twice the mean free path among the obstacles if shorter:
+        # edges much longer than the free path are mostly blocked.
         area_m2 = (xmax - xmin) * (ymax - ymin)
-        width = 2.0 * float(disks.radii.mean()) if len(disks) else 0.0
-        free_path = area_m2 / (len(disks) * width) if width > 0 else math.inf
+        width = float(obstacles.widths().mean()) if len(obstacles) else 0.0
+        free_path = area_m2 / (len(obstacles) * width) if width > 0 else math.inf
         steer = min(diag / 10.0, 2.0 * free_path)
     steer = float(steer)
     gamma = rewire_factor * 2.0 * math.sqrt(1.5) * math.sqrt((xmax - xmin) * (ymax - ymin)
                                                             / math.pi)
-    index = DiskIndex(disks)
+    index = obstacles.spatial_index()
     draw = _sampler(sampling, s, g, area, rng, sigma)
     name = "informed_rrt_star" if informed else "rrt_star"
 
@@ -341,7 +315,7 @@ def rrt_star(start, goal, disks: Disks, area, *, samples: int = 1000,
             if c < best_seen - 1e-9 * c:
                 best_seen = c
                 if informed and do_shortcut and per_metre is not None:
-                    sc = shortcut(path_to(node), disks, rounds=2, subdivide_rounds=0)
+                    sc = shortcut(path_to(node), obstacles, rounds=2, subdivide_rounds=0)
                     sc_len = path_length(sc) * per_metre
                     if sc_len < incumbent_len:
                         incumbent, incumbent_len = sc, sc_len
@@ -367,7 +341,7 @@ def rrt_star(start, goal, disks: Disks, area, *, samples: int = 1000,
             tot = cost[ids] + np.fromiter(goal_links.values(), dtype=float)
             for k in ids[np.argsort(tot)[:shortcut_candidates]]:
                 candidates.append(path_to(int(k)))
-        short = [shortcut(w, disks, deadline=deadline) for w in candidates]
+        short = [shortcut(w, obstacles, deadline=deadline) for w in candidates]
         wp = min(short, key=path_length)
     else:
         wp = path_to(node)

@@ -12,71 +12,23 @@ cannot touch such a path, and a segment ``P -> Q`` whose ``|s - P| + |PQ| + |Q -
 ``L`` cannot be on it. The planner solves with a bound ``L`` slightly above the straight
 distance, and widens it until the path found is no longer than the bound; that path is then
 the shortest among all disks (it avoids the pruned ones because it lies inside the ellipse).
+
+The graph's segments come through the :class:`~.geometry.Obstacles` interface (tangent points,
+bitangents, exact segment tests). The arcs (:func:`_disk_arcs`, :func:`_arc_points`), the
+ellipse bound of a disk and the overlap graph of :func:`separated` are disk geometry; polygons
+will bring their own boundary walk (edges between tangent vertices) and bounds.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 
 import numpy as np
 
-from .geometry import Disks, path_length, points_in_disks, segments_collide
+from .geometry import TWO_PI, Disks, path_length
 from .result import PlanResult
-
-TWO_PI = 2.0 * math.pi
-
-
-def _point_tangents(p, centers, radii):
-    """Tangent points from ``p`` to each circle: arrays (2n, 2) of points, circle ids, angles."""
-    d_vec = p[None, :] - centers
-    d = np.hypot(d_vec[:, 0], d_vec[:, 1])
-    ok = d > radii
-    base = np.arctan2(d_vec[:, 1], d_vec[:, 0])
-    half = np.arccos(np.clip(radii / np.where(ok, d, 1.0), -1.0, 1.0))
-    ids = np.nonzero(ok)[0]
-    ang = np.concatenate([base[ids] + half[ids], base[ids] - half[ids]])
-    cid = np.concatenate([ids, ids])
-    pts = centers[cid] + radii[cid, None] * np.column_stack([np.cos(ang), np.sin(ang)])
-    return pts, cid, np.mod(ang, TWO_PI)
-
-
-def _bitangents(centers, radii):
-    """The four bitangents of every pair of circles (where they exist).
-
-    Returns endpoints ``P, Q`` (m, 2), circle ids ``i, j`` and angles ``a_i, a_j`` of the
-    tangent points on their circles.
-    """
-    n = len(radii)
-    i, j = np.triu_indices(n, 1)
-    dv = centers[j] - centers[i]
-    d = np.hypot(dv[:, 0], dv[:, 1])
-    beta = np.arctan2(dv[:, 1], dv[:, 0])
-    out_i, out_j, out_ai, out_aj = [], [], [], []
-    ri, rj = radii[i], radii[j]
-    # Outer tangents: both tangent points at the same angle beta +- phi, cos phi = (ri-rj)/d.
-    ok = d > np.abs(ri - rj)
-    phi = np.arccos(np.clip((ri - rj) / np.where(ok, d, 1.0), -1.0, 1.0))
-    for sign in (1.0, -1.0):
-        a = beta[ok] + sign * phi[ok]
-        out_i.append(i[ok])
-        out_j.append(j[ok])
-        out_ai.append(a)
-        out_aj.append(a)
-    # Inner tangents: angle beta +- phi on i and beta +- phi + pi on j, cos phi = (ri+rj)/d.
-    ok = d > ri + rj
-    phi = np.arccos(np.clip((ri + rj) / np.where(ok, d, 1.0), -1.0, 1.0))
-    for sign in (1.0, -1.0):
-        a = beta[ok] + sign * phi[ok]
-        out_i.append(i[ok])
-        out_j.append(j[ok])
-        out_ai.append(a)
-        out_aj.append(a + math.pi)
-    ci, cj = np.concatenate(out_i), np.concatenate(out_j)
-    ai, aj = np.concatenate(out_ai), np.concatenate(out_aj)
-    p = centers[ci] + radii[ci, None] * np.column_stack([np.cos(ai), np.sin(ai)])
-    q = centers[cj] + radii[cj, None] * np.column_stack([np.cos(aj), np.sin(aj)])
-    return p, q, ci, cj, np.mod(ai, TWO_PI), np.mod(aj, TWO_PI)
 
 
 def _blocked_intervals(k, centers, radii):
@@ -94,70 +46,15 @@ def _blocked_intervals(k, centers, radii):
     return np.mod(centre - half, TWO_PI), 2 * half
 
 
-def _graph(start, goal, disks: Disks, bound: float):
-    """Build and solve the pruned tangent graph. Returns (length, node path, node data) or
-    None when the goal is not reachable in this graph."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
+def _disk_arcs(disks: Disks, node_circle, node_angle):
+    """The arcs of the tangent graph: on each circle, between angularly consecutive nodes,
+    where no other disk covers the circle.
 
+    Returns node ids ``u, v`` (the arc runs counter-clockwise from ``u`` to ``v``), angular
+    widths [rad] and lengths [m].
+    """
     centers, radii = disks.centers, disks.radii
-    s, g = start, goal
-    seg_p, seg_q, seg_cp, seg_cq, seg_ap, seg_aq = [], [], [], [], [], []
-    # Start and goal: straight segment, and tangents to every circle.
-    seg_p.append(s[None, :])
-    seg_q.append(g[None, :])
-    seg_cp.append([-1])
-    seg_cq.append([-2])
-    seg_ap.append([0.0])
-    seg_aq.append([0.0])
-    for point, pid in ((s, -1), (g, -2)):
-        pts, cid, ang = _point_tangents(point, centers, radii)
-        seg_p.append(np.broadcast_to(point, pts.shape))
-        seg_q.append(pts)
-        seg_cp.append(np.full(len(cid), pid))
-        seg_cq.append(cid)
-        seg_ap.append(np.zeros(len(cid)))
-        seg_aq.append(ang)
-    if len(radii) > 1:
-        p, q, ci, cj, ai, aj = _bitangents(centers, radii)
-        seg_p.append(p)
-        seg_q.append(q)
-        seg_cp.append(ci)
-        seg_cq.append(cj)
-        seg_ap.append(ai)
-        seg_aq.append(aj)
-    P = np.concatenate(seg_p)
-    Q = np.concatenate(seg_q)
-    CP = np.concatenate([np.asarray(c) for c in seg_cp]).astype(int)
-    CQ = np.concatenate([np.asarray(c) for c in seg_cq]).astype(int)
-    AP = np.concatenate([np.asarray(a, dtype=float) for a in seg_ap])
-    AQ = np.concatenate([np.asarray(a, dtype=float) for a in seg_aq])
-
-    # Ellipse pruning, then the exact collision test on what is left.
-    length = np.hypot(*(Q - P).T)
-    via_p = np.hypot(*(P - s).T) + length + np.hypot(*(g - Q).T)
-    via_q = np.hypot(*(Q - s).T) + length + np.hypot(*(g - P).T)
-    keep = np.minimum(via_p, via_q) <= bound * (1 + 1e-12)
-    P, Q, CP, CQ, AP, AQ, length = (x[keep] for x in (P, Q, CP, CQ, AP, AQ, length))
-    free = ~segments_collide(P, Q, centers, radii)
-    P, Q, CP, CQ, AP, AQ, length = (x[free] for x in (P, Q, CP, CQ, AP, AQ, length))
-    m = len(P)
-    if m == 0:
-        return None
-
-    # Nodes: 0 start, 1 goal, then one per segment end on a circle.
-    def node_ids(cids, offset):
-        ids = np.where(cids == -1, 0, np.where(cids == -2, 1, offset + np.arange(m)))
-        return ids
-
-    u = node_ids(CP, 2)
-    v = node_ids(CQ, 2 + m)
-    n_nodes = 2 + 2 * m
-    node_circle = np.concatenate([[-1, -2], CP, CQ])
-    node_angle = np.concatenate([[0.0, 0.0], AP, AQ])
-    node_xy = np.concatenate([s[None, :], g[None, :], P, Q])
-    edges_u, edges_v, edges_w = [u], [v], [length]
-    arc_u, arc_v, arc_a0, arc_d = [], [], [], []
+    arc_u, arc_v, arc_d = [], [], []
     on_circle = node_circle >= 0
     order = np.lexsort((node_angle, node_circle))
     order = order[on_circle[order]]
@@ -177,21 +74,84 @@ def _graph(start, goal, disks: Disks, bound: float):
             rel = np.mod(lo[None, :] - ang[:, None], TWO_PI)
             blocked = ((rel < delta[:, None]) | (rel + width[None, :] > TWO_PI)).any(axis=1)
             ok = ~blocked
-            idx, nxt, ang, delta = idx[ok], nxt[ok], ang[ok], delta[ok]
+            idx, nxt, delta = idx[ok], nxt[ok], delta[ok]
         arc_u.append(idx)
         arc_v.append(nxt)
-        arc_a0.append(ang)
         arc_d.append(delta)
-    if arc_u:
-        arc_u, arc_v = np.concatenate(arc_u), np.concatenate(arc_v)
-        arc_a0, arc_d = np.concatenate(arc_a0), np.concatenate(arc_d)
-        arc_w = np.maximum(radii[node_circle[arc_u]] * arc_d, 1e-12)
-        edges_u.append(arc_u)
-        edges_v.append(arc_v)
-        edges_w.append(arc_w)
-    else:
-        arc_u = arc_v = np.empty(0, dtype=int)
-        arc_a0 = arc_d = arc_w = np.empty(0)
+    if not arc_u:
+        return np.empty(0, dtype=int), np.empty(0, dtype=int), np.empty(0), np.empty(0)
+    u, v, d = np.concatenate(arc_u), np.concatenate(arc_v), np.concatenate(arc_d)
+    return u, v, d, np.maximum(radii[node_circle[u]] * d, 1e-12)
+
+
+def _graph(start, goal, disks: Disks, bound: float):
+    """Build and solve the pruned tangent graph. Returns (length, node path, node data) or
+    None when the goal is not reachable in this graph."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    s, g = start, goal
+    seg_p: list = []
+    seg_q: list = []
+    seg_cp: list = []
+    seg_cq: list = []
+    seg_ap: list = []
+    seg_aq: list = []
+    # Start and goal: straight segment, and tangents to every circle.
+    seg_p.append(s[None, :])
+    seg_q.append(g[None, :])
+    seg_cp.append([-1])
+    seg_cq.append([-2])
+    seg_ap.append([0.0])
+    seg_aq.append([0.0])
+    for point, pid in ((s, -1), (g, -2)):
+        pts, cid, ang = disks.tangent_points(point)
+        seg_p.append(np.broadcast_to(point, pts.shape))
+        seg_q.append(pts)
+        seg_cp.append(np.full(len(cid), pid))
+        seg_cq.append(cid)
+        seg_ap.append(np.zeros(len(cid)))
+        seg_aq.append(ang)
+    if len(disks) > 1:
+        p, q, ci, cj, ai, aj = disks.bitangents()
+        seg_p.append(p)
+        seg_q.append(q)
+        seg_cp.append(ci)
+        seg_cq.append(cj)
+        seg_ap.append(ai)
+        seg_aq.append(aj)
+    P = np.concatenate(seg_p)
+    Q = np.concatenate(seg_q)
+    CP = np.concatenate([np.asarray(c) for c in seg_cp]).astype(int)
+    CQ = np.concatenate([np.asarray(c) for c in seg_cq]).astype(int)
+    AP = np.concatenate([np.asarray(a, dtype=float) for a in seg_ap])
+    AQ = np.concatenate([np.asarray(a, dtype=float) for a in seg_aq])
+
+    # Ellipse pruning, then the exact collision test on what is left.
+    length = np.hypot(*(Q - P).T)
+    via_p = np.hypot(*(P - s).T) + length + np.hypot(*(g - Q).T)
+    via_q = np.hypot(*(Q - s).T) + length + np.hypot(*(g - P).T)
+    keep = np.minimum(via_p, via_q) <= bound * (1 + 1e-12)
+    P, Q, CP, CQ, AP, AQ, length = (x[keep] for x in (P, Q, CP, CQ, AP, AQ, length))
+    free = ~disks.segments_blocked(P, Q)
+    P, Q, CP, CQ, AP, AQ, length = (x[free] for x in (P, Q, CP, CQ, AP, AQ, length))
+    m = len(P)
+    if m == 0:
+        return None
+
+    # Nodes: 0 start, 1 goal, then one per segment end on a circle.
+    def node_ids(cids, offset):
+        ids = np.where(cids == -1, 0, np.where(cids == -2, 1, offset + np.arange(m)))
+        return ids
+
+    u = node_ids(CP, 2)
+    v = node_ids(CQ, 2 + m)
+    n_nodes = 2 + 2 * m
+    node_circle = np.concatenate([[-1, -2], CP, CQ])
+    node_angle = np.concatenate([[0.0, 0.0], AP, AQ])
+    node_xy = np.concatenate([s[None, :], g[None, :], P, Q])
+    arc_u, arc_v, arc_d, arc_w = _disk_arcs(disks, node_circle, node_angle)
+    edges_u, edges_v, edges_w = [u, arc_u], [v, arc_v], [length, arc_w]
 
     eu = np.concatenate(edges_u)
     ev = np.concatenate(edges_v)
@@ -210,8 +170,8 @@ def _graph(start, goal, disks: Disks, bound: float):
         path.append(int(pred[path[-1]]))
     path.reverse()
     # The edge used between consecutive path nodes: the lightest with that pair of ends.
-    steps = []
-    for a, b in zip(path[:-1], path[1:]):
+    steps: list[tuple] = []
+    for a, b in itertools.pairwise(path):
         pair = np.nonzero(((arc_u == a) & (arc_v == b)) | ((arc_u == b) & (arc_v == a)))[0]
         seg = np.nonzero(((u == a) & (v == b)) | ((u == b) & (v == a)))[0]
         seg_w = length[seg].min() if seg.size else math.inf
@@ -245,7 +205,7 @@ def _waypoints(path, data, disks, step):
             sub = step
             for _ in range(8):  # refine where a vertex would enter an overlapping disk
                 verts = _arc_points(disks.centers[k], disks.radii[k], a0, d_ang, direction, sub)
-                if not points_in_disks(verts, disks.centers, disks.radii).any():
+                if not disks.contains(verts).any():
                     break
                 sub /= 4
             pts.extend(verts)
@@ -267,7 +227,7 @@ def separated(start, goal, disks: Disks) -> bool:
     from scipy.sparse.csgraph import connected_components
     from scipy.spatial import cKDTree
 
-    c, r = disks.centers, disks.radii
+    c, r = disks.centers, disks.radii  # overlapping disks: disk geometry
     pairs = cKDTree(c).query_pairs(2.0 * float(r.max()), output_type="ndarray")
     if len(pairs) == 0:
         return False
@@ -282,8 +242,8 @@ def separated(start, goal, disks: Disks) -> bool:
     g = np.asarray(goal, dtype=float)
     for comp in np.nonzero(sizes >= 3)[0]:
         members = label == comp
-        lo = (c[members] - r[members, None]).min(axis=0)
-        hi = (c[members] + r[members, None]).max(axis=0)
+        box = disks.subset(members).bounds()
+        lo, hi = box[:, :2].min(axis=0), box[:, 2:].max(axis=0)
         inside = [bool(np.all(p >= lo) and np.all(p <= hi)) for p in (s, g)]
         if any(inside) and _graph(s, g, disks.subset(members), math.inf) is None:
             return True
@@ -314,7 +274,7 @@ def visibility_path(start, goal, disks: Disks, *, arc_step=math.radians(1.0),
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     direct = math.hypot(*(g - s))
-    if len(disks) == 0 or not segments_collide(s, g, disks.centers, disks.radii)[0]:
+    if len(disks) == 0 or not disks.segments_blocked(s, g)[0]:
         wp = np.array([s, g])
         return PlanResult(True, "the straight line is free", "visibility", wp, direct,
                           direct, direct, tree_size=2,
@@ -352,7 +312,7 @@ def visibility_path(start, goal, disks: Disks, *, arc_step=math.radians(1.0),
         # Otherwise grow geometrically in the excess over the straight line, so that it ends.
         if found is not None:
             wp = _waypoints(found[1], found[2], sub, arc_step)
-            feasible = not segments_collide(wp[:-1], wp[1:], disks.centers, disks.radii).any()
+            feasible = not disks.segments_blocked(wp[:-1], wp[1:]).any()
             bound = found[0] if feasible else max(found[0], direct + 2 * (bound - direct))
         else:
             bound = direct + 4 * (bound - direct)
