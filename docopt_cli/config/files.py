@@ -8,6 +8,8 @@ that validation errors can name the file.
 
 from __future__ import annotations
 
+import os
+import stat
 from pathlib import Path
 
 import yaml
@@ -18,6 +20,53 @@ from .errors import ConfigError
 MAX_FILE_BYTES = 1_000_000
 #: Largest number of YAML nodes after expanding aliases (guards against alias bombs).
 MAX_NODES = 200_000
+
+
+class FileProblem(ValueError):
+    """A file that cannot be read: missing, not a regular file, unreadable or too large."""
+
+
+def read_limited(path: Path, limit: int, what: str) -> bytes:
+    """The bytes of a regular file, reading at most ``limit`` bytes whatever the file is.
+
+    Devices, FIFOs and folders are refused before anything is read (a FIFO would block, and
+    ``/dev/zero`` never ends); the size is checked on what is read, not on what the file
+    system reports.
+
+    Raises
+    ------
+    FileProblem
+        With a message that does not repeat the path (callers prefix it).
+    """
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(path, flags)
+    except FileNotFoundError:
+        raise FileProblem("no such file") from None
+    except IsADirectoryError:
+        raise FileProblem("is a folder, not a file") from None
+    except OSError as exc:
+        raise FileProblem(f"cannot read ({exc.strerror})") from None
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise FileProblem("is a folder, not a file")
+        if not stat.S_ISREG(info.st_mode):
+            raise FileProblem("is not a regular file (a device, FIFO or socket)")
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(fd, min(1 << 20, limit + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as exc:
+        raise FileProblem(f"cannot read ({exc.strerror})") from None
+    finally:
+        os.close(fd)
+    if size > limit:
+        raise FileProblem(f"file is too large: {what} are limited to {limit} bytes")
+    return b"".join(chunks)
 
 
 class _SafeLoader(yaml.SafeLoader):
@@ -81,22 +130,13 @@ def read_yaml(path: Path):
         duplicate keys, unsafe tags, or a document that expands past :data:`MAX_NODES`.
     """
     try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
-    if path.is_dir():
-        raise ConfigError(f"{path}: is a folder, not a YAML file")
-    if size > MAX_FILE_BYTES:
-        raise ConfigError(f"{path}: file is {size} bytes; configs are limited to "
-                          f"{MAX_FILE_BYTES} bytes")
+        data = read_limited(path, MAX_FILE_BYTES, "configs")
+    except FileProblem as exc:
+        raise ConfigError(f"{path}: {exc}") from None
     try:
-        text = path.read_text(encoding="utf-8")
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise ConfigError(f"{path}: not UTF-8 text") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
     loader = None
     try:
         loader = _SafeLoader(text)
@@ -148,24 +188,24 @@ def load_document(path, sections):
     sources = {}
     for name in sections:
         value = data.get(name)
-        seen = [path.resolve()]
-        where = path
-        while isinstance(value, str):
-            if "\x00" in value or len(value) > 4096:
-                raise ConfigError(f"{name}: {value[:60]!r} is not a usable file name")
-            ref = (where.parent / value)
-            if ref.resolve() in seen:
-                raise ConfigError(f"{name}: {value!r} refers back to {where} (a reference loop)")
-            seen.append(ref.resolve())
-            if not ref.exists():
-                raise ConfigError(f"{name}: referenced file {value!r} not found "
-                                  f"(looked for {ref})")
-            value = read_yaml(ref)
-            where = ref
-            sources[name] = str(ref)
-            if value is not None and not isinstance(value, (dict, str)):
-                raise ConfigError(f"{name}: {ref} must hold a mapping, not a "
-                                  f"{type(value).__name__}")
-        if name in data:
-            data[name] = value
+        if not isinstance(value, str):
+            continue
+        if "\x00" in value or len(value) > 4096:
+            raise ConfigError(f"{name}: {value[:60]!r} is not a usable file name")
+        ref = path.parent / value
+        try:
+            same = ref.resolve() == path.resolve()
+        except (OSError, RuntimeError):  # a symlink loop
+            raise ConfigError(f"{name}: cannot read {value!r} (a symbolic link loop)") from None
+        if same:
+            raise ConfigError(f"{name}: {value!r} refers back to {path} (a reference loop)")
+        if not ref.exists():
+            raise ConfigError(f"{name}: referenced file {value!r} not found (looked for {ref})")
+        section = read_yaml(ref)
+        sources[name] = str(ref)
+        if section is not None and not isinstance(section, dict):
+            # A section file must hold the section itself; its text is never echoed.
+            raise ConfigError(f"{name}: {ref} must hold a mapping of fields, not a "
+                              f"{type(section).__name__}")
+        data[name] = section
     return data, sources

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import Field, PrivateAttr, ValidationError, ValidationInfo, model_validator
+from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
 
-from .quantities import Length
+from .files import FileProblem, read_limited
+from .quantities import Length, UnitError, to_si
 from .solve import MissionBase, _MissionConfig, _Model
 
 Point = Annotated[list[Length], Field(min_length=2, max_length=2)]
+
+
+#: Largest obstacles file read [bytes] (about 10 million cylinders).
+MAX_TABLE_BYTES = 400_000_000
 
 
 class PlanMission(MissionBase):
@@ -36,7 +41,8 @@ class RandomCityConfig(_Model):
     extent: Point = Field(description="[width, depth] of the city from the origin [m].")
     radius: Point = Field(description="[min, max] radius [m].")
     height: Point = Field(description="[min, max] height [m].")
-    seed: int | None = Field(None, description="Seed of the city's random generator.")
+    seed: int | None = Field(None, ge=0, description="Seed of the city's random generator "
+                                                     "(a whole number >= 0).")
 
     @model_validator(mode="after")
     def _ranges(self):
@@ -60,7 +66,7 @@ class CityConfig(_Model):
                                                    "the origin [m].")
     clearance: Length = Field(0.0, ge=0, description="Added to every blocking radius [m].")
 
-    _obstacles_from_file: list[ObstacleConfig] | None = PrivateAttr(None)
+    _obstacles_from_file: Any = PrivateAttr(None)
 
     @model_validator(mode="after")
     def _one_source(self, info: ValidationInfo):
@@ -68,6 +74,9 @@ class CityConfig(_Model):
                  if getattr(self, n) is not None]
         if len(given) != 1:
             raise ValueError("give exactly one of obstacles, obstacles_file and random")
+        if self.extent is not None and min(self.extent) <= 0:
+            raise ValueError("extent: width and depth must be > 0 (the planning area runs from "
+                             "the origin to [width, depth])")
         if self.obstacles_file is not None:
             # Read and check the file now, so that ``validate`` and ``plan`` agree on it. The
             # file is relative to the file that names it (the section file, if there is one).
@@ -88,50 +97,85 @@ class CityConfig(_Model):
                                np.random.default_rng(r.seed))
             return City(city.x, city.y, city.radius, city.height,
                         extent if extent is not None else (r.extent[0], r.extent[1]))
-        rows = self.obstacles if self.obstacles is not None else self._obstacles_from_file
-        if rows is None:
+        if self.obstacles is not None:
+            arr = np.array([[o.x, o.y, o.radius, o.height] for o in self.obstacles],
+                           dtype=float).reshape(-1, 4)
+        elif self._obstacles_from_file is not None:
+            arr = self._obstacles_from_file
+        else:
             raise ValueError("the obstacles file was not read: validate the config with "
                              "load_config")
-        arr = np.array([[o.x, o.y, o.radius, o.height] for o in rows], dtype=float).reshape(-1, 4)
         return City(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3], extent)
 
 
-def read_obstacles_csv(path: Path) -> list[ObstacleConfig]:
-    """Cylinders from a CSV file with a header ``x,y,radius,height`` (metres).
+#: Columns of an obstacles file, in metres.
+OBSTACLE_COLUMNS = ("x", "y", "radius", "height")
+
+
+def read_obstacles_csv(path: Path, limit: int = MAX_TABLE_BYTES):
+    """Cylinders from a CSV file with a header ``x,y,radius,height`` (metres, or strings with
+    units), as an array of shape (n, 4).
+
+    The file is read whole up to ``limit`` bytes; a UTF-8 byte-order mark (as Excel writes)
+    and spaces around the column names are accepted; every row must have the four values,
+    finite, with ``radius > 0`` and ``height >= 0``; other columns are refused.
 
     Raises
     ------
     ValueError
         With a message that starts with ``obstacles_file:`` (the field), for a missing or
-        unreadable file, missing columns or a bad row.
+        unreadable file, wrong columns or a bad row.
     """
     import csv
+    import io
 
-    if not path.is_file():
-        raise ValueError(f"obstacles_file: {path} not found")
-    rows = []
+    import numpy as np
+
+    def problem(text):
+        return ValueError(f"obstacles_file: {path} {text}")
+
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            reader = csv.DictReader(fh)
-            missing = {"x", "y", "radius", "height"} - set(reader.fieldnames or [])
-            if missing:
-                raise ValueError(f"obstacles_file: {path} lacks the column(s) "
-                                 f"{', '.join(sorted(missing))}")
-            for i, row in enumerate(reader, start=2):
-                try:
-                    rows.append(ObstacleConfig.model_validate(
-                        {k: row[k] for k in ("x", "y", "radius", "height")}))
-                except ValidationError as exc:
-                    err = exc.errors(include_url=False)[0]
-                    raise ValueError(f"obstacles_file: {path} line {i}: "
-                                     f"{err['loc'][0]}: {err['msg']}") from None
-                if i > 1_000_001:
-                    raise ValueError(f"obstacles_file: {path} has too many rows")
+        data = read_limited(path, limit, "obstacle files")
+    except FileProblem as exc:
+        if str(exc) == "no such file":
+            raise problem("not found") from None
+        raise problem(f": {exc}") from None
+    try:
+        text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise ValueError(f"obstacles_file: {path} is not UTF-8 text") from None
-    except OSError as exc:
-        raise ValueError(f"obstacles_file: {path}: cannot read ({exc.strerror})") from None
-    return rows
+        raise problem("is not UTF-8 text") from None
+    reader = csv.reader(io.StringIO(text, newline=""))
+    try:
+        header = [h.strip().lower() for h in next(reader, [])]
+        missing = [c for c in OBSTACLE_COLUMNS if c not in header]
+        if missing:
+            raise problem(f"lacks the column(s) {', '.join(missing)} (the header must name "
+                          f"{', '.join(OBSTACLE_COLUMNS)})")
+        extra = [h for h in header if h not in OBSTACLE_COLUMNS]
+        if extra:
+            raise problem(f"has column(s) doc-aero does not use: {', '.join(extra[:5])} "
+                          f"(expected {', '.join(OBSTACLE_COLUMNS)})")
+        where = [header.index(c) for c in OBSTACLE_COLUMNS]
+        rows = []
+        for line, row in enumerate(reader, start=2):
+            if not row or all(not cell.strip() for cell in row):
+                continue
+            if len(row) != len(header):
+                raise problem(f"line {line} has {len(row)} values, expected {len(header)}")
+            values = []
+            for name, k in zip(OBSTACLE_COLUMNS, where):
+                try:
+                    values.append(to_si(row[k], "length"))
+                except UnitError as exc:
+                    raise problem(f"line {line}: {name}: {exc}") from None
+            if values[2] <= 0:
+                raise problem(f"line {line}: radius: must be > 0, not {values[2]:g}")
+            if values[3] < 0:
+                raise problem(f"line {line}: height: must be >= 0, not {values[3]:g}")
+            rows.append(values)
+    except csv.Error as exc:
+        raise problem(f"is not a valid CSV file ({exc})") from None
+    return np.array(rows, dtype=float).reshape(-1, 4)
 
 
 class PlannerConfig(_Model):
@@ -145,7 +189,8 @@ class PlannerConfig(_Model):
                                                              "sampling [s].")
     sampling: Literal["gaussian", "uniform"] = Field("gaussian", description="Sampling "
                                                      "distribution (the paper: gaussian).")
-    seed: int | None = Field(0, description="Seed of the planner's random generator.")
+    seed: int | None = Field(0, ge=0, description="Seed of the planner's random generator "
+                                                  "(a whole number >= 0).")
     shortcut: bool = Field(False, description="Shorten the path found.")
     reference: bool = Field(False, description="Also compute the exact optimum and report the "
                                                "suboptimality.")

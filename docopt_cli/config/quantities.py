@@ -1,23 +1,27 @@
-"""Physical quantities at the configuration edge: strings with units, parsed by pint.
+"""Physical quantities at the configuration edge: a number and a unit, converted to SI.
 
 Every physical config field accepts a plain number, taken as SI (with US dollars for money),
-or a string such as ``"1800 USD/h"`` or ``"421 A*h"``. Currency is a pint dimension of its
-own, ``[currency]``, with ``USD`` as its unit. This module is the only place where units written in
-configs are converted; the core sees SI floats (display units are in :mod:`docopt_cli.units`).
+or a string such as ``"1800 USD/h"`` or ``"421 A*h"``: one number (a point for decimals, no
+thousands separators), then a unit written as names joined by ``*``, ``/``, spaces and
+parentheses, with small integer powers (``m^2``, ``s**-1``). Currency is a dimension of its own
+(``USD``). This module is the only place where units written in configs are converted; the core
+sees SI floats (display units are in :mod:`docopt_cli.units`).
 
-pint is imported on the first string that needs it, so that configs written in SI numbers do
-not pay for its import.
+Common units are read from the table :data:`UNITS` (with SI prefixes), so that most configs
+never import pint; a unit name the table lacks is looked up in pint's registry. No input is
+ever evaluated as arithmetic: ``"9**9**9 m"`` is refused, not computed.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Annotated, Any
 
 from pydantic import BeforeValidator, WithJsonSchema
 
-#: SI unit of each kind of quantity the configs use, as pint understands it.
+#: SI unit of each kind of quantity the configs use.
 SI_UNITS = {
     "length": "m",
     "area": "m^2",
@@ -35,12 +39,86 @@ SI_UNITS = {
     "dimensionless": "",
     "velocity": "m/s",
     "power": "W",
+    "angle": "rad",
 }
+
+#: Base dimensions, in the order of the exponent tuples below.
+DIMENSIONS = ("length", "mass", "time", "current", "currency")
+
+
+def _d(length=0, mass=0, time=0, current=0, currency=0) -> tuple[int, ...]:
+    return (length, mass, time, current, currency)
+
+
+_FORCE = _d(1, 1, -2)
+_ENERGY = _d(2, 1, -2)
+_POWER = _d(2, 1, -3)
+
+#: Unit name -> (factor to SI, dimension exponents). The factors are the exact definitions
+#: (international foot and pound, nautical mile 1852 m); tests check each against pint.
+UNITS: dict[str, tuple[float, tuple[int, ...]]] = {
+    "m": (1.0, _d(1)), "metre": (1.0, _d(1)), "meter": (1.0, _d(1)),
+    "ft": (0.3048, _d(1)), "foot": (0.3048, _d(1)), "feet": (0.3048, _d(1)),
+    "mi": (1609.344, _d(1)), "mile": (1609.344, _d(1)),
+    "nmi": (1852.0, _d(1)), "nautical_mile": (1852.0, _d(1)),
+    "g": (1e-3, _d(mass=1)), "gram": (1e-3, _d(mass=1)),
+    "t": (1e3, _d(mass=1)), "tonne": (1e3, _d(mass=1)),
+    "lb": (0.45359237, _d(mass=1)), "pound": (0.45359237, _d(mass=1)),
+    "s": (1.0, _d(time=1)), "second": (1.0, _d(time=1)),
+    "min": (60.0, _d(time=1)), "minute": (60.0, _d(time=1)),
+    "h": (3600.0, _d(time=1)), "hr": (3600.0, _d(time=1)), "hour": (3600.0, _d(time=1)),
+    "d": (86400.0, _d(time=1)), "day": (86400.0, _d(time=1)),
+    "N": (1.0, _FORCE), "newton": (1.0, _FORCE),
+    "lbf": (4.4482216152605, _FORCE),
+    "J": (1.0, _ENERGY), "joule": (1.0, _ENERGY), "Wh": (3600.0, _ENERGY),
+    "W": (1.0, _POWER), "watt": (1.0, _POWER),
+    "hp": (745.6998715822702, _POWER), "horsepower": (745.6998715822702, _POWER),
+    "V": (1.0, _d(2, 1, -3, -1)), "volt": (1.0, _d(2, 1, -3, -1)),
+    "A": (1.0, _d(current=1)), "ampere": (1.0, _d(current=1)),
+    "C": (1.0, _d(time=1, current=1)), "coulomb": (1.0, _d(time=1, current=1)),
+    "Ah": (3600.0, _d(time=1, current=1)),
+    "Pa": (1.0, _d(-1, 1, -2)), "pascal": (1.0, _d(-1, 1, -2)),
+    "kn": (1852.0 / 3600.0, _d(1, 0, -1)), "kt": (1852.0 / 3600.0, _d(1, 0, -1)),
+    "knot": (1852.0 / 3600.0, _d(1, 0, -1)), "mph": (0.44704, _d(1, 0, -1)),
+    "USD": (1.0, _d(currency=1)), "usd": (1.0, _d(currency=1)),
+    "dollar": (1.0, _d(currency=1)), "cent": (0.01, _d(currency=1)),
+    "ct": (0.01, _d(currency=1)),
+    "percent": (0.01, _d()), "%": (0.01, _d()),
+    "rad": (1.0, _d()), "radian": (1.0, _d()),
+    "deg": (math.pi / 180.0, _d()), "degree": (math.pi / 180.0, _d()),
+}
+#: SI prefixes, allowed on the units in :data:`_PREFIXABLE`.
+PREFIXES = {"G": 1e9, "M": 1e6, "k": 1e3, "h": 1e2, "c": 1e-2, "m": 1e-3, "u": 1e-6,
+            "\u00b5": 1e-6, "\u03bc": 1e-6}
+_PREFIXABLE = {"m", "g", "s", "N", "J", "Wh", "W", "V", "A", "C", "Ah", "Pa"}
+
+#: Dimensions of each kind of quantity.
+KIND_DIMENSIONS = {
+    "length": _d(1), "area": _d(2), "mass": _d(mass=1), "force": _FORCE,
+    "density": _d(-3, 1), "acceleration": _d(1, 0, -2), "voltage": _d(2, 1, -3, -1),
+    "charge": _d(time=1, current=1), "energy": _ENERGY, "specific_energy": _d(2, 0, -2),
+    "tsfc": _d(-1, 0, 1), "time_cost": _d(time=-1, currency=1),
+    "energy_price": _d(-2, -1, 2, 0, 1), "dimensionless": _d(), "velocity": _d(1, 0, -1),
+    "power": _POWER, "angle": _d(),
+}
+
+#: Longest quantity string read [characters].
+MAX_QUANTITY_LENGTH = 200
+#: Largest power of a unit (``m^3``, ``s^-2``); anything larger is refused, not computed.
+MAX_EXPONENT = 4
+
+_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?")
+_TOKEN = re.compile(r"\s*(?:(\*\*|\^)\s*([+-]?\d+)|([*/·()])|([A-Za-z_%\u00b5\u03bc\u00b0]+))")
+
+
+class UnitError(ValueError):
+    """A value that cannot be read as the expected kind of quantity."""
 
 
 @lru_cache(maxsize=1)
 def registry() -> Any:
-    """The unit registry, with ``USD`` as the base unit of a ``[currency]`` dimension."""
+    """pint's unit registry, with ``USD`` as the base unit of a ``[currency]`` dimension (only
+    for unit names that :data:`UNITS` lacks)."""
     import pint
 
     try:  # the parsed definitions are cached in the user's cache folder: 3x faster starts
@@ -52,30 +130,151 @@ def registry() -> Any:
     return ureg
 
 
-class UnitError(ValueError):
-    """A value that cannot be read as the expected kind of quantity."""
+def _pint_unit(name: str) -> tuple[float, tuple[int, ...]]:
+    """Factor and dimensions of one unit name from pint (names the table lacks)."""
+    import pint
+
+    ureg = registry()
+    try:
+        q = ureg.Quantity(1.0, ureg.parse_units(name)).to_base_units()
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, KeyError,
+            SyntaxError, AssertionError):
+        raise UnitError(f"unknown unit {name!r}") from None
+    base = {"[length]": 0, "[mass]": 1, "[time]": 2, "[current]": 3, "[currency]": 4}
+    dims = [0] * 5
+    for dim, power in q.dimensionality.items():
+        if dim not in base or power != int(power):
+            raise UnitError(f"unit {name!r} has dimensions doc-aero does not use ({dim})")
+        dims[base[dim]] = int(power)
+    return float(q.magnitude), tuple(dims)
+
+
+@lru_cache(maxsize=256)
+def unit_factor(name: str) -> tuple[float, tuple[int, ...]]:
+    """Factor to SI and dimension exponents of one unit name (with an optional SI prefix)."""
+    if name in UNITS:
+        return UNITS[name]
+    for prefix, scale in PREFIXES.items():
+        base = name[len(prefix):]
+        if name.startswith(prefix) and base in _PREFIXABLE:
+            factor, dims = UNITS[base]
+            return scale * factor, dims
+    return _pint_unit(name)
+
+
+def _parse_unit(text: str) -> tuple[float, tuple[int, ...]]:
+    """Factor and dimensions of a unit expression: names joined by ``*``, ``/``, spaces and
+    parentheses, each with an optional small integer power. ``/`` divides by the next factor
+    only (``kg/N/s`` is ``kg / (N s)``), as pint reads it."""
+    tokens = []
+    pos = 0
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if m is None or m.end() == pos:
+            if text[pos:].strip() == "":
+                break
+            raise UnitError(f"cannot read the unit {text!r} (at {text[pos:pos + 10]!r})")
+        pos = m.end()
+        if m.group(1):
+            tokens.append(("pow", int(m.group(2))))
+        elif m.group(3):
+            tokens.append(("op", "*" if m.group(3) == "·" else m.group(3)))
+        else:
+            tokens.append(("name", m.group(4)))
+    at = 0
+
+    def peek():
+        return tokens[at] if at < len(tokens) else (None, None)
+
+    def atom():
+        nonlocal at
+        kind, value = peek()
+        if kind == "name":
+            at += 1
+            result = unit_factor(str(value))
+        elif (kind, value) == ("op", "("):
+            at += 1
+            result = expr()
+            if peek() != ("op", ")"):
+                raise UnitError(f"cannot read the unit {text!r} (unbalanced parentheses)")
+            at += 1
+        else:
+            raise UnitError(f"cannot read the unit {text!r}")
+        kind, value = peek()
+        if kind == "pow":
+            at += 1
+            if abs(int(value)) > MAX_EXPONENT:
+                raise UnitError(f"the unit {text!r} has a power above {MAX_EXPONENT}")
+            factor, dims = result
+            result = (factor ** int(value), tuple(d * int(value) for d in dims))
+        return result
+
+    def expr():
+        nonlocal at
+        factor, dims = atom()
+        while True:
+            kind, value = peek()
+            if (kind, value) == ("op", ")") or kind is None:
+                return factor, dims
+            sign = 1
+            if kind == "op" and value in "*/":
+                sign = -1 if value == "/" else 1
+                at += 1
+            f2, d2 = atom()
+            factor = factor * f2 if sign > 0 else factor / f2
+            dims = tuple(a + sign * b for a, b in zip(dims, d2))
+
+    if not tokens:
+        return 1.0, _d()
+    result = expr()
+    if at != len(tokens):
+        raise UnitError(f"cannot read the unit {text!r}")
+    return result
+
+
+def _dimension_text(dims: tuple[int, ...]) -> str:
+    """Dimensions as pint writes them: ``[mass]``, ``[length] ** 2 / [time]``."""
+    def part(name, power):
+        return f"[{name}]" + (f" ** {abs(power)}" if abs(power) != 1 else "")
+
+    num = [part(n, p) for n, p in zip(DIMENSIONS, dims) if p > 0]
+    den = [part(n, p) for n, p in zip(DIMENSIONS, dims) if p < 0]
+    if not num and not den:
+        return "a plain number"
+    return " * ".join(num or ["1"]) + "".join(f" / {d}" for d in den)
 
 
 @lru_cache(maxsize=512)
 def _parse(text: str, kind: str) -> float:
-    import pint
-
-    ureg = registry()
-    unit = SI_UNITS[kind]
+    m = _NUMBER.match(text)
+    if m is None:
+        raise UnitError(f"cannot read {text!r} as a quantity: it must start with a number")
+    rest = text[m.end():]
+    if rest[:1] == "," and rest[1:2].isdigit():
+        raise UnitError(f"cannot read {text!r}: write numbers with a decimal point and without "
+                        "thousands separators (e.g. 0.06, 1800)")
+    if rest[:1].isspace() and rest.lstrip()[:1].isdigit():
+        raise UnitError(f"cannot read {text!r}: one number, then its unit (no spaces inside "
+                        "the number: write 1800, not 1 800)")
+    if rest[:1] == "." or rest[:1].isdigit():
+        raise UnitError(f"cannot read {text!r} as a quantity")
+    number = float(m.group(0))
+    if not rest.strip():  # a plain number in a string: already SI, like a YAML number
+        if not math.isfinite(number):
+            raise UnitError(f"{text!r} is not a finite number")
+        return number
     try:
-        quantity = ureg.Quantity(text)
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError,
-            KeyError, IndexError, ZeroDivisionError, OverflowError) as exc:
-        raise UnitError(f"cannot read {text!r} as a quantity ({_reason(exc)})") from None
-    target = ureg.Quantity(1.0, unit) if unit else ureg.Quantity(1.0)
-    if quantity.dimensionality != target.dimensionality:
-        got = str(quantity.dimensionality) if not quantity.unitless else "a plain number"
-        want = unit or "a plain number"
-        raise UnitError(f"{text!r} has dimensions of {got}; expected {kind.replace('_', ' ')} "
-                        f"(e.g. {want})")
-    value = float(quantity.to(unit).magnitude) if unit else float(quantity.to("").magnitude)
+        factor, dims = _parse_unit(rest.strip())
+    except UnitError as exc:
+        raise UnitError(f"cannot read {text!r} as a quantity ({exc})") from None
+    want = KIND_DIMENSIONS[kind]
+    if dims != want:
+        example = SI_UNITS[kind] or "a plain number"
+        raise UnitError(f"{text!r} has dimensions of {_dimension_text(dims)}; expected "
+                        f"{kind.replace('_', ' ')} (e.g. {example})")
+    value = number * factor
     if not math.isfinite(value):
-        raise UnitError(f"{text!r} is not a finite number")
+        raise UnitError(f"{text!r} is too large")
     return value
 
 
@@ -97,30 +296,33 @@ def to_si(value, kind: str) -> float:
     Returns
     -------
     float
-        The magnitude in SI units.
+        The magnitude in SI units, always finite.
 
     Raises
     ------
     UnitError
-        When the string cannot be parsed or has the wrong dimensions.
+        When the value is not finite, the string cannot be parsed, or it has the wrong
+        dimensions.
     """
     if isinstance(value, bool):
         raise UnitError("expected a number or a string with units, not a boolean")
     if isinstance(value, (int, float)):
-        value = float(value)
-        if not math.isfinite(value):
+        try:
+            number = float(value)
+        except OverflowError:
+            raise UnitError(f"the number {str(value)[:20]}... is too large") from None
+        if not math.isfinite(number):
             raise UnitError("must be a finite number")
-        return value
+        return number
     if isinstance(value, str):
         text = value.strip()
         if not text:
             raise UnitError("empty string")
-        if len(text) > 200:
-            raise UnitError("quantity string is too long")
-        try:
-            return float(text)
-        except ValueError:
-            pass
+        if len(text) > MAX_QUANTITY_LENGTH:
+            raise UnitError(f"quantity string is too long (over {MAX_QUANTITY_LENGTH} "
+                            "characters)")
+        if text.lower().lstrip("+-") in ("inf", "infinity", "nan", ".inf", ".nan"):
+            raise UnitError(f"{text!r} is not a finite number")
         return _parse(text, kind)
     raise UnitError(f"expected a number or a string with units, got {type(value).__name__}")
 

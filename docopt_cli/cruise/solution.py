@@ -75,6 +75,12 @@ MESSAGES = {
     "reserve_unreachable": (Status.BATTERY_DEPLETED,
                             "at the minimum-DOC airspeed {base}; no airspeed profile keeps "
                             "{keep} to the destination{frugal}"),
+    "reserve_no_optimum": (Status.BATTERY_DEPLETED,
+                           "at the minimum-DOC airspeed {base}; flying the minimum-drag airspeed "
+                           "would keep {frugal_ah:.1f} Ah, but no minimum-DOC profile keeps "
+                           "{keep}: before the battery's shadow price is high enough, carrying "
+                           "weight costs more than the fuel that could be burnt to shed it (a "
+                           "max_airspeed or max_mach for the aircraft bounds the optimum)"),
     "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
                           "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
                           "profile would end at {end_kg:.0f} kg"),

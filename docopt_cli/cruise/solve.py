@@ -25,6 +25,16 @@ FIRST_STEPS = 16
 #: The reserve and the fuel floor are met to this fraction of the battery's charge capacity and
 #: of the initial weight.
 RESERVE_RTOL = 1e-10
+#: Airspeeds between which the first root's cold start is kept [m/s].
+COLD_START_RANGE = (1.0, 1000.0)
+#: RK4 steps of the most frugal profile (a feasibility check, not a result).
+FRUGAL_STEPS = 64
+#: A battery reserve counts as out of reach, before any search for its shadow price, when even
+#: the most frugal profile misses it by more than this fraction of the charge it draws.
+FRUGAL_MARGIN = 0.02
+#: Relative gap at which the search for a shadow price stops short of the price beyond which
+#: the optimum no longer exists.
+FRONTIER_RTOL = 1e-6
 #: Relative width at which the shooting bracket counts as closed.
 BRACKET_RTOL = 1e-15
 
@@ -99,8 +109,10 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
         limits = None
 
     w0 = m.initial_weight
-    # A cold start for the first root: the minimum-drag airspeed.
-    v0 = (k.induced * w0 * w0 / k.drag_area) ** 0.25 if k.cd0 > 0 else 100.0
+    # A cold start for the first root: the minimum-drag airspeed, kept within the range of
+    # airspeeds an aircraft flies (it is 0 without induced drag, and near 0 with a tiny one).
+    v_md = (k.induced * w0 * w0 / k.drag_area) ** 0.25
+    v0 = min(max(v_md, COLD_START_RANGE[0]), COLD_START_RANGE[1])
     lam_max = k.c_w if k.s > 0.0 else math.inf  # J_W(0) must stay below the fuel price
     scale = None
     iterations = 0
@@ -216,27 +228,34 @@ def _weight_floor(problem: CruiseProblem):
     return None, None
 
 
-def _root_increasing(fn, scale, tol, max_doublings=40, maxiter=100):
-    """The ``x >= 0`` where the increasing ``fn`` crosses zero, or None when it stays below
-    zero up to ``scale * 4**max_doublings`` or levels off below zero. ``fn`` returns None where
-    it cannot be evaluated (treated as "too far"). Bracket by doubling from ``scale``, then
-    Illinois regula falsi."""
+def _root_increasing(fn, scale, tol, max_evaluations=120, maxiter=100):
+    """The ``x >= 0`` where the increasing ``fn`` crosses zero, or None when it does not.
+
+    ``fn`` returns None where it cannot be evaluated (beyond some ``x`` the optimum ceases to
+    exist); the bracket grows by 4x from ``scale`` but never past the smallest such ``x``
+    seen, and bisects toward it, so that a crossing just below it is still found. None when
+    ``fn`` stays below zero up to where it can no longer be evaluated (to a relative
+    :data:`FRONTIER_RTOL`), or levels off below zero, or after ``max_evaluations``. Then
+    Illinois regula falsi inside the bracket."""
     lo, flo = 0.0, fn(0.0)
     if flo is None:
         return None
     if flo >= 0:
         return 0.0
-    hi = scale
-    for _ in range(max_doublings):
+    hi, fail = scale, math.inf
+    for _ in range(max_evaluations):
         fhi = fn(hi)
         if fhi is not None and fhi >= 0:
             break
-        if fhi is None:  # cannot evaluate: shrink toward lo
-            hi = 0.5 * (lo + hi)
-            continue
-        if abs(fhi - flo) <= 1e-9 * abs(fhi) and hi > 1e3 * scale:
+        if fhi is None:  # cannot evaluate: the frontier lies below hi
+            fail = hi
+        elif abs(fhi - flo) <= 1e-9 * abs(fhi) and hi > 1e3 * scale:
             return None  # the asymptote (the most frugal flight) is still short
-        lo, flo, hi = hi, fhi, 4.0 * hi
+        else:
+            lo, flo = hi, fhi
+        if fail < math.inf and fail - lo <= FRONTIER_RTOL * fail:
+            return None
+        hi = 4.0 * lo if fail == math.inf else 0.5 * (lo + fail)
     else:
         return None
     side = 0
@@ -261,6 +280,42 @@ def _root_increasing(fn, scale, tol, max_doublings=40, maxiter=100):
                 flo *= 0.5
             side = 1
     return 0.5 * (lo + hi)
+
+
+def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
+                        steps: int = FRUGAL_STEPS) -> float:
+    """The charge left [C] after flying the route at the airspeed that draws the least battery
+    energy per metre at each weight: the minimum-drag airspeed ``(K W^2 / A)^(1/4)``, clipped
+    to the flight envelope (drag is unimodal in the airspeed).
+
+    For an all-electric aircraft (constant weight) this is the least charge any profile can
+    use. For a hybrid, whose weight falls as it burns fuel, a profile exists that keeps up to
+    about the fraction of weight burnt more; :data:`FRUGAL_MARGIN` allows for that.
+    """
+    k = _constants(problem)
+    m = problem.mission
+
+    def rates(w):
+        v = (k.induced * w * w / k.drag_area) ** 0.25
+        if limits is not None:
+            v, _, _ = clip(limits, w, max(v, 1e-9))
+            if v is None:
+                return None
+        d, current, f, *_ = _rates(k, v, w, 0.0)
+        return -f / v, -current / v
+
+    h = m.distance / steps
+    w, q = m.initial_weight, m.initial_charge
+    for _ in range(steps):  # RK4 on (W, Q) in distance
+        k1 = rates(w)
+        k2 = None if k1 is None else rates(w + 0.5 * h * k1[0])
+        k3 = None if k2 is None else rates(w + 0.5 * h * k2[0])
+        k4 = None if k3 is None else rates(w + h * k3[0])
+        if k4 is None or w <= 0:
+            return -math.inf
+        w += h / 6.0 * (k1[0] + 2 * (k2[0] + k3[0]) + k4[0])
+        q += h / 6.0 * (k1[1] + 2 * (k2[1] + k3[1]) + k4[1])
+    return q
 
 
 def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: int = 301,
@@ -349,6 +404,12 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
     if sol is None:
         return _infeasible_reserve(base, problem, "fuel", floor_text)
     if sol.charge[-1] < m.reserve_charge - charge_tol and ac.hybridization > 0:
+        envelope = FlightEnvelope(problem, _constants(problem)) if limits else None
+        frugal = frugal_final_charge(problem, envelope if envelope and envelope.active
+                                     else None)
+        drawn = m.initial_charge - frugal
+        if frugal < m.reserve_charge - FRUGAL_MARGIN * max(drawn, 0.0) - charge_tol:
+            return _infeasible_reserve(base, problem, "battery", None, frugal)
         cache = {}
 
         def spare(nu):
@@ -358,10 +419,9 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
 
         price = max(problem.costs.electricity, problem.costs.fuel, 1e-12)
         nu = _root_increasing(spare, price, charge_tol)
-        if nu is None:
-            frugal = max((r.charge[-1] for r in cache.values() if r is not None),
-                         default=base.charge[-1])
-            return _infeasible_reserve(base, problem, "battery", None, frugal)
+        if nu is None:  # the reserve is within reach, but no price of battery energy makes
+            # the minimum-DOC profile keep it before the optimum ceases to exist
+            return _infeasible_reserve(base, problem, "battery_no_optimum", None, frugal)
         sol = cache.get(nu) or fuel_fix(nu)
         if sol is None:
             return _infeasible_reserve(base, problem, "battery", None)
@@ -370,10 +430,13 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
 
 def _infeasible_reserve(base: CruiseSolution, problem, which, floor_text, frugal=None):
     m = problem.mission
-    if which == "battery":
-        keep = "the battery reserve" if m.reserve_charge > 0 else "any charge"
+    keep = "the battery reserve" if m.reserve_charge > 0 else "any charge"
+    if which == "battery_no_optimum":
+        status, msg = status_message("reserve_no_optimum", base=base.message, keep=keep,
+                                     frugal_ah=ah(frugal))
+    elif which == "battery":
         left = "" if frugal is None else \
-            f" (the most frugal profile would end with {ah(frugal):.1f} Ah)"
+            f" (even at the minimum-drag airspeed it would end with {ah(frugal):.1f} Ah)"
         status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
                                      frugal=left)
     else:

@@ -100,10 +100,19 @@ def test_section_from_file_and_error_names_the_file(tmp_path):
     assert any(p.startswith("aircraft.wing_area:") and "ac.yaml" in p for p in problems)
 
 
-def test_reference_loop(tmp_path):
+def test_a_section_file_must_hold_the_section_not_another_reference(tmp_path):
+    # Only the main config names section files; a section file holding a string (which once
+    # started a chain of references, and echoed the text of whatever file it named) is refused
+    # without repeating its contents.
     (tmp_path / "a.yaml").write_text("b.yaml\n")
-    (tmp_path / "b.yaml").write_text("a.yaml\n")
+    (tmp_path / "b.yaml").write_text("secret: text\n")
     problems = _problems(tmp_path, BASE.format(aircraft="a.yaml", extra=""))
+    assert any("must hold a mapping of fields, not a str" in p for p in problems)
+    assert not any("b.yaml" in p or "secret" in p for p in problems)
+
+
+def test_a_config_naming_itself_is_a_reference_loop(tmp_path):
+    problems = _problems(tmp_path, BASE.format(aircraft="c.yaml", extra=""))
     assert any("reference loop" in p for p in problems)
 
 
