@@ -18,3 +18,12 @@ AMPERE_HOUR = 3600.0
 KILOWATT_HOUR = 3.6e6
 #: One kilometre per hour [m/s].
 KILOMETRE_PER_HOUR = KILOMETRE / HOUR
+
+
+def readable(value: float, decimals: int = 1) -> str:
+    """A number for a message: fixed-point with ``decimals`` in the range people read
+    (1e-3 to 1e9), else three significant digits in exponent form, never hundreds of
+    digits."""
+    if value == 0 or 1e-3 <= abs(value) < 1e9:
+        return f"{value:.{decimals}f}"
+    return f"{value:.3g}"

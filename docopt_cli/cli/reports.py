@@ -80,7 +80,9 @@ def warnings_for(solution, problem) -> list[str]:
                    "m: past the drag-divergence Mach of most airframes, where the paper's "
                    "parabolic drag polar no longer holds")
     if solution.battery_shadow_price > 0:
-        out.append(f"the battery reserve binds: the optimum flies slower than it otherwise "
+        which = "the battery reserve binds" if problem.mission.reserve_charge > 0 else \
+            "the battery's charge binds (it would run flat at the unconstrained optimum)"
+        out.append(f"{which}: the optimum flies slower than it otherwise "
                    f"would, as if battery energy cost "
                    f"{solution.battery_shadow_price * KILOWATT_HOUR:.4f} USD/kWh more")
     if solution.fuel_shadow_price > 0:

@@ -43,6 +43,13 @@ def load_config(path, model=None):
     model = model or SolveConfig
     path = Path(path)
     data, sources = load_document(path, SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
+    has_city = "city" in data
+    if model is SolveConfig and has_city:
+        raise ConfigError(f"{path}: this is a plan config (it has a city section): run "
+                          "doc-aero plan")
+    if model is PlanConfig and not has_city:
+        raise ConfigError(f"{path}: this is a solve config (it has no city section): run "
+                          "doc-aero solve, or add a city and mission.start / mission.goal")
     base_dirs = {name: Path(sources.get(name, path)).parent for name in data}
     try:
         return model.model_validate(data, context={"base_dirs": base_dirs})

@@ -117,7 +117,7 @@ class UnitError(ValueError):
 
 @lru_cache(maxsize=1)
 def registry() -> Any:
-    """pint's unit registry, with ``USD`` as the base unit of a ``[currency]`` dimension (only
+    """The pint unit registry, with ``USD`` as the base unit of a ``[currency]`` dimension (only
     for unit names that :data:`UNITS` lacks)."""
     import pint
 

@@ -8,7 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
 from ..model import Aircraft, Costs, CruiseMission
 from ..propulsion import KEROSENE_HEATING_VALUE, charge_capacity
-from ..units import AMPERE_HOUR
+from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
 from .quantities import (
     Acceleration,
     Area,
@@ -27,6 +27,11 @@ from .quantities import (
     Velocity,
     Voltage,
 )
+
+#: Energy prices doc-aero solves, when not zero [USD/J]: 1e-6 to 1e4 USD/kWh.
+ENERGY_PRICE_RANGE = (1e-6 / KILOWATT_HOUR, 1e4 / KILOWATT_HOUR)
+#: Largest time cost [USD/s]: 1e8 USD/h.
+MAX_TIME_COST = 1e8 / HOUR
 
 
 class _Model(BaseModel):
@@ -87,6 +92,16 @@ class CostsConfig(_Model):
 
     @model_validator(mode="after")
     def _some_energy_price(self):
+        lo, hi = ENERGY_PRICE_RANGE
+        for name in ("electricity", "fuel"):
+            price = getattr(self, name)
+            if price != 0 and not lo <= price <= hi:
+                raise ValueError(f"{name}: {price * KILOWATT_HOUR:.3g} USD/kWh is outside the "
+                                 f"range doc-aero solves: 0, or {lo * KILOWATT_HOUR:g} to "
+                                 f"{hi * KILOWATT_HOUR:g} USD/kWh")
+        if self.time > MAX_TIME_COST:
+            raise ValueError(f"time: {self.time * HOUR:.3g} USD/h is above the "
+                             f"{MAX_TIME_COST * HOUR:g} USD/h that doc-aero solves")
         if self.electricity == 0 and self.fuel == 0:
             raise ValueError("electricity and fuel prices are both zero: the cheapest flight "
                              "would be infinitely fast; give at least one energy price")
@@ -193,28 +208,29 @@ class _MissionConfig(_Model):
         capacity = charge_capacity(ac.battery_capacity, ac.battery_voltage)
         q0, reserve = self._charges(mission)
         if reserve > q0:
-            problems.append(f"mission: the battery reserve ({reserve / AMPERE_HOUR:.1f} Ah) "
-                            f"exceeds the initial charge ({q0 / AMPERE_HOUR:.1f} Ah)")
+            problems.append(f"mission: the battery reserve ({readable(reserve / AMPERE_HOUR)} "
+                            f"Ah) exceeds the initial charge ({readable(q0 / AMPERE_HOUR)} Ah)")
         zfm = self._zero_fuel_mass(mission)
         mass0 = mission.weight / mission.gravity
         if zfm is not None and zfm <= 0:
-            problems.append(f"mission.fuel_mass: {mission.fuel_mass:.1f} kg is not less than "
-                            f"the initial mass of {mass0:.1f} kg")
+            problems.append(f"mission.fuel_mass: {readable(mission.fuel_mass)} kg is not less "
+                            f"than the initial mass of {readable(mass0)} kg")
         elif zfm is not None and zfm + mission.fuel_reserve > mass0:
-            problems.append(f"mission: the fuel on board ({mass0 - zfm:.1f} kg) is less than "
-                            f"the fuel reserve ({mission.fuel_reserve:.1f} kg)")
+            problems.append(f"mission: the fuel on board ({readable(mass0 - zfm)} kg) is less "
+                            f"than the fuel reserve ({readable(mission.fuel_reserve)} kg)")
         if q0 > capacity * (1 + 1e-9):
             problems.append(
                 f"mission.initial_charge: {q0:.6g} C "
-                f"({q0 / AMPERE_HOUR:.1f} Ah) exceeds the battery capacity of "
-                f"{capacity:.6g} C ({capacity / AMPERE_HOUR:.1f} Ah at {ac.battery_voltage:g} V)")
+                f"({readable(q0 / AMPERE_HOUR)} Ah) exceeds the battery capacity of "
+                f"{capacity:.6g} C ({readable(capacity / AMPERE_HOUR)} Ah at "
+                f"{ac.battery_voltage:g} V)")
         mass = mission.weight / mission.gravity
         if ac.max_takeoff_mass is not None and mass > ac.max_takeoff_mass * (1 + 1e-9):
-            problems.append(f"mission: initial mass {mass:.1f} kg exceeds the maximum take-off "
-                            f"mass of {ac.max_takeoff_mass:.1f} kg")
+            problems.append(f"mission: initial mass {readable(mass)} kg exceeds the maximum "
+                            f"take-off mass of {readable(ac.max_takeoff_mass)} kg")
         if ac.empty_mass is not None and mass < ac.empty_mass:
-            problems.append(f"mission: initial mass {mass:.1f} kg is below the empty mass of "
-                            f"{ac.empty_mass:.1f} kg")
+            problems.append(f"mission: initial mass {readable(mass)} kg is below the empty mass of "
+                            f"{readable(ac.empty_mass)} kg")
         if problems:
             raise ValueError("\n".join(problems))
 

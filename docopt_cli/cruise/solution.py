@@ -8,7 +8,7 @@ from enum import Enum
 
 import numpy as np
 
-from ..units import AMPERE_HOUR, KILOMETRE
+from ..units import AMPERE_HOUR, KILOMETRE, readable
 
 
 class Status(str, Enum):
@@ -59,6 +59,9 @@ MESSAGES = {
     "shooting_failed": (Status.SHOOTING_FAILED,
                         "shooting did not converge in {maxiter} iterations (terminal costate "
                         "residual {residual:.2e} relative)"),
+    "numerical_failure": (Status.SHOOTING_FAILED,
+                          "the solver lost precision ({detail}): the inputs are far outside "
+                          "the range of real aircraft and prices"),
     "envelope_empty": (Status.ENVELOPE_EMPTY,
                        "no airspeed satisfies the aircraft's limits at {at_km:.1f} km (weight "
                        "{weight:.0f} N): the minimum airspeed (stall or power) exceeds the "
@@ -87,9 +90,20 @@ MESSAGES = {
 }
 
 
+class _Short(float):
+    """A number that formats as :func:`~docopt_cli.units.readable` whatever the format spec,
+    so that a message never holds hundreds of digits."""
+
+    def __format__(self, spec: str) -> str:
+        return readable(float(self), 1)
+
+
 def status_message(reason: str, **fields) -> tuple[Status, str]:
     """The status and the message of ``reason`` (a key of :data:`MESSAGES`) with its fields."""
     status, template = MESSAGES[reason]
+    for name, value in fields.items():
+        if isinstance(value, float) and value != 0 and not 1e-3 <= abs(value) < 1e9:
+            fields[name] = _Short(value)
     return status, template.format(**fields)
 
 

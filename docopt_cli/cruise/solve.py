@@ -156,6 +156,9 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
                                    at_km=km(exc.distance), length_km=km(m.distance))
         except NoOptimum:
             return _empty_solution("weight_dearer_than_fuel", steps, iterations)
+        except ArithmeticError as exc:  # overflow or a root lost far outside plausible inputs
+            return _empty_solution("numerical_failure", steps, iterations,
+                                   detail=type(exc).__name__)
 
     nodes = np.linspace(0.0, m.distance, steps + 1)
     r = np.linspace(0.0, m.distance, points)
@@ -169,6 +172,8 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
             if name is not None and vi is not None and vi != v[i]:
                 v[i], active[i] = vi, name
     q = m.initial_charge + dq
+    if not all(np.isfinite(x).all() for x in (v, w, lam, t, q, ct_, ce_, cf_)):
+        return _empty_solution("numerical_failure", steps, iterations, detail="overflow")
 
     # Diagnostics: terminal costate, quintic residual (where no limit binds), Hamiltonian.
     free = active == ""
@@ -301,7 +306,7 @@ def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
             v, _, _ = clip(limits, w, max(v, 1e-9))
             if v is None:
                 return None
-        d, current, f, *_ = _rates(k, v, w, 0.0)
+        _, current, f, *_ = _rates(k, v, w, 0.0)
         return -f / v, -current / v
 
     h = m.distance / steps
