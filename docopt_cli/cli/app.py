@@ -38,17 +38,56 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
     """Minimum-DOC cruise airspeed and paths for electric and hybrid-electric aircraft."""
 
 
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
+
+
+class Terminated(Exception):
+    """SIGTERM arrived (raised by the signal handler, so that cleanup runs)."""
+
+
+class OutputError(Exception):
+    """Standard output could not be written (closed pipe, full disk)."""
+
+
 def _fail(message: str, code: int):
     typer.echo(f"doc-aero: error: {message}", err=True)
     raise typer.Exit(code)
 
 
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
+def emit(text: str) -> None:
+    """Write ``text`` to standard output, turning a closed or full stdout into OutputError."""
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except OSError as exc:  # BrokenPipeError (| head), ENOSPC (> /dev/full), EBADF
+        _silence_stdout()
+        raise OutputError(exc.strerror or type(exc).__name__) from None
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush cannot fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def run_guarded(body, debug: bool):
     """Run a command body, mapping the tool's errors to one-line messages and exit codes."""
+    import signal
+
     from ..config.errors import ConfigError
     from .plots import PlotUnavailable
     from .reports import ReportError
 
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return body()
     except typer.Exit:
@@ -59,26 +98,44 @@ def run_guarded(body, debug: bool):
         raise typer.Exit(EXIT_INVALID) from None
     except (ReportError, PlotUnavailable) as exc:
         _fail(str(exc), EXIT_INVALID)
+    except OutputError as exc:
+        _fail(f"cannot write to standard output ({exc})", EXIT_INVALID)
     except KeyboardInterrupt:
-        _fail("interrupted", 130)
+        _fail("interrupted", EXIT_INTERRUPTED)
+    except Terminated:
+        _fail("terminated", EXIT_TERMINATED)
+    except MemoryError:
+        _fail("out of memory: the problem is too large for this machine (see "
+              "planner.memory_limit)", EXIT_INFEASIBLE)
     except Exception as exc:  # a bug: say so, briefly
         if debug:
             raise
         _fail(f"internal error ({type(exc).__name__}: {exc}); this is a bug in doc-aero, "
               "rerun with --debug for the traceback", EXIT_BUG)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _finish(folder, files, summary, json_out, quiet, printer):
-    """Write the reports atomically, then print the summary (JSON, a table, or nothing)."""
-    from .reports import summary_json, write_reports
+    """Render the summary (JSON, a table, or nothing), write the reports as one run, then
+    print: everything that can fail runs before anything is written."""
+    from .reports import ReportWriter, summary_json
 
-    written = write_reports(folder, files)
+    folder = Path(folder)
     if json_out:
-        sys.stdout.write(summary_json(summary))
-    elif not quiet:
+        text = summary_json(summary)
+    elif quiet:
+        text = ""
+    else:
         from . import render
 
-        getattr(render, printer)(summary, written)
+        text = render.to_text(getattr(render, printer), summary,
+                              [folder / name for name in files])
+    with ReportWriter(folder) as writer:
+        writer.stage(files)
+        writer.commit()
+    if text:
+        emit(text)
 
 
 def _default_out(config: Path) -> Path:
@@ -102,7 +159,7 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
     def body():
         from ..config import SolveConfig, load_config
         from ..runs import run_solve
-        from .reports import profile_csv, solve_summary, summary_json
+        from .reports import new_run_id, profile_csv, solve_summary, summary_json
 
         if plot:
             from .plots import _pyplot
@@ -110,14 +167,15 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             _pyplot()  # fail early, before any work, when matplotlib is missing
         run = run_solve(load_config(config, SolveConfig))
         solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
-        summary = solve_summary(solution, problem, config_path=config,
+        run_id = new_run_id()
+        summary = solve_summary(solution, problem, config_path=config, run_id=run_id,
                                 unconstrained=unconstrained)
         if not solution.success:
             if json_out:
-                sys.stdout.write(summary_json(summary))
+                emit(summary_json(summary))
             _fail(f"infeasible mission: {solution.message}", EXIT_INFEASIBLE)
         folder = out if out is not None else _default_out(config)
-        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution),
+        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, run_id=run_id),
                                          "summary.json": summary_json(summary)}
         if plot:
             from .plots import profile_png
@@ -142,13 +200,12 @@ def validate(config: Path = ConfigArg, json_out: bool = JsonOpt, quiet: bool = Q
         model = config_model_for(config)
         data = resolved(load_config(config, model))
         if json_out:
-            sys.stdout.write(json.dumps(data, indent=2) + "\n")
+            emit(json.dumps(data, indent=2, allow_nan=False) + "\n")
         elif not quiet:
             import yaml
 
-            typer.echo(f"# {config}: valid {model.__name__} (SI units: m, kg, N, s, C, J, "
-                       "USD)")
-            typer.echo(yaml.safe_dump(data, sort_keys=False).rstrip())
+            emit(f"# {config}: valid {model.__name__} (SI units: m, kg, N, s, C, J, USD)\n"
+                 + yaml.safe_dump(data, sort_keys=False).rstrip() + "\n")
 
     run_guarded(body, debug)
 
@@ -167,7 +224,7 @@ def schema(kind: str = typer.Argument("solve", help="solve or plan."), debug: bo
                                                                    "plan": PlanConfig}
         if kind not in models:
             raise ConfigError(f"schema: unknown kind {kind!r}; use solve or plan")
-        sys.stdout.write(json.dumps(models[kind].model_json_schema(), indent=2) + "\n")
+        emit(json.dumps(models[kind].model_json_schema(), indent=2) + "\n")
 
     run_guarded(body, debug)
 
@@ -181,7 +238,7 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
         from ..config import PlanConfig, load_config
         from ..planning.plan import PlanningError
         from ..runs import run_plan
-        from .reports import path_csv, plan_summary, profile_csv, summary_json
+        from .reports import new_run_id, path_csv, plan_summary, profile_csv, summary_json
 
         if plot:
             from .plots import _pyplot
@@ -201,20 +258,22 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
                 route = run_plan(cfg)
         except PlanningError as exc:
             if json_out:
-                sys.stdout.write(summary_json({"success": False, "status": exc.status,
-                                               "message": str(exc)}))
+                emit(summary_json({"success": False, "status": exc.status,
+                                   "message": str(exc)}))
             what = "no route" if exc.status == "no_path" else "infeasible mission"
             _fail(f"{what}: {exc}", EXIT_INFEASIBLE)
-        summary = plan_summary(route, config_path=config)
+        run_id = new_run_id()
+        summary = plan_summary(route, config_path=config, run_id=run_id)
         if not route.cruise.success:
             if json_out:
-                sys.stdout.write(summary_json(summary))
+                emit(summary_json(summary))
             _fail(f"infeasible mission: {route.cruise.message}", EXIT_INFEASIBLE)
         folder = out if out is not None else _default_out(config)
         xy = route.xy
         files: dict[str, str | bytes] = {
-            "path.csv": path_csv(route.path.waypoints),
-            "profile.csv": profile_csv(route.cruise, {"x_m": xy[:, 0], "y_m": xy[:, 1]}),
+            "path.csv": path_csv(route.path.waypoints, run_id=run_id),
+            "profile.csv": profile_csv(route.cruise, {"x_m": xy[:, 0], "y_m": xy[:, 1]},
+                                       run_id=run_id),
             "summary.json": summary_json(summary)}
         if plot:
             files.update(_plan_figures(route))

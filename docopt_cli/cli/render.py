@@ -1,8 +1,16 @@
-"""Rich rendering of summaries for the terminal (the CLI's presentation layer)."""
+"""Rich rendering of summaries for the terminal (the CLI's presentation layer).
+
+Every text that comes from the user (names, paths, messages that quote them) is escaped, so
+that rich never reads it as markup: ``"E430 [v2]"`` shows as written.
+"""
 
 from __future__ import annotations
 
+import io
+import sys
+
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from ..units import KILOMETRE, KILOMETRE_PER_HOUR
@@ -12,10 +20,22 @@ def _row(table, label, value, unit=""):
     table.add_row(label, value, unit)
 
 
+def to_text(printer, summary: dict, written) -> str:
+    """What ``printer(summary, written)`` shows, as text (with colours on a terminal), so that
+    rendering can fail before any report is written."""
+    buf = io.StringIO()
+    tty = sys.stdout.isatty()
+    console = Console(file=buf, force_terminal=tty, no_color=not tty,
+                      width=Console().width if tty else 100)
+    printer(summary, written, console)
+    return buf.getvalue()
+
+
 def print_solve_summary(summary: dict, written, console: Console | None = None):
     """Print the totals, the DOC breakdown, the airspeed range and the warnings."""
     console = console or Console()
-    table = Table(title=f"Minimum-DOC cruise: {summary['aircraft']}", title_justify="left",
+    table = Table(title=f"Minimum-DOC cruise: {escape(str(summary['aircraft']))}",
+                  title_justify="left",
                   show_header=True, header_style="bold")
     table.add_column("quantity")
     table.add_column("value", justify="right")
@@ -59,8 +79,8 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
                   f"quintic residual {sv['quintic_residual']:.1e}, "
                   f"|H| {sv['hamiltonian_relative']:.1e} of the mean DOC rate")
     for w in summary.get("warnings", []):
-        console.print(f"[yellow]warning: {w}[/yellow]")
-    console.print("wrote " + ", ".join(str(p) for p in written))
+        console.print(f"[yellow]warning: {escape(w)}[/yellow]", soft_wrap=True)
+    console.print("wrote " + escape(", ".join(str(p) for p in written)), soft_wrap=True)
 
 
 def print_plan_summary(summary: dict, written, console: Console | None = None):
@@ -70,7 +90,7 @@ def print_plan_summary(summary: dict, written, console: Console | None = None):
     table.add_column("quantity")
     table.add_column("value", justify="right")
     table.add_column("unit")
-    _row(table, "planner", summary["planner"], "")
+    _row(table, "planner", escape(str(summary["planner"])), "")
     _row(table, "path length", f"{summary['path_length_m'] / KILOMETRE:,.4f}", "km")
     _row(table, "straight line", f"{summary['straight_line_m'] / KILOMETRE:,.4f}", "km")
     if "optimal_length_m" in summary:

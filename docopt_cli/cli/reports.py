@@ -119,13 +119,15 @@ def limits_active(solution) -> list[dict]:
     return out
 
 
-def solve_summary(solution, problem, *, config_path=None, unconstrained=None) -> dict:
+def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
+                  run_id: str | None = None) -> dict:
     """The ``summary.json`` of a solve: totals, DOC breakdown, airspeed range, diagnostics;
     with ``unconstrained`` (the paper's optimum without limits and reserves), what they
     cost."""
     m = problem.mission
     summary = {
         "tool": f"doc-aero {__version__}",
+        "run_id": run_id,
         "config": str(config_path) if config_path is not None else None,
         "aircraft": problem.aircraft.name,
         "success": solution.success,
@@ -168,8 +170,18 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None) ->
     return _clean(summary)
 
 
-def profile_csv(solution, extra_columns=None) -> str:
-    """The profile as CSV text, one row per sample along the route."""
+def _with_run_id(text: str, run_id: str | None) -> str:
+    """CSV text with a last column ``run_id`` (the same value in every row)."""
+    if run_id is None:
+        return text
+    lines = text.splitlines()
+    out = [lines[0] + ",run_id"] + [f"{line},{run_id}" for line in lines[1:]]
+    return "\n".join(out) + "\n"
+
+
+def profile_csv(solution, extra_columns=None, run_id: str | None = None) -> str:
+    """The profile as CSV text, one row per sample along the route (with ``run_id``, a last
+    column naming the run)."""
     columns = dict(zip(PROFILE_COLUMNS, (
         solution.distance, solution.time, solution.airspeed, solution.weight, solution.charge,
         solution.costate, solution.doc, solution.doc_time, solution.doc_electricity,
@@ -180,7 +192,7 @@ def profile_csv(solution, extra_columns=None) -> str:
     buf = io.StringIO()
     buf.write(",".join(columns) + "\n")
     np.savetxt(buf, data, delimiter=",", fmt="%.12g")
-    return buf.getvalue()
+    return _with_run_id(buf.getvalue(), run_id)
 
 
 def summary_json(summary: dict) -> str:
@@ -188,51 +200,155 @@ def summary_json(summary: dict) -> str:
     return json.dumps(summary, indent=2, allow_nan=False) + "\n"
 
 
-def write_reports(folder, files: dict[str, str | bytes]) -> list[Path]:
-    """Write text (or PNG bytes) into ``folder`` atomically: all to temporary files, then
-    rename.
+#: The report files doc-aero writes. A run removes those of an earlier run that it does not
+#: write itself (a plan's path.csv, figures without --plot), so that a folder never mixes runs;
+#: other files in the folder are never touched.
+REPORT_NAMES = ("summary.json", "profile.csv", "path.csv", "profile.png", "path.png",
+                "convergence.png")
 
-    The folder is created when missing. On failure no file of ``files`` is left half-written
-    and the temporary files are removed.
+
+def new_run_id() -> str:
+    """A short random identifier shared by every file of one run."""
+    import uuid
+
+    return uuid.uuid4().hex[:12]
+
+
+class ReportWriter:
+    """Writes one run's reports into a folder, all or nothing.
+
+    :meth:`stage` writes every file to a temporary file in the folder (creating the folder if
+    needed); :meth:`commit` then takes an exclusive lock on the folder, removes the reports of
+    an earlier run that this run does not write, and renames each temporary file into place,
+    with SIGINT and SIGTERM held back until it is done. Leaving the ``with`` block without a
+    commit (an error, Ctrl-C, SIGTERM) removes the temporary files and any folder that
+    :meth:`stage` created, so a failed run leaves the folder as it was.
+    """
+
+    def __init__(self, folder):
+        self.folder = Path(folder)
+        self._temps: list[tuple[Path, Path]] = []
+        self._created: list[Path] = []
+        self._committed = False
+
+    def __enter__(self) -> ReportWriter:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if not self._committed:
+            self.abort()
+
+    def _make_folder(self) -> None:
+        missing = []
+        p = self.folder
+        while not p.exists() and p != p.parent:
+            missing.append(p)
+            p = p.parent
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ReportError(f"cannot create output folder {self.folder}: "
+                              f"{exc.strerror or exc}") from None
+        self._created = missing  # deepest first
+        if not self.folder.is_dir():
+            raise ReportError(f"output path {self.folder} exists and is not a folder")
+
+    def stage(self, files: dict[str, str | bytes]) -> None:
+        """Write every file to a temporary file in the folder."""
+        self._make_folder()
+        mask = os.umask(0)
+        os.umask(mask)
+        try:
+            for name, content in files.items():
+                fd, tmp_name = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp",
+                                                dir=self.folder)
+                self._temps.append((Path(tmp_name), self.folder / name))
+                with os.fdopen(fd, "wb") as fh:
+                    fh.write(content if isinstance(content, bytes) else content.encode("utf-8"))
+                os.chmod(tmp_name, 0o666 & ~mask)  # mkstemp makes 0600; reports are ordinary
+        except OSError as exc:
+            self.abort()
+            raise ReportError(f"cannot write reports to {self.folder}: "
+                              f"{exc.strerror or exc}") from None
+
+    def commit(self) -> list[Path]:
+        """Rename the staged files into place under the folder's lock; returns their paths."""
+        import signal
+
+        written = {final.name for _, final in self._temps}
+        held = {signal.SIGINT, signal.SIGTERM}
+        old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        lock = None
+        try:
+            lock = _lock_folder(self.folder)
+            for name in REPORT_NAMES:  # reports of an earlier run that this one does not write
+                if name not in written:
+                    (self.folder / name).unlink(missing_ok=True)
+            # summary.json last: once it is there, every file it describes is too.
+            order = sorted(self._temps, key=lambda pair: pair[1].name == "summary.json")
+            for tmp, final in order:
+                os.replace(tmp, final)
+            self._committed = True
+        except OSError as exc:
+            raise ReportError(f"cannot write reports to {self.folder}: "
+                              f"{exc.strerror or exc}") from None
+        finally:
+            if lock is not None:
+                os.close(lock)  # releases the lock
+            if not self._committed:
+                self.abort()
+            signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
+        return [final for _, final in self._temps]
+
+    def abort(self) -> None:
+        """Remove the temporary files, and the folders that :meth:`stage` created if empty."""
+        for tmp, _ in self._temps:
+            try:
+                tmp.unlink(missing_ok=True)
+            except OSError:
+                pass
+        self._temps = [] if not self._committed else self._temps
+        for folder in self._created:
+            try:
+                folder.rmdir()
+            except OSError:
+                break
+        self._created = []
+
+
+def _lock_folder(folder: Path) -> int:
+    """An exclusive lock on the folder itself (never a lock file in it), as an open fd."""
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        import fcntl
+
+        fcntl.flock(fd, fcntl.LOCK_EX)
+    except ImportError:  # no flock on this platform: renames are still atomic one by one
+        pass
+    except OSError:
+        os.close(fd)
+        raise
+    return fd
+
+
+def write_reports(folder, files: dict[str, str | bytes]) -> list[Path]:
+    """Write text (or PNG bytes) into ``folder`` as one run's reports, all or nothing (see
+    :class:`ReportWriter`).
 
     Raises
     ------
     ReportError
         When the folder cannot be created or written.
     """
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ReportError(f"cannot create output folder {folder}: {exc.strerror}") from None
-    if not folder.is_dir():
-        raise ReportError(f"output path {folder} exists and is not a folder")
-    temps: list[tuple[Path, Path]] = []
-    try:
-        for name, text in files.items():
-            fd, tmp_name = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
-            temps.append((Path(tmp_name), folder / name))
-            if isinstance(text, bytes):
-                with os.fdopen(fd, "wb") as fh:
-                    fh.write(text)
-            else:
-                with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-                    fh.write(text)
-        mask = os.umask(0)
-        os.umask(mask)
-        for tmp, final in temps:
-            os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600; reports are ordinary files
-            os.replace(tmp, final)
-    except OSError as exc:
-        for tmp, _ in temps:
-            tmp.unlink(missing_ok=True)
-        raise ReportError(f"cannot write reports to {folder}: {exc.strerror or exc}") from None
-    return [final for _, final in temps]
+    with ReportWriter(folder) as writer:
+        writer.stage(files)
+        return writer.commit()
 
 
-def plan_summary(route, *, config_path=None) -> dict:
+def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
     """The ``summary.json`` of a plan: the solve summary plus the path and the planner."""
-    summary = solve_summary(route.cruise, route.problem, config_path=config_path)
+    summary = solve_summary(route.cruise, route.problem, config_path=config_path,
+                            run_id=run_id)
     p = route.path
     summary.update({
         "path_length_m": p.length,
@@ -253,9 +369,9 @@ def plan_summary(route, *, config_path=None) -> dict:
     return _clean(summary)
 
 
-def path_csv(waypoints) -> str:
-    """Waypoints as CSV text (``x_m, y_m``)."""
+def path_csv(waypoints, run_id: str | None = None) -> str:
+    """Waypoints as CSV text (``x_m, y_m``, and ``run_id``)."""
     buf = io.StringIO()
     buf.write("x_m,y_m\n")
     np.savetxt(buf, np.asarray(waypoints), delimiter=",", fmt="%.12g")
-    return buf.getvalue()
+    return _with_run_id(buf.getvalue(), run_id)
