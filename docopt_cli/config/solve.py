@@ -46,7 +46,8 @@ class AircraftConfig(_Model):
     cd0: Fraction = Field(gt=0, description="Zero-lift drag coefficient C_D0 [-].")
     cd2: Fraction = Field(ge=0, description="Induced drag coefficient C_D2 [-].")
     tsfc: Tsfc = Field(0.0, ge=0, description="Thrust-specific fuel consumption [kg/(N s)].")
-    battery_voltage: Voltage = Field(gt=0, description="Battery supply voltage U [V].")
+    battery_voltage: Voltage = Field(ge=1, le=1e5, description="Battery supply voltage U [V], "
+                                     "1 V to 100 kV.")
     battery_capacity: Energy = Field(gt=0, description="Usable battery energy [J].")
     electrical_efficiency: Fraction = Field(
         gt=0, le=1, description="Battery-to-thrust-power efficiency eta, in (0, 1] [-].")

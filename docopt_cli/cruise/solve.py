@@ -160,6 +160,15 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
             return _empty_solution("numerical_failure", steps, iterations,
                                    detail=type(exc).__name__)
 
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0,
+                        lam_end, target, scale, shadow)
+
+
+def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, lam_end, target,
+             scale, shadow) -> CruiseSolution:
+    """The dense profile, diagnostics and feasibility of a converged shooting."""
+    m = problem.mission
     nodes = np.linspace(0.0, m.distance, steps + 1)
     r = np.linspace(0.0, m.distance, points)
     w, lam, t, dq, ct_, ce_, cf_ = _hermite(nodes, ys, dys, r).T

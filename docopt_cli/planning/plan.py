@@ -104,9 +104,10 @@ def run_planner(start, goal, disks: Disks, area, settings: PlannerSettings, edge
                     edge_cost=edge_cost, progress=progress)
 
 
-def _describe(city: City, i: int) -> str:
+def _describe(city: City, i: int, clearance: float = 0.0) -> str:
+    widened = f" + clearance {clearance:.1f} m" if clearance else ""
     return (f"obstacle {i} (x={city.x[i]:.1f} m, y={city.y[i]:.1f} m, radius "
-            f"{city.radius[i]:.1f} m, height {city.height[i]:.1f} m)")
+            f"{city.radius[i]:.1f} m{widened}, height {city.height[i]:.1f} m)")
 
 
 def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, goal, city: City,
@@ -145,7 +146,7 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         inside = containing_disk(disks, point)
         if inside is not None:
             raise PlanningError(f"mission.{name} ({point[0]:g}, {point[1]:g}) lies in the "
-                                f"restricted airspace of {_describe(city, inside)}")
+                                f"restricted airspace of {_describe(city, inside, clearance)}")
     straight = float(math.hypot(*(g - s)))
     if straight == 0:
         raise PlanningError("mission.start and mission.goal are the same point")
