@@ -27,8 +27,10 @@ def load_config(path, model=None):
     ----------
     path : str or Path
         The YAML file.
-    model : type
-        The pydantic model of the whole config (:class:`SolveConfig` for ``solve``).
+    model : type, optional
+        The pydantic model of the whole config (:class:`SolveConfig` for ``solve``); by
+        default :class:`PlanConfig` when the file has a ``city`` section, else
+        :class:`SolveConfig`.
 
     Returns
     -------
@@ -40,8 +42,8 @@ def load_config(path, model=None):
     ConfigError
         With one line per problem.
     """
-    model = model or SolveConfig
     path = Path(path)
+    model = model or config_model_for(path)
     data, sources = load_document(path, SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
     has_city = "city" in data
     if model is SolveConfig and has_city:
