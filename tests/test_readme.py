@@ -33,3 +33,20 @@ def test_quick_start_commands_match_ci():
     test_cmd = "python3 -m venv .venv && . .venv/bin/activate && pip install '.[test]' && python -m pytest"
     assert test_cmd in README and test_cmd in ci
     assert "pip install . && doc-aero solve configs/efanx.yaml" in README
+
+
+def test_python_api_example_runs_and_prints_what_it_says():
+    import subprocess
+    import sys
+
+    section = README[README.index("### Python API"):]
+    code = section[section.index("```python\n") + 10:section.index("```", section.index(
+        "```python\n") + 10)]
+    expected = [line[2:] for line in code.splitlines() if line.startswith("# ")]
+    result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines()[0] == expected[0]
+    # The DOC printed is the paper-scenario figure at the printed density (2,509.27 USD, see
+    # "Reproducing the paper"), so the example and the table cannot drift apart.
+    assert "2509.27" in expected[0] and "2,509.27 USD" in README
