@@ -30,7 +30,8 @@ def test_nested_fields_are_documented(model):
 
 def test_quick_start_commands_match_ci():
     ci = (ROOT / ".ci" / "run").read_text()
-    test_cmd = "python3 -m venv .venv && . .venv/bin/activate && pip install '.[test]' && python -m pytest"
+    test_cmd = ("python3 -m venv .venv && . .venv/bin/activate && pip install '.[test]' && "
+                "ruff check . && mypy && python -m pytest")
     assert test_cmd in README and test_cmd in ci
     assert "pip install . && doc-aero solve configs/efanx.yaml" in README
 

@@ -36,46 +36,52 @@ def number(lo, hi):
     return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
 
 
-def maybe(strategy, hostile_share=0.15):
-    """Mostly ``strategy``, sometimes a hostile value."""
-    return st.one_of(strategy, HOSTILE) if hostile_share else strategy
+# Two plausible baselines, the paper's aircraft (Tables I and III), with every field perturbed.
+BASELINES = [
+    ({"name": "E-Fan X", "wing_area": 77.3, "cd0": 0.028, "cd2": 0.026, "tsfc": 2.55e-5,
+      "battery_voltage": 3000.0, "battery_capacity": 1560 * 3.6e6,
+      "electrical_efficiency": 0.9, "hybridization": 0.25},
+     {"time": 0.5, "electricity": 0.06 / 3.6e6, "fuel": 0.115 / 3.6e6},
+     {"distance": 450e3, "altitude": 10000.0, "initial_mass": 43877.0, "initial_soc": 0.8}),
+    ({"name": "E430 [v2]", "wing_area": 11.37, "cd0": 0.035, "cd2": 0.009, "tsfc": 1.1e-5,
+      "battery_voltage": 133.2, "battery_capacity": 13.32 * 3.6e6,
+      "electrical_efficiency": 0.7, "hybridization": 1.0},
+     {"time": 0.0005, "electricity": 0.06 / 3.6e6, "fuel": 0.115 / 3.6e6},
+     {"distance": 10730.0, "altitude": 300.0, "initial_mass": 469.0, "initial_soc": 1.0}),
+]
+TEXT_FORMS = {"distance": lambda v: f"{v / 1000:.6g} km", "altitude": lambda v: f"{v:.6g} m",
+              "battery_capacity": lambda v: f"{v / 3.6e6:.6g} kWh",
+              "electricity": lambda v: f"{v * 3.6e6:.6g} USD/kWh",
+              "time": lambda v: f"{v * 3600:.6g} USD/h"}
 
 
 @st.composite
 def solve_configs(draw):
-    beta = draw(st.sampled_from([0.0, 0.25, 0.5, 1.0]))
-    aircraft = {
-        "name": draw(st.sampled_from(["A", "E430 [v2]", "x[/b]"])),
-        "wing_area": draw(maybe(number(5, 150))),
-        "cd0": draw(maybe(number(0.01, 0.06))),
-        "cd2": draw(maybe(number(0.0, 0.1))),
-        "tsfc": draw(maybe(st.one_of(number(5e-6, 4e-5), st.just("25.5 mg/N/s")))),
-        "battery_voltage": draw(maybe(number(100, 4000))),
-        "battery_capacity": draw(maybe(st.one_of(number(1e7, 1e10),
-                                                 st.just("1560 kWh")))),
-        "electrical_efficiency": draw(maybe(number(0.5, 1.0))),
-        "hybridization": beta,
-    }
+    aircraft, costs, mission = (dict(part) for part in draw(st.sampled_from(BASELINES)))
+    for section in (aircraft, costs, mission):
+        for key, value in section.items():
+            if isinstance(value, float) and key not in ("hybridization", "initial_soc"):
+                value *= draw(number(0.7, 1.3))
+                section[key] = TEXT_FORMS[key](value) if key in TEXT_FORMS and \
+                    draw(st.booleans()) else value
+    aircraft["hybridization"] = draw(st.sampled_from([0.0, 0.25, 0.5, 1.0]))
+    mission["initial_soc"] = draw(number(0.05, 1.0))
     if draw(st.booleans()):
-        aircraft["max_airspeed"] = draw(maybe(number(30, 300)))
+        aircraft["max_airspeed"] = draw(number(30, 300))
     if draw(st.booleans()):
-        aircraft["cl_max"] = draw(maybe(number(0.8, 2.0)))
-    costs = {
-        "time": draw(maybe(st.one_of(number(0, 2), st.just("1800 USD/h")))),
-        "electricity": draw(maybe(st.one_of(number(0, 1e-7), st.just("0.06 USD/kWh")))),
-        "fuel": draw(maybe(st.one_of(number(1e-9, 1e-7), st.just("0.115 USD/kWh")))),
-    }
-    mission = {
-        "distance": draw(maybe(st.one_of(number(1e3, 1e6), st.just("450 km")))),
-        "altitude": draw(maybe(number(0, 12000))),
-        "initial_mass": draw(maybe(number(300, 60000))),
-        "initial_soc": draw(maybe(number(0.0, 1.0))),
-    }
+        aircraft["cl_max"] = draw(number(0.8, 2.0))
     if draw(st.booleans()):
-        mission["reserve_soc"] = draw(maybe(number(0.0, 0.5)))
+        mission["reserve_soc"] = draw(number(0.0, 0.5))
     config = {"aircraft": aircraft, "costs": costs, "mission": mission}
-    if draw(st.integers(0, 9)) == 0:  # an unknown key or a missing section
-        config[draw(st.sampled_from(["aircraft", "costs", "mission"]))] = {"bogus": 1}
+    # Half the examples get one hostile change: a bad value, a missing field, an unknown key.
+    if draw(st.booleans()):
+        section = draw(st.sampled_from(["aircraft", "costs", "mission"]))
+        key = draw(st.sampled_from(sorted(config[section]) + ["bogus"]))
+        action = draw(st.sampled_from(["value", "value", "delete"]))
+        if action == "delete":
+            config[section].pop(key, None)
+        else:
+            config[section][key] = draw(HOSTILE)
     return config
 
 
@@ -121,7 +127,6 @@ def test_solve_invariants_on_whole_configs(tmp_path, config):
     assert summary["final_charge_ah"] * 3600.0 >= reserve - 1e-9 * capacity
     charges = [float(r["charge_c"]) for r in rows]
     assert min(charges) >= -1e-9 * max(1.0, abs(charges[0])), "the battery went below empty"
-    assert summary["final_charge_ah"] >= reserve_ah - 1e-6
     weights = [float(r["weight_n"]) for r in rows]
     assert min(weights) > 0 and weights == sorted(weights, reverse=True)
     assert summary["success"] is True and summary["solver"]["status"] == "optimal"
