@@ -25,8 +25,11 @@ def test_solve_writes_reports(tmp_path):
     out = tmp_path / "out"
     result = _run("solve", CONFIGS / "efanx-paper-results.yaml", "--out", out)
     assert result.exit_code == 0, result.output
-    assert "Minimum-DOC cruise" in result.output and "2,363.10" in result.output
+    assert "Minimum-DOC cruise" in result.output
     summary = json.loads((out / "summary.json").read_text())
+    # The table shows the summary's DOC, which is checked against the paper just below (the
+    # exact figure, 2,363.10 USD, is a golden value in tests/cruise/test_golden.py).
+    assert f"{summary['doc_usd']:,.2f}" in result.output
     # Paper Section V-A (PAPER-NOTES.md: reproduced with rho = 0.3653 kg/m^3).
     assert summary["flight_time_s"] == pytest.approx(1638, rel=1e-3)
     assert summary["fuel_mass_kg"] == pytest.approx(1072, rel=1e-3)
@@ -39,7 +42,10 @@ def test_solve_writes_reports(tmp_path):
     assert summary["doc_usd"] == pytest.approx(
         summary["doc_time_usd"] + summary["doc_electricity_usd"] + summary["doc_fuel_usd"])
     assert summary["solver"]["success"] and summary["solver"]["costate_residual"] < 1e-10
-    assert summary["warnings"] and "Mach 0.92" in summary["warnings"][0]
+    # docs/paper-notes.md section 4: this optimum lies near 275 m/s, Mach 0.92; the warning
+    # names the summary's Mach number.
+    assert summary["max_mach"] == pytest.approx(0.92, abs=0.005)
+    assert summary["warnings"] and f"Mach {summary['max_mach']:.2f}" in summary["warnings"][0]
     with open(out / "profile.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 301

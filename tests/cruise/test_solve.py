@@ -12,6 +12,7 @@ from scipy.optimize import minimize_scalar
 
 from docopt_cli.aerodynamics import drag
 from docopt_cli.cruise import (
+    Status,
     solve_cruise,
 )
 from docopt_cli.model import Costs, CruiseProblem
@@ -25,8 +26,8 @@ from tests.reference import (
 
 
 def test_urban_scenario_paper_table():
-    # Paper Section V-B: 130 km/h constant, 297 s, 10.7 Ah, 0.23 USD, 2.79 USD/h; PAPER-NOTES:
-    # 130.1 km/h (36.14 m/s) over a flown 10.73 km.
+    # Paper Section V-B: 130 km/h constant, 297 s, 10.7 Ah, 0.23 USD, 2.79 USD/h;
+    # docs/paper-notes.md: 130.1 km/h (36.14 m/s) over a flown 10.73 km.
     s = solve_cruise(e430_problem())
     assert s.success
     assert np.ptp(s.airspeed) == pytest.approx(0.0, abs=1e-9)
@@ -39,7 +40,7 @@ def test_urban_scenario_paper_table():
 
 
 def test_urban_kerosene_variant():
-    # Paper: 1.48 USD; PAPER-NOTES: about 1.47 at the kerosene airframe's own optimum.
+    # Paper: 1.48 USD; docs/paper-notes.md: about 1.47 at the kerosene airframe's own optimum.
     s = solve_cruise(e430_kerosene_problem())
     assert s.success
     assert s.total_doc == pytest.approx(1.47, abs=0.01)
@@ -47,7 +48,8 @@ def test_urban_kerosene_variant():
 
 
 def test_international_scenario_printed_density():
-    # PAPER-NOTES: with the printed 0.4135 kg/m^3 the optimum flies ~1,740 s, burns ~1,142 kg.
+    # docs/paper-notes.md: with the printed 0.4135 kg/m^3 the optimum flies ~1,740 s, burns
+    # ~1,142 kg.
     s = solve_cruise(efanx_problem(0.4135))
     assert s.success
     assert s.flight_time == pytest.approx(1740, rel=2e-3)
@@ -55,8 +57,8 @@ def test_international_scenario_printed_density():
 
 
 def test_international_scenario_reproduces_paper_results_at_0_3653():
-    # Paper Section V-A: 1,638 s, 1,072 kg, 396 Ah, 2,362.16 USD, 5,191.56 USD/h; PAPER-NOTES:
-    # all within 0.1 % with rho = 0.3653 kg/m^3.
+    # Paper Section V-A: 1,638 s, 1,072 kg, 396 Ah, 2,362.16 USD, 5,191.56 USD/h;
+    # docs/paper-notes.md: all within 0.1 % with rho = 0.3653 kg/m^3.
     s = solve_cruise(efanx_problem(0.3653))
     assert s.success
     assert s.flight_time == pytest.approx(1638, rel=1e-3)
@@ -77,7 +79,7 @@ def test_shooting_equals_direct_transcription(make):
     p = make()
     s = solve_cruise(p)
     params = params_from_problem(p)
-    doc_direct, speeds, res = solve_transcription(24, params, s.airspeed.mean())
+    doc_direct, speeds, _ = solve_transcription(24, params, s.airspeed.mean())
     assert doc_direct >= s.total_doc * (1 - 1e-12)
     assert doc_direct == pytest.approx(s.total_doc, rel=1e-6)
     # The direct method's airspeeds follow the shooting profile.
@@ -100,13 +102,25 @@ def test_totals_equal_transcription_of_the_shooting_profile():
 
 
 def test_automatic_steps_converge():
-    p = efanx_problem(0.3653, distance=3000e3, initial_weight=500000.0)
+    # The E430 on kerosene over 2,000 km burns about a third of its weight (156 of 469 kg): a
+    # route on which 16 RK4 steps (the first try of the step doubling) are not enough, so the
+    # automatic choice has to double several times. It must agree with a fine fixed-step solve
+    # (512 steps, whose own error is below 1e-13) far better than the coarse first try does.
+    p = e430_kerosene_problem(distance=2000e3)
     auto = solve_cruise(p)
-    fine = solve_cruise(p, steps=2048)
-    assert auto.total_doc == pytest.approx(fine.total_doc, rel=1e-10)
-    np.testing.assert_allclose(auto.airspeed, fine.airspeed, rtol=1e-9)
-    coarse = solve_cruise(p, steps=2)
-    assert abs(coarse.total_doc / fine.total_doc - 1) > abs(auto.total_doc / fine.total_doc - 1)
+    assert auto.success and auto.status == Status.OPTIMAL, auto.message
+    assert auto.steps > 16
+    fine = solve_cruise(p, steps=512)
+    coarse = solve_cruise(p, steps=16)
+    assert fine.success and coarse.success
+    assert auto.total_doc == pytest.approx(fine.total_doc, rel=1e-12)
+    np.testing.assert_allclose(auto.airspeed, fine.airspeed, rtol=1e-11)
+    np.testing.assert_allclose(auto.weight, fine.weight, rtol=1e-12)
+    # The coarse solve's error is about 2e-10 of the DOC, over a thousand times the automatic
+    # one's; the automatic solve must not be the coarse one.
+    assert abs(coarse.total_doc / fine.total_doc - 1) > 1e-11
+    assert abs(coarse.total_doc / fine.total_doc - 1) > \
+        100 * abs(auto.total_doc / fine.total_doc - 1)
 
 
 def test_profile_is_monotone_and_consistent():
