@@ -113,7 +113,8 @@ class Obstacles(ABC):
         """Mean width of each obstacle, the average over directions of the length of its
         projection (``2 r`` for a disk, ``perimeter / pi`` for a convex polygon) [m].
 
-        The default is the mean side of the bounding box (an upper bound of the mean width).
+        The default is the mean side of the bounding box: exact for a disk, within about 30 %
+        for a convex polygon (enough for the sampling planners' default steering distance).
         """
         b = self.bounds()
         return 0.5 * ((b[:, 2] - b[:, 0]) + (b[:, 3] - b[:, 1]))

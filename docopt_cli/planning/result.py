@@ -39,6 +39,12 @@ class PlanResult:
         is ``inf`` before a path exists.
     tree : ndarray, shape (n, 2, 2)
         The tree's edges, for plots (empty for the exact planner).
+    tree_nodes : ndarray, shape (n, 2)
+        The tree's nodes [m], the start first (sampling planners; empty otherwise).
+    tree_parent : ndarray of int, shape (n,)
+        Each node's parent in ``tree_nodes`` (-1 for the start).
+    tree_cost : ndarray, shape (n,)
+        Each node's cost from the start along the tree (units of ``cost``).
     """
 
     success: bool
@@ -53,3 +59,7 @@ class PlanResult:
     planning_time: float = 0.0
     history: np.ndarray = field(default_factory=lambda: np.empty((0, 3)), repr=False)
     tree: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)), repr=False)
+    tree_nodes: np.ndarray = field(default_factory=lambda: np.empty((0, 2)), repr=False)
+    tree_parent: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64),
+                                    repr=False)
+    tree_cost: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)

@@ -326,12 +326,14 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
 
     history.append((drawn, min(best_seen, incumbent_len), time.perf_counter() - t0))
     tree = np.stack([nodes[1:n], nodes[parent[1:n]]], axis=1) if n > 1 else np.empty((0, 2, 2))
+    tree_arrays = dict(tree=tree, tree_nodes=nodes[:n].copy(), tree_parent=parent[:n].copy(),
+                       tree_cost=cost[:n].copy())
     node, c = best_goal()
     if node is None and incumbent is None:
         return PlanResult(False, f"no path found within the budget ({drawn} samples, "
                           f"{time.perf_counter() - t0:.2f} s)", name, np.empty((0, 2)),
                           samples=drawn, tree_size=n, planning_time=time.perf_counter() - t0,
-                          history=np.array(history), tree=tree)
+                          history=np.array(history), **tree_arrays)
     if do_shortcut:
         # Shorten the few best tree paths to the goal (they may lie in different homotopy
         # classes) and the incumbent, and keep the shortest.
@@ -351,5 +353,5 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     return PlanResult(True, f"path found ({drawn} samples, {n} tree nodes)", name, wp,
                       path_length(wp), total, samples=drawn, tree_size=n,
                       planning_time=time.perf_counter() - t0,
-                      history=np.array(history), tree=tree)
+                      history=np.array(history), **tree_arrays)
 

@@ -1,16 +1,29 @@
-"""The exact planner against closed forms and brute force; walled-in goals."""
+"""The exact planner against closed forms and brute force (tests/brute_planning.py, which
+shares no code with the package); dense cities; walled-in goals."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from docopt_cli.planning.city import blocking_disks, containing_disk, random_city
 from docopt_cli.planning.visibility import visibility_path
-from tests.planning.common import brute_force_length, disks, penetration
+from tests.brute_planning import brute_force_shortest_length, path_penetration
+from tests.planning.common import GOAL, START, disks
+
+
+def penetration(waypoints, d):
+    return path_penetration(waypoints, d.centers, d.radii)
+
+
+def brute_force_length(start, goal, d, n=720):
+    return brute_force_shortest_length(start, goal, d.centers, d.radii, n=n)
 
 
 def test_single_disk_closed_form():
@@ -61,7 +74,7 @@ def test_exact_planner_property(rows):
     r = visibility_path(s, g, d)
     assert r.success
     assert r.optimal_length >= math.hypot(*(g - s)) - 1e-9
-    assert penetration(r.waypoints, d, spacing=0.05) <= 1e-6
+    assert penetration(r.waypoints, d) <= 1e-6
     assert r.optimal_length <= brute_force_length(s, g, d, n=180) * (1 + 1e-12)
 
 
@@ -77,3 +90,27 @@ def test_separation_agrees_with_the_exact_planner(rows):
         return  # the start inside a disk is rejected before planning
     # Reference: the complete tangent graph over all disks, no pruning.
     assert separated(s, g, d) == (_graph(s, g, d, math.inf) is None)
+
+
+def dense_city(seed):
+    return random_city(2000, (10000, 5000), (20, 80), (200, 400), np.random.default_rng(seed))
+
+
+DENSE_SEED = yaml.safe_load((Path(__file__).parents[2] / "configs" / "city-dense.yaml")
+                            .read_text())["city"]["random"]["seed"]
+
+
+@pytest.mark.parametrize("seed", [DENSE_SEED, 4])
+def test_exact_paths_through_dense_cities_are_collision_free(seed):
+    # About 980 blocking disks: the collision tests go through the grid broad phase (a broad
+    # phase that loses candidates let this path into a building by 27 m). Checked exactly,
+    # against every cylinder that reaches the flight altitude.
+    city = dense_city(seed)
+    d = blocking_disks(city, 300.0)
+    assert containing_disk(d, START) is None and containing_disk(d, GOAL) is None
+    r = visibility_path(START, GOAL, d)
+    assert r.success
+    tall = city.height >= 300.0
+    centers = np.column_stack([city.x[tall], city.y[tall]])
+    assert path_penetration(r.waypoints, centers, city.radius[tall]) <= 1e-6
+    assert math.hypot(*(GOAL - START)) < r.optimal_length <= r.length
