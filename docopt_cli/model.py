@@ -8,7 +8,10 @@ what the physics needs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -103,8 +106,82 @@ class Costs:
 
 
 @dataclass(frozen=True)
+class Wind:
+    """The wind along a route, as components relative to the track.
+
+    ``headwind`` is positive against the aircraft (negative for a tailwind); ``crosswind`` is
+    positive when the wind blows from the track's left to its right (the aircraft crabs into
+    it to hold the track). Between the given distances the components are interpolated
+    linearly (from east and north components when the wind was given as speed and direction);
+    beyond them the end values hold.
+
+    Attributes
+    ----------
+    distance : ndarray
+        Distances along the route, increasing [m]; one value for a constant wind.
+    headwind, crosswind : ndarray
+        The components at those distances [m/s].
+    """
+
+    distance: np.ndarray
+    headwind: np.ndarray
+    crosswind: np.ndarray
+
+    @classmethod
+    def constant(cls, headwind: float, crosswind: float = 0.0) -> Wind:
+        """The same wind everywhere."""
+        return cls(np.zeros(1), np.array([float(headwind)]), np.array([float(crosswind)]))
+
+    @classmethod
+    def from_speed_direction(cls, distance, speed, direction, course) -> Wind:
+        """From wind speeds [m/s] and the directions they blow from [rad, clockwise from north]
+        on a route flown on ``course`` [rad], interpolated through east and north components."""
+        distance = np.atleast_1d(np.asarray(distance, dtype=float))
+        speed = np.atleast_1d(np.asarray(speed, dtype=float))
+        direction = np.atleast_1d(np.asarray(direction, dtype=float))
+        # The air moves toward direction + pi: east and north components of its velocity.
+        east, north = -speed * np.sin(direction), -speed * np.cos(direction)
+        return cls.from_components(distance, east, north, course)
+
+    @classmethod
+    def from_components(cls, distance, east, north, course) -> Wind:
+        """From the east and north components of the wind velocity [m/s] at ``distance`` on a
+        route flown on ``course`` [rad]; kept as (east, north) for interpolation."""
+        distance = np.atleast_1d(np.asarray(distance, dtype=float))
+        east = np.atleast_1d(np.asarray(east, dtype=float))
+        north = np.atleast_1d(np.asarray(north, dtype=float))
+        # Components along the track (course) and to its right: linear in (east, north), so
+        # interpolating them is interpolating the vector.
+        along = east * math.sin(course) + north * math.cos(course)
+        right = east * math.cos(course) - north * math.sin(course)
+        # Rounding of sin and cos leaves ~1e-16 of the speed where a component is zero.
+        tiny = 1e-12 * np.hypot(east, north)
+        along = np.where(np.abs(along) <= tiny, 0.0, along)
+        right = np.where(np.abs(right) <= tiny, 0.0, right)
+        return cls(distance, -along, right)
+
+    @property
+    def is_calm(self) -> bool:
+        """True when there is no wind anywhere (still air)."""
+        return not (np.any(self.headwind) or np.any(self.crosswind))
+
+    def at(self, distance):
+        """``(headwind, crosswind)`` at ``distance`` [m] (floats or arrays) [m/s]."""
+        if len(self.distance) == 1:
+            shape = np.shape(distance)
+            if shape == ():
+                return float(self.headwind[0]), float(self.crosswind[0])
+            return (np.full(shape, self.headwind[0]), np.full(shape, self.crosswind[0]))
+        head = np.interp(distance, self.distance, self.headwind)
+        cross = np.interp(distance, self.distance, self.crosswind)
+        if np.ndim(distance) == 0:
+            return float(head), float(cross)
+        return head, cross
+
+
+@dataclass(frozen=True)
 class CruiseMission:
-    """A constant-altitude cruise over a fixed ground distance in still air.
+    """A constant-altitude cruise over a fixed ground distance, in still air or in wind.
 
     Attributes
     ----------
@@ -124,6 +201,8 @@ class CruiseMission:
         Charge that must remain at the destination [C].
     fuel_reserve : float
         Fuel mass that must remain at the destination, above the zero-fuel mass [kg].
+    wind : Wind or None
+        The wind along the route; None for still air.
     """
 
     distance: float
@@ -134,6 +213,7 @@ class CruiseMission:
     altitude: float | None = None
     reserve_charge: float = 0.0
     fuel_reserve: float = 0.0
+    wind: Wind | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)

@@ -27,16 +27,31 @@ class SolveRun:
     unconstrained : CruiseSolution or None
         With limits or reserves in the config, the paper's unconstrained optimum of the same
         mission, so that a report can say what they cost.
+    still_air : CruiseSolution or None
+        In wind, the same mission's optimum in still air.
+    wind_unaware_doc : float or None
+        In wind, the DOC [USD] of flying the still-air optimum's airspeed profile (against
+        distance) in this wind: what ignoring the wind costs. None in still air, or where that
+        profile cannot be flown in this wind.
+    wind_unaware_note : str or None
+        Why ``wind_unaware_doc`` is None in wind.
     """
 
     problem: CruiseProblem
     solution: CruiseSolution
     unconstrained: CruiseSolution | None = None
+    still_air: CruiseSolution | None = None
+    wind_unaware_doc: float | None = None
+    wind_unaware_note: str | None = None
 
     @property
     def success(self) -> bool:
         """Whether the mission can be flown."""
         return self.solution.success
+
+
+#: Fraction of the battery's charge capacity within which a reserve counts as kept.
+RESERVE_TOLERANCE = 1e-9
 
 
 def solver_options(cfg: SolveConfig | PlanConfig) -> dict:
@@ -74,7 +89,26 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
     unconstrained = None
     if cfg.constrained:  # what the limits and reserves cost against the paper's optimum
         unconstrained = solve_cruise(unconstrained_problem(problem), limits=False, **options)
-    return SolveRun(problem, solution, unconstrained)
+    still_air, unaware, note = None, None, None
+    wind = problem.mission.wind
+    if wind is not None and not wind.is_calm:
+        from .cruise.integrate import fly_profile
+
+        calm = dataclasses.replace(problem, mission=dataclasses.replace(problem.mission,
+                                                                         wind=None))
+        still_air = solve_cruise(calm, **options)
+        if still_air.has_profile:
+            flown = fly_profile(problem, still_air.distance, still_air.airspeed)
+            if flown is None:
+                note = "it gives no ground speed somewhere"
+            elif flown["final_charge"] < problem.mission.reserve_charge - RESERVE_TOLERANCE * \
+                    problem.aircraft.battery_charge_capacity:
+                note = "the battery would not last (or not keep its reserve)"
+            elif flown["final_weight"] <= 0:
+                note = "it would burn more than the aircraft weighs"
+            else:
+                unaware = flown["doc_usd"]
+    return SolveRun(problem, solution, unconstrained, still_air, unaware, note)
 
 
 def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:

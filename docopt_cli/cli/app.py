@@ -169,6 +169,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
         solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
         run_id = new_run_id()
         summary = solve_summary(solution, problem, config_path=config, run_id=run_id,
+                                still_air=run.still_air, wind_unaware_doc=run.wind_unaware_doc,
+                                wind_unaware_note=run.wind_unaware_note,
                                 unconstrained=unconstrained)
         if not solution.success:
             if json_out:
@@ -306,6 +308,12 @@ def _plan_figures(route) -> dict:
         figures["convergence.png"] = convergence_png(route.path.history, opt_cost,
                                                      title=f"{route.path.planner} convergence")
     return figures
+
+
+# doc-aero sweep: its module imports only typer; the work is imported when it runs.
+from .sweep_cmd import sweep as _sweep  # noqa: E402
+
+app.command(name="sweep")(_sweep)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -61,6 +61,16 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     _row(table, "DOC: fuel", f"{summary['doc_fuel_usd']:,.2f}", "USD")
     _row(table, "DOC total", f"[bold]{summary['doc_usd']:,.2f}[/bold]", "USD")
     _row(table, "DOC per hour", f"{summary['doc_per_hour_usd']:,.2f}", "USD/h")
+    if summary.get("mean_ground_speed_mps") and \
+            summary.get("still_air_doc_usd") != summary["doc_usd"]:
+        table.add_section()
+        _row(table, "mean ground speed",
+             f"{summary['mean_ground_speed_mps'] / KILOMETRE_PER_HOUR:,.1f}", "km/h")
+        still = summary.get("still_air_doc_usd")
+        _row(table, "DOC in still air", "-" if still is None else f"{still:,.2f}", "USD")
+        unaware = summary.get("wind_unaware_doc_usd")
+        _row(table, "DOC flying the still-air profile",
+             "cannot be flown" if unaware is None else f"{unaware:,.2f}", "USD")
     if "unconstrained_doc_usd" in summary:
         table.add_section()
         _row(table, "DOC without limits/reserves", f"{summary['unconstrained_doc_usd']:,.2f}",

@@ -20,7 +20,7 @@ from ..units import AMPERE_HOUR, HOUR, KILOMETRE, KILOWATT_HOUR
 
 PROFILE_COLUMNS = ("distance_m", "time_s", "airspeed_mps", "weight_n", "charge_c",
                    "costate_jw", "doc_usd", "doc_time_usd", "doc_electricity_usd",
-                   "doc_fuel_usd")
+                   "doc_fuel_usd", "ground_speed_mps", "headwind_mps", "crosswind_mps")
 
 
 class ReportError(Exception):
@@ -81,7 +81,7 @@ def warnings_for(solution, problem) -> list[str]:
                    "parabolic drag polar no longer holds")
     if solution.battery_shadow_price > 0:
         which = "the battery reserve binds" if problem.mission.reserve_charge > 0 else \
-            "the battery's charge binds (it would run flat at the unconstrained optimum)"
+            "the battery's charge binds (without it the optimum would run the battery flat)"
         out.append(f"{which}: the optimum flies slower than it otherwise "
                    f"would, as if battery energy cost "
                    f"{solution.battery_shadow_price * KILOWATT_HOUR:.4f} USD/kWh more")
@@ -120,7 +120,9 @@ def limits_active(solution) -> list[dict]:
 
 
 def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
-                  run_id: str | None = None) -> dict:
+                  run_id: str | None = None, still_air=None,
+                  wind_unaware_doc: float | None = None,
+                  wind_unaware_note: str | None = None) -> dict:
     """The ``summary.json`` of a solve: totals, DOC breakdown, airspeed range, diagnostics;
     with ``unconstrained`` (the paper's optimum without limits and reserves), what they
     cost."""
@@ -162,10 +164,19 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
         summary["limits_active"] = limits_active(solution)
         summary["battery_shadow_price_usd_per_kwh"] = solution.battery_shadow_price * KILOWATT_HOUR
         summary["fuel_shadow_price_usd_per_kg"] = solution.fuel_shadow_price * m.gravity
+        in_wind = problem.mission.wind is not None and not problem.mission.wind.is_calm
+        summary["mean_ground_speed_mps"] = float(solution.distance[-1]) / flight_time
+        summary["still_air_doc_usd"] = (still_air.doc_usd if still_air is not None and
+                                        still_air.has_profile else None) if in_wind else doc
+        summary["wind_unaware_doc_usd"] = wind_unaware_doc if in_wind else doc
         if unconstrained is not None and unconstrained.has_profile:
             summary["unconstrained_doc_usd"] = unconstrained.total_doc
             summary["limits_cost_usd"] = solution.total_doc - unconstrained.total_doc
     summary["warnings"] = warnings_for(solution, problem)
+    if summary.get("wind_unaware_doc_usd", 0.0) is None and solution.has_profile:
+        summary["warnings"].append(f"the still-air optimum's airspeed profile cannot be flown "
+                                   f"in this wind ({wind_unaware_note or 'see the profile'}): "
+                                   "wind_unaware_doc_usd is null")
     summary["solver"] = solver_diagnostics(solution)
     return _clean(summary)
 
@@ -185,7 +196,7 @@ def profile_csv(solution, extra_columns=None, run_id: str | None = None) -> str:
     columns = dict(zip(PROFILE_COLUMNS, (
         solution.distance, solution.time, solution.airspeed, solution.weight, solution.charge,
         solution.costate, solution.doc, solution.doc_time, solution.doc_electricity,
-        solution.doc_fuel)))
+        solution.doc_fuel, solution.ground_speed, solution.headwind, solution.crosswind)))
     if extra_columns:
         columns.update(extra_columns)
     data = np.column_stack(list(columns.values()))

@@ -166,7 +166,7 @@ def _parse_unit(text: str) -> tuple[float, tuple[int, ...]]:
     """Factor and dimensions of a unit expression: names joined by ``*``, ``/``, spaces and
     parentheses, each with an optional small integer power. ``/`` divides by the next factor
     only (``kg/N/s`` is ``kg / (N s)``), as pint reads it."""
-    tokens = []
+    tokens: list[tuple[str, Any]] = []
     pos = 0
     while pos < len(text):
         m = _TOKEN.match(text, pos)
@@ -359,3 +359,18 @@ EnergyPrice = Annotated[float, _to_si("energy_price"), _schema("energy_price")]
 Fraction = Annotated[float, _to_si("dimensionless"), _schema("dimensionless")]
 Velocity = Annotated[float, _to_si("velocity"), _schema("velocity")]
 Power = Annotated[float, _to_si("power"), _schema("power")]
+
+
+def to_angle(value) -> float:
+    """An angle in radians from a config value: a plain number is in degrees (the convention of
+    courses and wind directions), a string may carry ``deg`` or ``rad``."""
+    if isinstance(value, str) and not _NUMBER.fullmatch(value.strip() or "x"):
+        return to_si(value, "angle")
+    return math.radians(to_si(value, "angle"))
+
+
+#: An angle: a plain number in degrees clockwise from north, or a string with ``deg``/``rad``;
+#: radians in SI.
+Angle = Annotated[float, BeforeValidator(to_angle), WithJsonSchema({
+    "anyOf": [{"type": "number"}, {"type": "string"}],
+    "description": "number in degrees, or a string with units (deg, rad)"})]

@@ -3,14 +3,20 @@ the solver's settings."""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
-from ..model import Aircraft, Costs, CruiseMission
+from ..model import Aircraft, Costs, CruiseMission, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE, charge_capacity
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
 from .quantities import (
     Acceleration,
+    Angle,
     Area,
     Charge,
     Density,
@@ -166,10 +172,161 @@ class MissionBase(_Model):
         return air_density(self.altitude)
 
 
+class WindConfig(_Model):
+    """A constant wind: components along and across the track, or a speed and the direction it
+    blows from (with ``mission.course``)."""
+
+    headwind: Velocity | None = Field(None, ge=-200, le=200, description="Wind against the "
+                                      "aircraft along the track [m/s]; negative for a tailwind.")
+    crosswind: Velocity | None = Field(None, ge=-200, le=200, description="Wind across the "
+                                       "track, positive from its left to its right [m/s].")
+    speed: Velocity | None = Field(None, ge=0, le=200, description="Wind speed [m/s].")
+    direction: Angle | None = Field(None, description="Where the wind blows from, degrees "
+                                    "clockwise from north.")
+
+    @model_validator(mode="after")
+    def _one_form(self):
+        track = self.headwind is not None or self.crosswind is not None
+        polar = self.speed is not None or self.direction is not None
+        if track == polar:
+            raise ValueError("give headwind (and optionally crosswind), or speed and direction")
+        if polar and (self.speed is None or self.direction is None):
+            raise ValueError("give both speed and direction")
+        return self
+
+
+#: Units of the columns of a wind file, by header suffix (``speed_kn``, ``distance_km``).
+WIND_FILE_SUFFIXES = {
+    "m": ("length", 1.0), "km": ("length", 1000.0), "nmi": ("length", 1852.0),
+    "mps": ("velocity", 1.0), "ms": ("velocity", 1.0), "kmh": ("velocity", 1.0 / 3.6),
+    "kn": ("velocity", 1852.0 / 3600.0), "kt": ("velocity", 1852.0 / 3600.0),
+    "mph": ("velocity", 0.44704), "deg": ("angle", math.pi / 180.0), "rad": ("angle", 1.0),
+}
+_WIND_COLUMNS = {"distance": "length", "headwind": "velocity", "crosswind": "velocity",
+                 "speed": "velocity", "direction": "angle"}
+
+
+def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray]:
+    """A wind profile along the route from a CSV file: a column ``distance`` and either
+    ``headwind`` (and optionally ``crosswind``) or ``speed`` and ``direction``, each name with an
+    optional unit suffix (``distance_km``, ``headwind_kn``, ``direction_deg``; without one: m,
+    m/s, and degrees for directions). Distances must increase. Returns SI arrays by column.
+
+    Raises
+    ------
+    ValueError
+        With a message that starts with ``wind_file:``.
+    """
+    import csv
+    import io
+
+    from .files import FileProblem, read_limited
+
+    def problem(text):
+        return ValueError(f"wind_file: {path} {text}")
+
+    try:
+        text = read_limited(path, limit, "wind files").decode("utf-8-sig")
+    except FileProblem as exc:
+        raise problem("not found" if str(exc) == "no such file" else f": {exc}") from None
+    except UnicodeDecodeError:
+        raise problem("is not UTF-8 text") from None
+    try:
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as exc:
+        raise problem(f"is not a valid CSV file ({exc})") from None
+    rows = [r for r in rows if r and any(c.strip() for c in r)]
+    if len(rows) < 2:
+        raise problem("needs a header and at least one row")
+    columns: dict[str, tuple[int, float]] = {}
+    for i, raw in enumerate(rows[0]):
+        name = raw.strip().lower()
+        base, _, suffix = name.partition("_") if name not in _WIND_COLUMNS else (name, "", "")
+        if base not in _WIND_COLUMNS:
+            raise problem(f"has a column doc-aero does not use: {raw.strip()!r} (expected "
+                          "distance and headwind[, crosswind] or speed and direction)")
+        kind = _WIND_COLUMNS[base]
+        if suffix:
+            if suffix not in WIND_FILE_SUFFIXES or WIND_FILE_SUFFIXES[suffix][0] != kind:
+                raise problem(f"column {raw.strip()!r}: unknown unit suffix {suffix!r} for a "
+                              f"{kind}")
+            factor = WIND_FILE_SUFFIXES[suffix][1]
+        else:
+            factor = math.pi / 180.0 if kind == "angle" else 1.0
+        columns[base] = (i, factor)
+    names = set(columns)
+    if "distance" not in names or not ({"headwind"} <= names or {"speed", "direction"} <= names):
+        raise problem("needs the columns distance and headwind (crosswind optional), or "
+                      "distance, speed and direction")
+    if "headwind" in names and ({"speed", "direction"} & names):
+        raise problem("gives both headwind and speed/direction columns: choose one form")
+    data = {name: np.empty(len(rows) - 1) for name in columns}
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(rows[0]):
+            raise problem(f"line {line} has {len(row)} values, expected {len(rows[0])}")
+        for name, (i, factor) in columns.items():
+            try:
+                value = float(row[i])
+            except ValueError:
+                raise problem(f"line {line}: {name}: cannot read {row[i][:30]!r} as a "
+                              "number") from None
+            if not math.isfinite(value):
+                raise problem(f"line {line}: {name}: must be a finite number")
+            data[name][line - 2] = value * factor
+    d = data["distance"]
+    if np.any(np.diff(d) <= 0) or d[0] < 0:
+        raise problem("distances must start at 0 or more and increase from row to row")
+    if "speed" in data and np.any(data["speed"] < 0):
+        raise problem("wind speeds must be >= 0")
+    for name in ("headwind", "crosswind", "speed"):
+        if name in data and np.any(np.abs(data[name]) > 200):
+            raise problem(f"{name} values must be within 200 m/s")
+    return data
+
+
 class SolveMission(MissionBase):
-    """A cruise over a fixed distance."""
+    """A cruise over a fixed distance, in still air or in wind."""
 
     distance: Length = Field(gt=0, le=40_075_000, description="Route length [m].")
+    wind: WindConfig | None = Field(None, description="A constant wind: {headwind, crosswind} "
+                                    "or {speed, direction} (with course).")
+    wind_file: str | None = Field(None, description="CSV of the wind along the route: distance "
+                                  "and headwind[, crosswind] or speed and direction.")
+    course: Angle | None = Field(None, description="True course of the route, degrees "
+                                 "clockwise from north (for winds given by direction).")
+    _wind_table: Any = PrivateAttr(None)
+
+    @model_validator(mode="after")
+    def _wind(self, info: ValidationInfo):
+        if self.wind is not None and self.wind_file is not None:
+            raise ValueError("give at most one of wind and wind_file")
+        if self.wind_file is not None:
+            base = (info.context or {}).get("base_dirs", {}).get("mission", Path("."))
+            self._wind_table = read_wind_file(Path(base) / self.wind_file)
+        polar = (self.wind is not None and self.wind.speed is not None) or \
+            (self._wind_table is not None and "speed" in self._wind_table)
+        if polar and self.course is None:
+            raise ValueError("course: required when the wind is given by speed and direction "
+                             "(the route's true course, degrees clockwise from north)")
+        return self
+
+    def core_wind(self) -> Wind | None:
+        """The wind as the core's :class:`~docopt_cli.model.Wind`, or None for still air."""
+        if self.wind is not None:
+            w = self.wind
+            if w.speed is not None:
+                assert w.direction is not None and self.course is not None
+                return Wind.from_speed_direction([0.0], w.speed, w.direction, self.course)
+            return Wind.constant(w.headwind or 0.0, w.crosswind or 0.0)
+        table = self._wind_table
+        if table is None:
+            return None
+        if "speed" in table:
+            assert self.course is not None
+            return Wind.from_speed_direction(table["distance"], table["speed"],
+                                             table["direction"], self.course)
+        return Wind(table["distance"], table["headwind"],
+                    table.get("crosswind", np.zeros_like(table["headwind"])))
 
 
 class SolverConfig(_Model):
@@ -214,8 +371,9 @@ class _MissionConfig(_Model):
         zfm = self._zero_fuel_mass(mission)
         mass0 = mission.weight / mission.gravity
         if zfm is not None and zfm <= 0:
-            problems.append(f"mission.fuel_mass: {readable(mission.fuel_mass)} kg is not less "
-                            f"than the initial mass of {readable(mass0)} kg")
+            fuel = readable(mission.fuel_mass or 0.0)
+            problems.append(f"mission.fuel_mass: {fuel} kg is not less than the initial mass "
+                            f"of {readable(mass0)} kg")
         elif zfm is not None and zfm + mission.fuel_reserve > mass0:
             problems.append(f"mission: the fuel on board ({readable(mass0 - zfm)} kg) is less "
                             f"than the fuel reserve ({readable(mission.fuel_reserve)} kg)")
@@ -238,9 +396,10 @@ class _MissionConfig(_Model):
     def cruise_mission(self, distance: float) -> CruiseMission:
         m = self.mission
         q0, reserve = self._charges(m)
+        wind = m.core_wind() if isinstance(m, SolveMission) else None
         return CruiseMission(distance=distance, air_density=m.density, initial_weight=m.weight,
                              initial_charge=q0, gravity=m.gravity, altitude=m.altitude,
-                             reserve_charge=reserve, fuel_reserve=m.fuel_reserve)
+                             reserve_charge=reserve, fuel_reserve=m.fuel_reserve, wind=wind)
 
     def core_aircraft(self):
         """The core aircraft, with the zero-fuel mass implied by ``mission.fuel_mass``."""

@@ -3,12 +3,15 @@ Hermite dense output."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..aerodynamics import drag
+from ..model import Wind
 from .costate import _costate_rate, _rates
 from .envelope import EnvelopeEmpty, FlightEnvelope, clip
-from .optimality import _Constants, cost_slope, optimal_airspeed
+from .optimality import _Constants, cost_slope, min_airspeed_for_headway, optimal_airspeed
 
 
 class WeightExhausted(Exception):
@@ -25,8 +28,30 @@ class WeightExhausted(Exception):
         self.distance = distance
 
 
+class NoHeadway(Exception):
+    """The ground speed is not positive at the admissible airspeeds: a headwind (or crosswind)
+    that the aircraft cannot beat inside its flight envelope.
+
+    Attributes
+    ----------
+    distance : float
+        Distance along the route [m].
+    airspeed : float
+        The fastest admissible airspeed there [m/s].
+    headwind, crosswind : float
+        The wind there [m/s].
+    """
+
+    def __init__(self, distance: float, airspeed: float, headwind: float, crosswind: float):
+        super().__init__(f"no headway at {distance:g} m")
+        self.distance = distance
+        self.airspeed = airspeed
+        self.headwind = headwind
+        self.crosswind = crosswind
+
+
 def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int, v0: float,
-               store: bool, limits: FlightEnvelope | None = None):
+               store: bool, limits: FlightEnvelope | None = None, wind: Wind | None = None):
     """RK4 in distance on (W, J_W); with ``store`` also the time, charge and DOC quadratures.
 
     At every stage the airspeed is the pointwise optimum (:func:`optimal_airspeed`),
@@ -42,9 +67,12 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
     """
     h = length / steps
     v = v0
+    calm = wind is None or wind.is_calm
+    at = (lambda x: (0.0, 0.0)) if wind is None or calm else wind.at
 
-    def stage(w, lam, v):
-        v = optimal_airspeed(k, w, lam, v)
+    def stage(x, w, lam, v):
+        hw, cw = at(x)
+        v = optimal_airspeed(k, w, lam, v, hw, cw)
         if w <= 0.0:
             raise WeightExhausted(j * h)
         extra = 0.0
@@ -54,12 +82,18 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
                 raise EnvelopeEmpty(j * h, w)
             if slope:
                 # The bound depends on W: dJ_W/dr gains -dg/dv dv_bound/dW.
-                extra = -cost_slope(k, w, lam, v) * slope
+                extra = -cost_slope(k, w, lam, v, hw, cw) * slope
+        if calm:
+            vg = v
+        else:
+            if v <= min_airspeed_for_headway(hw, cw):
+                raise NoHeadway(x, v, hw, cw)
+            vg = math.sqrt(v * v - cw * cw) - hw
         if not store:
             d = drag(v, w, k.rho, k.wing_area, k.cd0, k.cd2)
-            return v, (-k.s * d / v, _costate_rate(k, v, w, lam) / v + extra)
+            return v, (-k.s * d / vg, _costate_rate(k, v, w, lam) / vg + extra)
         d, current, f, dlam, rt, re, rf = _rates(k, v, w, lam)
-        iv = 1.0 / v
+        iv = 1.0 / vg
         return v, (-f * iv, dlam * iv + extra, iv, -current * iv, rt * iv, re * iv, rf * iv)
 
     n = 7 if store else 2
@@ -69,16 +103,17 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
         dys = np.empty((steps + 1, n))
         vs = np.empty(steps + 1)
     for j in range(steps):
-        v, k1 = stage(y[0], y[1], v)
+        x = j * h
+        v, k1 = stage(x, y[0], y[1], v)
         if store:
             ys[j], dys[j], vs[j] = y, k1, v
-        v2, k2 = stage(y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1], v)
-        v3, k3 = stage(y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], v2)
-        _, k4 = stage(y[0] + h * k3[0], y[1] + h * k3[1], v3)
+        v2, k2 = stage(x + 0.5 * h, y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1], v)
+        v3, k3 = stage(x + 0.5 * h, y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], v2)
+        _, k4 = stage(x + h, y[0] + h * k3[0], y[1] + h * k3[1], v3)
         y = [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
     if not store:
         return (y[0], y[1]), None
-    v, kn = stage(y[0], y[1], v)
+    v, kn = stage(length, y[0], y[1], v)
     ys[steps], dys[steps], vs[steps] = y, kn, v
     return (y[0], y[1]), (ys, dys, vs)
 
@@ -105,3 +140,59 @@ def _first_crossing(x, y, level):
         return float(x[0])
     frac = (y[i - 1] - level) / (y[i - 1] - y[i])
     return float(x[i - 1] + frac * (x[i] - x[i - 1]))
+
+
+def fly_profile(problem, distance, airspeed, steps: int = 1024):
+    """Fly a prescribed airspeed schedule over the mission's route (in its wind): the DOC and
+    the state at the destination, by RK4 in distance with the airspeed interpolated linearly
+    between the given distances.
+
+    It answers "what would this profile cost here": for instance the still-air optimum flown in
+    a wind it ignored.
+
+    Parameters
+    ----------
+    problem : CruiseProblem
+        Aircraft, costs and mission (its wind, if any, is flown through).
+    distance, airspeed : array_like
+        The schedule: distances along the route [m] and true airspeeds [m/s].
+    steps : int
+        RK4 steps.
+
+    Returns
+    -------
+    dict or None
+        ``doc_usd, flight_time, final_weight, final_charge`` (SI), or None where the schedule
+        gives no ground speed somewhere (a headwind it cannot beat).
+    """
+    from .optimality import _constants
+
+    k = _constants(problem)
+    m = problem.mission
+    wind = m.wind
+    calm = wind is None or wind.is_calm
+    dist = np.asarray(distance, dtype=float)
+    speed = np.asarray(airspeed, dtype=float)
+
+    def rates(x, w):
+        v = float(np.interp(x, dist, speed))
+        hw, cw = (0.0, 0.0) if calm else wind.at(x)
+        if v <= min_airspeed_for_headway(hw, cw):
+            return None
+        vg = math.sqrt(v * v - cw * cw) - hw
+        _, current, f, _, rt, re, rf = _rates(k, v, w, 0.0)
+        return np.array([-f, 1.0, -current, rt + re + rf]) / vg
+
+    h = m.distance / steps
+    y = np.array([m.initial_weight, 0.0, m.initial_charge, 0.0])
+    for j in range(steps):
+        x = j * h
+        k1 = rates(x, y[0])
+        k2 = None if k1 is None else rates(x + 0.5 * h, y[0] + 0.5 * h * k1[0])
+        k3 = None if k2 is None else rates(x + 0.5 * h, y[0] + 0.5 * h * k2[0])
+        k4 = None if k3 is None else rates(x + h, y[0] + h * k3[0])
+        if k1 is None or k2 is None or k3 is None or k4 is None:
+            return None
+        y = y + h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+    return {"doc_usd": float(y[3]), "flight_time": float(y[1]), "final_weight": float(y[0]),
+            "final_charge": float(y[2])}

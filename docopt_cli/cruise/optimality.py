@@ -302,20 +302,90 @@ def quintic_terms(k: _Constants, w, lam, v):
     return sum(terms), sum(abs(x) for x in terms)
 
 
-def cost_slope(k: _Constants, w, lam, v):
-    """``dg/dv`` of the cost per metre at airspeed ``v`` [USD/m per m/s]: ``p(v) / v^4``.
+def cost_slope(k: _Constants, w, lam, v, headwind=0.0, crosswind=0.0):
+    """``dg/dv`` of the cost per ground metre at airspeed ``v`` [USD/m per m/s]: ``p(v) / v^4``
+    in still air, ``F(v) / V^2`` in wind (see :func:`_wind_condition`).
 
     Where a bound that depends on the weight clips the optimum, the costate equation gains
     ``-dg/dv dv_bound/dW``.
     """
+    if headwind or crosswind:
+        f, _ = _wind_condition(k, w, lam, v, headwind, crosswind)
+        vg = math.sqrt(v * v - crosswind * crosswind) - headwind
+        return f / (vg * vg)
     c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
     h, _ = _h_terms(c5, c4, c2, c1, c0, v)
     return h / (v * v)
 
 
-def optimal_airspeed(k: _Constants, w: float, lam: float, guess: float) -> float:
-    """The pointwise optimum: the airspeed that minimizes the cost per metre at weight ``w``
-    [N] and costate ``lam`` [USD/N] (scalars), warm-started at ``guess`` [m/s].
+def ground_speed(airspeed, headwind=0.0, crosswind=0.0):
+    """Ground speed along the track, ``sqrt(v^2 - w_c^2) - w_h`` [m/s]: the aircraft crabs
+    into the crosswind to hold its track (NaN where the airspeed cannot beat the crosswind)."""
+    with np.errstate(invalid="ignore"):
+        return np.sqrt(airspeed * airspeed - crosswind * crosswind) - headwind
+
+
+def min_airspeed_for_headway(headwind: float, crosswind: float) -> float:
+    """The airspeed below which the ground speed is not positive: ``sqrt(w_h^2 + w_c^2)``
+    against a headwind, ``|w_c|`` otherwise [m/s]."""
+    if headwind > 0.0:
+        return math.hypot(headwind, crosswind)
+    return abs(crosswind)
+
+
+def _wind_condition(k: _Constants, w, lam, v, headwind, crosswind):
+    """``F(v) = N'(v) V(v) - N(v) V'(v)`` and ``F'(v)``: the numerator of ``dg/dv`` for the
+    cost per ground metre ``g = N / V`` with ``N = C_t + a D v + Jbar s D`` (USD/s) and the
+    ground speed ``V``. In still air ``F`` is exactly ``p(v) / v^2`` of the quintic."""
+    b = k.induced * w * w
+    jbar_s = (k.c_w - lam) * k.s
+    a, area = k.a, k.drag_area
+    iv2 = 1.0 / (v * v)
+    d = area * v * v + b * iv2
+    d1 = 2.0 * area * v - 2.0 * b * iv2 / v
+    d2 = 2.0 * area + 6.0 * b * iv2 * iv2
+    n = k.time_cost + a * d * v + jbar_s * d
+    n1 = a * (d + v * d1) + jbar_s * d1
+    n2 = a * (2.0 * d1 + v * d2) + jbar_s * d2
+    r = math.sqrt(v * v - crosswind * crosswind)
+    vg = r - headwind
+    vg1 = v / r
+    vg2 = -crosswind * crosswind / (r * r * r)
+    return n1 * vg - n * vg1, n2 * vg - n * vg2
+
+
+def _root_wind(k: _Constants, w: float, lam: float, guess: float, headwind: float,
+               crosswind: float) -> float:
+    """The airspeed where ``F`` of :func:`_wind_condition` changes sign from - to +: Newton's
+    method kept inside a bracket that starts at the least airspeed with headway (where ``F``
+    is negative: the ground speed vanishes there while the cost rate does not)."""
+    lo = min_airspeed_for_headway(headwind, crosswind) * (1.0 + 1e-12)
+    hi = math.inf
+    v = max(guess, 1.01 * lo + 1e-6)
+    for _ in range(4 * ROOT_MAXITER):
+        f, df = _wind_condition(k, w, lam, v, headwind, crosswind)
+        if f > 0.0:
+            hi = v
+        elif f < 0.0:
+            lo = v
+        else:
+            return v
+        vn = v - f / df if df > 0.0 else math.nan
+        if abs(vn - v) <= ROOT_RTOL * vn and lo <= vn <= hi:
+            return vn
+        if not lo < vn < hi:
+            vn = 0.5 * (lo + hi) if hi < math.inf else 2.0 * v
+        v = vn
+        if hi < math.inf and hi - lo <= ROOT_RTOL * hi:
+            return 0.5 * (lo + hi)
+    raise ArithmeticError("the optimality condition in wind has no root")
+
+
+def optimal_airspeed(k: _Constants, w: float, lam: float, guess: float,
+                     headwind: float = 0.0, crosswind: float = 0.0) -> float:
+    """The pointwise optimum: the airspeed that minimizes the cost per ground metre at weight
+    ``w`` [N] and costate ``lam`` [USD/N] (scalars), warm-started at ``guess`` [m/s], in a
+    ``headwind`` and ``crosswind`` [m/s] (still air: the quintic, or the closed form).
 
     This is the one function the integrator asks for the optimal airspeed; a different cost
     per metre (wind, another drag model) changes this function and its helpers only.
@@ -328,13 +398,22 @@ def optimal_airspeed(k: _Constants, w: float, lam: float, guess: float) -> float
     c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
     if c4 < 0.0:  # (c_w - J_W) s < 0
         raise NoOptimum(lam)
+    if headwind or crosswind:  # the cost per ground metre: no longer a polynomial
+        return _root_wind(k, w, lam, guess, headwind, crosswind)
     if _closed_form(k):  # all-electric: the closed form (paper Remark 1)
         return float(_quartic_root(c2 / c5, c1 / c5))
     return _root_scalar(c5, c4, c2, c1, c0, guess, ROOT_RTOL, ROOT_MAXITER)
 
 
-def optimal_airspeeds(k: _Constants, w, lam, guess):
-    """:func:`optimal_airspeed` for arrays of weights and costates [m/s]."""
+def optimal_airspeeds(k: _Constants, w, lam, guess, headwind=None, crosswind=None):
+    """:func:`optimal_airspeed` for arrays of weights and costates [m/s] (and of winds)."""
+    if headwind is not None and (np.any(headwind) or np.any(crosswind)):
+        shape = np.shape(w)
+        hw = np.broadcast_to(headwind, shape)
+        cw = np.broadcast_to(crosswind, shape)
+        g = np.broadcast_to(guess, shape)
+        return np.array([optimal_airspeed(k, float(w[i]), float(lam[i]), float(g[i]),
+                                          float(hw[i]), float(cw[i])) for i in range(len(w))])
     if _closed_form(k):
         return _electric_root(k, np.asarray(w, dtype=float))
     return positive_root(_coefficient_array(k, w, lam), guess)

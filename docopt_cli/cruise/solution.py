@@ -62,6 +62,10 @@ MESSAGES = {
     "numerical_failure": (Status.SHOOTING_FAILED,
                           "the solver lost precision ({detail}): the inputs are far outside "
                           "the range of real aircraft and prices"),
+    "no_headway": (Status.ENVELOPE_EMPTY,
+                   "at {at_km:.1f} km the headwind of {headwind:.1f} m/s (crosswind "
+                   "{crosswind:.1f} m/s) leaves no ground speed at the fastest airspeed the "
+                   "aircraft may fly there ({airspeed:.1f} m/s)"),
     "envelope_empty": (Status.ENVELOPE_EMPTY,
                        "no airspeed satisfies the aircraft's limits at {at_km:.1f} km (weight "
                        "{weight:.0f} N): the minimum airspeed (stall or power) exceeds the "
@@ -156,6 +160,11 @@ class CruiseSolution:
         Shadow price of battery energy that keeps the reserve [USD/J] (0 when it is slack).
     fuel_shadow_price : float
         Shadow price of fuel weight at the destination, ``-J_W(r_f)`` [USD/N].
+    gravity : float
+        Gravitational acceleration of the mission [m/s^2] (for the fuel mass).
+    ground_speed, headwind, crosswind : ndarray
+        Ground speed along the track and the wind components at each sample [m/s] (the
+        airspeed and zeros in still air).
     """
 
     status: Status
@@ -182,6 +191,9 @@ class CruiseSolution:
     battery_shadow_price: float = 0.0
     fuel_shadow_price: float = 0.0
     gravity: float = 9.80665
+    ground_speed: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    headwind: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    crosswind: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
 
     @property
     def success(self) -> bool:

@@ -14,8 +14,16 @@ import numpy as np
 from ..model import CruiseProblem
 from .costate import _rates
 from .envelope import EnvelopeEmpty, FlightEnvelope, clip
-from .integrate import WeightExhausted, _first_crossing, _hermite, _integrate
-from .optimality import NoOptimum, _constants, optimal_airspeeds, quintic_terms
+from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _integrate
+from .optimality import (
+    NoOptimum,
+    _constants,
+    _wind_condition,
+    ground_speed,
+    min_airspeed_for_headway,
+    optimal_airspeeds,
+    quintic_terms,
+)
 from .solution import CruiseSolution, _empty_solution, ah, km, status_message
 
 #: Largest number of RK4 steps of the automatic step doubling.
@@ -122,7 +130,7 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
     guess = None
     while True:
         def terminal(lam0, n=steps):
-            end = _integrate(k, w0, lam0, m.distance, n, v0, False, limits)[0][1]
+            end = _integrate(k, w0, lam0, m.distance, n, v0, False, limits, m.wind)[0][1]
             return end - target
 
         # The scale of J_W: the fuel price per newton, or (all-electric) its decrease en route.
@@ -136,12 +144,12 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
                 return _empty_solution("shooting_failed", steps, iterations, maxiter=maxiter,
                                        residual=residual / scale)
             (w_end, lam_end), (ys, dys, vs) = _integrate(k, w0, lam0, m.distance, steps, v0,
-                                                         True, limits)
+                                                         True, limits, m.wind)
             if not auto or steps >= MAX_STEPS:
                 break
             # Step-doubling error estimate of RK4: compare with half the steps.
             (w_half, lam_half), _ = _integrate(k, w0, lam0, m.distance, steps // 2, v0, False,
-                                               limits)
+                                               limits, m.wind)
             error = max(abs(w_end - w_half) / w0, abs(lam_end - lam_half) / scale) / 15.0
             if error <= rtol:
                 break
@@ -156,6 +164,10 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
                                    at_km=km(exc.distance), length_km=km(m.distance))
         except NoOptimum:
             return _empty_solution("weight_dearer_than_fuel", steps, iterations)
+        except NoHeadway as exc:
+            return _empty_solution("no_headway", steps, iterations, at_km=km(exc.distance),
+                                   airspeed=exc.airspeed, headwind=exc.headwind,
+                                   crosswind=exc.crosswind)
         except ArithmeticError as exc:  # overflow or a root lost far outside plausible inputs
             return _empty_solution("numerical_failure", steps, iterations,
                                    detail=type(exc).__name__)
@@ -173,7 +185,10 @@ def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, l
     r = np.linspace(0.0, m.distance, points)
     w, lam, t, dq, ct_, ce_, cf_ = _hermite(nodes, ys, dys, r).T
     w[0], lam[0] = ys[0, 0], ys[0, 1]
-    v = optimal_airspeeds(k, w, lam, np.interp(r, nodes, vs))
+    calm = m.wind is None or m.wind.is_calm
+    head, cross = (np.zeros(points), np.zeros(points)) if calm else m.wind.at(r)
+    v = optimal_airspeeds(k, w, lam, np.interp(r, nodes, vs), None if calm else head,
+                          None if calm else cross)
     active = np.full(points, "", dtype=object)
     if limits is not None:
         for i in range(points):
@@ -184,18 +199,28 @@ def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, l
     if not all(np.isfinite(x).all() for x in (v, w, lam, t, q, ct_, ce_, cf_)):
         return _empty_solution("numerical_failure", steps, iterations, detail="overflow")
 
-    # Diagnostics: terminal costate, quintic residual (where no limit binds), Hamiltonian.
+    vg = v if calm else ground_speed(v, head, cross)
+
+    # Diagnostics: terminal costate, the residual of the optimality condition (the quintic in
+    # still air) where no limit binds, the Hamiltonian.
     free = active == ""
-    if free.any():
+    if not free.any():
+        quintic_residual = 0.0
+    elif calm:
         p_v, magnitude = quintic_terms(k, w[free], lam[free], v[free])
         quintic_residual = float(np.max(np.abs(p_v) / magnitude))
     else:
-        quintic_residual = 0.0
+        f_v = np.array([_wind_condition(k, wi, li, vi, hi, ci)[0] for wi, li, vi, hi, ci in
+                        zip(w[free], lam[free], v[free], head[free], cross[free])])
+        scale_f = np.array([_wind_condition(k, wi, li, 2.0 * vi, hi, ci)[0] for wi, li, vi,
+                            hi, ci in zip(w[free], lam[free], v[free], head[free],
+                                          cross[free])])
+        quintic_residual = float(np.max(np.abs(f_v) / np.abs(scale_f)))
     _, current, f, _, rt, re, rf = _rates(k, v, w, lam)
     # Distance-domain Hamiltonian of the problem solved (with the battery's shadow price):
     # constant along the route, equal to -lambda_r; the time-domain H = v (H_r - H_r(r_f)).
-    h_dist = (rt + re + rf + shadow * k.voltage * current - lam * f) / v
-    h_time = v * (h_dist - h_dist[-1])
+    h_dist = (rt + re + rf + shadow * k.voltage * current - lam * f) / vg
+    h_time = vg * (h_dist - h_dist[-1])
     h_max = float(np.max(np.abs(h_time)))
     mean_rate = float((ct_[-1] + ce_[-1] + cf_[-1]) / t[-1])
 
@@ -205,7 +230,7 @@ def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, l
                   quintic_residual=quintic_residual, hamiltonian_max=h_max,
                   hamiltonian_relative=h_max / mean_rate, iterations=iterations, steps=steps,
                   active_limit=active, battery_shadow_price=shadow, fuel_shadow_price=-target,
-                  gravity=m.gravity)
+                  gravity=m.gravity, ground_speed=vg, headwind=head, crosswind=cross)
 
     # Feasibility: the battery keeps its reserve, the weight stays above its floor.
     reserve = m.reserve_charge
@@ -299,8 +324,9 @@ def _root_increasing(fn, scale, tol, max_evaluations=120, maxiter=100):
 def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
                         steps: int = FRUGAL_STEPS) -> float:
     """The charge left [C] after flying the route at the airspeed that draws the least battery
-    energy per metre at each weight: the minimum-drag airspeed ``(K W^2 / A)^(1/4)``, clipped
-    to the flight envelope (drag is unimodal in the airspeed).
+    energy per ground metre at each weight: in still air the minimum-drag airspeed
+    ``(K W^2 / A)^(1/4)``; in wind the minimum of ``D v / V`` (found by golden-section search),
+    clipped to the flight envelope (both are unimodal in the airspeed).
 
     For an all-electric aircraft (constant weight) this is the least charge any profile can
     use. For a hybrid, whose weight falls as it burns fuel, a profile exists that keeps up to
@@ -308,24 +334,53 @@ def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
     """
     k = _constants(problem)
     m = problem.mission
+    calm = m.wind is None or m.wind.is_calm
 
-    def rates(w):
-        v = (k.induced * w * w / k.drag_area) ** 0.25
+    def frugal_airspeed(x, w):
+        v_md = (k.induced * w * w / k.drag_area) ** 0.25
+        if calm or m.wind is None:
+            return v_md, 0.0, 0.0
+        hw, cw = m.wind.at(x)
+        lo = min_airspeed_for_headway(hw, cw) * (1.0 + 1e-9) + 1e-9
+        hi = max(3.0 * v_md, 3.0 * lo, 1.0)
+
+        def per_metre(v):
+            d = k.drag_area * v * v + k.induced * w * w / (v * v)
+            return d * v / (math.sqrt(v * v - cw * cw) - hw)
+
+        g = 0.5 * (math.sqrt(5.0) - 1.0)
+        a, b = lo, hi
+        c, d_ = b - g * (b - a), a + g * (b - a)
+        for _ in range(60):
+            if per_metre(c) < per_metre(d_):
+                b, d_ = d_, c
+                c = b - g * (b - a)
+            else:
+                a, c = c, d_
+                d_ = a + g * (b - a)
+        return 0.5 * (a + b), hw, cw
+
+    def rates(x, w):
+        v, hw, cw = frugal_airspeed(x, w)
         if limits is not None:
             v, _, _ = clip(limits, w, max(v, 1e-9))
             if v is None:
                 return None
+        if v <= min_airspeed_for_headway(hw, cw):
+            return None
+        vg = math.sqrt(v * v - cw * cw) - hw
         _, current, f, *_ = _rates(k, v, w, 0.0)
-        return -f / v, -current / v
+        return -f / vg, -current / vg
 
     h = m.distance / steps
     w, q = m.initial_weight, m.initial_charge
-    for _ in range(steps):  # RK4 on (W, Q) in distance
-        k1 = rates(w)
-        k2 = None if k1 is None else rates(w + 0.5 * h * k1[0])
-        k3 = None if k2 is None else rates(w + 0.5 * h * k2[0])
-        k4 = None if k3 is None else rates(w + h * k3[0])
-        if k4 is None or w <= 0:
+    for j in range(steps):  # RK4 on (W, Q) in distance
+        x = j * h
+        k1 = rates(x, w)
+        k2 = None if k1 is None else rates(x + 0.5 * h, w + 0.5 * h * k1[0])
+        k3 = None if k2 is None else rates(x + 0.5 * h, w + 0.5 * h * k2[0])
+        k4 = None if k3 is None else rates(x + h, w + h * k3[0])
+        if k1 is None or k2 is None or k3 is None or k4 is None or w <= 0:
             return -math.inf
         w += h / 6.0 * (k1[0] + 2 * (k2[0] + k3[0]) + k4[0])
         q += h / 6.0 * (k1[1] + 2 * (k2[1] + k3[1]) + k4[1])
