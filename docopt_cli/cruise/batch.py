@@ -18,6 +18,7 @@ scalar solver's.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Generator, Sequence
 from typing import Any
@@ -58,16 +59,19 @@ __all__ = ["batchable", "solve_batch"]
 
 #: Status codes of one element of a vectorized integration.
 _OK, _NO_OPTIMUM, _FAILED = 0, 1, 2
+#: Whether solutions carry the ground speed and the wind components.
+_STILL_AIR_FIELDS = "ground_speed" in {f.name for f in dataclasses.fields(CruiseSolution)}
 #: Cases whose dense output is computed together.
 DENSE_CHUNK = 32
 
 
 def batchable(problem: CruiseProblem) -> bool:
     """Whether the batched solver handles ``problem`` itself (a plain cruise: no limits, no
-    reserves, no zero-fuel mass); other problems go to :func:`solve_cruise`."""
+    reserves, no zero-fuel mass, still air); other problems go to :func:`solve_cruise`."""
     ac, m = problem.aircraft, problem.mission
-    return (ac.cl_max is None and ac.max_mach is None and ac.max_airspeed is None
-            and ac.max_power is None and ac.zero_fuel_mass is None
+    wind = getattr(m, "wind", None)
+    return ((wind is None or wind.is_calm) and ac.cl_max is None and ac.max_mach is None
+            and ac.max_airspeed is None and ac.max_power is None and ac.zero_fuel_mass is None
             and m.reserve_charge == 0 and m.fuel_reserve == 0)
 
 
@@ -525,6 +529,9 @@ class _Batch:
                           active_limit=np.full(points, "", dtype=object),
                           battery_shadow_price=shadow, fuel_shadow_price=-0.0,
                           gravity=m.gravity)
+            if _STILL_AIR_FIELDS:  # in still air the ground speed is the airspeed
+                common.update(ground_speed=v[j], headwind=np.zeros(points),
+                              crosswind=np.zeros(points))
             reserve = m.reserve_charge
             depleted = _first_crossing(rj, q[j], reserve)
             if depleted is not None:

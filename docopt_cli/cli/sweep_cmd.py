@@ -1,0 +1,133 @@
+"""``doc-aero sweep``: many solve or plan runs from one sweep file, into one table.
+
+Only typer is imported here at module level, so that ``doc-aero --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any, Optional
+
+import typer
+
+from .app import EXIT_BUG, DebugOpt, JsonOpt, PlotOpt, QuietOpt, _fail, emit, run_guarded
+
+SweepArg = typer.Argument(..., help="Sweep file (YAML): base, vary, zip, cases, routes.",
+                          show_default=False)
+SweepOutOpt = typer.Option(None, "--out", "-o", help="Results folder [default: "
+                                                     "outputs/<sweep name>/].")
+WorkersOpt = typer.Option(None, "--workers", "-w", min=0, help="Local worker processes "
+                          "[default: one per core; 0: in this process].")
+SchedulerOpt = typer.Option(None, "--scheduler", help="Dask scheduler address "
+                            "(tcp://host:8786) or scheduler file, instead of local workers "
+                            "(pip install 'doc-aero[dask]').")
+ResumeOpt = typer.Option(False, "--resume", help="Run only the cases missing from the "
+                         "folder's checkpoint (refused when the inputs changed).")
+SkipOpt = typer.Option(False, "--skip-invalid", help="Record invalid cases as rows instead "
+                       "of stopping.")
+TaskOpt = typer.Option(None, "--cases-per-task", min=1, max=100_000,
+                       help="Cases in each task [default: from the number of cases].")
+
+
+def sweep(config: Path = SweepArg, out: Optional[Path] = SweepOutOpt,
+          workers: Optional[int] = WorkersOpt, scheduler: Optional[str] = SchedulerOpt,
+          resume: bool = ResumeOpt, skip_invalid: bool = SkipOpt,
+          cases_per_task: Optional[int] = TaskOpt, json_out: bool = JsonOpt,
+          quiet: bool = QuietOpt, plot: bool = PlotOpt, debug: bool = DebugOpt):
+    """Run many cases of a solve or plan config (a trade study, a vertiport network) into
+    results.csv: exit 0 when every case ran, infeasible ones included."""
+
+    def body():
+        from ..sweep import default_folder, load_sweep, run_sweep
+
+        if plot:
+            from .plots import _pyplot
+
+            _pyplot()  # fail early when matplotlib is missing
+        spec = load_sweep(config)
+        folder = out if out is not None else default_folder(spec)
+        kwargs: dict[str, Any] = dict(workers=workers, scheduler=scheduler, resume=resume,
+                                      skip_invalid=skip_invalid,
+                                      cases_per_task=cases_per_task, plot=plot)
+        if not (json_out or quiet) and sys.stdout.isatty():
+            result = _with_progress(run_sweep, spec, folder, kwargs)
+        else:
+            result = run_sweep(spec, folder, **kwargs)
+        if json_out:
+            from .reports import summary_json
+
+            emit(summary_json(result.summary))
+        elif not quiet:
+            emit(_render(result))
+        errors = result.counts.get("error", 0)
+        if errors:
+            _fail(f"{errors} of {len(result.rows)} cases failed with an internal error (rows "
+                  f"with exit_class error in {result.folder / 'results.csv'}); this is a bug "
+                  "in doc-aero", EXIT_BUG)
+
+    run_guarded(body, debug)
+
+
+def _with_progress(run, spec, folder, kwargs):
+    import time
+
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
+
+    started = time.perf_counter()
+    first: list[int] = []
+    with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
+                  TextColumn("{task.fields[rate]}"), TimeRemainingColumn(),
+                  transient=True) as bar:
+        task = bar.add_task("sweep", total=len(spec.cases), rate="")
+
+        def progress(done, total):
+            if not first:
+                first.append(done)  # cases from the checkpoint do not count in the rate
+            elapsed = time.perf_counter() - started
+            rate = (done - first[0]) / elapsed if elapsed > 0 else 0.0
+            bar.update(task, completed=done, total=total, rate=f"{rate:,.0f} cases/s")
+
+        return run(spec, folder, progress=progress, **kwargs)
+
+
+def _render(result) -> str:
+    import io
+
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    s = result.summary
+    buf = io.StringIO()
+    tty = sys.stdout.isatty()
+    console = Console(file=buf, force_terminal=tty, no_color=not tty, width=100)
+    table = Table(title=f"Sweep: {escape(str(s['name']))} ({s['kind']})", title_justify="left",
+                  header_style="bold")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    counts = s["counts"]
+    table.add_row("cases", f"{s['cases']:,}")
+    for name in ("ok", "infeasible", "invalid", "error"):
+        if counts.get(name) or name in ("ok", "infeasible"):
+            style = {"infeasible": "yellow", "invalid": "yellow", "error": "red"}.get(name, "")
+            table.add_row(f"  {name}", f"[{style}]{counts[name]:,}[/]" if style else
+                          f"{counts[name]:,}")
+    if s["from_checkpoint"]:
+        table.add_row("from the checkpoint", f"{s['from_checkpoint']:,}")
+    table.add_row("run now", f"{s['ran']:,}")
+    table.add_row("wall time", f"{s['wall_time_s']:,.2f} s")
+    if s["throughput_cases_per_s"]:
+        table.add_row("throughput", f"{s['throughput_cases_per_s']:,.0f} cases/s")
+    where = escape(str(s["scheduler"])) if s["scheduler"] else f"{s['workers']} local"
+    table.add_row("workers", where)
+    console.print(table)
+    for path in result.files:
+        console.print(f"wrote {escape(str(path))}")
+    return buf.getvalue()

@@ -1,0 +1,123 @@
+"""A case as a config: the base's data with the case's fields set, validated by the models of
+solve or plan, its identifier and its inputs in SI."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from ..config import resolved
+from ..config.errors import ConfigError, format_errors
+from .spec import Case, model_for
+
+#: Fields of which a config gives exactly one (or at most one): setting one in a case drops
+#: the others from the base.
+EITHER_OR = (
+    ("mission.initial_weight", "mission.initial_mass"),
+    ("mission.initial_charge", "mission.initial_soc"),
+    ("mission.reserve_soc", "mission.reserve_charge"),
+    ("city.obstacles", "city.obstacles_file", "city.random"),
+)
+_PARTNERS = {p: [q for q in group if q != p] for group in EITHER_OR for p in group}
+
+
+class CaseInvalid(Exception):
+    """A case that does not validate: ``problems`` are lines naming the case and the field."""
+
+    def __init__(self, problems: list[str]):
+        super().__init__("; ".join(problems))
+        self.problems = problems
+
+
+def case_data(base: dict, values: dict[str, Any]) -> dict:
+    """The base config's data with the case's fields set (copying only what changes).
+
+    A value ``None`` removes the field (its default applies); setting one field of an
+    either/or pair removes the other.
+    """
+    data = dict(base)
+    copied: set[tuple[str, ...]] = set()
+
+    def parent(parts: tuple[str, ...]) -> dict:
+        node = data
+        for depth in range(1, len(parts) + 1):
+            key = parts[depth - 1]
+            child = node.get(key)
+            if child is None:
+                child = {}
+            elif not isinstance(child, dict):
+                raise CaseInvalid([f"{'.'.join(parts[:depth])}: is a value, not a section: "
+                                   f"it has no field {parts[depth] if depth < len(parts) else ''}"
+                                   .rstrip()])
+            if parts[:depth] not in copied:
+                child = dict(child)
+                copied.add(parts[:depth])
+            node[key] = child
+            node = child
+        return node
+
+    for path in values:
+        for other in _PARTNERS.get(path, ()):
+            *head, last = other.split(".")
+            node = parent(tuple(head))
+            node.pop(last, None)
+    for path, value in values.items():
+        *head, last = path.split(".")
+        node = parent(tuple(head))
+        if value is None:
+            node.pop(last, None)
+        else:
+            node[last] = value
+    return data
+
+
+def validate_case(kind: str, base: dict, base_dirs: dict, case: Case):
+    """The validated config of a case.
+
+    Raises
+    ------
+    CaseInvalid
+        With one line per problem, each starting with the case's label.
+    """
+    model = model_for(kind)
+    label = case.label()
+    try:
+        data = case_data(base, case.values)
+        dirs = {name: Path(d) for name, d in base_dirs.items()}
+        return model.model_validate(data, context={"base_dirs": dirs})
+    except CaseInvalid as exc:
+        raise CaseInvalid([f"{label}: {line}" for line in exc.problems]) from None
+    except ValidationError as exc:
+        raise CaseInvalid([f"{label}: {line}" for line in format_errors(exc, model, {})]) \
+            from None
+    except (ConfigError, ValueError) as exc:
+        problems = exc.problems if isinstance(exc, ConfigError) else [str(exc)]
+        raise CaseInvalid([f"{label}: {line}" for line in problems]) from None
+
+
+def case_id(cfg, extra: str = "") -> str:
+    """A hash of the case's resolved inputs (the config in SI, as ``doc-aero validate``
+    prints it), 16 hex digits."""
+    text = json.dumps(resolved(cfg), sort_keys=True, allow_nan=False, default=str)
+    return hashlib.sha256((extra + text).encode()).hexdigest()[:16]
+
+
+def case_inputs(cfg, case: Case) -> dict[str, Any]:
+    """``input.<path>`` of each field the case sets, in SI as validated (lists as JSON)."""
+    out: dict[str, Any] = {}
+    for path in case.values:
+        if case.origin is not None and path in ("mission.start", "mission.goal"):
+            continue
+        node: Any = cfg
+        for part in path.split("."):
+            node = getattr(node, part, None)
+            if node is None:
+                break
+        if hasattr(node, "model_dump"):
+            node = node.model_dump(mode="json")
+        out[f"input.{path}"] = json.dumps(node) if isinstance(node, (list, dict)) else node
+    return out

@@ -1,0 +1,293 @@
+"""Running a sweep: validate every case, run the missing ones in tasks through an executor,
+checkpoint the rows as tasks finish, then write the table and ``sweep.json`` as one run."""
+
+from __future__ import annotations
+
+import math
+import time
+from concurrent.futures import Executor, Future
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..config.errors import ConfigError
+from .checkpoint import CHECKPOINT_NAME, Checkpoint
+from .execute import MAX_ATTEMPTS, Pool, run_tasks
+from .spec import Sweep
+from .table import columns, to_csv, to_parquet
+from .worker import (
+    ERROR,
+    INFEASIBLE,
+    INVALID,
+    OK,
+    Context,
+    _error_row,
+    invalid_row,
+    run_cases,
+    validate_cases,
+)
+
+#: Files a sweep writes (and removes when an earlier run wrote them and this one does not).
+SWEEP_FILES = ("results.csv", "results.parquet", "sweep.json", "sweep.png", "doc-matrix.png")
+#: Largest number of cases a solve task holds.
+MAX_SOLVE_TASK = 512
+#: Cases validated in the parent below this count (else in the workers).
+LOCAL_VALIDATION = 5000
+#: Lines of invalid cases shown before the rest are counted.
+MAX_PROBLEMS_SHOWN = 10
+
+
+@dataclass
+class SweepResult:
+    """A finished sweep: its rows (by case), ``sweep.json`` and the files written."""
+
+    sweep: Sweep
+    folder: Path
+    rows: list[dict[str, Any]]
+    summary: dict[str, Any]
+    files: list[Path]
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Cases by exit class."""
+        return self.summary["counts"]
+
+
+class InlineExecutor(Executor):
+    """Runs each task in this process when it is submitted (``workers=0``: debugging and
+    small sweeps)."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        future: Future = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:
+            future.set_exception(exc)
+        return future
+
+
+class _InlinePool(Pool):
+    def __init__(self):
+        self.scheduler = None
+        self.client = None
+        self.slots = 1
+        self.executor = InlineExecutor()
+
+    def renew(self) -> None:
+        pass
+
+
+def default_folder(sweep: Sweep) -> Path:
+    """``outputs/<sweep name>/``."""
+    return Path("outputs") / sweep.name
+
+
+def task_size(cases: int, slots: int, kind: str, requested: int | None = None) -> int:
+    """Cases per task: large enough that the overhead per case is small against a solve,
+    small enough that every worker gets several tasks."""
+    if requested:
+        return requested
+    if kind == "plan":
+        return max(1, min(8, math.ceil(cases / (8 * slots))))
+    return max(1, min(MAX_SOLVE_TASK, math.ceil(cases / (4 * slots))))
+
+
+def _chunks(items: list, size: int) -> list[list]:
+    return [items[i:i + size] for i in range(0, len(items), size)]
+
+
+def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
+              scheduler: str | None = None, resume: bool = False, skip_invalid: bool = False,
+              cases_per_task: int | None = None, plot: bool = False,
+              progress=None) -> SweepResult:
+    """Run a loaded sweep and write its results.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        From :func:`~docopt_cli.sweep.load_sweep`.
+    out : path, optional
+        Folder of the results (default ``outputs/<sweep name>/``).
+    workers : int, optional
+        Local worker processes (default one per core; 0 runs every task in this process).
+    scheduler : str, optional
+        Address or scheduler file of a Dask cluster, instead of local processes.
+    resume : bool
+        Run only the cases missing from the folder's checkpoint.
+    skip_invalid : bool
+        Record invalid cases as rows instead of stopping.
+    cases_per_task : int, optional
+        Cases in each task (default from the number of cases and workers).
+    plot : bool
+        Also write the figures (needs matplotlib).
+    progress : callable, optional
+        ``progress(cases_done, cases)``, called in this process.
+
+    Raises
+    ------
+    ConfigError
+        For an invalid case (without ``skip_invalid``), a checkpoint of other inputs, an
+        unreachable scheduler; nothing is run or written then.
+    """
+    start = time.perf_counter()
+    folder = Path(out) if out is not None else default_folder(sweep)
+    inputs_hash = sweep.inputs_hash
+    ctx = Context(kind=sweep.kind, base=sweep.base_data, base_dirs=sweep.base_dirs,
+                  extra_hash=str(sweep.digests["base_files"].get("city.obstacles_file", "")),
+                  routes=sweep.spec.routes is not None)
+    done: dict[int, dict[str, Any]] = {}
+    checkpoint = None
+    if resume:
+        checkpoint, done = Checkpoint.resume(folder, inputs_hash)
+    from_checkpoint = len(done)
+    remaining = [c for c in sweep.cases if c.index not in done]
+    stats: dict[str, int] = {}
+    pool: Pool | None = None
+    size = cases_per_task or sweep.spec.cases_per_task
+    failed = True
+    try:
+        if remaining:
+            pool = _InlinePool() if workers == 0 and scheduler is None else \
+                Pool(workers, scheduler)
+        problems: dict[int, list[str]] = {}
+        if remaining:
+            assert pool is not None
+            problems = _validate(pool, ctx, remaining)
+        if problems and not skip_invalid:
+            lines = [line for i in sorted(problems)[:MAX_PROBLEMS_SHOWN] for line in problems[i]]
+            if len(problems) > MAX_PROBLEMS_SHOWN:
+                lines.append(f"... and {len(problems) - MAX_PROBLEMS_SHOWN} more invalid cases "
+                             f"of {len(sweep.cases)} (--skip-invalid records them as rows)")
+            raise ConfigError(lines)
+        if checkpoint is None:
+            checkpoint = Checkpoint.start(folder, inputs_hash, len(sweep.cases))
+        cp = checkpoint
+        skipped = [invalid_row(ctx, c, problems[c.index]) for c in remaining
+                   if c.index in problems]
+        cp.append(skipped)
+        done.update((row["case"], row) for row in skipped)
+        todo = [c for c in remaining if c.index not in problems]
+        total = len(sweep.cases)
+        if progress is not None:
+            progress(len(done), total)
+
+        def on_done(task, result):
+            rows, task_stats = result
+            cp.append(rows)
+            for row in rows:
+                done[row["case"]] = row
+            for key, n in task_stats.items():
+                stats[key] = stats.get(key, 0) + n
+            if progress is not None:
+                progress(len(done), total)
+
+        def on_failed(task, exc):
+            why = RuntimeError(f"the worker running this case failed {MAX_ATTEMPTS} times: "
+                               f"{type(exc).__name__}: {exc}")
+            rows = [_error_row(ctx, case, None, {}, why) for case in task]
+            on_done(task, (rows, {}))
+
+        if todo:
+            assert pool is not None
+            per_task = task_size(len(todo), pool.slots, sweep.kind, size)
+            run_tasks(pool, run_cases, ctx, _chunks(todo, per_task), on_done, on_failed)
+        failed = False
+    finally:
+        if pool is not None:
+            pool.close(cancel=failed)
+        if checkpoint is not None:
+            checkpoint.close()
+    wall = time.perf_counter() - start
+    rows = [done[c.index] for c in sweep.cases]
+    ran = len(rows) - from_checkpoint
+    summary = _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats,
+                       task_size(max(len(remaining), 1), pool.slots if pool else 1, sweep.kind,
+                                 size))
+    files = write_results(folder, sweep, rows, summary, plot)
+    return SweepResult(sweep, folder, rows, summary, files)
+
+
+def _validate(pool: Pool, ctx: Context, cases) -> dict[int, list[str]]:
+    """Problems of the invalid cases, by case (in the workers for large sweeps)."""
+    problems: dict[int, list[str]] = {}
+    if len(cases) <= LOCAL_VALIDATION or pool.slots == 1:
+        results = validate_cases(ctx, cases)
+    else:
+        results = []
+
+        def on_done(task, result):
+            results.extend(result)
+
+        def on_failed(task, exc):
+            raise exc
+
+        size = math.ceil(len(cases) / (4 * pool.slots))
+        run_tasks(pool, validate_cases, ctx, _chunks(cases, size), on_done, on_failed)
+    for index, lines in results:
+        if lines:
+            problems[index] = lines
+    return problems
+
+
+def _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats, per_task):
+    from .. import __version__
+    from ..cli.reports import new_run_id
+
+    counts = {OK: 0, INFEASIBLE: 0, INVALID: 0, ERROR: 0}
+    for row in rows:
+        counts[row["exit_class"]] += 1
+    return {
+        "tool": f"doc-aero {__version__}",
+        "run_id": new_run_id(),
+        "sweep": str(sweep.path),
+        "name": sweep.name,
+        "kind": sweep.kind,
+        "base": str(sweep.base_path),
+        "base_hash": sweep.base_hash,
+        "inputs_hash": inputs_hash,
+        "varied": sweep.varied,
+        "cases": len(rows),
+        "counts": counts,
+        "from_checkpoint": from_checkpoint,
+        "ran": ran,
+        "wall_time_s": wall,
+        "throughput_cases_per_s": ran / wall if wall > 0 else None,
+        "workers": pool.slots if pool is not None else 0,
+        "scheduler": pool.scheduler if pool is not None else None,
+        "cases_per_task": per_task,
+        "solves": {"batched": stats.get("batched", 0), "scalar": stats.get("scalar", 0)},
+    }
+
+
+def write_results(folder: Path, sweep: Sweep, rows, summary, plot: bool) -> list[Path]:
+    """Write ``results.csv`` (and ``.parquet``), ``sweep.json`` and the figures as one run:
+    all rendered first, then renamed into place together."""
+    from ..cli.reports import ReportWriter, summary_json
+
+    names = columns(rows)
+    summary["columns"] = names
+    files: dict[str, str | bytes] = {"results.csv": to_csv(rows, names)}
+    parquet = to_parquet(rows, names)
+    if parquet is not None:
+        files["results.parquet"] = parquet
+    if plot:
+        from .plots import figures
+
+        files.update(figures(sweep, rows))
+    files["sweep.json"] = summary_json(_jsonable(summary))
+    with ReportWriter(folder) as writer:
+        writer.stage(files)
+        written = writer.commit()
+    for name in SWEEP_FILES:  # an earlier run's files that this one did not write
+        if name not in files:
+            (folder / name).unlink(missing_ok=True)
+    return written
+
+
+def _jsonable(summary):
+    from ..cli.reports import _clean
+
+    return _clean(summary)
+
+
+__all__ = ["CHECKPOINT_NAME", "SweepResult", "default_folder", "run_sweep", "write_results"]

@@ -1,0 +1,195 @@
+"""What a worker runs: a task is a list of cases, validated, solved (plain cruises batched) or
+planned, and returned as rows. Nothing here writes files; every function is picklable by
+reference, for a local process pool and a Dask cluster alike."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+
+from .cases import CaseInvalid, case_id, case_inputs, validate_case
+from .spec import Case
+
+#: Summary fields that describe a run, not a case: they are not columns of the table.
+RUN_FIELDS = ("tool", "run_id", "config")
+#: Exit classes of a case.
+OK, INFEASIBLE, INVALID, ERROR = "ok", "infeasible", "invalid", "error"
+
+
+@dataclass(frozen=True)
+class Context:
+    """What every task of a sweep shares: the kind of config, the base's data and the folders
+    its files are relative to."""
+
+    kind: str
+    base: dict
+    base_dirs: dict
+    extra_hash: str = ""
+    routes: bool = False
+
+
+def flatten(summary: dict, prefix: str = "") -> dict[str, Any]:
+    """Nested fields with dotted names (``solver.status``), lists as JSON text."""
+    out: dict[str, Any] = {}
+    for key, value in summary.items():
+        if not prefix and key in RUN_FIELDS:
+            continue
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        elif isinstance(value, (list, tuple)):
+            out[name] = json.dumps(value, allow_nan=False)
+        else:
+            out[name] = value
+    return out
+
+
+def _head(ctx: Context, case: Case, cid, inputs) -> dict[str, Any]:
+    row: dict[str, Any] = {"case": case.index, "case_id": cid}
+    if ctx.routes:
+        row["origin"], row["destination"] = case.origin, case.destination
+    row.update(inputs)
+    return row
+
+
+def _raw_inputs(case: Case) -> dict[str, Any]:
+    out = {}
+    for path, value in case.values.items():
+        if case.origin is not None and path in ("mission.start", "mission.goal"):
+            continue
+        out[f"input.{path}"] = json.dumps(value) if isinstance(value, (list, dict)) else value
+    return out
+
+
+def invalid_row(ctx: Context, case: Case, problems: list[str]) -> dict[str, Any]:
+    """The row of a case that does not validate (with ``--skip-invalid``)."""
+    row = _head(ctx, case, None, _raw_inputs(case))
+    row.update({"exit_class": INVALID, "success": False, "status": "invalid",
+                "message": "; ".join(problems)})
+    return row
+
+
+def validate_cases(ctx: Context, cases: list[Case]) -> list[tuple[int, list[str] | None]]:
+    """``(case index, problems or None)`` for each case."""
+    out: list[tuple[int, list[str] | None]] = []
+    for case in cases:
+        try:
+            validate_case(ctx.kind, ctx.base, ctx.base_dirs, case)
+            out.append((case.index, None))
+        except CaseInvalid as exc:
+            out.append((case.index, exc.problems))
+    return out
+
+
+def _error_row(ctx, case, cid, inputs, exc: BaseException) -> dict[str, Any]:
+    row = _head(ctx, case, cid, inputs)
+    row.update({"exit_class": ERROR, "success": False, "status": "error",
+                "message": f"internal error ({type(exc).__name__}: {exc}); this is a bug in "
+                           "doc-aero"})
+    return row
+
+
+def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], dict]:
+    """Solve or plan every case of a task; returns its rows (in the order of ``cases``) and
+    counts of how the solves were done. A case that fails is a row with its class; the others
+    go on."""
+    rows: dict[int, dict[str, Any]] = {}
+    stats: dict[str, int] = {}
+    ready = []
+    for case in cases:
+        try:
+            cfg = validate_case(ctx.kind, ctx.base, ctx.base_dirs, case)
+        except CaseInvalid as exc:
+            rows[case.index] = invalid_row(ctx, case, exc.problems)
+            continue
+        try:
+            ready.append((case, cfg, case_id(cfg, ctx.extra_hash), case_inputs(cfg, case)))
+        except Exception as exc:  # a bug: a row, not a crash of the task
+            rows[case.index] = _error_row(ctx, case, None, {}, exc)
+    if ctx.kind == "plan":
+        for item in ready:
+            rows[item[0].index] = _plan_row(ctx, *item)
+    else:
+        rows.update(_solve_rows(ctx, ready, stats))
+    return [rows[c.index] for c in cases], stats
+
+
+def _plan_row(ctx, case, cfg, cid, inputs) -> dict[str, Any]:
+    from ..cli.reports import plan_summary
+    from ..planning.plan import PlanningError
+    from ..runs import run_plan
+
+    row = _head(ctx, case, cid, inputs)
+    try:
+        route = run_plan(cfg)
+    except PlanningError as exc:
+        row.update({"exit_class": INFEASIBLE, "success": False, "status": exc.status,
+                    "message": str(exc)})
+        return row
+    except Exception as exc:
+        return _error_row(ctx, case, cid, inputs, exc)
+    summary = plan_summary(route)
+    row["exit_class"] = OK if route.cruise.success else INFEASIBLE
+    row.update(flatten(summary))
+    return row
+
+
+def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
+    from ..cli.reports import solve_summary
+    from ..cruise.batch import batchable, solve_batch
+    from ..runs import run_solve, solver_options
+
+    results: dict[int, tuple] = {}
+    groups: dict[tuple, list] = {}
+    for item in ready:
+        cfg = item[1]
+        try:
+            plain = not cfg.constrained and batchable(cfg.problem())
+        except Exception:  # the scalar path reports it
+            plain = False
+        if plain:
+            options = solver_options(cfg)
+            groups.setdefault(tuple(sorted(options.items())), []).append(item)
+        else:  # limits, reserves, wind: run_solve (and the optima it compares with)
+            groups.setdefault(("scalar",), []).append(item)
+    for key, items in groups.items():
+        if key != ("scalar",):
+            try:
+                problems = [item[1].problem() for item in items]
+                solutions = solve_batch(problems, **dict(key), stats=stats)
+                for item, problem, sol in zip(items, problems, solutions):
+                    results[item[0].index] = (problem, sol, {})
+                continue
+            except Exception:  # a bug in the batch: each case on its own, failing alone
+                pass
+        for item in items:
+            try:
+                run = run_solve(item[1])
+                results[item[0].index] = (run.problem, run.solution, _extras(run))
+                stats["scalar"] = stats.get("scalar", 0) + 1
+            except Exception as exc:
+                results[item[0].index] = (None, exc, None)
+    rows = {}
+    for case, _, cid, inputs in ready:
+        problem, sol, extras = results[case.index]
+        if problem is None:
+            rows[case.index] = _error_row(ctx, case, cid, inputs, sol)
+            continue
+        try:
+            summary = solve_summary(sol, problem, **extras)
+        except Exception as exc:
+            rows[case.index] = _error_row(ctx, case, cid, inputs, exc)
+            continue
+        row = _head(ctx, case, cid, inputs)
+        row["exit_class"] = OK if sol.success else INFEASIBLE
+        row.update(flatten(summary))
+        rows[case.index] = row
+    return rows
+
+
+def _extras(run) -> dict[str, Any]:
+    """The keyword arguments of ``solve_summary`` that ``doc-aero solve`` takes from the run
+    besides the solution (the unconstrained optimum; in wind, the still-air comparisons)."""
+    names = ("unconstrained", "still_air", "wind_unaware_doc", "wind_unaware_note")
+    return {n: getattr(run, n) for n in names if hasattr(run, n)}
