@@ -316,11 +316,5 @@ from .sweep_cmd import sweep as _sweep  # noqa: E402
 app.command(name="sweep")(_sweep)
 
 
-# doc-aero sweep: its module imports only typer; the work is imported when it runs.
-from .sweep_cmd import sweep as _sweep  # noqa: E402
-
-app.command(name="sweep")(_sweep)
-
-
 if __name__ == "__main__":  # pragma: no cover
     app()
