@@ -1,5 +1,5 @@
 # The international scenario with the air density that reproduces the paper's printed results
-# (PAPER-NOTES.md): 0.3653 kg/m^3, ISA near 11 km, instead of the printed 0.4135 kg/m^3.
+# (docs/paper-notes.md): 0.3653 kg/m^3, ISA near 11 km, instead of the printed 0.4135 kg/m^3.
 aircraft: aircraft/efanx.yaml
 costs:
   time: 1800 USD/h

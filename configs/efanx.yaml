@@ -1,6 +1,6 @@
 # The paper's international scenario (Section V-A, Tables I-II), Montreal to New York, as
 # printed: 450 km at 10 km altitude with the printed density 0.4135 kg/m^3 (ISA at 10 km).
-# PAPER-NOTES.md: the paper's printed results (1,638 s, 1,072 kg, 396 Ah, 2,362.16 USD) are
+# docs/paper-notes.md: the paper's printed results (1,638 s, 1,072 kg, 396 Ah, 2,362.16 USD) are
 # reproduced only with about 0.3653 kg/m^3; see configs/efanx-paper-results.yaml.
 aircraft: aircraft/efanx.yaml
 costs:
