@@ -2,8 +2,8 @@
 cluster through ``Client.get_executor()``; the same code drives both.
 
 A task that raises (its worker died, the cluster lost it) is submitted again, up to
-:data:`MAX_ATTEMPTS` times; then its cases are tried one by one, once, so that a case that
-kills its worker fails alone, as a row of class ``error``.
+:data:`MAX_ATTEMPTS` times; then its cases are tried one by one, as many times each, so that a
+case that kills its worker fails alone, as a row of class ``error``.
 """
 
 from __future__ import annotations
@@ -62,12 +62,18 @@ class Pool:
 
     def renew(self) -> None:
         """Replace a broken local pool."""
-        self.executor.shutdown(wait=False, cancel_futures=True)
+        self._shutdown(cancel=True)
         self.executor = self._new()
+
+    def _shutdown(self, cancel: bool) -> None:
+        if self.client is not None:  # Dask's executor: cancels what has not finished
+            self.executor.shutdown(wait=not cancel)
+        else:
+            self.executor.shutdown(wait=not cancel, cancel_futures=cancel)
 
     def close(self, cancel: bool = False) -> None:
         """Stop the executor (cancelling what has not started when ``cancel``)."""
-        self.executor.shutdown(wait=not cancel, cancel_futures=cancel)
+        self._shutdown(cancel)
         if self.client is not None:
             self.client.close()
             self.client = None
@@ -135,7 +141,7 @@ def run_tasks(pool: Pool, fn: Callable, ctx: Any, tasks: list[list],
 def _retry(queue, task, attempt, exc, on_failed) -> None:
     if attempt < MAX_ATTEMPTS:
         queue.append((task, attempt + 1))
-    elif len(task) > 1:
-        queue.extend(([case], MAX_ATTEMPTS) for case in task)
+    elif len(task) > 1:  # then each case alone, as many times
+        queue.extend(([case], 1) for case in task)
     else:
         on_failed(task, exc)
