@@ -1,6 +1,8 @@
-"""The corpus of bad configs (tests/data/bad/): each file's first line says the exit code and a
-fragment the one-line message must contain. The real CLI runs on each; no traceback, no
-reports. Plus fuzzing of the loader: it raises nothing but the tool's own ConfigError."""
+"""The corpus of bad configs (tests/data/bad/): each file's first line says the exit code and
+the fragments the one-line message must contain (``# expect: CODE | fragment | ...``). The
+real CLI runs on each; no traceback, no reports; ``doc-aero validate`` refuses each invalid
+one (exit 2) with the same message. Plus fuzzing of the loader: it raises nothing but the
+tool's own ConfigError."""
 
 from __future__ import annotations
 
@@ -21,22 +23,39 @@ runner = CliRunner()
 
 
 def test_corpus_is_large_enough():
-    assert len(FILES) >= 30
+    assert len(FILES) >= 50
+    assert sum(_expected(p)[0] == 2 for p in FILES) >= 30
+
+
+def _expected(path):
+    header = path.read_text().splitlines()[0]
+    assert header.startswith("# expect: ")
+    code, *fragments = header[len("# expect: "):].split(" | ")
+    assert fragments, header
+    return int(code), fragments
+
+
+def _check_error(result, code, fragments):
+    assert result.exit_code == code, (result.stdout, result.stderr)
+    for fragment in fragments:
+        assert fragment in result.stderr, (fragment, result.stderr)
+    assert "Traceback" not in result.output and "Traceback" not in result.stderr
+    assert result.stderr.startswith("doc-aero: error: ")
 
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
 def test_bad_config(path, tmp_path):
-    header = path.read_text().splitlines()[0]
-    assert header.startswith("# expect: ")
-    code, fragment = header[len("# expect: "):].split(" | ", 1)
+    code, fragments = _expected(path)
     command = "plan" if path.stem.startswith("plan_") else "solve"
     out = tmp_path / "out"
     result = runner.invoke(app, [command, str(path), "--out", str(out)])
-    assert result.exit_code == int(code), result.output
-    assert fragment in result.stderr, result.stderr
-    assert "Traceback" not in result.output and "Traceback" not in result.stderr
-    assert result.stderr.startswith("doc-aero: error: ")
+    _check_error(result, code, fragments)
     assert not out.exists() or not any(out.iterdir())
+    if code == 2:
+        # What the command refuses as invalid, `doc-aero validate` refuses with the same words.
+        checked = runner.invoke(app, ["validate", str(path)])
+        _check_error(checked, code, fragments)
+        assert checked.stderr == result.stderr
 
 
 def test_oversized_file_is_rejected(tmp_path):
@@ -55,7 +74,8 @@ documents = st.recursive(scalars, lambda inner: st.one_of(
     st.lists(inner, max_size=4), st.dictionaries(keys, inner, max_size=6)), max_leaves=30)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=150, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(documents, st.sampled_from([SolveConfig, PlanConfig]))
 def test_loader_fuzz_mappings(tmp_path, doc, model):
     path = tmp_path / "fuzz.yaml"
@@ -66,7 +86,8 @@ def test_loader_fuzz_mappings(tmp_path, doc, model):
         assert exc.problems and all(isinstance(p, str) and p for p in exc.problems)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=150, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.text(max_size=200))
 def test_loader_fuzz_text(tmp_path, text):
     path = tmp_path / "fuzz.yaml"

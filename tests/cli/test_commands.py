@@ -93,7 +93,11 @@ def test_every_subcommand_in_a_subprocess(args, tmp_path):
     if "--json" in args:
         json.loads(result.stdout)
     if args == ["--version"]:
-        assert result.stdout.startswith("doc-aero ")
+        # The installed distribution's version (pyproject.toml, through the package
+        # metadata), not a second copy of it in the code.
+        from importlib.metadata import version
+
+        assert result.stdout == f"doc-aero {version('doc-aero')}\n"
 
 
 def test_installed_console_script_has_every_subpackage(tmp_path):
@@ -101,9 +105,14 @@ def test_installed_console_script_has_every_subpackage(tmp_path):
     # from the installed distribution (not from the checkout) is caught.
     import shutil
 
-    exe = shutil.which("doc-aero")
-    if exe is None:
-        pytest.skip("doc-aero is not installed on PATH")
+    # The script of the environment running the tests (next to its python), else PATH.
+    exe = shutil.which("doc-aero", path=os.path.dirname(sys.executable)) or \
+        shutil.which("doc-aero")
+    if exe is None:  # never skip: CI installs it, and a skip would hide a packaging bug
+        pytest.fail("the console script doc-aero is not installed (neither next to "
+                    f"{sys.executable} nor on PATH): install the package with "
+                    "pip install '.[test]' (as .ci/run does) and run pytest from that "
+                    "environment", pytrace=False)
     cfg = tmp_path / "city.yaml"
     cfg.write_text((CONFIGS / "city.yaml").read_text().replace(
         "aircraft/e430.yaml", str(CONFIGS / "aircraft" / "e430.yaml")))
