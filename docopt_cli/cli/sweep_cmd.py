@@ -11,7 +11,7 @@ from typing import Any, Optional
 
 import typer
 
-from .app import EXIT_BUG, DebugOpt, JsonOpt, PlotOpt, QuietOpt, _fail, emit, run_guarded
+from .app import EXIT_BUG, _fail, emit, run_guarded
 
 SweepArg = typer.Argument(..., help="Sweep file (YAML): base, vary, zip, cases, routes.",
                           show_default=False)
@@ -26,6 +26,11 @@ ResumeOpt = typer.Option(False, "--resume", help="Run only the cases missing fro
                          "folder's checkpoint (refused when the inputs changed).")
 SkipOpt = typer.Option(False, "--skip-invalid", help="Record invalid cases as rows instead "
                        "of stopping.")
+JsonOpt = typer.Option(False, "--json", help="Print only sweep.json on stdout.")
+QuietOpt = typer.Option(False, "--quiet", "-q", help="Print nothing but errors.")
+PlotOpt = typer.Option(False, "--plot", help="Also write figures (needs matplotlib: pip install "
+                                             "'doc-aero[plot]').")
+DebugOpt = typer.Option(False, "--debug", help="Show tracebacks of internal errors.")
 TaskOpt = typer.Option(None, "--cases-per-task", min=1, max=100_000,
                        help="Cases in each task [default: from the number of cases].")
 
