@@ -260,8 +260,12 @@ def _quartic_root(p, q):
     # monotone cubic restore full precision.
     for _ in range(2):
         m = m - (m * (m * m + big_p) + big_q) / (3.0 * m * m + big_p)
-    r = np.sqrt(2.0 * m)
-    return 0.5 * (r + np.sqrt(-2.0 * m - 2.0 * p / r))
+    # A time cost so small that p^2 / 8 underflows leaves m = 0: then v^4 = -q to within
+    # |p| / (-q)^(3/4) relative, far below the iteration's own precision.
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = np.sqrt(2.0 * m)
+        v = 0.5 * (r + np.sqrt(-2.0 * m - 2.0 * p / r))
+    return np.where(m > 0.0, v, (-q) ** 0.25)
 
 
 

@@ -201,3 +201,20 @@ def test_cost_slope_is_the_derivative_of_the_cost_per_metre():
               - cost_per_metre_written_out(v - h, w, jw, p)) / (2 * h)
         scale = cost_per_metre_written_out(v, w, jw, p) / v
         assert abs(optimality.cost_slope(k, w, jw, v) - fd) <= 1e-7 * scale, (p, w, jw, v)
+
+
+def test_closed_form_with_a_time_cost_too_small_to_square():
+    # Found by the CLI property test: with p ~ 1e-170 the resolvent's p^2 / 8 underflows and
+    # Cardano's m is 0, which once divided by zero. v^4 + p v + q = 0 then has the root
+    # (-q)^(1/4) to within |p| / (-q)^(3/4) relative (a first-order expansion in p).
+    import warnings
+
+    from docopt_cli.cruise.optimality import _quartic_root
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert _quartic_root(-1e-170, -16.0) == pytest.approx(2.0, rel=1e-15)
+        v = _quartic_root(-1.0, np.array([-16.0, -1e-300]))
+    # v^4 + p v + q = 0 checked directly, and the tiny-q root is 1 (v^3 = -p).
+    assert v[0] ** 4 - v[0] - 16.0 == pytest.approx(0.0, abs=1e-12)
+    assert v[1] == pytest.approx(1.0, rel=1e-15)
