@@ -19,6 +19,8 @@ DISPLAY = {
     "battery_capacity": (KILOWATT_HOUR, "kWh"),
     "altitude": (1.0, "m"),
     "initial_mass": (1.0, "kg"),
+    "hybridization": (1.0, "-"),
+    "initial_soc": (1.0, "-"),
 }
 #: Most lines in one panel; beyond, a heatmap.
 MAX_LINES = 10

@@ -83,3 +83,12 @@ def test_unknown_field_suggests_the_right_one(tmp_path):
     sweep = load_sweep(write_sweep(tmp_path, BASE + "vary:\n  aircraft.hybridisation: [0.5]\n"))
     with pytest.raises(CaseInvalid, match="did you mean 'hybridization'"):
         validate_case("solve", sweep.base_data, sweep.base_dirs, sweep.cases[0])
+
+
+@pytest.mark.parametrize("name, cases", [("sweep-hybridization", 102),
+                                         ("sweep-vertiports", 30)])
+def test_shipped_sweeps_validate(name, cases):
+    sweep = load_sweep(CONFIGS / "sweeps" / f"{name}.yaml")
+    assert len(sweep.cases) == cases
+    for case in sweep.cases:
+        validate_case(sweep.kind, sweep.base_data, sweep.base_dirs, case)
