@@ -286,12 +286,21 @@ class ReportWriter:
         """Rename the staged files into place under the folder's lock; returns their paths."""
         import signal
 
-        written = {final.name for _, final in self._temps}
         held = {signal.SIGINT, signal.SIGTERM}
         old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, held)
         lock = None
+        backups: list[tuple[Path, Path]] = []  # (hard link of an earlier report, its name)
         try:
             lock = _lock_folder(self.folder)
+            # Keep the earlier run's reports as hard links, so that a failure part-way through
+            # the renames can put the folder back as it was.
+            for name in REPORT_NAMES:
+                final = self.folder / name
+                if final.exists():
+                    backup = self.folder / f".{name}.{os.getpid()}.bak"
+                    os.link(final, backup)
+                    backups.append((backup, final))
+            written = {final.name for _, final in self._temps}
             for name in REPORT_NAMES:  # reports of an earlier run that this one does not write
                 if name not in written:
                     (self.folder / name).unlink(missing_ok=True)
@@ -301,9 +310,13 @@ class ReportWriter:
                 os.replace(tmp, final)
             self._committed = True
         except OSError as exc:
+            _restore(backups, [final for _, final in self._temps])
+            backups = []
             raise ReportError(f"cannot write reports to {self.folder}: "
                               f"{exc.strerror or exc}") from None
         finally:
+            for backup, _ in backups:
+                backup.unlink(missing_ok=True)
             if lock is not None:
                 os.close(lock)  # releases the lock
             if not self._committed:
@@ -325,6 +338,26 @@ class ReportWriter:
             except OSError:
                 break
         self._created = []
+
+
+def _restore(backups: list[tuple[Path, Path]], new_names: list[Path]) -> None:
+    """Put the earlier run's reports back after a failed commit: remove what this run renamed
+    into place, then move each hard-linked earlier report back to its name."""
+    kept = {final for _, final in backups}
+    for final in new_names:
+        if final not in kept:
+            try:
+                final.unlink(missing_ok=True)
+            except OSError:
+                pass
+    for backup, final in backups:
+        try:
+            if final.exists() and os.path.samefile(backup, final):
+                backup.unlink()  # never replaced: rename() between two links does nothing
+            else:
+                os.replace(backup, final)
+        except OSError:
+            pass
 
 
 def _lock_folder(folder: Path) -> int:

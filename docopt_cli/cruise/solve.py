@@ -229,7 +229,7 @@ def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, l
                   costate_residual=abs(lam_end - target) / scale,
                   quintic_residual=quintic_residual, hamiltonian_max=h_max,
                   hamiltonian_relative=h_max / mean_rate, iterations=iterations, steps=steps,
-                  active_limit=active, battery_shadow_price=shadow, fuel_shadow_price=-target,
+                  active_limit=active, battery_shadow_price=shadow, fuel_shadow_price=0.0 - target,
                   gravity=m.gravity, ground_speed=vg, headwind=head, crosswind=cross)
 
     # Feasibility: the battery keeps its reserve, the weight stays above its floor.

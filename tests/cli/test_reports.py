@@ -209,18 +209,11 @@ def test_solve_whose_reports_cannot_be_written_keeps_the_earlier_run(tmp_path, m
     assert result.stderr.startswith("doc-aero: error: cannot write reports to ")
     assert "Input/output error" in result.stderr and "wrote" not in result.stdout
     assert sorted(os.listdir(folder)) == sorted(OLD)
-    # One report was renamed into place before the failure: whole and new; the other is old.
-    profile, summary = ((folder / n).read_text() for n in ("profile.csv", "summary.json"))
-    assert (profile == OLD["profile.csv"]) != (summary == OLD["summary.json"])
-    if profile != OLD["profile.csv"]:
-        assert profile.startswith("distance_m,time_s,") and len(profile.splitlines()) == 302
-    else:
-        assert json.loads(summary)["status"] == "optimal"
+    # One report was renamed into place before the failure; the commit put the earlier run
+    # back, so the folder holds the earlier run, whole.
+    assert {n: (folder / n).read_text() for n in OLD} == OLD
 
 
-@pytest.mark.xfail(strict=True, reason="ReportWriter promises all or nothing and 'a failed run "
-                   "leaves the folder as it was', but a rename that fails during commit leaves "
-                   "the files renamed before it (the new run) beside the earlier run's others")
 def test_failed_rename_leaves_the_earlier_run_whole(tmp_path, monkeypatch):
     folder = tmp_path / "out"
     _earlier_run(folder)
