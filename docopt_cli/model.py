@@ -121,11 +121,15 @@ class Wind:
         Distances along the route, increasing [m]; one value for a constant wind.
     headwind, crosswind : ndarray
         The components at those distances [m/s].
+    breaks : tuple of float
+        Distances where the wind jumps (a path's turns, where each segment has its own
+        components); the integration never steps across one [m].
     """
 
     distance: np.ndarray
     headwind: np.ndarray
     crosswind: np.ndarray
+    breaks: tuple[float, ...] = ()
 
     @classmethod
     def constant(cls, headwind: float, crosswind: float = 0.0) -> Wind:
@@ -177,6 +181,38 @@ class Wind:
         if np.ndim(distance) == 0:
             return float(head), float(cross)
         return head, cross
+
+
+@dataclass(frozen=True)
+class UniformWind:
+    """The same wind everywhere over a city, as east and north components of the air's
+    velocity [m/s] (x east, y north in the city frame).
+
+    Attributes
+    ----------
+    east, north : float
+        Components of the wind velocity (where the air goes) [m/s].
+    """
+
+    east: float
+    north: float
+
+    @classmethod
+    def from_speed_direction(cls, speed: float, direction: float) -> UniformWind:
+        """A wind of ``speed`` [m/s] blowing from ``direction`` [rad, clockwise from north]."""
+        return cls(-speed * math.sin(direction), -speed * math.cos(direction))
+
+    @property
+    def speed(self) -> float:
+        """Wind speed [m/s]."""
+        return math.hypot(self.east, self.north)
+
+    def along(self, course):
+        """``(headwind, crosswind)`` on a track of ``course`` [rad, clockwise from north]
+        (floats or arrays) [m/s]: see :class:`Wind` for the signs."""
+        along = self.east * np.sin(course) + self.north * np.cos(course)
+        right = self.east * np.cos(course) - self.north * np.sin(course)
+        return -along, right
 
 
 @dataclass(frozen=True)

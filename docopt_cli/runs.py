@@ -138,4 +138,4 @@ def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:
     return plan_route(cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
                       m.start, m.goal, cfg.city.to_core(), cfg.planner.to_core(),
                       clearance=cfg.city.clearance, solver_options=solver_options(cfg),
-                      progress=progress)
+                      progress=progress, wind=m.core_wind())

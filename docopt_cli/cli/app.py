@@ -300,7 +300,8 @@ def _plan_figures(route) -> dict:
                                    cum if len(wp) <= 60 else None),
         "path.png": path_png(route.city, route.problem.mission.altitude, route.clearance, wp,
                              wp[0], wp[-1], route.path.tree, optimal,
-                             f"{route.path.planner}: {route.path.length / KILOMETRE:.3f} km"),
+                             f"{route.path.planner}: {route.path.length / KILOMETRE:.3f} km",
+                             wind=route.wind),
     }
     if len(route.path.history):
         opt_cost = None if ref is None or not ref.success else \

@@ -64,7 +64,7 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
 
 
 def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optimal=None,
-             title="") -> bytes:
+             title="", wind=None) -> bytes:
     """Top view to scale: blocking cylinders filled, the others faint, the tree faint, the
     chosen path, start and goal, and the exact optimum when given."""
     plt = _pyplot()
@@ -87,6 +87,13 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
     ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:red", lw=1.8, label="path")
     ax.plot(*start, "o", color="tab:red", ms=8, label="start")
     ax.plot(*goal, "o", color="black", ms=8, label="goal")
+    if wind is not None and wind.speed > 0:  # an arrow where the air goes, in the upper left
+        ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(0.08 + 0.05 * wind.east / wind.speed,
+                                                      0.88 + 0.05 * wind.north / wind.speed),
+                    xytext=(0.08 - 0.05 * wind.east / wind.speed,
+                            0.88 - 0.05 * wind.north / wind.speed),
+                    xycoords="axes fraction", textcoords="axes fraction",
+                    arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2), color="tab:blue")
     pts = np.concatenate([waypoints, [start, goal], np.column_stack([city.x, city.y])]) \
         if len(city) else np.concatenate([waypoints, [start, goal]])
     if city.extent is not None:

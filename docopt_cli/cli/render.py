@@ -61,8 +61,7 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     _row(table, "DOC: fuel", f"{summary['doc_fuel_usd']:,.2f}", "USD")
     _row(table, "DOC total", f"[bold]{summary['doc_usd']:,.2f}[/bold]", "USD")
     _row(table, "DOC per hour", f"{summary['doc_per_hour_usd']:,.2f}", "USD/h")
-    if summary.get("mean_ground_speed_mps") and \
-            summary.get("still_air_doc_usd") != summary["doc_usd"]:
+    if "still_air_doc_usd" in summary and summary["still_air_doc_usd"] != summary["doc_usd"]:
         table.add_section()
         _row(table, "mean ground speed",
              f"{summary['mean_ground_speed_mps'] / KILOMETRE_PER_HOUR:,.1f}", "km/h")
@@ -87,7 +86,9 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     console.print(f"solver: {sv['status']}, {sv['iterations']} shooting iterations, "
                   f"{sv['steps']} RK4 steps, costate residual {sv['costate_residual']:.1e}, "
                   f"quintic residual {sv['quintic_residual']:.1e}, "
-                  f"|H| {sv['hamiltonian_relative']:.1e} of the mean DOC rate")
+                  + ("|H| n/a (the wind varies along the route)"
+                     if sv["hamiltonian_relative"] is None
+                     else f"|H| {sv['hamiltonian_relative']:.1e} of the mean DOC rate"))
     for w in summary.get("warnings", []):
         console.print(f"[yellow]warning: {escape(w)}[/yellow]", soft_wrap=True)
     console.print("wrote " + escape(", ".join(str(p) for p in written)), soft_wrap=True)
@@ -109,5 +110,10 @@ def print_plan_summary(summary: dict, written, console: Console | None = None):
     _row(table, "samples / tree nodes", f"{summary['samples']} / {summary['tree_size']}", "")
     _row(table, "planning time", f"{summary['planning_time_s']:.3f}", "s")
     _row(table, "blocking obstacles", f"{summary['blocking_obstacles']}", "")
+    if summary.get("wind_speed_mps"):
+        _row(table, "wind speed", f"{summary['wind_speed_mps']:.1f}", "m/s")
+        still = summary.get("still_air_route_doc_usd")
+        _row(table, "DOC of the still-air route in this wind",
+             "-" if still is None else f"{still:,.4f}", "USD")
     console.print(table)
     print_solve_summary(summary, written, console)

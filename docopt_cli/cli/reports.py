@@ -122,7 +122,7 @@ def limits_active(solution) -> list[dict]:
 def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
                   run_id: str | None = None, still_air=None,
                   wind_unaware_doc: float | None = None,
-                  wind_unaware_note: str | None = None) -> dict:
+                  wind_unaware_note: str | None = None, wind_comparison: bool = True) -> dict:
     """The ``summary.json`` of a solve: totals, DOC breakdown, airspeed range, diagnostics;
     with ``unconstrained`` (the paper's optimum without limits and reserves), what they
     cost."""
@@ -166,9 +166,10 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
         summary["fuel_shadow_price_usd_per_kg"] = solution.fuel_shadow_price * m.gravity
         in_wind = problem.mission.wind is not None and not problem.mission.wind.is_calm
         summary["mean_ground_speed_mps"] = float(solution.distance[-1]) / flight_time
-        summary["still_air_doc_usd"] = (still_air.doc_usd if still_air is not None and
-                                        still_air.has_profile else None) if in_wind else doc
-        summary["wind_unaware_doc_usd"] = wind_unaware_doc if in_wind else doc
+        if wind_comparison:
+            summary["still_air_doc_usd"] = (still_air.doc_usd if still_air is not None and
+                                            still_air.has_profile else None) if in_wind else doc
+            summary["wind_unaware_doc_usd"] = wind_unaware_doc if in_wind else doc
         if unconstrained is not None and unconstrained.has_profile:
             summary["unconstrained_doc_usd"] = unconstrained.total_doc
             summary["limits_cost_usd"] = solution.total_doc - unconstrained.total_doc
@@ -392,7 +393,7 @@ def write_reports(folder, files: dict[str, str | bytes]) -> list[Path]:
 def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
     """The ``summary.json`` of a plan: the solve summary plus the path and the planner."""
     summary = solve_summary(route.cruise, route.problem, config_path=config_path,
-                            run_id=run_id)
+                            run_id=run_id, wind_comparison=False)
     p = route.path
     summary.update({
         "path_length_m": p.length,
@@ -406,6 +407,10 @@ def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
         "blocking_obstacles": len(route.disks),
         "doc_per_km_usd": route.doc_per_metre * KILOMETRE,
     })
+    if route.wind is not None:
+        summary["wind_speed_mps"] = route.wind.speed
+        summary["still_air_route_doc_usd"] = route.still_air_route_doc
+        summary["warnings"] = list(summary.get("warnings", [])) + list(route.notes)
     if route.reference is not None and route.reference.success:
         opt = route.reference.optimal_length
         summary["optimal_length_m"] = opt

@@ -7,9 +7,10 @@ from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
 
+from ..model import UniformWind
 from .files import FileProblem, read_limited
 from .quantities import Length, UnitError, to_si
-from .solve import MissionBase, _MissionConfig, _Model
+from .solve import MissionBase, WindConfig, _MissionConfig, _Model
 
 Point = Annotated[list[Length], Field(min_length=2, max_length=2)]
 
@@ -23,6 +24,21 @@ class PlanMission(MissionBase):
 
     start: Point = Field(description="Start [x, y] in the city frame [m].")
     goal: Point = Field(description="Goal [x, y] in the city frame [m].")
+    wind: WindConfig | None = Field(None, description="A uniform wind over the city: {speed, "
+                                    "direction} (where it blows from, degrees from north).")
+
+    @model_validator(mode="after")
+    def _wind_by_direction(self):
+        if self.wind is not None and self.wind.speed is None:
+            raise ValueError("wind: a plan needs the wind as speed and direction (headwind and "
+                             "crosswind depend on each segment's heading)")
+        return self
+
+    def core_wind(self) -> UniformWind | None:
+        """The wind as the core's :class:`~docopt_cli.model.UniformWind`, or None."""
+        if self.wind is None or self.wind.speed is None or self.wind.direction is None:
+            return None
+        return UniformWind.from_speed_direction(self.wind.speed, self.wind.direction)
 
 
 class ObstacleConfig(_Model):

@@ -65,21 +65,25 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
     NoOptimum, WeightExhausted, EnvelopeEmpty
         When the state leaves the region where the optimum exists.
     """
-    h = length / steps
+    nodes = _nodes(length, steps, () if wind is None else wind.breaks)
     v = v0
     calm = wind is None or wind.is_calm
     at = (lambda x: (0.0, 0.0)) if wind is None or calm else wind.at
+    # A wind with breaks is constant between them (a path's segments): read it in the middle of
+    # the current interval, never across a break; other winds vary along the route.
+    piecewise = wind is not None and bool(wind.breaks)
+    lo = hi = 0.0
 
     def stage(x, w, lam, v):
-        hw, cw = at(x)
+        hw, cw = at(0.5 * (lo + hi) if piecewise else x)
         v = optimal_airspeed(k, w, lam, v, hw, cw)
         if w <= 0.0:
-            raise WeightExhausted(j * h)
+            raise WeightExhausted(x)
         extra = 0.0
         if limits is not None:
             v, slope, _ = clip(limits, w, v)
             if v is None:
-                raise EnvelopeEmpty(j * h, w)
+                raise EnvelopeEmpty(x, w)
             if slope:
                 # The bound depends on W: dJ_W/dr gains -dg/dv dv_bound/dW.
                 extra = -cost_slope(k, w, lam, v, hw, cw) * slope
@@ -98,12 +102,15 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
 
     n = 7 if store else 2
     y = [w0, lam0, 0.0, 0.0, 0.0, 0.0, 0.0][:n]
+    count = len(nodes) - 1
     if store:
-        ys = np.empty((steps + 1, n))
-        dys = np.empty((steps + 1, n))
-        vs = np.empty(steps + 1)
-    for j in range(steps):
-        x = j * h
+        ys = np.empty((count + 1, n))
+        dys = np.empty((count + 1, n))  # slopes at the start of each interval
+        dys_end = np.empty((count, n))  # slopes at its end, in the same interval's wind
+        vs = np.empty(count + 1)
+    for j in range(count):
+        x, h = nodes[j], nodes[j + 1] - nodes[j]
+        lo, hi = x, x + h
         v, k1 = stage(x, y[0], y[1], v)
         if store:
             ys[j], dys[j], vs[j] = y, k1, v
@@ -111,23 +118,42 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
         v3, k3 = stage(x + 0.5 * h, y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], v2)
         _, k4 = stage(x + h, y[0] + h * k3[0], y[1] + h * k3[1], v3)
         y = [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
+        if store:
+            _, dys_end[j] = stage(x + h, y[0], y[1], v)
     if not store:
         return (y[0], y[1]), None
     v, kn = stage(length, y[0], y[1], v)
-    ys[steps], dys[steps], vs[steps] = y, kn, v
-    return (y[0], y[1]), (ys, dys, vs)
+    ys[count], dys[count], vs[count] = y, kn, v
+    return (y[0], y[1]), (ys, dys, vs, nodes, dys_end)
 
 
-def _hermite(x_nodes, y, dy, x):
-    """Cubic Hermite interpolation of node values ``y`` with slopes ``dy`` (columns)."""
-    h = x_nodes[1] - x_nodes[0]
-    j = np.clip(((x - x_nodes[0]) / h).astype(int), 0, len(x_nodes) - 2)
-    t = ((x - x_nodes[j]) / h)[:, None]
+def _nodes(length: float, steps: int, breaks=()) -> np.ndarray:
+    """RK4 nodes along the route: ``steps`` equal steps, or, where the wind jumps at
+    ``breaks``, steps shared among the pieces between breaks in proportion to their length
+    (at least one each), so that no step straddles a jump."""
+    inner = sorted(b for b in breaks if 0.0 < b < length)
+    if not inner:
+        return np.linspace(0.0, length, steps + 1)
+    edges = np.array([0.0, *inner, length])
+    pieces = np.diff(edges)
+    counts = np.maximum(1, np.round(steps * pieces / length).astype(int))
+    parts = [np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(edges[:-1], edges[1:], counts)]
+    return np.concatenate([*parts, [length]])
+
+
+def _hermite(x_nodes, y, dy, x, dy_end=None):
+    """Cubic Hermite interpolation of node values ``y`` with slopes ``dy`` (columns) on the
+    intervals between ``x_nodes``; ``dy_end[j]``, when given, is the slope at the end of
+    interval ``j`` (where the slope jumps at a node)."""
+    j = np.clip(np.searchsorted(x_nodes, x, side="right") - 1, 0, len(x_nodes) - 2)
+    h = (x_nodes[j + 1] - x_nodes[j])[:, None]
+    t = (x - x_nodes[j])[:, None] / h
+    end = dy[j + 1] if dy_end is None else dy_end[j]
     h00 = (1 + 2 * t) * (1 - t) ** 2
     h10 = t * (1 - t) ** 2
     h01 = t * t * (3 - 2 * t)
     h11 = t * t * (t - 1)
-    return h00 * y[j] + h10 * h * dy[j] + h01 * y[j + 1] + h11 * h * dy[j + 1]
+    return h00 * y[j] + h10 * h * dy[j] + h01 * y[j + 1] + h11 * h * end
 
 
 def _first_crossing(x, y, level):

@@ -143,8 +143,8 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
             if lam0 is None:
                 return _empty_solution("shooting_failed", steps, iterations, maxiter=maxiter,
                                        residual=residual / scale)
-            (w_end, lam_end), (ys, dys, vs) = _integrate(k, w0, lam0, m.distance, steps, v0,
-                                                         True, limits, m.wind)
+            (w_end, lam_end), stored = _integrate(k, w0, lam0, m.distance, steps, v0, True,
+                                                  limits, m.wind)
             if not auto or steps >= MAX_STEPS:
                 break
             # Step-doubling error estimate of RK4: compare with half the steps.
@@ -173,17 +173,17 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
                                    detail=type(exc).__name__)
 
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0,
+        return _profile(problem, k, limits, stored, steps, points, iterations, lam0,
                         lam_end, target, scale, shadow)
 
 
-def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, lam_end, target,
+def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_end, target,
              scale, shadow) -> CruiseSolution:
     """The dense profile, diagnostics and feasibility of a converged shooting."""
     m = problem.mission
-    nodes = np.linspace(0.0, m.distance, steps + 1)
+    ys, dys, vs, nodes, dys_end = stored
     r = np.linspace(0.0, m.distance, points)
-    w, lam, t, dq, ct_, ce_, cf_ = _hermite(nodes, ys, dys, r).T
+    w, lam, t, dq, ct_, ce_, cf_ = _hermite(nodes, ys, dys, r, dys_end).T
     w[0], lam[0] = ys[0, 0], ys[0, 1]
     calm = m.wind is None or m.wind.is_calm
     head, cross = (np.zeros(points), np.zeros(points)) if calm else m.wind.at(r)
@@ -221,7 +221,10 @@ def _profile(problem, k, limits, ys, dys, vs, steps, points, iterations, lam0, l
     # constant along the route, equal to -lambda_r; the time-domain H = v (H_r - H_r(r_f)).
     h_dist = (rt + re + rf + shadow * k.voltage * current - lam * f) / vg
     h_time = vg * (h_dist - h_dist[-1])
-    h_max = float(np.max(np.abs(h_time)))
+    # The Hamiltonian is conserved only where nothing depends on the distance explicitly: a
+    # wind that changes along the route makes it jump, so it is no check there.
+    varying = not calm and m.wind is not None and len(m.wind.distance) > 1
+    h_max = math.nan if varying else float(np.max(np.abs(h_time)))
     mean_rate = float((ct_[-1] + ce_[-1] + cf_[-1]) / t[-1])
 
     common = dict(distance=r, time=t, airspeed=v, weight=w, charge=q, costate=lam,

@@ -16,12 +16,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..cruise import CruiseSolution, solve_cruise
-from ..model import Aircraft, Costs, CruiseMission, CruiseProblem
+from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind
 from .city import City, blocking_disks, containing_disk, planning_area
 from .geometry import Disks
 from .result import PlanResult
 from .rrt import LengthCost, rrt_star
 from .visibility import separated, visibility_path
+from .wind import HeadingCost
 
 ALGORITHMS = ("rrt_star", "informed_rrt_star", "visibility")
 
@@ -70,6 +71,9 @@ class RoutePlan:
     doc_per_metre: float
     city: City | None = None
     clearance: float = 0.0
+    wind: UniformWind | None = None
+    notes: tuple[str, ...] = ()
+    still_air_route_doc: float | None = None
 
     @property
     def xy(self) -> np.ndarray:
@@ -112,7 +116,7 @@ def _describe(city: City, i: int, clearance: float = 0.0) -> str:
 
 def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, goal, city: City,
                settings: PlannerSettings, *, clearance: float = 0.0, solver_options=None,
-               progress=None) -> RoutePlan:
+               progress=None, wind: UniformWind | None = None) -> RoutePlan:
     """Plan the minimum-DOC route from ``start`` to ``goal`` and solve the cruise along it.
 
     Parameters
@@ -131,6 +135,9 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         Added to the radius of every blocking cylinder [m].
     solver_options : dict, optional
         Keyword arguments of :func:`solve_cruise`.
+    wind : UniformWind, optional
+        A uniform wind over the city: edges then cost the DOC of flying them at their own
+        heading (directed), and the cruise along the path flies each segment in its wind.
 
     Raises
     ------
@@ -160,7 +167,19 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     if not leg_solution.has_profile:
         raise PlanningError(leg_solution.message, leg_solution.status.value)
     per_metre = leg_solution.doc_usd / straight
-    edge_cost = LengthCost(per_metre)
+    edge_cost: LengthCost | HeadingCost = LengthCost(per_metre)
+    notes: list[str] = []
+    if wind is not None and wind.speed > 0:
+        edge_cost = HeadingCost(leg, wind, float(leg_solution.weight[0]),
+                                float(leg_solution.costate[0]))
+        if not edge_cost.convex:
+            notes.append("in this wind the cost per metre is not a convex function of the "
+                         "displacement (the wind is strong against the airspeed): straight "
+                         "segments may not be optimal between obstacles, and no planner's "
+                         "path is proven optimal")
+        if settings.algorithm == "visibility":
+            notes.append("the exact planner does not take the wind yet: its path is the "
+                         "still-air shortest path, costed and flown in this wind")
     path = run_planner(s, g, disks, area, settings, edge_cost, progress)
     reference = None
     if settings.reference and settings.algorithm != "visibility":
@@ -171,7 +190,22 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         if reference is not None and not reference.success:
             raise PlanningError(reference.message)
         raise PlanningError(path.message)
-    problem = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=path.length))
+    still_air_route_doc = None
+    if isinstance(edge_cost, HeadingCost):
+        flown = dataclasses.replace(mission, distance=path.length,
+                                    wind=edge_cost.path_wind(path.waypoints))
+        # What planning with the wind saves: the still-air route, flown in this wind at its
+        # own optimal airspeeds.
+        calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre))
+        if calm_path.success:
+            calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
+                mission, distance=calm_path.length,
+                wind=edge_cost.path_wind(calm_path.waypoints)))
+            calm_cruise = solve_cruise(calm_problem, **solver_options)
+            still_air_route_doc = calm_cruise.doc_usd if calm_cruise.success else None
+    else:
+        flown = dataclasses.replace(mission, distance=path.length)
+    problem = CruiseProblem(aircraft, costs, flown)
     cruise = solve_cruise(problem, **solver_options)
     return RoutePlan(path, cruise, problem, straight, disks, reference, per_metre, city,
-                     clearance)
+                     clearance, wind, tuple(notes), still_air_route_doc)
