@@ -83,7 +83,11 @@ class HeadingCost:
         i = np.floor(x).astype(int) % HEADINGS
         frac = x - np.floor(x)
         j = (i + 1) % HEADINGS
-        return (1.0 - frac) * self.per_metre_table[i] + frac * self.per_metre_table[j]
+        lo, hi = self.per_metre_table[i], self.per_metre_table[j]
+        blocked = np.isinf(lo) | np.isinf(hi)  # no headway on one side: none in between
+        with np.errstate(invalid="ignore"):
+            value = (1.0 - frac) * lo + frac * hi
+        return np.where(blocked, np.inf, value)
 
     def __call__(self, a, b):
         d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
