@@ -307,3 +307,34 @@ def test_disk_index_and_generic_index_against_the_plain_functions():
     want = segments_collide(a, b, d.centers, d.radii)
     np.testing.assert_array_equal(fast.segments_collide(a, b), want)
     np.testing.assert_array_equal(generic.segments_collide(a, b), want)
+
+
+def test_broad_phase_finds_chords_across_the_corners_of_its_cells(monkeypatch):
+    # White-box case for the grid: its cells are 2 r_max wide from one cell below the lowest
+    # point, so with r_max = 80 m and a point at the origin, disks centred at (80 + 320 i,
+    # 80 + 320 j) fill cells exactly. A chord that clips a disk near 45 degrees crosses its
+    # cell's corner for less than the sample spacing; the disk must still be found from the
+    # neighbouring cells (registration with a margin).
+    from docopt_cli.planning import geometry
+
+    rng = np.random.default_rng(0)
+    ii, jj = np.meshgrid(np.arange(1, 11), np.arange(1, 11))
+    centers = np.column_stack([80 + 320.0 * ii.ravel(), 80 + 320.0 * jj.ravel()])
+    radii = np.full(len(centers), 80.0)
+    m = 3000
+    k = rng.integers(0, len(centers), m)
+    th = rng.choice([0.25, 0.75, 1.25, 1.75], m) * np.pi + rng.uniform(-0.2, 0.2, m)
+    normal = np.column_stack([np.cos(th), np.sin(th)])
+    along = np.column_stack([-np.sin(th), np.cos(th)])
+    mid = centers[k] + (0.999 * radii[k])[:, None] * normal
+    a = np.concatenate([[[0.0, 0.0]], mid - rng.uniform(5, 300, m)[:, None] * along])
+    b = np.concatenate([[[0.0, 0.0]], mid + rng.uniform(5, 300, m)[:, None] * along])
+    calls = []
+    windowed = geometry._collide_windowed
+    monkeypatch.setattr(geometry, "_collide_windowed",
+                        lambda *args: calls.append(1) or windowed(*args))
+    got = segments_collide(a, b, centers, radii)
+    assert calls  # the grid branch was taken
+    want, _ = all_pairs_collide(a, b, centers, radii)
+    assert want[1:].all() and not want[0]
+    np.testing.assert_array_equal(got, want)

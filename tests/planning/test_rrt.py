@@ -34,10 +34,11 @@ def test_rrt_paths_are_collision_free(seed, algorithm):
 
 @pytest.mark.parametrize("seed", [2, 4, 6])
 def test_rrt_star_with_shortcut_within_one_percent(seed):
-    # Issue 3: a few thousand samples plus shortcutting come within 1 % of the exact optimum.
+    # Issue 3: a few thousand samples plus shortcutting come within 1 % of the exact optimum
+    # (2,000 here: 0.001-0.07 % on these cities; the README quotes 3,000).
     city, d = paper_city(seed)
     exact = visibility_path(START, GOAL, d)
-    r = rrt_star(START, GOAL, d, planning_area(city, START, GOAL), samples=3000,
+    r = rrt_star(START, GOAL, d, planning_area(city, START, GOAL), samples=2000,
                  rng=np.random.default_rng(seed), do_shortcut=True)
     assert r.success
     assert exact.optimal_length <= r.length * (1 + 1e-9)
