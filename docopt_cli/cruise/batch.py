@@ -249,7 +249,7 @@ def _newton(c5, c4, c2, c1, c0, v):
 
 def _quartic_roots(p, q):
     """:func:`~docopt_cli.cruise.optimality._quartic_root` for arrays of ``p`` as well as ``q``
-    (positive root of ``v^4 + p v + q = 0``; ``p = 0`` without a time cost)."""
+    (positive root of ``v^4 + p v + q = 0``)."""
     p, q = np.broadcast_arrays(np.asarray(p, dtype=float), np.asarray(q, dtype=float))
     big_p, big_q = -q, -p * p / 8.0
     disc = np.sqrt((big_q / 2.0) ** 2 + (big_p / 3.0) ** 3)
@@ -258,7 +258,8 @@ def _quartic_roots(p, q):
         m = m - (m * (m * m + big_p) + big_q) / (3.0 * m * m + big_p)
     r = np.sqrt(2.0 * m)
     v = 0.5 * (r + np.sqrt(-2.0 * m - 2.0 * p / r))
-    return np.where(p == 0.0, (-q) ** 0.25, v)
+    # m = 0 without a time cost, or one so small that p^2 / 8 underflows: v^4 = -q.
+    return np.where(m > 0.0, v, (-q) ** 0.25)
 
 
 def _optimum(k: _Constants, closed, w, lam, v, status):
@@ -289,7 +290,7 @@ def _integrate_many(k: _Constants, closed, w0, lam0, length, steps: int, v0, sto
     (cases, steps + 1)."""
     n_cases = w0.size
     status = np.zeros(n_cases, dtype=np.int8)
-    h = length / steps
+    nodes = _linspace_rows(length, steps + 1)  # the scalar solver's nodes, and steps between
     v = v0
 
     def stage(w, lam, v):
@@ -309,6 +310,7 @@ def _integrate_many(k: _Constants, closed, w0, lam0, length, steps: int, v0, sto
         dys = np.empty((steps + 1, n, n_cases))
         vs = np.empty((steps + 1, n_cases))
     for j in range(steps):
+        h = nodes[:, j + 1] - nodes[:, j]
         v, k1 = stage(y[0], y[1], v)
         if store:
             ys[j], dys[j], vs[j] = y, k1, v
@@ -333,13 +335,25 @@ def _linspace_rows(stop, num: int):
     return y
 
 
+def _interval(nodes, x):
+    """Row by row, the interval of each ``x``: ``searchsorted(nodes, x, "right") - 1`` (the
+    last node at or before it), for evenly spaced nodes."""
+    n1 = nodes.shape[1]
+    j = np.clip((x / (nodes[:, 1:2] - nodes[:, :1])).astype(int), 0, n1 - 1)
+    j = np.where(np.take_along_axis(nodes, j, axis=1) > x, j - 1, j)
+    nxt = np.minimum(j + 1, n1 - 1)
+    j = np.where((j < n1 - 1) & (np.take_along_axis(nodes, nxt, axis=1) <= x), j + 1, j)
+    return np.clip(j, 0, n1 - 1)
+
+
 def _hermite_rows(nodes, y, dy, x):
     """``_hermite`` row by row: nodes (G, n + 1), y and dy (G, n + 1, c), x (G, P); returns
     shape (c, G, P)."""
     g, n1, c = y.shape
-    h = (nodes[:, 1] - nodes[:, 0])[:, None]
-    j = np.clip(((x - nodes[:, :1]) / h).astype(int), 0, n1 - 2)
-    t = (x - np.take_along_axis(nodes, j, axis=1)) / h
+    j = np.clip(_interval(nodes, x), 0, n1 - 2)
+    xj = np.take_along_axis(nodes, j, axis=1)
+    h = np.take_along_axis(nodes, j + 1, axis=1) - xj
+    t = (x - xj) / h
     h00 = (1 + 2 * t) * (1 - t) ** 2
     h10 = t * (1 - t) ** 2
     h01 = t * t * (3 - 2 * t)
@@ -352,13 +366,18 @@ def _hermite_rows(nodes, y, dy, x):
 
 
 def _interp_rows(x, nodes, values):
-    """Linear interpolation of each row (a warm start for the dense output's roots)."""
-    h = (nodes[:, 1] - nodes[:, 0])[:, None]
-    j = np.clip((x / h).astype(int), 0, nodes.shape[1] - 2)
+    """``np.interp(x, nodes, values)`` row by row, with its arithmetic (the warm start of the
+    dense output's roots, so that they are the scalar solver's)."""
+    n1 = nodes.shape[1]
+    j = _interval(nodes, x)
+    j1 = np.minimum(j + 1, n1 - 1)
     x0 = np.take_along_axis(nodes, j, axis=1)
+    x1 = np.take_along_axis(nodes, j1, axis=1)
     f0 = np.take_along_axis(values, j, axis=1)
-    f1 = np.take_along_axis(values, j + 1, axis=1)
-    return f0 + (f1 - f0) * ((x - x0) / h)
+    f1 = np.take_along_axis(values, j1, axis=1)
+    last = (j == n1 - 1) | (x0 == x)
+    slope = (f1 - f0) / np.where(last, 1.0, x1 - x0)
+    return np.where(last, f0, slope * (x - x0) + f0)
 
 
 class _Batch:

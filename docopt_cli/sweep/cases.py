@@ -33,6 +33,24 @@ class CaseInvalid(Exception):
         self.problems = problems
 
 
+def si_base(kind: str, base: dict, base_dirs: dict) -> dict:
+    """The base's data with every field it sets in SI, as validated (so that a case does not
+    parse the base's units again); the data as given when the base alone does not validate
+    (a field that the sweep sets may be missing from it)."""
+    model = model_for(kind)
+    try:
+        cfg = model.model_validate(base, context={"base_dirs": {
+            name: Path(d) for name, d in base_dirs.items()}})
+    except (ValidationError, ValueError, ConfigError):
+        return base
+    out = dict(base)
+    for name, value in base.items():
+        section: Any = getattr(cfg, name, None)
+        if isinstance(value, dict) and section is not None and hasattr(section, "model_dump"):
+            out[name] = section.model_dump(exclude_unset=True)
+    return out
+
+
 def case_data(base: dict, values: dict[str, Any]) -> dict:
     """The base config's data with the case's fields set (copying only what changes).
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from ..config.errors import ConfigError
+from .cases import si_base
 from .checkpoint import CHECKPOINT_NAME, Checkpoint
 from .execute import MAX_ATTEMPTS, Pool, run_tasks
 from .spec import Sweep
@@ -132,7 +133,8 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
     start = time.perf_counter()
     folder = Path(out) if out is not None else default_folder(sweep)
     inputs_hash = sweep.inputs_hash
-    ctx = Context(kind=sweep.kind, base=sweep.base_data, base_dirs=sweep.base_dirs,
+    ctx = Context(kind=sweep.kind, base=si_base(sweep.kind, sweep.base_data, sweep.base_dirs),
+                  base_dirs=sweep.base_dirs,
                   extra_hash=str(sweep.digests["base_files"].get("city.obstacles_file", "")),
                   routes=sweep.spec.routes is not None)
     done: dict[int, dict[str, Any]] = {}

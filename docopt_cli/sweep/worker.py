@@ -142,13 +142,16 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
 
     results: dict[int, tuple] = {}
     groups: dict[tuple, list] = {}
+    problems = {}
     for item in ready:
         cfg = item[1]
         try:
-            plain = not cfg.constrained and batchable(cfg.problem())
+            problem = cfg.problem()
+            plain = not cfg.constrained and batchable(problem)
         except Exception:  # the scalar path reports it
             plain = False
         if plain:
+            problems[item[0].index] = problem
             options = solver_options(cfg)
             groups.setdefault(tuple(sorted(options.items())), []).append(item)
         else:  # limits, reserves, wind: run_solve (and the optima it compares with)
@@ -156,9 +159,9 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
     for key, items in groups.items():
         if key != ("scalar",):
             try:
-                problems = [item[1].problem() for item in items]
-                solutions = solve_batch(problems, **dict(key), stats=stats)
-                for item, problem, sol in zip(items, problems, solutions):
+                batch = [problems[item[0].index] for item in items]
+                solutions = solve_batch(batch, **dict(key), stats=stats)
+                for item, problem, sol in zip(items, batch, solutions):
                     results[item[0].index] = (problem, sol, {})
                 continue
             except Exception:  # a bug in the batch: each case on its own, failing alone
