@@ -546,7 +546,7 @@ class _Batch:
                           hamiltonian_relative=float(h_max[j] / mean_rate[j]),
                           iterations=iterations, steps=steps,
                           active_limit=np.full(points, "", dtype=object),
-                          battery_shadow_price=shadow, fuel_shadow_price=-0.0,
+                          battery_shadow_price=shadow, fuel_shadow_price=0.0 - 0.0,
                           gravity=m.gravity)
             if _STILL_AIR_FIELDS:  # in still air the ground speed is the airspeed
                 common.update(ground_speed=v[j], headwind=np.zeros(points),

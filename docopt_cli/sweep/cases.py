@@ -105,7 +105,7 @@ def validate_case(kind: str, base: dict, base_dirs: dict, case: Case):
     label = case.label()
     try:
         data = case_data(base, case.values)
-        dirs = {name: Path(d) for name, d in base_dirs.items()}
+        dirs = {name: d if isinstance(d, Path) else Path(d) for name, d in base_dirs.items()}
         return model.model_validate(data, context={"base_dirs": dirs})
     except CaseInvalid as exc:
         raise CaseInvalid([f"{label}: {line}" for line in exc.problems]) from None

@@ -21,6 +21,16 @@ CHECKPOINT_NAME = ".sweep-checkpoint.jsonl"
 FORMAT = 1
 
 
+def encode_rows(rows: list[dict[str, Any]]) -> bytes:
+    """Rows as checkpoint lines (JSON, one row a line)."""
+    return "".join(json.dumps(row) + "\n" for row in rows).encode()
+
+
+def decode_rows(text: bytes) -> list[dict[str, Any]]:
+    """The rows of :func:`encode_rows`."""
+    return [json.loads(line) for line in text.splitlines() if line]
+
+
 class Checkpoint:
     """An open checkpoint, appended to by :meth:`append`."""
 
@@ -93,9 +103,13 @@ class Checkpoint:
 
     def append(self, rows: list[dict[str, Any]]) -> None:
         """Append finished rows: one write of whole lines, then to disk."""
-        if not rows:
+        if rows:
+            self.append_lines(encode_rows(rows))
+
+    def append_lines(self, text: bytes) -> None:
+        """Append rows already encoded by :func:`encode_rows`."""
+        if not text:
             return
-        text = "".join(json.dumps(row) + "\n" for row in rows).encode()
         view = memoryview(text)
         while view:
             written = os.write(self._fd, view)

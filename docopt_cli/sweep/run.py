@@ -12,7 +12,7 @@ from typing import Any
 
 from ..config.errors import ConfigError
 from .cases import si_base
-from .checkpoint import CHECKPOINT_NAME, Checkpoint
+from .checkpoint import CHECKPOINT_NAME, Checkpoint, decode_rows, encode_rows
 from .execute import MAX_ATTEMPTS, Pool, run_tasks
 from .spec import Sweep
 from .table import columns, to_csv, to_parquet
@@ -24,7 +24,7 @@ from .worker import (
     Context,
     _error_row,
     invalid_row,
-    run_cases,
+    run_task,
     validate_cases,
 )
 
@@ -164,8 +164,8 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         if checkpoint is None:
             checkpoint = Checkpoint.start(folder, inputs_hash, len(sweep.cases))
         cp = checkpoint
-        skipped = [invalid_row(ctx, c, problems[c.index]) for c in remaining
-                   if c.index in problems]
+        skipped = decode_rows(encode_rows([invalid_row(ctx, c, problems[c.index])
+                                           for c in remaining if c.index in problems]))
         cp.append(skipped)
         done.update((row["case"], row) for row in skipped)
         todo = [c for c in remaining if c.index not in problems]
@@ -173,26 +173,31 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         if progress is not None:
             progress(len(done), total)
 
+        finished = [len(done)]
+        chunks: list[bytes] = []
+
         def on_done(task, result):
-            rows, task_stats = result
-            cp.append(rows)
-            for row in rows:
-                done[row["case"]] = row
+            lines, task_stats = result
+            cp.append_lines(lines)
+            chunks.append(lines)  # decoded at the end, as rows from the checkpoint are
+            finished[0] += len(task)
             for key, n in task_stats.items():
                 stats[key] = stats.get(key, 0) + n
             if progress is not None:
-                progress(len(done), total)
+                progress(finished[0], total)
 
         def on_failed(task, exc):
             why = RuntimeError(f"the worker running this case failed {MAX_ATTEMPTS} times: "
                                f"{type(exc).__name__}: {exc}")
-            rows = [_error_row(ctx, case, None, {}, why) for case in task]
-            on_done(task, (rows, {}))
+            on_done(task, (encode_rows([_error_row(ctx, case, None, {}, why)
+                                        for case in task]), {}))
 
         if todo:
             assert pool is not None
             per_task = task_size(len(todo), pool.slots, sweep.kind, size)
-            run_tasks(pool, run_cases, ctx, _chunks(todo, per_task), on_done, on_failed)
+            run_tasks(pool, run_task, ctx, _chunks(todo, per_task), on_done, on_failed)
+        for row in decode_rows(b"".join(chunks)):
+            done[row["case"]] = row
         failed = False
     finally:
         if pool is not None:

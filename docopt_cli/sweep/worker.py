@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from .cases import CaseInvalid, case_id, case_inputs, validate_case
@@ -27,6 +28,10 @@ class Context:
     base_dirs: dict
     extra_hash: str = ""
     routes: bool = False
+
+    def __post_init__(self):
+        # Paths once, not per case.
+        object.__setattr__(self, "base_dirs", {n: Path(d) for n, d in self.base_dirs.items()})
 
 
 def flatten(summary: dict, prefix: str = "") -> dict[str, Any]:
@@ -88,6 +93,15 @@ def _error_row(ctx, case, cid, inputs, exc: BaseException) -> dict[str, Any]:
                 "message": f"internal error ({type(exc).__name__}: {exc}); this is a bug in "
                            "doc-aero"})
     return row
+
+
+def run_task(ctx: Context, cases: list[Case]) -> tuple[bytes, dict]:
+    """:func:`run_cases`, with the rows encoded as checkpoint lines (so that the process that
+    writes the checkpoint does not encode them)."""
+    from .checkpoint import encode_rows
+
+    rows, stats = run_cases(ctx, cases)
+    return encode_rows(rows), stats
 
 
 def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], dict]:
