@@ -11,7 +11,7 @@ from typing import Any, Optional
 
 import typer
 
-from .app import EXIT_BUG, _fail, emit, run_guarded
+from .app import EXIT_BUG, Terminated, _fail, emit, run_guarded
 
 SweepArg = typer.Argument(..., help="Sweep file (YAML): base, vary, zip, cases, routes.",
                           show_default=False)
@@ -55,10 +55,15 @@ def sweep(config: Path = SweepArg, out: Optional[Path] = SweepOutOpt,
         kwargs: dict[str, Any] = dict(workers=workers, scheduler=scheduler, resume=resume,
                                       skip_invalid=skip_invalid,
                                       cases_per_task=cases_per_task, plot=plot)
-        if not (json_out or quiet) and sys.stdout.isatty():
-            result = _with_progress(run_sweep, spec, folder, kwargs)
-        else:
-            result = run_sweep(spec, folder, **kwargs)
+        try:
+            if not (json_out or quiet) and sys.stdout.isatty():
+                result = _with_progress(run_sweep, spec, folder, kwargs)
+            else:
+                result = run_sweep(spec, folder, **kwargs)
+        except (KeyboardInterrupt, Terminated):
+            typer.echo(f"doc-aero: the finished cases are in the checkpoint in {folder}: rerun "
+                       "with --resume to run only the others", err=True)
+            raise
         if json_out:
             from .reports import summary_json
 

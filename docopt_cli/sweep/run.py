@@ -241,8 +241,11 @@ def _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats, 
     from ..cli.reports import new_run_id
 
     counts = {OK: 0, INFEASIBLE: 0, INVALID: 0, ERROR: 0}
+    statuses: dict[str, int] = {}
     for row in rows:
         counts[row["exit_class"]] += 1
+        status = str(row.get("status"))
+        statuses[status] = statuses.get(status, 0) + 1
     return {
         "tool": f"doc-aero {__version__}",
         "run_id": new_run_id(),
@@ -255,6 +258,7 @@ def _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats, 
         "varied": sweep.varied,
         "cases": len(rows),
         "counts": counts,
+        "statuses": dict(sorted(statuses.items())),
         "from_checkpoint": from_checkpoint,
         "ran": ran,
         "wall_time_s": wall,

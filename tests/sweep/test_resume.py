@@ -109,3 +109,28 @@ vary:
                                      "--resume", "--plot"])
     assert again.exit_code == 0
     assert json.loads(again.stdout)["from_checkpoint"] == 100_000
+
+
+def test_ctrl_c_stops_with_130_and_resume_finishes(tmp_path):
+    path = write_sweep(tmp_path, SLOW)
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out", str(out), "-q",
+         "--workers", "2", "--cases-per-task", "2"],
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while len(checkpoint_lines(out)) < 4 and proc.poll() is None:
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert stderr.strip().splitlines()[-1] == "doc-aero: error: interrupted"
+    assert not (out / "results.csv").exists()
+    result = CliRunner().invoke(app, ["sweep", str(path), "--out", str(out), "--resume",
+                                      "--json", "-w", "0"])
+    assert result.exit_code == 0
+    summary = json.loads(result.stdout)
+    assert summary["from_checkpoint"] + summary["ran"] == 120
+    assert summary["statuses"]["optimal"] + summary["statuses"].get("battery_depleted", 0) \
+        == 120
