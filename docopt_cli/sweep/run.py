@@ -131,6 +131,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         unreachable scheduler; nothing is run or written then.
     """
     start = time.perf_counter()
+    cpu_start = _cpu_times()
     folder = Path(out) if out is not None else default_folder(sweep)
     inputs_hash = sweep.inputs_hash
     ctx = Context(kind=sweep.kind, base=si_base(sweep.kind, sweep.base_data, sweep.base_dirs),
@@ -204,14 +205,30 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
             pool.close(cancel=failed)
         if checkpoint is not None:
             checkpoint.close()
-    wall = time.perf_counter() - start
     rows = [done[c.index] for c in sweep.cases]
+    wall = time.perf_counter() - start
+    cpu_end = _cpu_times()
     ran = len(rows) - from_checkpoint
     summary = _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats,
                        task_size(max(len(remaining), 1), pool.slots if pool else 1, sweep.kind,
                                  size))
+    local = pool is None or pool.client is None
+    summary["cpu_time_s"] = {"sweep": cpu_end[0] - cpu_start[0],
+                             "workers": cpu_end[1] - cpu_start[1] if local else None}
     files = write_results(folder, sweep, rows, summary, plot)
     return SweepResult(sweep, folder, rows, summary, files)
+
+
+def _cpu_times() -> tuple[float, float]:
+    """CPU seconds of this process and of its finished child processes (the local workers,
+    once the pool has stopped)."""
+    try:
+        import resource
+    except ImportError:  # not on Unix
+        return time.process_time(), 0.0
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime, children.ru_utime + children.ru_stime
 
 
 def _validate(pool: Pool, ctx: Context, cases) -> dict[int, list[str]]:
