@@ -61,13 +61,14 @@ def sweep(folder: Path, text: str, n: int, workers: int, per_task: int | None) -
     return summary
 
 
-def one_process_per_case(folder: Path, repeat: int = 10) -> float:
-    """Cases per second when each case is its own `doc-aero solve` process."""
-    t0 = time.perf_counter()
+def one_process_per_case(folder: Path, repeat: int = 10) -> tuple[float, float]:
+    """Cases per second, and CPU ms per case, when each case is its own `doc-aero solve`
+    process."""
+    t0, cpu0 = time.perf_counter(), children_cpu()
     for i in range(repeat):
         subprocess.run([sys.executable, "-m", "docopt_cli", "solve", str(EFANX), "-q",
                         "--out", str(folder / f"solve{i}")], check=True, cwd=ROOT)
-    return repeat / (time.perf_counter() - t0)
+    return repeat / (time.perf_counter() - t0), (children_cpu() - cpu0) / repeat * 1e3
 
 
 def main():
@@ -75,10 +76,10 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        per_process = one_process_per_case(folder)
+        per_process, cpu_ms = one_process_per_case(folder)
         rows.append(("one `doc-aero solve` process per case", "feasible", "-", "-",
-                     per_process, 1e3 / per_process, "-"))
-        for per_task in (1, 16, 128, 512):
+                     per_process, cpu_ms, "-"))
+        for per_task in (1, 16, 128, 1024):
             n = max(10, (total if per_task >= 16 else total // 10) // 10)
             s = sweep(folder, FEASIBLE, n, 1, per_task)
             rows.append(("sweep", "feasible", 1, per_task, s["throughput_cases_per_s"],

@@ -31,7 +31,7 @@ from .worker import (
 #: Files a sweep writes (and removes when an earlier run wrote them and this one does not).
 SWEEP_FILES = ("results.csv", "results.parquet", "sweep.json", "sweep.png", "doc-matrix.png")
 #: Largest number of cases a solve task holds.
-MAX_SOLVE_TASK = 512
+MAX_SOLVE_TASK = 1024
 #: Cases validated in the parent below this count (else in the workers).
 LOCAL_VALIDATION = 5000
 #: Lines of invalid cases shown before the rest are counted.
