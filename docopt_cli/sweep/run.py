@@ -22,7 +22,7 @@ from .worker import (
     INVALID,
     OK,
     Context,
-    _error_row,
+    error_row,
     invalid_row,
     run_task,
     validate_cases,
@@ -190,7 +190,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         def on_failed(task, exc):
             why = RuntimeError(f"the worker running this case failed {MAX_ATTEMPTS} times: "
                                f"{type(exc).__name__}: {exc}")
-            on_done(task, (encode_rows([_error_row(ctx, case, None, {}, why)
+            on_done(task, (encode_rows([error_row(ctx, case, None, {}, why)
                                         for case in task]), {}))
 
         if todo:

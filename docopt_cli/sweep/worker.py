@@ -87,7 +87,8 @@ def validate_cases(ctx: Context, cases: list[Case]) -> list[tuple[int, list[str]
     return out
 
 
-def _error_row(ctx, case, cid, inputs, exc: BaseException) -> dict[str, Any]:
+def error_row(ctx, case, cid, inputs, exc: BaseException) -> dict[str, Any]:
+    """The row of a case that failed with an internal error (a bug, or a worker that died)."""
     row = _head(ctx, case, cid, inputs)
     row.update({"exit_class": ERROR, "success": False, "status": "error",
                 "message": f"internal error ({type(exc).__name__}: {exc}); this is a bug in "
@@ -120,7 +121,7 @@ def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], di
         try:
             ready.append((case, cfg, case_id(cfg, ctx.extra_hash), case_inputs(cfg, case)))
         except Exception as exc:  # a bug: a row, not a crash of the task
-            rows[case.index] = _error_row(ctx, case, None, {}, exc)
+            rows[case.index] = error_row(ctx, case, None, {}, exc)
     if ctx.kind == "plan":
         for item in ready:
             rows[item[0].index] = _plan_row(ctx, *item)
@@ -142,7 +143,7 @@ def _plan_row(ctx, case, cfg, cid, inputs) -> dict[str, Any]:
                     "message": str(exc)})
         return row
     except Exception as exc:
-        return _error_row(ctx, case, cid, inputs, exc)
+        return error_row(ctx, case, cid, inputs, exc)
     summary = plan_summary(route)
     row["exit_class"] = OK if route.cruise.success else INFEASIBLE
     row.update(flatten(summary))
@@ -191,12 +192,12 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
     for case, _, cid, inputs in ready:
         problem, sol, extras = results[case.index]
         if problem is None:
-            rows[case.index] = _error_row(ctx, case, cid, inputs, sol)
+            rows[case.index] = error_row(ctx, case, cid, inputs, sol)
             continue
         try:
             summary = solve_summary(sol, problem, **extras)
         except Exception as exc:
-            rows[case.index] = _error_row(ctx, case, cid, inputs, exc)
+            rows[case.index] = error_row(ctx, case, cid, inputs, exc)
             continue
         row = _head(ctx, case, cid, inputs)
         row["exit_class"] = OK if sol.success else INFEASIBLE

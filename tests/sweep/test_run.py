@@ -230,3 +230,15 @@ def test_failed_tasks_are_retried_and_a_bad_case_fails_alone():
     assert done == {0: 0, 1: 10, 2: 20, 3: 30, 4: 40, 6: 60}
     assert failed == [([5], "worker died")]
     assert MAX_ATTEMPTS == 3
+
+
+def test_registering_sweep_keeps_help_light():
+    import subprocess
+    import sys
+
+    code = ("import sys, docopt_cli.cli.app; "
+            "print(sorted(m for m in ('numpy', 'pydantic', 'docopt_cli.sweep') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]"
