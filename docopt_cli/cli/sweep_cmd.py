@@ -92,9 +92,11 @@ def _with_progress(run, spec, folder, kwargs):
 
     started = time.perf_counter()
     first: list[int] = []
+    # No refresh thread (auto_refresh=False): the local pool forks its workers, and a fork
+    # must not copy a thread that may hold the console's lock. The bar redraws as tasks end.
     with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
                   TextColumn("{task.fields[rate]}"), TimeRemainingColumn(),
-                  transient=True) as bar:
+                  transient=True, auto_refresh=False) as bar:
         task = bar.add_task("sweep", total=len(spec.cases), rate="")
 
         def progress(done, total):
@@ -103,6 +105,7 @@ def _with_progress(run, spec, folder, kwargs):
             elapsed = time.perf_counter() - started
             rate = (done - first[0]) / elapsed if elapsed > 0 else 0.0
             bar.update(task, completed=done, total=total, rate=f"{rate:,.0f} cases/s")
+            bar.refresh()
 
         return run(spec, folder, progress=progress, **kwargs)
 
