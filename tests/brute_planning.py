@@ -192,12 +192,12 @@ def brute_force_shortest_length(start, goal, centers, radii, n=720):
     Returns
     -------
     float
-        Shortest length (m), or ``math.inf`` when the goal is unreachable
-        (including start or goal inside a polygon).
+        Shortest length (m), or ``math.inf`` when the goal is unreachable,
+        including when start or goal is strictly inside a polygon (so a point
+        closer than ``r / cos(pi / n)`` to a centre may give ``inf``).
     """
     s, g = np.asarray(start, float), np.asarray(goal, float)
-    c = np.asarray(centers, float).reshape(-1, 2)
-    r = np.asarray(radii, float).reshape(-1)
+    c, r = np.asarray(centers, float).reshape(-1, 2), np.asarray(radii, float).reshape(-1)
     m = len(r)
     if np.array_equal(s, g):
         return 0.0
@@ -233,10 +233,8 @@ def brute_force_shortest_length(start, goal, centers, radii, n=720):
         ok &= ~(np.einsum("ijk,jk->ij", U, rad[J]) > L * sin_half)  # enters own polygon at j
         ii, jj = np.nonzero(ok)
         ii, jj = I[ii], J[jj]
-        if len(ii) == 0:
-            continue
         p, q = nodes[ii], nodes[jj]
-        if m:
+        if m and len(ii):
             D = _point_segment_distance(c[None, :, :], p[:, None, :], q[:, None, :])
             own = (owner[ii][:, None] == np.arange(m)) | (owner[jj][:, None] == np.arange(m))
             blocked = np.any((D < r - tol) & ~own, axis=1)
@@ -247,13 +245,10 @@ def brute_force_shortest_length(start, goal, centers, radii, n=720):
                 blocked[ka[hit]] = True
             good = ~blocked
             ii, jj = ii[good], jj[good]
-        rows.append(ii)
-        cols.append(jj)
-        lens.append(np.linalg.norm(nodes[jj] - nodes[ii], axis=1))
+        rows.append(ii), cols.append(jj), lens.append(np.linalg.norm(nodes[jj] - nodes[ii], axis=1))
     if not rows:
         return math.inf
     ii, jj, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(lens)
     w = np.maximum(w, 1e-300)  # keep zero-length edges (coincident vertices) as edges
-    graph = csr_matrix((w, (ii, jj)), shape=(N, N))
-    dist = dijkstra(graph, directed=False, indices=0)
-    return float(dist[1]) if np.isfinite(dist[1]) else math.inf
+    dist = dijkstra(csr_matrix((w, (ii, jj)), shape=(N, N)), directed=False, indices=0)
+    return float(dist[1])  # np.inf (== math.inf) when unreachable

@@ -35,7 +35,7 @@ def efanx_problem(air_density=0.4135, **mission):
 
 
 def e430_problem(distance=10730.0, **mission):
-    """Paper Table IV over a straight leg of the flown length (PAPER-NOTES.md)."""
+    """Paper Table IV over a straight leg of the flown length (docs/paper-notes.md)."""
     m = dict(distance=distance, air_density=1.2, initial_weight=4600.0, initial_charge=360000.0,
              gravity=9.8, altitude=300.0)
     m.update(mission)

@@ -30,7 +30,7 @@ def test_solve_writes_reports(tmp_path):
     # The table shows the summary's DOC, which is checked against the paper just below (the
     # exact figure, 2,363.10 USD, is a golden value in tests/cruise/test_golden.py).
     assert f"{summary['doc_usd']:,.2f}" in result.output
-    # Paper Section V-A (PAPER-NOTES.md: reproduced with rho = 0.3653 kg/m^3).
+    # Paper Section V-A (docs/paper-notes.md: reproduced with rho = 0.3653 kg/m^3).
     assert summary["flight_time_s"] == pytest.approx(1638, rel=1e-3)
     assert summary["fuel_mass_kg"] == pytest.approx(1072, rel=1e-3)
     assert summary["charge_used_ah"] == pytest.approx(396, rel=1e-3)
@@ -60,7 +60,7 @@ def test_json_prints_only_json(tmp_path):
     result = _run("solve", CONFIGS / "e430.yaml", "--out", tmp_path, "--json")
     assert result.exit_code == 0
     summary = json.loads(result.stdout)
-    # Paper Section V-B / PAPER-NOTES: 130.1 km/h, 297 s, 10.7 Ah, 0.23 USD.
+    # Paper Section V-B / docs/paper-notes.md: 130.1 km/h, 297 s, 10.7 Ah, 0.23 USD.
     assert summary["initial_airspeed_mps"] * 3.6 == pytest.approx(130.1, abs=0.05)
     assert summary["doc_usd"] == pytest.approx(0.23, abs=0.005)
 
@@ -128,7 +128,7 @@ def test_real_subprocess(tmp_path):
         capture_output=True, text=True, cwd=ROOT, env=env, timeout=60)
     assert result.returncode == 0, result.stderr
     summary = json.loads(result.stdout)
-    # PAPER-NOTES: with the printed density, about 1,740 s and 1,142 kg.
+    # docs/paper-notes.md: with the printed density, about 1,740 s and 1,142 kg.
     assert summary["flight_time_s"] == pytest.approx(1740, rel=2e-3)
     assert summary["fuel_mass_kg"] == pytest.approx(1142, rel=2e-3)
 
