@@ -45,13 +45,14 @@ from .solution import CruiseSolution, ah, km, status_message
 from .solve import (
     COLD_START_RANGE,
     FIRST_STEPS,
-    FRUGAL_MARGIN,
     FRUGAL_STEPS,
     MAX_STEPS,
     RESERVE_RTOL,
     _infeasible_reserve,
     _shoot,
     _weight_floor,
+    frugal_margin,
+    reserve_tolerance,
     solve_cruise,
 )
 
@@ -481,7 +482,7 @@ class _Batch:
                 m = p.mission
                 drawn = m.initial_charge - q_end
                 charge_tol = RESERVE_RTOL * p.aircraft.battery_charge_capacity
-                if q_end < m.reserve_charge - FRUGAL_MARGIN * max(drawn, 0.0) - charge_tol:
+                if q_end < m.reserve_charge - frugal_margin(p, drawn) - charge_tol:
                     out[i] = _infeasible_reserve(bases[i], p, "battery", None, float(q_end))
                 # else: the charge binds at a shadow price that the scalar solver searches
         return out
@@ -552,7 +553,7 @@ class _Batch:
                 common.update(ground_speed=v[j], headwind=np.zeros(points),
                               crosswind=np.zeros(points))
             reserve = m.reserve_charge
-            depleted = _first_crossing(rj, q[j], reserve)
+            depleted = _first_crossing(rj, q[j], reserve - reserve_tolerance(p))
             if depleted is not None:
                 status, message = status_message(
                     "battery_depleted", what="runs flat", at_km=km(depleted),
@@ -562,7 +563,7 @@ class _Batch:
                 continue
             floor, floor_text = _weight_floor(p)
             if floor is not None and self.ks[i].s > 0:
-                empty = _first_crossing(rj, w[j], floor)
+                empty = _first_crossing(rj, w[j], floor - RESERVE_RTOL * m.initial_weight)
                 if empty is not None:
                     status, message = status_message("fuel_exhausted", at_km=km(empty),
                                                      length_km=km(m.distance),

@@ -65,7 +65,15 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
     NoOptimum, WeightExhausted, EnvelopeEmpty
         When the state leaves the region where the optimum exists.
     """
-    nodes = _nodes(length, steps, () if wind is None else wind.breaks)
+    # Nodes on the wind's breaks (jumps) or, for a profile linear between given distances, on
+    # those distances (kinks): RK4 keeps its order on each smooth piece.
+    if wind is None or wind.is_calm:
+        joints: tuple[float, ...] = ()
+    elif wind.breaks:
+        joints = wind.breaks
+    else:
+        joints = tuple(float(x) for x in wind.distance)
+    nodes = _nodes(length, steps, joints)
     v = v0
     calm = wind is None or wind.is_calm
     at = (lambda x: (0.0, 0.0)) if wind is None or calm else wind.at

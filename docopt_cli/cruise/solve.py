@@ -237,7 +237,8 @@ def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_en
 
     # Feasibility: the battery keeps its reserve, the weight stays above its floor.
     reserve = m.reserve_charge
-    depleted = _first_crossing(r, q, reserve)
+    # Kept to within RESERVE_RTOL of the capacity, as the shadow-price search meets it.
+    depleted = _first_crossing(r, q, reserve - reserve_tolerance(problem))
     if depleted is not None:
         what = "runs flat" if reserve == 0 else \
             f"falls below its reserve of {ah(reserve):.1f} Ah"
@@ -247,7 +248,7 @@ def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_en
         return CruiseSolution(status, message, infeasible_at=depleted, **common)
     floor, floor_text = _weight_floor(problem)
     if floor is not None and k.s > 0:
-        empty = _first_crossing(r, w, floor)
+        empty = _first_crossing(r, w, floor - RESERVE_RTOL * m.initial_weight)
         if empty is not None:
             status, message = status_message("fuel_exhausted", at_km=km(empty),
                                              length_km=km(m.distance), floor=floor_text)
@@ -322,6 +323,22 @@ def _root_increasing(fn, scale, tol, max_evaluations=120, maxiter=100):
                 flo *= 0.5
             side = 1
     return 0.5 * (lo + hi)
+
+
+def reserve_tolerance(problem: CruiseProblem) -> float:
+    """The charge [C] within which a battery reserve counts as kept: :data:`RESERVE_RTOL` of
+    the battery's charge capacity."""
+    return RESERVE_RTOL * problem.aircraft.battery_charge_capacity
+
+
+def frugal_margin(problem: CruiseProblem, drawn: float) -> float:
+    """How far [C] the most frugal profile may miss the reserve before the mission counts as
+    infeasible without a search: none for an all-electric aircraft (its weight is constant, so
+    the minimum-drag profile is the least charge exactly), :data:`FRUGAL_MARGIN` of the charge
+    drawn for a hybrid (whose falling weight a faster profile can exploit)."""
+    if problem.aircraft.hybridization >= 1.0:
+        return 0.0
+    return FRUGAL_MARGIN * max(drawn, 0.0)
 
 
 def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
@@ -480,7 +497,7 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
         frugal = frugal_final_charge(problem, envelope if envelope and envelope.active
                                      else None)
         drawn = m.initial_charge - frugal
-        if frugal < m.reserve_charge - FRUGAL_MARGIN * max(drawn, 0.0) - charge_tol:
+        if frugal < m.reserve_charge - frugal_margin(problem, drawn) - charge_tol:
             return _infeasible_reserve(base, problem, "battery", None, frugal)
         cache = {}
 

@@ -80,7 +80,7 @@ def test_doc_agrees_with_direct_transcription(problem):
     s = solve_cruise(problem)
     assume(s.success)
     n = 12
-    doc_direct, _, res = solve_transcription(n, params_from_problem(problem), s.airspeed.mean())
+    doc_direct, _, _ = solve_transcription(n, params_from_problem(problem), s.airspeed.mean())
     # The transcription is a feasible control: never cheaper than the optimum (up to rounding),
     # and within its discretization error, which is second order in the airspeed variation
     # within a segment.

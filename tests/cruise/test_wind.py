@@ -471,9 +471,6 @@ def test_e430_reaches_only_slower_in_a_headwind_and_crosswind():
     np.testing.assert_allclose(s.airspeed, v, rtol=1e-7)
 
 
-@pytest.mark.xfail(strict=True, reason="the reserve is met to -6e-11 C (1.6e-16 of the "
-                   "battery), within RESERVE_RTOL, but _profile's feasibility check compares "
-                   "the charge with the reserve exactly and reports battery_depleted")
 def test_e430_reaches_only_slower_in_a_5_mps_headwind():
     # As above with 5 m/s of headwind only; the same happens in still air at 103 km.
     least, unconstrained, doc, _ = e430_battery_reference(5.0, 0.0)
@@ -498,10 +495,6 @@ def test_e430_cannot_last_in_a_stronger_headwind_and_says_by_how_much():
     assert f"runs flat at {3.6e5 / unconstrained * LONG_E430 / 1e3:.3f} km" in s.message
 
 
-@pytest.mark.xfail(strict=True, reason="the frugal pre-check allows FRUGAL_MARGIN (2 % of the "
-                   "charge drawn, for a hybrid's falling weight) also to an all-electric "
-                   "aircraft, whose least charge is exact; the search then fails and the "
-                   "message blames fuel an aircraft without fuel does not burn")
 def test_e430_just_short_in_a_headwind_says_no_profile_keeps_the_charge():
     # 10 m/s against, 4 m/s across: the least-charge airspeed leaves it 1.8 Ah short, within
     # 2 % of the 102 Ah it draws.
