@@ -135,7 +135,8 @@ def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:
     from .planning.plan import plan_route
 
     m = cfg.mission
+    start, goal = cfg.endpoints()
     return plan_route(cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
-                      m.start, m.goal, cfg.city.to_core(), cfg.planner.to_core(),
+                      start, goal, cfg.core_city(), cfg.planner.to_core(),
                       clearance=cfg.city.clearance, solver_options=solver_options(cfg),
                       progress=progress, wind=m.core_wind())

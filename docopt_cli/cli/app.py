@@ -231,16 +231,33 @@ def schema(kind: str = typer.Argument("solve", help="solve or plan."), debug: bo
     run_guarded(body, debug)
 
 
+MapOpt = typer.Option(False, "--map", help="Also write map.html: footprints, zones and the "
+                                           "route on an offline Leaflet map.")
+TilesOpt = typer.Option(None, "--tiles", help="Tile URL template for --map (e.g. "
+                                              "https://tile.openstreetmap.org/{z}/{x}/{y}.png); "
+                                              "none by default, so the map works offline.")
+
+
 @app.command()
 def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool = JsonOpt,
-         quiet: bool = QuietOpt, plot: bool = PlotOpt, debug: bool = DebugOpt):
+         quiet: bool = QuietOpt, plot: bool = PlotOpt, debug: bool = DebugOpt,
+         map_out: bool = MapOpt, tiles: Optional[str] = TilesOpt):
     """Minimum-DOC path through a city (RRT* or exact), then the optimal airspeed along it."""
 
     def body():
         from ..config import PlanConfig, load_config
         from ..planning.plan import PlanningError
         from ..runs import run_plan
-        from .reports import new_run_id, path_csv, plan_summary, profile_csv, summary_json
+        from .reports import (
+            lonlat_columns,
+            new_run_id,
+            path_csv,
+            path_geojson,
+            plan_summary,
+            profile_csv,
+            route_frame,
+            summary_json,
+        )
 
         if plot:
             from .plots import _pyplot
@@ -272,13 +289,21 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
             _fail(f"infeasible mission: {route.cruise.message}", EXIT_INFEASIBLE)
         folder = out if out is not None else _default_out(config)
         xy = route.xy
+        frame = route_frame(route)
         files: dict[str, str | bytes] = {
-            "path.csv": path_csv(route.path.waypoints, run_id=run_id),
-            "profile.csv": profile_csv(route.cruise, {"x_m": xy[:, 0], "y_m": xy[:, 1]},
+            "path.csv": path_csv(route.path.waypoints, run_id=run_id, frame=frame),
+            "profile.csv": profile_csv(route.cruise, {"x_m": xy[:, 0], "y_m": xy[:, 1],
+                                                      **lonlat_columns(route, xy)},
                                        run_id=run_id),
             "summary.json": summary_json(summary)}
+        if frame is not None:
+            files["path.geojson"] = path_geojson(route, summary)
         if plot:
             files.update(_plan_figures(route))
+        if map_out:
+            from .map import map_html
+
+            files["map.html"] = map_html(route, summary, tiles=tiles)
         _finish(folder, files, summary, json_out, quiet, "print_plan_summary")
 
     run_guarded(body, debug)

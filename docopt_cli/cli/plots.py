@@ -5,6 +5,7 @@ convergence. Each function returns PNG bytes, so that reports are written atomic
 from __future__ import annotations
 
 import io
+from typing import Any
 
 import numpy as np
 
@@ -67,6 +68,9 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
              title="", wind=None) -> bytes:
     """Top view to scale: blocking cylinders filled, the others faint, the tree faint, the
     chosen path, start and goal, and the exact optimum when given."""
+    if hasattr(city, "shapes"):  # footprints and zones
+        return polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree,
+                                optimal, title, wind)
     plt = _pyplot()
     from matplotlib.collections import LineCollection, PatchCollection
     from matplotlib.patches import Circle
@@ -108,6 +112,64 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
     ax.set_ylabel("y [m]")
     ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8)
+    return _png(fig)
+
+
+def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optimal=None,
+                     title="", wind=None) -> bytes:
+    """Top view to scale of a city of footprints and zones: blocking footprints dark, low ones
+    faint, zones red, the blocking outline with its clearance dashed, cylinders as disks, the
+    tree faint, the path, start and goal, and the data attribution."""
+    plt = _pyplot()
+    from matplotlib.collections import LineCollection, PatchCollection
+    from matplotlib.patches import Circle
+    from matplotlib.patches import Polygon as Patch
+
+    fig, ax = plt.subplots(figsize=(10, 7))
+    blocks = city.blocks(altitude)
+    zone = np.array([k == "zone" for k in city.kinds], dtype=bool)
+    groups: list[tuple[np.ndarray, dict[str, Any]]] = [
+              (~blocks & ~zone, dict(facecolor="0.86", edgecolor="0.75", linewidth=0.3)),
+              (blocks & ~zone, dict(facecolor="0.3", edgecolor="0.2", linewidth=0.3)),
+              (~blocks & zone, dict(facecolor="none", edgecolor="tab:red", linewidth=0.8,
+                                    linestyle=":")),
+              (blocks & zone, dict(facecolor="tab:red", edgecolor="tab:red", alpha=0.25,
+                                   linewidth=1.0))]
+    for mask, style in groups:
+        patches = [Patch(np.asarray(g.exterior.coords), closed=True) for g in city.shapes[mask]]
+        if patches:
+            ax.add_collection(PatchCollection(patches, **style))
+    c = city.cylinders
+    if len(c):
+        tall = c.height >= altitude
+        ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in zip(
+            c.x[tall], c.y[tall], c.radius[tall])], facecolor="0.3", edgecolor="none"))
+    outline = city.blocking(altitude, clearance)
+    if len(outline):
+        ax.add_collection(LineCollection([np.vstack([r, r[:1]]) for r in outline.rings()],
+                                         colors="0.1", linewidths=0.6, linestyles="--",
+                                         label=f"blocking at {altitude:g} m"
+                                               + (f" + {clearance:g} m clearance"
+                                                  if clearance else "")))
+    if tree is not None and len(tree):
+        ax.add_collection(LineCollection(tree, colors="tab:blue", linewidths=0.4, alpha=0.25))
+    if optimal is not None:
+        ax.plot(optimal[:, 0], optimal[:, 1], "--", color="tab:orange", lw=1.4,
+                label="exact optimum")
+    ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:blue", lw=2.0, label="path")
+    ax.plot(*start, "o", color="tab:blue", ms=8, label="start")
+    ax.plot(*goal, "o", color="black", ms=8, label="goal")
+    xmin, ymin, xmax, ymax = city.area(start, goal)
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x east [m]")
+    ax.set_ylabel("y north [m]")
+    ax.set_title(title)
+    ax.legend(loc="upper left", fontsize=8)
+    if city.attribution:
+        ax.text(0.995, 0.005, city.attribution, transform=ax.transAxes, ha="right",
+                va="bottom", fontsize=7, color="0.3")
     return _png(fig)
 
 

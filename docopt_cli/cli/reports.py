@@ -216,7 +216,7 @@ def summary_json(summary: dict) -> str:
 #: write itself (a plan's path.csv, figures without --plot), so that a folder never mixes runs;
 #: other files in the folder are never touched.
 REPORT_NAMES = ("summary.json", "profile.csv", "path.csv", "profile.png", "path.png",
-                "convergence.png")
+                "convergence.png", "path.geojson", "map.html")
 
 
 def new_run_id() -> str:
@@ -411,6 +411,15 @@ def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
         summary["wind_speed_mps"] = route.wind.speed
         summary["still_air_route_doc_usd"] = route.still_air_route_doc
         summary["warnings"] = list(summary.get("warnings", [])) + list(route.notes)
+    elif route.notes:
+        summary["warnings"] = list(summary.get("warnings", [])) + list(route.notes)
+    frame = route_frame(route)
+    if frame is not None:
+        wp = p.waypoints
+        lon, lat = frame.to_lonlat(wp[[0, -1], 0], wp[[0, -1], 1])
+        summary["origin"] = {"lon": frame.lon, "lat": frame.lat}
+        summary["start_lonlat"] = [float(lon[0]), float(lat[0])]
+        summary["goal_lonlat"] = [float(lon[1]), float(lat[1])]
     if route.reference is not None and route.reference.success:
         opt = route.reference.optimal_length
         summary["optimal_length_m"] = opt
@@ -418,9 +427,52 @@ def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
     return _clean(summary)
 
 
-def path_csv(waypoints, run_id: str | None = None) -> str:
-    """Waypoints as CSV text (``x_m, y_m``, and ``run_id``)."""
+def path_csv(waypoints, run_id: str | None = None, frame=None) -> str:
+    """Waypoints as CSV text (``x_m, y_m``, with a local frame also ``lon, lat`` in degrees,
+    and ``run_id``)."""
     buf = io.StringIO()
-    buf.write("x_m,y_m\n")
-    np.savetxt(buf, np.asarray(waypoints), delimiter=",", fmt="%.12g")
+    w = np.asarray(waypoints, dtype=float)
+    if frame is None:
+        buf.write("x_m,y_m\n")
+        np.savetxt(buf, w, delimiter=",", fmt="%.12g")
+    else:
+        lon, lat = frame.to_lonlat(w[:, 0], w[:, 1])
+        buf.write("x_m,y_m,lon,lat\n")
+        np.savetxt(buf, np.column_stack([w, lon, lat]), delimiter=",",
+                   fmt=["%.12g", "%.12g", "%.9f", "%.9f"])
     return _with_run_id(buf.getvalue(), run_id)
+
+
+def route_frame(route):
+    """The local frame of a route's city (longitude/latitude in reports), or None."""
+    return getattr(route.city, "frame", None)
+
+
+def lonlat_columns(route, xy) -> dict:
+    """``{"lon": ..., "lat": ...}`` of points of the route [deg], or {} without a frame."""
+    frame = route_frame(route)
+    if frame is None:
+        return {}
+    lon, lat = frame.to_lonlat(xy[:, 0], xy[:, 1])
+    return {"lon": lon, "lat": lat}
+
+
+def path_geojson(route, summary: dict) -> str:
+    """The route as a GeoJSON Feature (a LineString in longitude/latitude, RFC 7946) with its
+    length, DOC and planner as properties; needs a local frame."""
+    frame = route_frame(route)
+    wp = route.path.waypoints
+    lon, lat = frame.to_lonlat(wp[:, 0], wp[:, 1])
+    props = {"length_m": route.path.length, "doc_usd": summary.get("doc_usd"),
+             "planner": route.path.planner, "flight_time_s": summary.get("flight_time_s"),
+             "altitude_m": summary.get("altitude_m"), "run_id": summary.get("run_id"),
+             "tool": summary.get("tool")}
+    attribution = getattr(route.city, "attribution", None)
+    if attribution:
+        props["data_attribution"] = attribution
+    doc = {"type": "FeatureCollection", "features": [{
+        "type": "Feature", "properties": _clean(props),
+        "geometry": {"type": "LineString",
+                     "coordinates": [[round(float(a), 9), round(float(b), 9)]
+                                     for a, b in zip(lon, lat)]}}]}
+    return json.dumps(doc, indent=1, allow_nan=False) + "\n"

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal, Union
 
-from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
+from pydantic import (
+    Field,
+    PrivateAttr,
+    TypeAdapter,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from ..model import UniformWind
 from .files import FileProblem, read_limited
@@ -13,6 +20,33 @@ from .quantities import Length, UnitError, to_si
 from .solve import MissionBase, WindConfig, _MissionConfig, _Model
 
 Point = Annotated[list[Length], Field(min_length=2, max_length=2)]
+Box = Annotated[list[Point], Field(min_length=2, max_length=2)]
+
+
+class GeoPoint(_Model):
+    """A point given by longitude and latitude (WGS 84) [deg]."""
+
+    lon: float = Field(ge=-180, le=180, description="Longitude [deg], east positive.")
+    lat: float = Field(ge=-90, le=90, description="Latitude [deg], north positive.")
+
+
+#: A point in the city frame [x, y] [m] or a {lon, lat} mapping [deg] (see PlanMission).
+Place = Union[Point, GeoPoint]
+_POINT = TypeAdapter(Point)
+
+
+class FootprintsConfig(_Model):
+    """A file of building footprints and how to read their heights."""
+
+    file: str = Field(description="GeoJSON (buildings) or OpenStreetMap extract (osm), "
+                                  "relative to the config.")
+    height_property: str = Field("height", max_length=100,
+                                 description="Property holding the height [m, or a string "
+                                             "with m or ft].")
+    level_height: Length = Field(3.0, gt=0, description="Height of one level, times "
+                                 "building:levels when there is no height [m].")
+    default_height: Length | None = Field(None, ge=0, description="Height of buildings with "
+                                          "neither [m]; required when some have neither.")
 
 
 #: Largest obstacles file read [bytes] (about 10 million cylinders).
@@ -22,8 +56,18 @@ MAX_TABLE_BYTES = 400_000_000
 class PlanMission(MissionBase):
     """A flight from ``start`` to ``goal`` through a city, at constant altitude."""
 
-    start: Point = Field(description="Start [x, y] in the city frame [m].")
-    goal: Point = Field(description="Goal [x, y] in the city frame [m].")
+    start: Place = Field(description="Start [x, y] in the city frame [m], or {lon, lat} "
+                                     "[deg].")
+    goal: Place = Field(description="Goal [x, y] in the city frame [m], or {lon, lat} [deg].")
+
+    @field_validator("start", "goal", mode="wrap")
+    @classmethod
+    def _place(cls, value, handler):
+        # A mapping is a {lon, lat}; anything else an [x, y]: one kind of error each, with
+        # its own path (mission.start.lat, mission.start.0), not both members of the union.
+        if isinstance(value, (dict, GeoPoint)):
+            return GeoPoint.model_validate(value)
+        return _POINT.validate_python(value)
     wind: WindConfig | None = Field(None, description="A uniform wind over the city: {speed, "
                                     "direction} (where it blows from, degrees from north).")
 
@@ -78,9 +122,21 @@ class CityConfig(_Model):
     obstacles_file: str | None = Field(None, description="CSV file with columns x, y, radius, "
                                                          "height [m], relative to the config.")
     random: RandomCityConfig | None = Field(None, description="A seeded random city.")
-    extent: Point | None = Field(None, description="[width, depth] of the planning area from "
-                                                   "the origin [m].")
-    clearance: Length = Field(0.0, ge=0, description="Added to every blocking radius [m].")
+    extent: Point | Box | None = Field(None, description="[width, depth] of the planning area "
+                                       "from the origin, or [[xmin, ymin], [xmax, ymax]] [m].")
+    clearance: Length = Field(0.0, ge=0, description="Added to every blocking radius, and a "
+                                                     "buffer around every footprint and zone "
+                                                     "[m].")
+    buildings: str | FootprintsConfig | None = Field(None, description="GeoJSON file of "
+                                                     "building footprints.")
+    osm: str | FootprintsConfig | None = Field(None, description="OpenStreetMap extract "
+                                               "(.osm.pbf) whose buildings are read.")
+    no_fly_zones: str | None = Field(None, description="GeoJSON file of no-fly zones "
+                                                       "(properties floor, ceiling, name).")
+    origin: GeoPoint | None = Field(None, description="Origin of the local frame {lon, lat} "
+                                                      "[deg]; default the start.")
+    input_crs: str | None = Field(None, max_length=200, description="CRS of files that name "
+                                  "none (default longitude/latitude, EPSG:4326).")
 
     _obstacles_from_file: Any = PrivateAttr(None)
 
@@ -88,9 +144,15 @@ class CityConfig(_Model):
     def _one_source(self, info: ValidationInfo):
         given = [n for n in ("obstacles", "obstacles_file", "random")
                  if getattr(self, n) is not None]
-        if len(given) != 1:
-            raise ValueError("give exactly one of obstacles, obstacles_file and random")
-        if self.extent is not None and min(self.extent) <= 0:
+        if len(given) > 1 or not (given or self.geographic):
+            raise ValueError("give exactly one of obstacles, obstacles_file and random, or none "
+                             "of them with buildings, osm or no_fly_zones")
+        if self.extent is not None and isinstance(self.extent[0], list):
+            (x0, y0), (x1, y1) = self.extent
+            if not (x0 < x1 and y0 < y1):
+                raise ValueError("extent: [[xmin, ymin], [xmax, ymax]] needs xmin < xmax and "
+                                 "ymin < ymax")
+        elif self.extent is not None and min(self.extent) <= 0:
             raise ValueError("extent: width and depth must be > 0 (the planning area runs from "
                              "the origin to [width, depth])")
         if self.obstacles_file is not None:
@@ -100,13 +162,21 @@ class CityConfig(_Model):
             self._obstacles_from_file = read_obstacles_csv(Path(base) / self.obstacles_file)
         return self
 
+    @property
+    def geographic(self) -> bool:
+        """Whether the city has footprints or zones (files in geographic or projected CRSs)."""
+        return any(getattr(self, n) is not None for n in ("buildings", "osm", "no_fly_zones"))
+
     def to_core(self):
-        """The city as the core's :class:`~docopt_cli.planning.city.City`."""
+        """The cylinders as the core's :class:`~docopt_cli.planning.city.City` (an empty one
+        when the city has only footprints and zones)."""
         import numpy as np
 
         from ..planning.city import City, random_city
 
-        extent = (self.extent[0], self.extent[1]) if self.extent is not None else None
+        extent: tuple[float, float] | None = None
+        if self.extent is not None and not isinstance(self.extent[0], list):
+            extent = (float(self.extent[0]), float(self.extent[1]))
         if self.random is not None:
             r = self.random
             city = random_city(r.buildings, r.extent, r.radius, r.height,
@@ -118,6 +188,8 @@ class CityConfig(_Model):
                            dtype=float).reshape(-1, 4)
         elif self._obstacles_from_file is not None:
             arr = self._obstacles_from_file
+        elif self.geographic:
+            arr = np.empty((0, 4))
         else:
             raise ValueError("the obstacles file was not read: validate the config with "
                              "load_config")
@@ -232,7 +304,34 @@ class PlanConfig(_MissionConfig):
     city: CityConfig
     planner: PlannerConfig = PlannerConfig()
 
+    _geo: Any = PrivateAttr(None)
+
     @model_validator(mode="after")
-    def _consistent(self):
+    def _consistent(self, info: ValidationInfo):
         self._check_mission(self.mission)
+        m, c = self.mission, self.city
+        if c.geographic or isinstance(m.start, GeoPoint) or isinstance(m.goal, GeoPoint):
+            # Footprints, zones and the projection are read and checked here, where the
+            # mission's start (the default origin) is known.
+            from ..geo.build import build_city
+
+            base = (info.context or {}).get("base_dirs", {}).get("city", Path("."))
+            self._geo = build_city(self, Path(base))
+        elif c.extent is not None and isinstance(c.extent[0], list):
+            raise ValueError("city.extent: [[xmin, ymin], [xmax, ymax]] needs geographic input "
+                             "(footprints, zones or a start in lon/lat); give [width, depth]")
         return self
+
+    def endpoints(self):
+        """Start and goal in the city frame [m], as arrays."""
+        import numpy as np
+
+        if self._geo is not None:
+            return self._geo.start, self._geo.goal
+        return (np.asarray(self.mission.start, dtype=float),
+                np.asarray(self.mission.goal, dtype=float))
+
+    def core_city(self):
+        """The core's city: a :class:`~docopt_cli.planning.city.City` of cylinders, or a
+        :class:`~docopt_cli.planning.polygon_city.PolygonCity` with geographic input."""
+        return self._geo.city if self._geo is not None else self.city.to_core()

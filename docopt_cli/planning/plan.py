@@ -12,17 +12,21 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..cruise import CruiseSolution, solve_cruise
 from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind
 from .city import City, blocking_disks, containing_disk, planning_area
-from .geometry import Disks
+from .geometry import Disks, Obstacles
 from .result import PlanResult
 from .rrt import LengthCost, rrt_star
 from .visibility import separated, visibility_path
 from .wind import HeadingCost
+
+if TYPE_CHECKING:
+    from .polygon_city import PolygonCity
 
 ALGORITHMS = ("rrt_star", "informed_rrt_star", "visibility")
 
@@ -66,10 +70,10 @@ class RoutePlan:
     cruise: CruiseSolution
     problem: CruiseProblem
     straight_line: float
-    disks: Disks
+    disks: Obstacles
     reference: PlanResult | None
     doc_per_metre: float
-    city: City | None = None
+    city: City | PolygonCity | None = None
     clearance: float = 0.0
     wind: UniformWind | None = None
     notes: tuple[str, ...] = ()
@@ -89,11 +93,24 @@ def along_path(waypoints, distance) -> np.ndarray:
     return np.column_stack([np.interp(d, cum, w[:, 0]), np.interp(d, cum, w[:, 1])])
 
 
-def run_planner(start, goal, disks: Disks, area, settings: PlannerSettings, edge_cost=None,
+def exact_path(start, goal, obstacles: Obstacles) -> PlanResult:
+    """The exact planner for these obstacles: the tangent graph among disks, the visibility
+    graph over convex vertices among polygons."""
+    if isinstance(obstacles, Disks):
+        return visibility_path(start, goal, obstacles)
+    from .polygon_visibility import polygon_visibility_path
+    from .polygons import Polygons
+
+    if not isinstance(obstacles, Polygons):
+        raise TypeError(f"no exact planner for {type(obstacles).__name__}")
+    return polygon_visibility_path(start, goal, obstacles)
+
+
+def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, edge_cost=None,
                 progress=None) -> PlanResult:
     """Run the chosen planner (no cruise solve)."""
     if settings.algorithm == "visibility":
-        result = visibility_path(start, goal, disks)
+        result = exact_path(start, goal, disks)
         if edge_cost is not None and result.success:
             wp = result.waypoints
             result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))
@@ -114,7 +131,8 @@ def _describe(city: City, i: int, clearance: float = 0.0) -> str:
             f"{city.radius[i]:.1f} m{widened}, height {city.height[i]:.1f} m)")
 
 
-def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, goal, city: City,
+def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, goal,
+               city: City | PolygonCity,
                settings: PlannerSettings, *, clearance: float = 0.0, solver_options=None,
                progress=None, wind: UniformWind | None = None) -> RoutePlan:
     """Plan the minimum-DOC route from ``start`` to ``goal`` and solve the cruise along it.
@@ -127,8 +145,8 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         The cruise conditions; its ``distance`` is replaced by the path's length.
     start, goal : array_like, shape (2,)
         End points in the city frame [m].
-    city : City
-        The cylinders.
+    city : City or PolygonCity
+        The cylinders, or footprints and zones (possibly with cylinders).
     settings : PlannerSettings
         Planner and budget.
     clearance : float
@@ -148,6 +166,10 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     altitude = mission.altitude if mission.altitude is not None else 0.0
+    if not isinstance(city, City):  # footprints and zones: polygons
+        return _plan_polygon_route(aircraft, costs, mission, s, g, city, settings,
+                                   clearance=clearance, solver_options=solver_options,
+                                   progress=progress, wind=wind)
     disks = blocking_disks(city, altitude, clearance)
     for name, point in (("start", s), ("goal", g)):
         inside = containing_disk(disks, point)
@@ -160,7 +182,35 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     if separated(s, g, disks):
         raise PlanningError("the goal cannot be reached: restricted airspace walls it in (or "
                             "walls in the start)")
-    area = planning_area(city, s, g)
+    return _plan_on(aircraft, costs, mission, s, g, city, disks, planning_area(city, s, g),
+                    settings, clearance, solver_options, progress, wind, [])
+
+
+def _plan_polygon_route(aircraft, costs, mission, s, g, city: PolygonCity, settings, *,
+                        clearance, solver_options, progress, wind) -> RoutePlan:
+    """:func:`plan_route` in a city of footprints and zones."""
+    altitude = mission.altitude if mission.altitude is not None else 0.0
+    for name, point in (("start", s), ("goal", g)):
+        inside = city.containing(point, altitude, clearance)
+        if inside is not None:
+            where = f"({point[0]:.1f}, {point[1]:.1f}) m"
+            frame: Any = city.frame
+            if frame is not None:
+                lon, lat = frame.to_lonlat(point[0], point[1])
+                where = f"(lon {float(lon):.6f}, lat {float(lat):.6f})"
+            raise PlanningError(f"mission.{name} {where} lies in the restricted airspace of "
+                                f"{inside}")
+    if float(math.hypot(*(g - s))) == 0:
+        raise PlanningError("mission.start and mission.goal are the same point")
+    obstacles = city.blocking(altitude, clearance)
+    return _plan_on(aircraft, costs, mission, s, g, city, obstacles, city.area(s, g), settings,
+                    clearance, solver_options, progress, wind, list(city.notes))
+
+
+def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, clearance,
+             solver_options, progress, wind, notes: list[str]) -> RoutePlan:
+    """Plan among the blocking obstacles and solve the cruise along the path."""
+    straight = float(math.hypot(*(g - s)))
     # The DOC rate of the optimal cruise over the straight line: the edge cost per metre.
     leg = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=straight))
     leg_solution = solve_cruise(leg, **solver_options)
@@ -168,7 +218,6 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         raise PlanningError(leg_solution.message, leg_solution.status.value)
     per_metre = leg_solution.doc_usd / straight
     edge_cost: LengthCost | HeadingCost = LengthCost(per_metre)
-    notes: list[str] = []
     if wind is not None and wind.speed > 0:
         edge_cost = HeadingCost(leg, wind, float(leg_solution.weight[0]),
                                 float(leg_solution.costate[0]))
@@ -183,7 +232,7 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     path = run_planner(s, g, disks, area, settings, edge_cost, progress)
     reference = None
     if settings.reference and settings.algorithm != "visibility":
-        reference = visibility_path(s, g, disks)
+        reference = exact_path(s, g, disks)
     elif settings.algorithm == "visibility":
         reference = path
     if not path.success:

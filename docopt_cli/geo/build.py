@@ -1,0 +1,119 @@
+"""A plan config's geographic city: the local frame, the footprints and zones read from their
+files, the cylinders, the start and goal in metres (called while the config is validated, so
+that ``validate`` and ``plan`` agree and every problem is an invalid config, exit 2)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GeoSetup:
+    """What :func:`build_city` makes: the core's city and the mission's ends [m]."""
+
+    city: object
+    start: np.ndarray
+    goal: np.ndarray
+
+
+def _missing_extra(exc: ImportError) -> ValueError:
+    return ValueError(f"city: geographic input needs shapely and pyproj ({exc.name} is "
+                      "missing): pip install 'doc-aero[geo]'")
+
+
+def build_city(cfg, base: Path) -> GeoSetup:
+    """Read and project everything geographic in a plan config.
+
+    Raises
+    ------
+    ValueError
+        With a message naming the field (``city.buildings: ...``), for pydantic to report.
+    """
+    try:
+        import pyproj  # noqa: F401
+        import shapely  # noqa: F401
+    except ImportError as exc:
+        raise _missing_extra(exc) from None
+    from ..planning.polygon_city import PolygonCity
+    from .features import read_geojson
+    from .load import footprints, zones
+    from .osm import read_osm_buildings
+    from .projection import GeoError, LocalFrame, parse_crs
+
+    m, c = cfg.mission, cfg.city
+    field = "city.origin"
+    try:
+        if c.origin is not None:
+            origin = (c.origin.lon, c.origin.lat)
+        elif not isinstance(m.start, list):
+            origin = (m.start.lon, m.start.lat)
+        else:
+            raise GeoError("required when mission.start is given in metres and the city has "
+                           "geographic files (give {lon, lat})")
+        frame = LocalFrame(*origin)
+        field = "city.input_crs"
+        default_crs = parse_crs(c.input_crs) if c.input_crs is not None else "EPSG:4326"
+
+        ends = []
+        for name, p in (("start", m.start), ("goal", m.goal)):
+            field = f"mission.{name}"
+            if isinstance(p, list):
+                ends.append(np.asarray(p, dtype=float))
+            else:
+                x, y = frame.to_local(p.lon, p.lat)
+                ends.append(np.array([float(x), float(y)]))
+
+        shapes, floor, ceiling, names, kinds, notes = [], [], [], [], [], []
+        attribution = []
+        for field_name in ("buildings", "osm"):
+            spec = getattr(c, field_name)
+            if spec is None:
+                continue
+            field = f"city.{field_name}"
+            file = spec if isinstance(spec, str) else spec.file
+            path = base / file
+            feats = read_osm_buildings(path) if field_name == "osm" else \
+                read_geojson(path, default_crs=default_crs)
+            opts = {} if isinstance(spec, str) else dict(
+                height_property=spec.height_property, level_height=spec.level_height,
+                default_height=spec.default_height)
+            polys, heights, labels, more = footprints(feats, frame, what=field, **opts)
+            shapes += polys
+            floor += [0.0] * len(polys)
+            ceiling += list(heights)
+            names += labels
+            kinds += ["building"] * len(polys)
+            notes += more
+            if feats.attribution:
+                attribution.append(feats.attribution)
+        if c.no_fly_zones is not None:
+            field = "city.no_fly_zones"
+            feats = read_geojson(base / c.no_fly_zones, default_crs=default_crs)
+            polys, lo, hi, labels, more = zones(feats, frame, what=field)
+            shapes += polys
+            floor += list(lo)
+            ceiling += list(hi)
+            names += labels
+            kinds += ["zone"] * len(polys)
+            notes += more
+            if feats.attribution:
+                attribution.append(feats.attribution)
+    except GeoError as exc:
+        text = str(exc)
+        raise ValueError(text if text.startswith(field) else f"{field}: {text}") from None
+
+    extent = None
+    if c.extent is not None:
+        if isinstance(c.extent[0], list):
+            (x0, y0), (x1, y1) = c.extent
+        else:
+            x0, y0, (x1, y1) = 0.0, 0.0, c.extent
+        extent = (float(x0), float(y0), float(x1), float(y1))
+    city = PolygonCity(np.array(shapes + [None], dtype=object)[:-1], np.array(floor, dtype=float),
+                       np.array(ceiling, dtype=float), tuple(names), tuple(kinds), c.to_core(),
+                       frame, extent, tuple(notes),
+                       "; ".join(dict.fromkeys(attribution)) or None)
+    return GeoSetup(city, ends[0], ends[1])

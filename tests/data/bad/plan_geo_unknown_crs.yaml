@@ -1,0 +1,5 @@
+# expect: 2 | city.input_crs: unknown CRS 'EPSG:999999'
+aircraft: ../../../configs/aircraft/drone.yaml
+costs: {time: 5 USD/h, electricity: 0.2 USD/kWh, fuel: 0}
+mission: {start: {lon: 24.9360, lat: 60.1655}, goal: {lon: 24.9525, lat: 60.1775}, altitude: 25 m, initial_mass: 25 kg, initial_soc: 1}
+city: {buildings: {file: plan_geo_no_height.geojson, default_height: 10 m}, input_crs: "EPSG:999999"}

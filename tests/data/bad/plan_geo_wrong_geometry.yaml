@@ -1,0 +1,5 @@
+# expect: 2 | city.buildings: | node/1 has a Point geometry; expected Polygon or MultiPolygon
+aircraft: ../../../configs/aircraft/drone.yaml
+costs: {time: 5 USD/h, electricity: 0.2 USD/kWh, fuel: 0}
+mission: {start: {lon: 24.9360, lat: 60.1655}, goal: {lon: 24.9525, lat: 60.1775}, altitude: 25 m, initial_mass: 25 kg, initial_soc: 1}
+city: {buildings: {file: plan_geo_point_features.geojson, default_height: 10 m}}

@@ -1,0 +1,138 @@
+"""Polygon obstacles and the exact planner among them, against independent code: shapely
+(GEOS) for every geometric predicate, and a brute-force visibility graph over all vertices
+(tests/brute_polygons.py, which shares nothing with the package)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+shapely = pytest.importorskip("shapely")
+
+from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
+from docopt_cli.planning.polygons import Polygons, circumscribed_polygon  # noqa: E402
+from docopt_cli.planning.rrt import rrt_star  # noqa: E402
+from tests.brute_polygons import (  # noqa: E402
+    brute_force_polygon_length,
+    path_penetration,
+    random_polygons,
+)
+
+
+def _polys(shapes):
+    return Polygons.from_rings([np.asarray(p.exterior.coords) for p in shapes])
+
+
+def _outside(shapes, *points):
+    return not any(p.contains(shapely.Point(q)) or p.boundary.distance(shapely.Point(q)) < 1e-3
+                   for p in shapes for q in points)
+
+
+def test_segments_against_shapely():
+    # Random segments (many touching vertices: ends on vertices, through vertices) against
+    # random polygons; shapely's DE-9IM says whether the segment meets an interior.
+    rng = np.random.default_rng(3)
+    shapes = random_polygons(rng, 30, extent=500.0, size=(10, 60))
+    P = _polys(shapes)
+    verts = np.concatenate([np.asarray(s.exterior.coords)[:-1] for s in shapes])
+    a = np.concatenate([rng.uniform(-50, 550, (3000, 2)), verts[rng.integers(0, len(verts),
+                                                                             2000)]])
+    b = np.concatenate([rng.uniform(-50, 550, (2000, 2)), verts[rng.integers(0, len(verts),
+                                                                             3000)]])
+    short = rng.uniform(0, 1, len(a)) < 0.5  # short segments, many leaving a vertex
+    b[short] = a[short] + rng.normal(0, 15, (int(short.sum()), 2))
+    ours = P.segments_blocked(a, b)
+    lines = shapely.linestrings(np.stack([a, b], axis=1))
+    theirs = np.zeros(len(a), dtype=bool)
+    for poly in shapes:
+        # Enters the interior by more than a micrometre: the shrunk polygon meets the line.
+        theirs |= shapely.intersects(lines, poly.buffer(-1e-5, join_style="mitre"))
+    # Borderline cases within the tolerance band may differ; anything deeper may not.
+    deep = np.zeros(len(a), dtype=bool)
+    for poly in shapes:
+        deep |= shapely.intersects(lines, poly.buffer(-1e-3, join_style="mitre"))
+    assert np.all(ours[deep])
+    assert not np.any(ours & ~theirs)
+    assert ours.sum() > 1000 and (~ours).sum() > 1500  # both kinds well represented
+
+
+def test_contains_against_shapely():
+    rng = np.random.default_rng(4)
+    shapes = random_polygons(rng, 25, extent=400.0)
+    P = _polys(shapes)
+    pts = rng.uniform(-20, 420, (5000, 2))
+    theirs = np.zeros(len(pts), dtype=bool)
+    for poly in shapes:
+        theirs |= shapely.contains_xy(poly, pts[:, 0], pts[:, 1])
+    assert np.array_equal(P.contains(pts), theirs)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_exact_path_matches_brute_force(seed):
+    rng = np.random.default_rng(100 + seed)
+    shapes = random_polygons(rng, int(rng.integers(5, 30)))
+    s = np.array([-50.0, rng.uniform(0, 1000)])
+    g = np.array([1050.0, rng.uniform(0, 1000)])
+    if not _outside(shapes, s, g):
+        pytest.skip("start or goal inside a polygon")
+    result = polygon_visibility_path(s, g, _polys(shapes))
+    # Independent optimum: all-vertex visibility graph with GEOS predicates.
+    ref = brute_force_polygon_length(s, g, shapes)
+    assert result.success
+    assert result.length == pytest.approx(ref, rel=1e-9)
+    assert path_penetration(result.waypoints, shapes) < 1e-6
+
+
+def test_concave_pocket_and_narrow_gap():
+    # A U-shaped building whose pocket holds the start: the path leaves through the opening
+    # (non-hull vertices), and two buildings 1 m apart leave a street the path may use.
+    u = shapely.Polygon([(0, 0), (100, 0), (100, 100), (80, 100), (80, 20), (20, 20), (20, 100),
+                         (0, 100)])
+    a = shapely.Polygon([(150, -50), (200, -50), (200, 60), (150, 60)])
+    b = shapely.Polygon([(150, 61), (200, 61), (200, 200), (150, 200)])
+    shapes = [u, a, b]
+    s, g = np.array([50.0, 30.0]), np.array([300.0, 60.5])
+    result = polygon_visibility_path(s, g, _polys(shapes))
+    assert result.length == pytest.approx(brute_force_polygon_length(s, g, shapes), rel=1e-9)
+    assert path_penetration(result.waypoints, shapes) < 1e-6
+    assert np.any(np.isclose(result.waypoints[:, 1], 60.0) | np.isclose(result.waypoints[:, 1],
+                                                                        61.0))
+
+
+def test_relaxation_uses_a_fraction_of_a_large_city():
+    # 400 random buildings; the relaxation loop plans among those near the route only.
+    rng = np.random.default_rng(7)
+    shapes = random_polygons(rng, 400, extent=4000.0, size=(15, 60))
+    s, g = np.array([-100.0, 2000.0]), np.array([4100.0, 2100.0])
+    result = polygon_visibility_path(s, g, _polys(shapes))
+    used = int(result.message.split(" of ")[0].split(", ")[-1])
+    assert used < len(shapes) / 4
+    assert path_penetration(result.waypoints, shapes) < 1e-6
+    near = [p for p in shapes if p.distance(shapely.LineString([s, g])) < 400]
+    assert result.length == pytest.approx(brute_force_polygon_length(s, g, near), rel=1e-9)
+
+
+@pytest.mark.parametrize("informed", [False, True])
+def test_sampling_planners_avoid_polygons(informed):
+    rng = np.random.default_rng(11)
+    shapes = random_polygons(rng, 25)
+    s, g = np.array([-50.0, 500.0]), np.array([1050.0, 480.0])
+    if not _outside(shapes, s, g):
+        pytest.skip("start or goal inside a polygon")
+    P = _polys(shapes)
+    result = rrt_star(s, g, P, (-100, -100, 1100, 1100), samples=1500,
+                      rng=np.random.default_rng(0), sampling="uniform", informed=informed,
+                      do_shortcut=True)
+    assert result.success
+    assert path_penetration(result.waypoints, shapes) < 1e-6
+    exact = polygon_visibility_path(s, g, P).length
+    assert exact <= result.length * (1 + 1e-9)
+    assert result.length < exact * 1.05  # shortcutting pulls it tight
+
+
+def test_circumscribed_polygon_contains_the_disk():
+    ring = circumscribed_polygon((3.0, -2.0), 10.0, 32)
+    poly = shapely.Polygon(ring)
+    assert poly.contains(shapely.Point(3, -2).buffer(10.0 - 1e-9, quad_segs=256))
+    # Edges touch the circle: the inscribed radius is the disk's.
+    assert poly.exterior.distance(shapely.Point(3, -2)) == pytest.approx(10.0, rel=1e-12)
