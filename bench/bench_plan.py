@@ -54,7 +54,8 @@ def cities(spec, seeds):
 
 def ompl_planners():
     try:
-        from ompl import base as ob, geometric as og
+        from ompl import base as ob
+        from ompl import geometric as og
     except ImportError:
         return None
     try:
@@ -133,7 +134,7 @@ def main():
         runs = cities(spec, args.seeds)
         rows = {}
         exact_t, opts = [], []
-        for seed, city, disks in runs:
+        for _seed, _city, disks in runs:
             t0 = time.perf_counter()
             opt = visibility_path(START, GOAL, disks).optimal_length
             exact_t.append(time.perf_counter() - t0)

@@ -24,8 +24,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from docopt_cli import cruise  # noqa: E402
-from docopt_cli.cruise import optimality  # noqa: E402
 from docopt_cli.config import SolveConfig, load_config  # noqa: E402
+from docopt_cli.cruise import optimality  # noqa: E402
 
 
 def timed(fn, repeat):

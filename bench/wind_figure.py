@@ -11,11 +11,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-import docopt_cli as d  # noqa: E402
-from docopt_cli.model import Wind  # noqa: E402
+import docopt_cli as d
+from docopt_cli.model import Wind
 
 ROOT = Path(__file__).resolve().parent.parent
 

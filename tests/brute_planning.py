@@ -16,7 +16,8 @@ def _point_segment_distance(p, a, b):
     ab = b - a
     den = np.sum(ab * ab, axis=-1)
     num = np.sum((p - a) * ab, axis=-1)
-    t = np.clip(np.divide(num, den, out=np.zeros(np.broadcast(num, den).shape), where=den > 0), 0.0, 1.0)
+    t = np.divide(num, den, out=np.zeros(np.broadcast(num, den).shape), where=den > 0)
+    t = np.clip(t, 0.0, 1.0)
     return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
 
 
@@ -121,7 +122,7 @@ def path_penetration_dense(waypoints, centers, radii, spacing):
         return 0.0
     pts = [w[:1]]
     for a, b in zip(w[:-1], w[1:]):
-        m = max(1, int(math.ceil(np.linalg.norm(b - a) / spacing)))
+        m = max(1, math.ceil(np.linalg.norm(b - a) / spacing))
         t = np.arange(1, m + 1)[:, None] / m
         pts.append(a + t * (b - a))
     pts = np.concatenate(pts)

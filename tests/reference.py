@@ -98,7 +98,8 @@ def cost_per_metre(v, w, jw, params):
     """The pointwise cost per metre in the distance domain, written from eq. (9) directly:
     (C_t + C_i U i + (C_f e / g - J_W) f) / v, for a bounded 1-D minimization."""
     p = params
-    D = 0.5 * p["cd0"] * p["rho"] * p["S"] * v * v + 2 * p["cd2"] * w * w / (p["rho"] * p["S"] * v * v)
+    q = p["rho"] * p["S"] * v * v
+    D = 0.5 * p["cd0"] * q + 2 * p["cd2"] * w * w / q
     i_power = p["beta"] * D * v / p["eta"]
     f = p["g"] * p["tsfc"] * (1 - p["beta"]) * D
     return (p["c_time"] + p["c_elec"] * i_power

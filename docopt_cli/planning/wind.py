@@ -90,6 +90,7 @@ class HeadingCost:
         return np.where(blocked, np.inf, value)
 
     def __call__(self, a, b):
+        """Cost of the edges ``a -> b`` [USD] (arrays of points, broadcast)."""
         d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
         length = np.sqrt((d * d).sum(axis=-1))
         cost = length * self.per_metre_at(heading(a, b))

@@ -11,7 +11,6 @@ from __future__ import annotations
 import builtins
 import errno
 import io
-import json
 import os
 from pathlib import Path
 
