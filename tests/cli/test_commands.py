@@ -123,7 +123,10 @@ def test_installed_console_script_has_every_subpackage(tmp_path):
     assert json.loads(result.stdout)["planner"] == "rrt_star"
 
 
-@pytest.mark.parametrize("path", sorted(CONFIGS.glob("*.yaml")), ids=lambda p: p.stem)
+SHIPPED = sorted(p for p in CONFIGS.glob("*.yaml") if not p.name.startswith("sweep-"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_every_shipped_config_validates(path):
     result = runner.invoke(app, ["validate", str(path), "-q"])
     assert result.exit_code == 0, result.stderr

@@ -88,7 +88,7 @@ def test_unknown_field_suggests_the_right_one(tmp_path):
 @pytest.mark.parametrize("name, cases", [("sweep-hybridization", 102),
                                          ("sweep-vertiports", 30)])
 def test_shipped_sweeps_validate(name, cases):
-    sweep = load_sweep(CONFIGS / "sweeps" / f"{name}.yaml")
+    sweep = load_sweep(CONFIGS / f"{name}.yaml")
     assert len(sweep.cases) == cases
     for case in sweep.cases:
         validate_case(sweep.kind, sweep.base_data, sweep.base_dirs, case)

@@ -4,7 +4,7 @@
 #   doc-aero sweep configs/sweeps/sweep-hybridization.yaml --plot
 # With more electric thrust the battery (421 Ah) binds sooner: on long routes the optimum flies
 # slower to keep charge (a shadow price of battery energy), then the mission is infeasible.
-base: ../efanx.yaml
+base: efanx.yaml
 vary:
   mission.distance: {start: "100 km", stop: "900 km", num: 17}
   aircraft.hybridization: [0, 0.1, 0.2, 0.25, 0.3, 0.4]

@@ -3,7 +3,7 @@
 # flown on the exact shortest path (tangent visibility graph), 30 cases.
 #   doc-aero sweep configs/sweeps/sweep-vertiports.yaml --plot
 # North-West and South-East are the paper's start and goal.
-base: ../city.yaml
+base: city.yaml
 routes:
   points: sweep-vertiports.csv
   pairs: all
