@@ -106,7 +106,7 @@ def limits_active(solution) -> list[dict]:
     """Where each limit binds: ``[{"limit", "from_m", "to_m"}]`` over runs of samples."""
     out: list[dict] = []
     names = solution.active_limit
-    if names.size == 0:
+    if names.size == 0 or not any(names):  # no limit binds anywhere: skip the Python loop
         return out
     r = solution.distance
     start = None
