@@ -17,7 +17,7 @@ import numpy as np
 
 
 def _static(name: str) -> str:
-    return resources.files("docopt_cli.cli").joinpath("static", name).read_text("utf-8")
+    return resources.files("docopt_cli.cli").joinpath("static").joinpath(name).read_text("utf-8")
 
 
 def _script_safe(text: str) -> str:
