@@ -37,11 +37,65 @@ from .polygons import Polygons, tangent_at
 from .result import PlanResult
 
 
-def _graph(s, g, sub: Polygons, bound: float):
+class _SegmentCache:
+    """What earlier rounds learnt about segments between nodes (keyed by the nodes' global
+    vertex ids): a segment blocked by some polygons stays blocked when polygons are added, and
+    one found free in round ``r`` needs testing only against the polygons added since."""
+
+    def __init__(self, polygons: Polygons):
+        self.polygons = polygons
+        self.blocked: set[int] = set()
+        self.free: dict[int, int] = {}
+        self.added: list[np.ndarray] = []  # polygon positions added in each round
+        self._since: dict[int, Polygons] = {}
+
+    def new_round(self, added: np.ndarray) -> None:
+        self.added.append(np.asarray(added, dtype=np.int64))
+        self._since = {}
+
+    @property
+    def round(self) -> int:
+        return len(self.added) - 1
+
+    def since(self, r: int) -> Polygons:
+        """The polygons added after round ``r``."""
+        if r not in self._since:
+            self._since[r] = self.polygons.subset(np.unique(np.concatenate(self.added[r + 1:])))
+        return self._since[r]
+
+    def blocked_from(self, origin, ends, keys, sub: Polygons) -> np.ndarray:
+        """Whether each segment ``origin -> ends[k]`` enters a polygon of ``sub`` (the round's
+        polygons), using and updating what is known."""
+        now = self.round
+        known = np.fromiter((k in self.blocked for k in keys), dtype=bool, count=len(keys))
+        seen = np.fromiter((self.free.get(k, -1) for k in keys), dtype=np.int64,
+                           count=len(keys))
+        out = known.copy()
+        todo = ~known & (seen < now)
+        for r in np.unique(seen[todo]):
+            idx = np.nonzero(todo & (seen == r))[0]
+            against = sub if r < 0 else self.since(int(r))
+            hit = against.segments_blocked(np.broadcast_to(origin, (idx.size, 2)), ends[idx],
+                                           ends_free=True)
+            out[idx] = hit
+        for k, b, t in zip(keys, out.tolist(), todo.tolist()):
+            if t:
+                if b:
+                    self.blocked.add(k)
+                    self.free.pop(k, None)
+                else:
+                    self.free[k] = now
+        return out
+
+
+def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None):
     """Shortest path among ``sub`` through nodes inside the ellipse of ``bound``, by A* with
     the straight distance to the goal as heuristic and edges tested when their first end is
     expanded (lazily): only nodes ``v`` with ``d(s, v) + |v g| <= bound`` are expanded, and
     from each only the tangent segments that could still improve a node within the bound.
+
+    ``vertex_ids`` (global ids of ``sub``'s vertices) and ``cache`` (a :class:`_SegmentCache`)
+    let rounds share their segment tests.
 
     Returns ``(length, waypoints, nodes)`` or None when no path within ``bound`` exists.
     """
@@ -56,6 +110,10 @@ def _graph(s, g, sub: Polygons, bound: float):
     prev = np.concatenate([s[None, :], g[None, :], V[sub.prev[cv]]])
     nxt = np.concatenate([s[None, :], g[None, :], V[sub.next[cv]]])
     k = len(pts)
+    ids = None
+    if cache is not None and vertex_ids is not None:
+        ids = np.concatenate([[0, 1], np.asarray(vertex_ids)[cv] + 2]).astype(np.int64)
+        span = len(cache.polygons.vertices) + 2  # the same keys in every round
     h = np.hypot(*(pts - g).T)
     cost = np.full(k, np.inf)
     parent = np.full(k, -1, dtype=np.int64)
@@ -89,8 +147,12 @@ def _graph(s, g, sub: Polygons, bound: float):
         w = w[ok]
         if w.size == 0:
             continue
-        free = ~sub.segments_blocked(np.broadcast_to(pts[v], (w.size, 2)), pts[w],
-                                     ends_free=True)
+        if ids is not None and cache is not None:
+            a, b = np.minimum(ids[v], ids[w]), np.maximum(ids[v], ids[w])
+            free = ~cache.blocked_from(pts[v], pts[w], (a * span + b).tolist(), sub)
+        else:
+            free = ~sub.segments_blocked(np.broadcast_to(pts[v], (w.size, 2)), pts[w],
+                                         ends_free=True)
         w = w[free]
         cost[w] = reach[w]
         parent[w] = v
@@ -160,6 +222,10 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
     margin = 0.0 if margin is None else float(margin)
     active = np.zeros(len(polygons), dtype=bool)
     active[hit] = True
+    vertex_ids = np.arange(len(polygons.vertices))
+    counts = np.diff(polygons.offsets)
+    cache = _SegmentCache(polygons)
+    cache.new_round(hit)
     lower = direct
     bound = direct * (1 + initial_slack)
     relaxations = widenings = 0
@@ -174,7 +240,7 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
         b = sub.bounds()
         corners = np.stack([b[:, [0, 1]], b[:, [2, 1]], b[:, [0, 3]], b[:, [2, 3]]], axis=1)
         complete_bound = float((np.hypot(*(corners - s).T) + np.hypot(*(corners - g).T)).max())
-        found = _graph(s, g, sub, bound)
+        found = _graph(s, g, sub, bound, vertex_ids[np.repeat(active, counts)], cache)
         if found is None or found[0] > bound * (1 + 1e-12):
             if found is None and bound >= complete_bound:
                 return PlanResult(False, "the goal cannot be reached: restricted airspace walls "
@@ -200,6 +266,7 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
                               tree_size=nodes, planning_time=time.perf_counter() - t0)
         relaxations += 1
         active[new] = True
+        cache.new_round(new)
         lower = max(lower, length)  # more polygons never make the optimum shorter
         bound = lower * (1 + initial_slack) + (lower - direct) * 0.05
     return PlanResult(False, f"the exact planner stopped after {max_rounds} rounds", "visibility",

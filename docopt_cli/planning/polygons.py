@@ -321,7 +321,7 @@ class Polygons(Obstacles):
         if not ends_free:
             out |= self.contains(a)
         grid = self._edges()
-        window = 16.0 * grid.h if window is None else float(window)
+        step = 16.0 * grid.h if window is None else float(window)
         d = b - a
         length = np.sqrt((d * d).sum(axis=1))
         alive = np.nonzero(~out & (length > 0))[0]
@@ -329,13 +329,13 @@ class Polygons(Obstacles):
         while alive.size:
             la = length[alive]
             t0 = offset / la
-            t1 = np.minimum(1.0, (offset + window) / la)
+            t1 = np.minimum(1.0, (offset + step) / la)
             da = d[alive]
             pa = a[alive] + t0[:, None] * da
             pb = a[alive] + t1[:, None] * da
             hit = self._pieces_blocked(pa, pb, la, grid)
             out[alive[hit]] = True
-            offset += window
+            offset += step
             alive = alive[~hit & (la > offset)]
         return out
 
