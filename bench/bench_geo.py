@@ -100,6 +100,12 @@ def main():
     routes["corner to corner (NW -> SE)"] = (np.array([lo[0] - 1, hi[1] + 1]),
                                              np.array([hi[0] + 1, lo[1] - 1]))
     for label, (s, g) in routes.items():
+        # Ends inside a footprint move along the diagonal until they are out (by 1 m steps).
+        u = (g - s) / np.hypot(*(g - s))
+        while obstacles.contains(s)[0]:
+            s = s - u
+        while obstacles.contains(g)[0]:
+            g = g + u
         result, _t_plan = phase(f"plan {label}",
                                lambda: polygon_visibility_path(s, g, obstacles,
                                                                time_limit=args.time_limit))
