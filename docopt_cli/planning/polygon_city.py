@@ -94,6 +94,13 @@ class PolygonCity:
     def widened(self, altitude: float, clearance: float):
         """``(shapes, names)``: each blocking shape and cylinder widened by the clearance,
         before merging (for naming the one a point lies in)."""
+        key = ("widened", float(altitude), float(clearance))
+        if key not in self._cache:
+            self._cache[key] = self._widened(altitude, clearance)
+        shapes, names = self._cache[key]
+        return list(shapes), list(names)
+
+    def _widened(self, altitude: float, clearance: float):
         import shapely
 
         mask = self.blocks(altitude)

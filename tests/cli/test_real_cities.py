@@ -231,3 +231,22 @@ def test_cylinder_cities_plan_as_before():
                              blocking_disks(city, cfg.mission.altitude, 0.0))
     assert np.array_equal(route.path.waypoints, direct.waypoints)
     assert route.path.optimal_length / 1000 == pytest.approx(10.6893, abs=5e-5)
+
+
+def test_a_city_where_nothing_blocks_gives_the_straight_line(tmp_path):
+    # At 130 m nothing in the Helsinki example blocks: the tallest building is 70 m and the
+    # zone's ceiling 120 m.
+    for algorithm in ("visibility", "rrt_star"):
+        cfg = tmp_path / f"{algorithm}.yaml"
+        text = HELSINKI.read_text().replace("aircraft/drone.yaml",
+                                            str(CONFIGS / "aircraft" / "drone.yaml"))
+        text = text.replace("helsinki-", str(CONFIGS / "helsinki-"))
+        text = text.replace("altitude: 25 m", "altitude: 130 m")
+        cfg.write_text(text.replace("algorithm: visibility", f"algorithm: {algorithm}"))
+        result = _run("plan", cfg, "--out", tmp_path / algorithm, "--json")
+        assert result.exit_code == 0, result.output
+        summary = json.loads(result.stdout)
+        assert summary["blocking_obstacles"] == 0
+        if algorithm == "visibility":  # RRT* joins the goal only within its steering distance
+            assert summary["path_length_m"] == pytest.approx(summary["straight_line_m"],
+                                                             rel=1e-12)
