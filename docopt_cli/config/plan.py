@@ -94,10 +94,15 @@ class ObstacleConfig(_Model):
     height: Length = Field(ge=0, description="Height above the ground [m].")
 
 
+#: Most cylinders of a random city (a million fit in about 40 MB).
+MAX_RANDOM_BUILDINGS = 2_000_000
+
+
 class RandomCityConfig(_Model):
     """The paper's random city: uniform placement, radius and height."""
 
-    buildings: int = Field(ge=0, le=200_000, description="Number of cylinders.")
+    buildings: int = Field(ge=0, le=MAX_RANDOM_BUILDINGS, description="Number of cylinders "
+                           "(at most 2,000,000).")
     extent: Point = Field(description="[width, depth] of the city from the origin [m].")
     radius: Point = Field(description="[min, max] radius [m].")
     height: Point = Field(description="[min, max] height [m].")
@@ -266,6 +271,38 @@ def read_obstacles_csv(path: Path, limit: int = MAX_TABLE_BYTES):
     return np.array(rows, dtype=float).reshape(-1, 4)
 
 
+#: Units of a memory size [bytes].
+BYTE_UNITS = {"b": 1.0, "kb": 1e3, "mb": 1e6, "gb": 1e9, "tb": 1e12, "kib": 2.0 ** 10,
+              "mib": 2.0 ** 20, "gib": 2.0 ** 30, "tib": 2.0 ** 40}
+
+
+def _bytes(value):
+    """A memory size in bytes from a number (bytes) or a string ``"<number> <unit>"``."""
+    import math
+    import re
+
+    if value is None:
+        return value
+    if isinstance(value, bool):
+        raise ValueError("expected a number of bytes or a string such as \"8 GB\", not a "
+                         "boolean")
+    if isinstance(value, (int, float)):
+        if not math.isfinite(float(value)):
+            raise ValueError("must be a finite number of bytes")
+        return float(value)
+    if isinstance(value, str):
+        m = re.fullmatch(r"\s*(\d+(?:\.\d*)?|\.\d+)(?:[eE]([+-]?\d{1,2}))?\s*([A-Za-z]*)\s*",
+                         value)
+        unit = m.group(3).lower() if m else ""
+        if m is None or (unit not in BYTE_UNITS and unit != ""):
+            raise ValueError(f"cannot read {value[:40]!r} as a memory size (write e.g. "
+                             "\"8 GB\" or \"512 MiB\")")
+        number = float(m.group(1)) * (10.0 ** int(m.group(2)) if m.group(2) else 1.0)
+        return number * BYTE_UNITS.get(unit, 1.0)
+    raise ValueError(f"expected a number of bytes or a string such as \"8 GB\", got "
+                     f"{type(value).__name__}")
+
+
 class PlannerConfig(_Model):
     """Path planner and budget."""
 
@@ -274,7 +311,7 @@ class PlannerConfig(_Model):
                                 "(the exact shortest path).")
     samples: int = Field(1000, ge=1, le=10_000_000, description="Sample budget.")
     time_limit: float | None = Field(None, gt=0, description="Wall-time budget of the "
-                                                             "sampling [s].")
+                                     "planner's search and shortcutting [s].")
     sampling: Literal["gaussian", "uniform"] = Field("gaussian", description="Sampling "
                                                      "distribution (the paper: gaussian).")
     seed: int | None = Field(0, ge=0, description="Seed of the planner's random generator "
@@ -284,6 +321,17 @@ class PlannerConfig(_Model):
                                                "suboptimality.")
     steer: Length | None = Field(None, gt=0, description="Longest tree edge [m].")
     sigma: Length | None = Field(None, gt=0, description="Gaussian sampling spread [m].")
+    memory_limit: float | str | None = Field(
+        None, description="Memory the planners may use [bytes] (a number, or a string such as "
+        "\"8 GB\" or \"512 MiB\"), 1 MB to 1 PB; by default half the memory available.")
+
+    @field_validator("memory_limit", mode="before")
+    @classmethod
+    def _memory(cls, value):
+        size = _bytes(value)
+        if size is not None and not 1e6 <= size <= 1e15:
+            raise ValueError(f"must be between 1 MB and 1 PB, not {size:.3g} bytes")
+        return size
 
     def to_core(self):
         """The core's planner settings."""
@@ -292,7 +340,9 @@ class PlannerConfig(_Model):
         return PlannerSettings(algorithm=self.algorithm, samples=self.samples,
                                time_limit=self.time_limit, sampling=self.sampling,
                                seed=self.seed, shortcut=self.shortcut,
-                               reference=self.reference, steer=self.steer, sigma=self.sigma)
+                               reference=self.reference, steer=self.steer, sigma=self.sigma,
+                               memory_limit=None if self.memory_limit is None
+                               else float(self.memory_limit))
 
 
 class PlanConfig(_MissionConfig):

@@ -45,6 +45,30 @@ class PlannerSettings:
     steer: float | None = None
     sigma: float | None = None
     rewire_factor: float = 1.1
+    memory_limit: float | None = None  # [bytes]; None: default_memory_limit()
+
+
+#: Share of the machine's available memory that the planners may use by default.
+MEMORY_SHARE = 0.5
+
+
+def default_memory_limit() -> float:
+    """The planners' default memory limit [bytes]: :data:`MEMORY_SHARE` of the memory
+    available now (``MemAvailable`` of ``/proc/meminfo``), or of the physical memory where
+    that cannot be read (``os.sysconf``), or 4 GB."""
+    import os
+
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return MEMORY_SHARE * float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    try:
+        return MEMORY_SHARE * float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 4e9
 
 
 class PlanningError(Exception):
@@ -93,36 +117,47 @@ def along_path(waypoints, distance) -> np.ndarray:
     return np.column_stack([np.interp(d, cum, w[:, 0]), np.interp(d, cum, w[:, 1])])
 
 
-def exact_path(start, goal, obstacles: Obstacles) -> PlanResult:
-    """The exact planner for these obstacles: the tangent graph among disks, the visibility
-    graph over convex vertices among polygons."""
+def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
+               memory_limit: float | None = None, check_separation: bool = True) -> PlanResult:
+    """The exact planner for these obstacles: the tangent graph among disks (directed and
+    heading-costed with a :class:`~.wind.HeadingCost`), the visibility graph over convex
+    vertices among polygons (lengths)."""
     if isinstance(obstacles, Disks):
-        return visibility_path(start, goal, obstacles)
+        return visibility_path(start, goal, obstacles, edge_cost=edge_cost,
+                               memory_limit=memory_limit, check_separation=check_separation)
     from .polygon_visibility import polygon_visibility_path
     from .polygons import Polygons
 
     if not isinstance(obstacles, Polygons):
         raise TypeError(f"no exact planner for {type(obstacles).__name__}")
-    return polygon_visibility_path(start, goal, obstacles)
+    result = polygon_visibility_path(start, goal, obstacles)
+    if edge_cost is not None and result.success:
+        wp = result.waypoints
+        result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))
+    return result
 
 
 def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, edge_cost=None,
-                progress=None) -> PlanResult:
-    """Run the chosen planner (no cruise solve)."""
-    if settings.algorithm == "visibility":
-        result = exact_path(start, goal, disks)
-        if edge_cost is not None and result.success:
-            wp = result.waypoints
-            result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))
-        return result
-    if settings.algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown planner algorithm {settings.algorithm!r}")
-    return rrt_star(start, goal, disks, area, samples=settings.samples,
-                    rng=np.random.default_rng(settings.seed), sampling=settings.sampling,
-                    informed=settings.algorithm == "informed_rrt_star", steer=settings.steer,
-                    rewire_factor=settings.rewire_factor, sigma=settings.sigma,
-                    time_limit=settings.time_limit, do_shortcut=settings.shortcut,
-                    edge_cost=edge_cost, progress=progress)
+                progress=None, *, check_separation: bool = True) -> PlanResult:
+    """Run the chosen planner (no cruise solve). A planner that runs out of memory reports it
+    (``success`` False) rather than raising."""
+    limit = settings.memory_limit
+    try:
+        if settings.algorithm == "visibility":
+            return exact_path(start, goal, disks, edge_cost, limit, check_separation)
+        if settings.algorithm not in ALGORITHMS:
+            raise ValueError(f"unknown planner algorithm {settings.algorithm!r}")
+        return rrt_star(start, goal, disks, area, samples=settings.samples,
+                        rng=np.random.default_rng(settings.seed), sampling=settings.sampling,
+                        informed=settings.algorithm == "informed_rrt_star",
+                        steer=settings.steer, rewire_factor=settings.rewire_factor,
+                        sigma=settings.sigma, time_limit=settings.time_limit,
+                        do_shortcut=settings.shortcut, edge_cost=edge_cost, progress=progress,
+                        memory_limit=limit)
+    except MemoryError:
+        return PlanResult(False, f"{settings.algorithm} ran out of memory among {len(disks):,} "
+                          "obstacles (lower planner.memory_limit, or plan a smaller area)",
+                          settings.algorithm, np.empty((0, 2)))
 
 
 def _describe(city: City, i: int, clearance: float = 0.0) -> str:
@@ -166,6 +201,8 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     altitude = mission.altitude if mission.altitude is not None else 0.0
+    if settings.memory_limit is None:
+        settings = dataclasses.replace(settings, memory_limit=default_memory_limit())
     if not isinstance(city, City):  # footprints and zones: polygons
         return _plan_polygon_route(aircraft, costs, mission, s, g, city, settings,
                                    clearance=clearance, solver_options=solver_options,
@@ -179,11 +216,17 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     straight = float(math.hypot(*(g - s)))
     if straight == 0:
         raise PlanningError("mission.start and mission.goal are the same point")
-    if separated(s, g, disks):
+    try:
+        walled = separated(s, g, disks, memory_limit=settings.memory_limit)
+    except MemoryError:
+        raise PlanningError(f"the walled-in test ran out of memory among {len(disks):,} "
+                            "obstacles (lower planner.memory_limit)") from None
+    if walled:
         raise PlanningError("the goal cannot be reached: restricted airspace walls it in (or "
                             "walls in the start)")
-    return _plan_on(aircraft, costs, mission, s, g, city, disks, planning_area(city, s, g),
-                    settings, clearance, solver_options, progress, wind, [])
+    return _plan_on(aircraft, costs, mission, s, g, city, disks,
+                    planning_area(city, s, g, disks), settings, clearance, solver_options,
+                    progress, wind, [])
 
 
 def _plan_polygon_route(aircraft, costs, mission, s, g, city: PolygonCity, settings, *,
@@ -226,13 +269,16 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                          "displacement (the wind is strong against the airspeed): straight "
                          "segments may not be optimal between obstacles, and no planner's "
                          "path is proven optimal")
-        if settings.algorithm == "visibility":
-            notes.append("the exact planner does not take the wind yet: its path is the "
-                         "still-air shortest path, costed and flown in this wind")
-    path = run_planner(s, g, disks, area, settings, edge_cost, progress)
+        if settings.algorithm == "visibility" and not isinstance(disks, Disks):
+            notes.append("the exact planner among polygons does not take the wind: its path "
+                         "is the still-air shortest path, costed and flown in this wind")
+    separated_checked = isinstance(disks, Disks)  # plan_route ran separated()
+    path = run_planner(s, g, disks, area, settings, edge_cost, progress,
+                       check_separation=not separated_checked)
     reference = None
     if settings.reference and settings.algorithm != "visibility":
-        reference = exact_path(s, g, disks)
+        reference = run_planner(s, g, disks, area, dataclasses.replace(
+            settings, algorithm="visibility"), check_separation=not separated_checked)
     elif settings.algorithm == "visibility":
         reference = path
     if not path.success:
@@ -245,7 +291,8 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                                     wind=edge_cost.path_wind(path.waypoints))
         # What planning with the wind saves: the still-air route, flown in this wind at its
         # own optimal airspeeds.
-        calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre))
+        calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre),
+                                check_separation=not separated_checked)
         if calm_path.success:
             calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
                 mission, distance=calm_path.length,

@@ -45,6 +45,9 @@ class PlanResult:
         Each node's parent in ``tree_nodes`` (-1 for the start).
     tree_cost : ndarray, shape (n,)
         Each node's cost from the start along the tree (units of ``cost``).
+    obstacles_considered : int
+        Obstacles the exact planner took into account (its relaxation's set: the work
+        follows the route, not the city), 0 for the sampling planners.
     """
 
     success: bool
@@ -63,3 +66,4 @@ class PlanResult:
     tree_parent: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64),
                                     repr=False)
     tree_cost: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    obstacles_considered: int = 0

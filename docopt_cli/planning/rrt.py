@@ -89,17 +89,23 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     pass (each interior vertex moves as far as it stays free toward the segment joining its
     neighbours), until the length improves by less than ``rtol``. It converges to a locally
     shortest path in the same homotopy class; vertices settle where segments graze obstacles.
-    ``deadline`` (a ``time.perf_counter()`` value) stops it after the current round.
+    ``deadline`` (a ``time.perf_counter()`` value) is checked after every vertex: the path
+    returned when it passes is the last collision-free one.
     """
     wp = np.asarray(waypoints, dtype=float)
     local = obstacles.near_hull(wp)  # shortening never leaves the convex hull
     fractions = np.linspace(1.0, 0.0, 17)
+
+    def late():
+        return deadline is not None and time.perf_counter() > deadline
 
     def greedy(w):
         out = [0]
         i = 0
         last = len(w) - 1
         while i < last:
+            if late():
+                return w
             ends = w[i + 1:]
             hit = local.segments_blocked(np.broadcast_to(w[i], ends.shape), ends)
             free = np.nonzero(~hit)[0]
@@ -111,6 +117,8 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     def pull(w):
         w = w.copy()
         for k in range(1, len(w) - 1):
+            if late():
+                break
             a, p, b = w[k - 1], w[k], w[k + 1]
             ab = b - a
             den = float(ab @ ab)
@@ -127,19 +135,26 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     length = path_length(wp)
     for i in range(rounds):
         wp = greedy(wp)
-        if i < subdivide_rounds and 2 * len(wp) - 1 <= max_vertices:
+        if i < subdivide_rounds and 2 * len(wp) - 1 <= max_vertices and not late():
             mid = 0.5 * (wp[1:] + wp[:-1])
             sub = np.empty((2 * len(wp) - 1, 2))
             sub[0::2], sub[1::2] = wp, mid
             wp = sub
         wp = greedy(pull(pull(wp)))
         new = path_length(wp)
-        if length - new <= rtol * new and i >= subdivide_rounds:
+        if late() or (length - new <= rtol * new and i >= subdivide_rounds):
             break
         length = new
-        if deadline is not None and time.perf_counter() > deadline:
-            break
     return wp
+
+
+#: Share of a time budget kept for the final shortcut (with ``do_shortcut``).
+SHORTCUT_SHARE = 0.15
+#: With a time budget, shortening new best paths during sampling may take at most this share
+#: of the time spent so far (the samples come first).
+INCUMBENT_SHARE = 0.2
+#: Memory of one tree node (coordinates, parent, cost, its list of children) [bytes].
+NODE_BYTES = 160
 
 
 def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
@@ -147,7 +162,8 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
              informed: bool = False, steer: float | None = None, rewire_factor: float = 1.1,
              sigma: float | None = None, goal_bias: float = 0.05,
              time_limit: float | None = None, do_shortcut: bool = False, edge_cost=None,
-             batch: int = 25, progress=None, shortcut_candidates: int = 4) -> PlanResult:
+             batch: int = 25, progress=None, shortcut_candidates: int = 4,
+             memory_limit: float | None = None) -> PlanResult:
     """RRT* (or informed RRT*) from ``start`` to ``goal`` among ``obstacles``.
 
     Parameters
@@ -177,7 +193,10 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     goal_bias : float
         Probability of sampling the goal itself.
     time_limit : float, optional
-        Wall-time budget [s]; planning stops at the sample or time budget, whichever is first.
+        Wall-time budget [s] of the whole call (index, sampling and shortcutting); planning
+        stops at the sample or time budget, whichever is first. With ``do_shortcut`` the last
+        15 % is kept for shortening the best paths, and shortening new best paths while
+        sampling (informed) may take at most a fifth of the time so far.
     do_shortcut : bool
         Shorten the final path (and, when informed, each new best path).
     edge_cost : callable, optional
@@ -188,6 +207,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         ``progress(samples_done, samples)``.
     shortcut_candidates : int
         With shortcutting, how many of the cheapest tree paths to the goal are shortened.
+    memory_limit : float, optional
+        Bytes the tree may take: without a time budget a sample budget that would need more
+        is refused (``success`` False, with the reason); with one the tree stops growing there.
 
     Returns
     -------
@@ -196,6 +218,18 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     t0 = time.perf_counter()
     if samples < 1:
         raise ValueError("samples must be at least 1")
+    name = "informed_rrt_star" if informed else "rrt_star"
+    max_nodes = samples + 1
+    if memory_limit is not None:
+        fits = int(memory_limit // NODE_BYTES)
+        if samples + 1 > fits:
+            if time_limit is None:
+                return PlanResult(False, f"{name} with {samples:,} samples would need about "
+                                  f"{(samples + 1) * NODE_BYTES / 1e9:.2f} GB for its tree, more "
+                                  f"than planner.memory_limit ({memory_limit / 1e9:.2f} GB): "
+                                  "lower planner.samples or set a time_limit", name,
+                                  np.empty((0, 2)), planning_time=time.perf_counter() - t0)
+            max_nodes = max(fits, 2)
     rng = rng if rng is not None else np.random.default_rng()
     cost_fn = edge_cost if edge_cost is not None else LengthCost()
     per_metre = getattr(cost_fn, "per_metre", None)
@@ -215,7 +249,6 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                                                             / math.pi)
     index = obstacles.spatial_index()
     draw = _sampler(sampling, s, g, area, rng, sigma)
-    name = "informed_rrt_star" if informed else "rrt_star"
 
     cap = min(samples, 4096) + 2  # grown by doubling
     nodes = np.empty((cap, 2))
@@ -244,13 +277,20 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             node = int(parent[node])
         return np.array(out[::-1])
 
-    # With shortcutting, a time budget is split: 70 % to sampling, the rest to shortening.
-    sampling_limit = None if time_limit is None else \
-        (0.7 * time_limit if do_shortcut else time_limit)
-    deadline = None if time_limit is None else t0 + time_limit
+    # With shortcutting, the last part of a time budget is kept for the final shortening.
+    deadline = sampling_end = None
+    if time_limit is not None:
+        deadline = t0 + time_limit
+        sampling_end = deadline - (SHORTCUT_SHARE * time_limit if do_shortcut else 0.0)
+    incumbent_time = 0.0  # spent shortening new best paths while sampling
+    full = False
     drawn = 0
     for drawn in range(1, samples + 1):
-        if sampling_limit is not None and time.perf_counter() - t0 > sampling_limit:
+        if sampling_end is not None and time.perf_counter() > sampling_end:
+            drawn -= 1
+            break
+        if n >= max_nodes:
+            full = True
             drawn -= 1
             break
         c_best = min(best_seen, incumbent_len)
@@ -314,11 +354,16 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             node, c = best_goal()
             if c < best_seen - 1e-9 * c:
                 best_seen = c
-                if informed and do_shortcut and per_metre is not None:
-                    sc = shortcut(path_to(node), obstacles, rounds=2, subdivide_rounds=0)
+                now = time.perf_counter()
+                # With a time budget, shortening while sampling is capped (samples first).
+                may = sampling_end is None or incumbent_time <= INCUMBENT_SHARE * (now - t0)
+                if informed and do_shortcut and per_metre is not None and may:
+                    sc = shortcut(path_to(node), obstacles, rounds=2, subdivide_rounds=0,
+                                  deadline=sampling_end)
                     sc_len = path_length(sc) * per_metre
                     if sc_len < incumbent_len:
                         incumbent, incumbent_len = sc, sc_len
+                    incumbent_time += time.perf_counter() - now
         if drawn % batch == 0:
             history.append((drawn, min(best_seen, incumbent_len), time.perf_counter() - t0))
             if progress is not None:
@@ -330,20 +375,32 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                        tree_cost=cost[:n].copy())
     node, c = best_goal()
     if node is None and incumbent is None:
+        closest = float(np.sqrt(((nodes[:n] - g) ** 2).sum(axis=1)).min())
+        why = f"; the tree stopped at {max_nodes:,} nodes (planner.memory_limit)" if full \
+            else ""
         return PlanResult(False, f"no path found within the budget ({drawn} samples, "
-                          f"{time.perf_counter() - t0:.2f} s)", name, np.empty((0, 2)),
+                          f"{time.perf_counter() - t0:.2f} s): the tree came within "
+                          f"{closest / 1000:.2f} km of the goal ({math.hypot(*(g - s)) / 1000:.2f}"
+                          f" km from the start){why}", name, np.empty((0, 2)),
                           samples=drawn, tree_size=n, planning_time=time.perf_counter() - t0,
                           history=np.array(history), **tree_arrays)
     if do_shortcut:
         # Shorten the few best tree paths to the goal (they may lie in different homotopy
-        # classes) and the incumbent, and keep the shortest.
+        # classes) and the incumbent, and keep the shortest; with a time budget each gets an
+        # equal share of what is left.
         candidates = [incumbent] if incumbent is not None else []
         if goal_links:
             ids = np.fromiter(goal_links.keys(), dtype=np.int64)
             tot = cost[ids] + np.fromiter(goal_links.values(), dtype=float)
             for k in ids[np.argsort(tot)[:shortcut_candidates]]:
                 candidates.append(path_to(int(k)))
-        short = [shortcut(w, obstacles, deadline=deadline) for w in candidates]
+        short = []
+        for k, w in enumerate(candidates):
+            until = None
+            if deadline is not None:
+                now = time.perf_counter()
+                until = now + max(deadline - now, 0.0) / (len(candidates) - k)
+            short.append(shortcut(w, obstacles, deadline=until))
         wp = min(short, key=path_length)
     else:
         wp = path_to(node)

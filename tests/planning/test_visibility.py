@@ -81,15 +81,23 @@ def test_exact_planner_property(rows):
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.tuples(st.floats(-6, 6), st.floats(-6, 6), st.floats(1.0, 3.5)),
                 min_size=3, max_size=9))
-def test_separation_agrees_with_the_exact_planner(rows):
-    from docopt_cli.planning.visibility import _graph, separated
+def test_separation_agrees_with_brute_force(rows):
+    from docopt_cli.planning.visibility import separated
 
     d = disks(*rows)
     s, g = np.array([0.0, 0.0]), np.array([20.0, 0.5])
     if (np.hypot(*(d.centers - s).T) <= d.radii * (1 + 1e-9)).any():
-        return  # the start inside a disk is rejected before planning; on a circle, see below
-    # Reference: the complete tangent graph over all disks, no pruning.
-    assert separated(s, g, d) == (_graph(s, g, d, math.inf) is None)
+        return  # the start inside a disk is rejected before planning (on a circle: below)
+    # Reference (tests/brute_planning.py, independent code): polygons circumscribing the disks,
+    # which close gaps a little early, and inscribed in them, which open them a little late.
+    # Where the two agree, whether the goal can be reached is settled.
+    n = 360
+    outer = brute_force_shortest_length(s, g, d.centers, d.radii, n=n)
+    inner = brute_force_shortest_length(s, g, d.centers, d.radii * math.cos(math.pi / n), n=n)
+    if math.isinf(outer) != math.isinf(inner):
+        return
+    assert separated(s, g, d) == math.isinf(outer)
+    assert visibility_path(s, g, d).success == math.isfinite(outer)
 
 
 def dense_city(seed):
@@ -116,13 +124,63 @@ def test_exact_paths_through_dense_cities_are_collision_free(seed):
     assert math.hypot(*(GOAL - START)) < r.optimal_length <= r.length
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation: a start (or goal) exactly on a circle "
-                   "has no tangent points, so the tangent graph has no edge from it")
 def test_start_on_a_circle_with_the_goal_behind_it():
-    # Start on the circle of the disk (0, 1, 1), goal (20, 0.5) beyond it: the shortest path
-    # follows the circle to the tangent from the goal. plan_route accepts such a start (it is
-    # not strictly inside), but the exact planner reports the goal walled in. (Found by
-    # hypothesis in test_separation_agrees_with_the_exact_planner, with the start on two
-    # coincident disks.)
+    # Issue 10 item 2: a start exactly on a circle is outside; the shortest path follows the
+    # circle to the tangent from the goal. (Found by hypothesis with the start on two
+    # coincident disks; a strict xfail before the start became a node of its circle.)
     r = visibility_path([0.0, 0.0], [20.0, 0.5], disks((0, 1, 1)))
     assert r.success and r.optimal_length > math.hypot(20.0, 0.5)
+    # Closed form: the goal's tangent to the unit circle about (0, 1), then the arc to the
+    # start at its bottom (angle -90 deg): sqrt(|g - c|^2 - 1) + (turn from -90 deg).
+    g, c = np.array([20.0, 0.5]), np.array([0.0, 1.0])
+    dist = math.hypot(*(g - c))
+    base = math.atan2(*(g - c)[::-1])
+    tangent_angle = base - math.acos(1.0 / dist)  # the lower tangent point
+    arc = tangent_angle - (-math.pi / 2)
+    assert r.optimal_length == pytest.approx(math.sqrt(dist * dist - 1) + arc, rel=1e-12)
+    assert penetration(r.waypoints, disks((0, 1, 1))) <= 1e-9
+
+
+def test_goal_on_a_circle_issue_example():
+    # Issue 10 item 2's example: one disk (500, 0, r 50), start (0, 0), goal (530, 40) on its
+    # circle (|(30, 40)| = 50): reported walled in before. Closed form: the tangent from the
+    # start, sqrt(500^2 - 50^2), then the arc from the upper tangent point (180 - acos(0.1)
+    # degrees) down to the goal's angle atan2(40, 30).
+    r = visibility_path([0.0, 0.0], [530.0, 40.0], disks((500, 0, 50)))
+    arc = math.pi - math.acos(0.1) - math.atan2(40, 30)
+    assert r.success
+    assert r.optimal_length == pytest.approx(math.sqrt(500 ** 2 - 50 ** 2) + 50 * arc, rel=1e-12)
+    np.testing.assert_allclose(r.waypoints[-1], [530.0, 40.0])
+
+
+@pytest.mark.parametrize("gap", [0.0, 1e-8, -1e-8])
+def test_touching_disks_close_the_passage(gap):
+    # Issue 10 item 2: disks that touch (or nearly: a gap or an overlap below the tolerance)
+    # close the passage between them, for every planner. Two unit disks about (0, +-(1 +
+    # gap/2)) touch at the origin; the straight line from (-5, 0) to (5, 0) grazes both there.
+    # Closed form around the top: two tangents of length sqrt(|s - c|^2 - 1) and the arc
+    # between the upper tangent points (at 90 deg +- their angle from the top).
+    from docopt_cli.planning.city import City, blocking_disks
+    from docopt_cli.planning.rrt import rrt_star
+    from docopt_cli.planning.visibility import separated
+
+    h = 1.0 + gap / 2
+    city = City(np.array([0.0, 0.0]), np.array([h, -h]), np.array([1.0, 1.0]),
+                np.array([400.0, 400.0]))
+    d = blocking_disks(city, 300.0)
+    s, g = np.array([-5.0, 0.0]), np.array([5.0, 0.0])
+    r = visibility_path(s, g, d)
+    c = np.array([0.0, h])
+    dist = math.hypot(*(c - s))
+    t_angle = (math.atan2(*(s - c)[::-1]) - math.acos(1.0 / dist)) % (2 * math.pi)
+    arc = 2 * (t_angle - math.pi / 2)
+    assert r.optimal_length == pytest.approx(2 * math.sqrt(dist * dist - 1) + arc, rel=1e-6)
+    rr = rrt_star(s, g, d, (-8.0, -8.0, 8.0, 8.0), samples=300, rng=np.random.default_rng(0))
+    assert rr.success and rr.length >= r.optimal_length * (1 - 1e-9)
+    # A ring of twelve touching disks walls in its centre.
+    k = np.arange(12) * (2 * math.pi / 12)
+    radius = 1.5 / math.sin(math.pi / 12) + gap / (2 * math.sin(math.pi / 12))
+    ring = City(radius * np.cos(k), radius * np.sin(k), np.full(12, 1.5), np.full(12, 400.0))
+    dr = blocking_disks(ring, 300.0)
+    assert separated([20.0, 0.0], [0.0, 0.0], dr)
+    assert not visibility_path([20.0, 0.0], [0.0, 0.0], dr).success
