@@ -42,8 +42,9 @@ class _SegmentCache:
     vertex ids): a segment blocked by some polygons stays blocked when polygons are added, and
     one found free in round ``r`` needs testing only against the polygons added since."""
 
-    def __init__(self, polygons: Polygons):
+    def __init__(self, polygons: Polygons, max_entries: int = 3_000_000):
         self.polygons = polygons
+        self.max_entries = max_entries  # about 100 bytes each
         self.blocked: set[int] = set()
         self.free: dict[int, int] = {}
         self.added: list[np.ndarray] = []  # polygon positions added in each round
@@ -78,6 +79,8 @@ class _SegmentCache:
             hit = against.segments_blocked(np.broadcast_to(origin, (idx.size, 2)), ends[idx],
                                            ends_free=True)
             out[idx] = hit
+        if len(self.blocked) + len(self.free) > self.max_entries:
+            return out  # full: memory stays bounded, later rounds test again
         for k, b, t in zip(keys, out.tolist(), todo.tolist()):
             if t:
                 if b:
