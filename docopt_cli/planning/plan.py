@@ -285,6 +285,8 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         if reference is not None and not reference.success:
             raise PlanningError(reference.message)
         raise PlanningError(path.message)
+    if reference is not None and not reference.success:
+        notes.append(f"no exact reference: {reference.message}")
     still_air_route_doc = None
     if isinstance(edge_cost, HeadingCost):
         flown = dataclasses.replace(mission, distance=path.length,

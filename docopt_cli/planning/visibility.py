@@ -65,8 +65,10 @@ DENSE = 8
 SEGMENT_BYTES = 420
 #: Bytes per disk of the city's grid, k-d tree and masks (estimate).
 DISK_BYTES = 160
-#: Temporary memory of one chunk of candidates, and of the collision walk (estimate) [bytes].
-WORK_BYTES = 120_000_000
+#: Temporary memory per candidate segment while a chunk is tested (estimate) [bytes].
+CANDIDATE_BYTES = 400
+#: Working memory besides the graph and the candidates (estimate) [bytes].
+WORK_BYTES = 2_000_000
 
 WALLED_IN = "the goal cannot be reached: restricted airspace walls it in (or walls in the start)"
 NO_HEADWAY = ("the goal cannot be reached: in this wind no heading that makes headway leads "
@@ -406,11 +408,12 @@ class _Relaxation:
 
     # -- memory -------------------------------------------------------------------------------
 
-    def _check_memory(self, extra_segments: int):
+    def _check_memory(self, candidates: int):
         if self.memory_limit is None:
             return
-        segments = len(self.length) + self._pending_count + extra_segments
-        need = self.base_bytes + WORK_BYTES + SEGMENT_BYTES * segments
+        segments = len(self.length) + self._pending_count
+        need = self.base_bytes + WORK_BYTES + SEGMENT_BYTES * segments + \
+            CANDIDATE_BYTES * candidates
         if need > self.memory_limit:
             raise MemoryLimitExceeded(
                 f"the exact planner would need about {_gb(need)} (a tangent graph of "
@@ -430,6 +433,7 @@ class _Relaxation:
         (a :class:`_SubsetIndex`) and store the free ones."""
         if len(P) == 0:
             return
+        self._check_memory(len(P))
         length = np.hypot(*(Q - P).T)
         s, g = self.s, self.g
         via_p = np.hypot(*(P - s).T) + length + np.hypot(*(g - Q).T)
@@ -901,9 +905,9 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
 
     base_bytes = DISK_BYTES * len(disks)
     if memory_limit is not None and base_bytes + WORK_BYTES > memory_limit:
-        return fail(f"the exact planner would need about {_gb(base_bytes + WORK_BYTES)} to "
-                    f"index the city's {len(disks):,} disks, more than planner.memory_limit "
-                    f"({_gb(memory_limit)})")
+        return fail(f"the exact planner would need about {_gb(base_bytes + WORK_BYTES)} for "
+                    f"the index of the city's {len(disks):,} disks and its working memory, "
+                    f"more than planner.memory_limit ({_gb(memory_limit)})")
     first = disks.entered(s[None], g[None]) if len(disks) else np.empty(0, np.int64)
     if first.size == 0:
         wp = np.array([s, g])

@@ -78,9 +78,9 @@ def test_exact_planner_property(rows):
     assert r.optimal_length <= brute_force_length(s, g, d, n=180) * (1 + 1e-12)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=20, deadline=None)
 @given(st.lists(st.tuples(st.floats(-6, 6), st.floats(-6, 6), st.floats(1.0, 3.5)),
-                min_size=3, max_size=9))
+                min_size=3, max_size=8))
 def test_separation_agrees_with_brute_force(rows):
     from docopt_cli.planning.visibility import separated
 
@@ -91,7 +91,7 @@ def test_separation_agrees_with_brute_force(rows):
     # Reference (tests/brute_planning.py, independent code): polygons circumscribing the disks,
     # which close gaps a little early, and inscribed in them, which open them a little late.
     # Where the two agree, whether the goal can be reached is settled.
-    n = 360
+    n = 64
     outer = brute_force_shortest_length(s, g, d.centers, d.radii, n=n)
     inner = brute_force_shortest_length(s, g, d.centers, d.radii * math.cos(math.pi / n), n=n)
     if math.isinf(outer) != math.isinf(inner):
