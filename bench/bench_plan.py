@@ -67,7 +67,7 @@ def ompl_planners():
     return ob, og
 
 
-def run_ompl(ob, og, name, disks, area, budget):
+def run_ompl(ob, og, name, disks, area, budget, start=START, goal=GOAL):
     """One OMPL run with an exact segment-versus-disk motion validator. Returns (length or
     None, wall seconds)."""
     index = DiskIndex(disks)
@@ -90,10 +90,10 @@ def run_ompl(ob, og, name, disks, area, budget):
     validator = Exact(si)
     si.setMotionValidator(validator)
     si.setup()
-    start, goal = space.allocState(), space.allocState()
-    start[0], start[1], goal[0], goal[1] = *START, *GOAL
+    s_state, g_state = space.allocState(), space.allocState()
+    s_state[0], s_state[1], g_state[0], g_state[1] = *start, *goal
     pdef = ob.ProblemDefinition(si)
-    pdef.setStartAndGoalStates(start, goal)
+    pdef.setStartAndGoalStates(s_state, g_state)
     pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     planner = getattr(og, name)(si)
     planner.setProblemDefinition(pdef)

@@ -534,12 +534,20 @@ def _collide_windowed(a, b, centers, radii, lim, chunk):
     return _walk(_Grid(centers, radii), a, b, centers, lim, chunk)
 
 
+#: Segments walked through a grid at once (bounds the memory of the samples).
+WALK_BATCH = 50_000
+
+
 def _walk(grid: _Grid, a, b, centers, lim, chunk=1_000_000):
     """Whether each segment enters a disk of ``grid``: all segments walked forward one window
     (eight cells) at a time, each dropped as soon as it is found to collide (most long blocked
-    segments stop early) or once it has left the grid's box."""
+    segments stop early) or once it has left the grid's box; at most :data:`WALK_BATCH`
+    segments at a time."""
     a = np.atleast_2d(np.asarray(a, dtype=float))
     b = np.atleast_2d(np.asarray(b, dtype=float))
+    if len(a) > WALK_BATCH:
+        return np.concatenate([_walk(grid, a[k:k + WALK_BATCH], b[k:k + WALK_BATCH], centers,
+                                     lim, chunk) for k in range(0, len(a), WALK_BATCH)])
     out = np.zeros(len(a), dtype=bool)
     if grid.n == 0 or len(a) == 0:
         return out

@@ -11,6 +11,11 @@ reference: uniform along the line, normal across it).
 Edge costs are a function of the edge (``edge_cost(a, b)``), DOC in USD by default through
 the cruise solver; the informed ellipse needs a cost per metre that bounds every edge's cost
 from below (``edge_cost.per_metre``).
+
+Budgets: a time budget covers the whole call (index, sampling, shortcutting), with every
+phase checking the one deadline (shortcutting after each vertex), samples first; a memory
+limit bounds the tree (refused up front without a time budget, a full tree stops sampling
+with one).
 """
 
 from __future__ import annotations
@@ -93,8 +98,20 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     returned when it passes is the last collision-free one.
     """
     wp = np.asarray(waypoints, dtype=float)
+    if len(wp) < 3:
+        return wp
     local = obstacles.near_hull(wp)  # shortening never leaves the convex hull
+    # Many obstacles: test the segments that share an end through a spatial index (only the
+    # obstacles within reach, as one matrix product for disks).
+    index = local.spatial_index() if len(local) > 64 else None
     fractions = np.linspace(1.0, 0.0, 17)
+
+    def fan(origin, ends):
+        """Whether each segment ``origin -> ends[k]`` enters an obstacle."""
+        if index is None:
+            return local.segments_blocked(np.broadcast_to(origin, ends.shape), ends)
+        reach = float(np.sqrt(((ends - origin) ** 2).sum(axis=1)).max())
+        return index.segments_from_collide(origin, ends, reach)
 
     def late():
         return deadline is not None and time.perf_counter() > deadline
@@ -107,7 +124,7 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
             if late():
                 return w
             ends = w[i + 1:]
-            hit = local.segments_blocked(np.broadcast_to(w[i], ends.shape), ends)
+            hit = fan(w[i], ends)
             free = np.nonzero(~hit)[0]
             j = i + 1 + (int(free.max()) if free.size else 0)
             out.append(j)
@@ -125,8 +142,7 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
             t = 0.0 if den == 0 else min(1.0, max(0.0, float((p - a) @ ab) / den))
             q = a + t * ab
             cand = p[None, :] + fractions[:, None] * (q - p)[None, :]
-            hit = local.segments_blocked(np.broadcast_to(a, cand.shape), cand) | \
-                local.segments_blocked(cand, np.broadcast_to(b, cand.shape))
+            hit = fan(a, cand) | fan(b, cand)
             free = np.nonzero(~hit)[0]
             if free.size:
                 w[k] = cand[free[0]]
@@ -278,7 +294,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         return np.array(out[::-1])
 
     # With shortcutting, the last part of a time budget is kept for the final shortening.
-    deadline = sampling_end = None
+    deadline = sampling_end = math.inf
     if time_limit is not None:
         deadline = t0 + time_limit
         sampling_end = deadline - (SHORTCUT_SHARE * time_limit if do_shortcut else 0.0)
@@ -286,9 +302,11 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     full = False
     drawn = 0
     for drawn in range(1, samples + 1):
-        if sampling_end is not None and time.perf_counter() > sampling_end:
-            drawn -= 1
-            break
+        if time.perf_counter() > sampling_end:
+            # The time kept for shortening is of no use without a path: sample on then.
+            if goal_links or time.perf_counter() > deadline:
+                drawn -= 1
+                break
         if n >= max_nodes:
             full = True
             drawn -= 1
@@ -356,10 +374,10 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                 best_seen = c
                 now = time.perf_counter()
                 # With a time budget, shortening while sampling is capped (samples first).
-                may = sampling_end is None or incumbent_time <= INCUMBENT_SHARE * (now - t0)
+                may = time_limit is None or incumbent_time <= INCUMBENT_SHARE * (now - t0)
                 if informed and do_shortcut and per_metre is not None and may:
                     sc = shortcut(path_to(node), obstacles, rounds=2, subdivide_rounds=0,
-                                  deadline=sampling_end)
+                                  deadline=None if time_limit is None else sampling_end)
                     sc_len = path_length(sc) * per_metre
                     if sc_len < incumbent_len:
                         incumbent, incumbent_len = sc, sc_len
@@ -397,7 +415,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         short = []
         for k, w in enumerate(candidates):
             until = None
-            if deadline is not None:
+            if time_limit is not None:
                 now = time.perf_counter()
                 until = now + max(deadline - now, 0.0) / (len(candidates) - k)
             short.append(shortcut(w, obstacles, deadline=until))

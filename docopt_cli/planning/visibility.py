@@ -46,6 +46,7 @@ from .geometry import (
     TWO_PI,
     Disks,
     _Grid,
+    _limit,
     _pair_distance_sq,
     _walk,
     disk_point_tangents,
@@ -55,7 +56,8 @@ from .geometry import (
 )
 from .result import PlanResult
 
-#: Candidate bitangents generated and tested at once (bounds the temporary memory).
+#: Pairs of disks whose bitangents are generated and tested at once (fewer under a tight
+#: memory limit).
 PAIR_CHUNK = 200_000
 #: Nearest disks of each circle whose shadows reject long tangents (see _SubsetIndex).
 NEIGHBOURS = 64
@@ -499,7 +501,12 @@ class _Relaxation:
         rc, rr = city.centers[rows], city.radii[rows]
         r_s = np.hypot(*(rc - self.s).T)
         r_g = np.hypot(*(rc - self.g).T)
-        step = max(1, PAIR_CHUNK // len(cols))
+        pairs = PAIR_CHUNK
+        if self.memory_limit is not None:  # four candidates a pair, with room to spare
+            room = self.memory_limit - self.base_bytes - WORK_BYTES - SEGMENT_BYTES * (
+                len(self.length) + self._pending_count)
+            pairs = int(min(pairs, max(1000.0, room / (16 * CANDIDATE_BYTES))))
+        step = max(1, pairs // len(cols))
         for k0 in range(0, len(rows), step):
             k1 = min(k0 + step, len(rows))
             dx = cc[None, :, 0] - rc[k0:k1, None, 0]
@@ -737,10 +744,6 @@ def _blocked_by(arc_circle, arc_start, arc_width, cov_circle, cov_lo, cov_width)
     hit = _arc_blocked(arc_start[arc], arc_width[arc], lo[idx], w[idx])
     blocked[arc[hit]] = True
     return blocked
-
-
-def _limit(radii):
-    return radii * (1.0 - GRAZE_TOLERANCE) - 1e-9
 
 
 def _gb(nbytes: float) -> str:
