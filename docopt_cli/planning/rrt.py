@@ -169,6 +169,8 @@ SHORTCUT_SHARE = 0.15
 #: With a time budget, shortening new best paths during sampling may take at most this share
 #: of the time spent so far (the samples come first).
 INCUMBENT_SHARE = 0.2
+#: Neighbours tested at once when looking for a new node's parent (cheapest first).
+PARENT_BATCH = 4
 #: Memory of one tree node (coordinates, parent, cost, its list of children) [bytes].
 NODE_BYTES = 160
 
@@ -331,13 +333,24 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         nbr = np.nonzero(d2n <= radius * radius)[0]
         if near_i not in nbr:
             nbr = np.append(nbr, near_i)
-        reach = math.sqrt(d2n[nbr].max()) if nbr.size else 0.0
-        blocked = index.segments_from_collide(x_new, nodes[nbr], reach)
-        free = nbr[~blocked]
-        if free.size == 0:
+        # The parent: the cheapest collision-free neighbour. Testing the neighbours in order
+        # of cost, a few at a time, finds it with fewer collision tests (the same parent, ties
+        # to the earlier neighbour as argmin breaks them).
+        to_new = cost_fn(nodes[nbr], x_new)
+        total = cost[nbr] + to_new
+        order = np.argsort(total, kind="stable")
+        status = np.zeros(len(nbr), dtype=np.int8)  # 0 untested, 1 free, 2 blocked
+        pick = -1
+        for b0 in range(0, len(order), PARENT_BATCH):
+            part = order[b0:b0 + PARENT_BATCH]
+            hit = index.segments_from_collide(x_new, nodes[nbr[part]],
+                                              math.sqrt(d2n[nbr[part]].max()))
+            status[part] = np.where(hit, 2, 1)
+            if not hit.all():
+                pick = int(part[int(np.argmin(hit))])
+                break
+        if pick < 0:
             continue
-        to_new = cost_fn(nodes[free], x_new)
-        k = int(np.argmin(cost[free] + to_new))
         if n == cap:
             cap *= 2
             nodes = np.concatenate([nodes, np.empty_like(nodes)])
@@ -345,13 +358,20 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             cost = np.concatenate([cost, np.full(len(cost), np.inf)])
         children.append([])
         new = n
-        nodes[new], parent[new], cost[new] = x_new, free[k], cost[free[k]] + to_new[k]
-        children[free[k]].append(new)
+        nodes[new], parent[new], cost[new] = x_new, nbr[pick], total[pick]
+        children[int(nbr[pick])].append(new)
         n += 1
-        # Rewire the neighbours through the new node.
-        from_new = cost_fn(np.broadcast_to(x_new, nodes[free].shape), nodes[free])
-        better = cost[new] + from_new < cost[free] - 1e-12
-        for j, c_new in zip(free[better], (cost[new] + from_new)[better]):
+        # Rewire the neighbours through the new node (only those it would improve need a
+        # collision test).
+        from_new = cost_fn(np.broadcast_to(x_new, nodes[nbr].shape), nodes[nbr])
+        better = (cost[new] + from_new < cost[nbr] - 1e-12) & (status != 2)
+        untested = np.nonzero(better & (status == 0))[0]
+        if untested.size:
+            hit = index.segments_from_collide(x_new, nodes[nbr[untested]],
+                                              math.sqrt(d2n[nbr[untested]].max()))
+            status[untested] = np.where(hit, 2, 1)
+            better &= status != 2
+        for j, c_new in zip(nbr[better], (cost[new] + from_new)[better]):
             j = int(j)
             if j == parent[new]:
                 continue
