@@ -184,3 +184,27 @@ def test_touching_disks_close_the_passage(gap):
     dr = blocking_disks(ring, 300.0)
     assert separated([20.0, 0.0], [0.0, 0.0], dr)
     assert not visibility_path([20.0, 0.0], [0.0, 0.0], dr).success
+
+
+@pytest.mark.parametrize("seed", [1, 3])
+def test_start_on_a_building_in_a_city_is_never_beaten(seed):
+    # Issue 10 item 2, in a city: a start exactly on the circle of a building gave a path 13.5 %
+    # longer than informed RRT*'s (suboptimality -0.119). On the circle of the blocking disk
+    # nearest the paper's start, at the point facing the goal's side, the exact path must be
+    # no longer than any collision-free path RRT* finds, and free.
+    from docopt_cli.planning.city import planning_area
+    from docopt_cli.planning.rrt import rrt_star
+    from tests.planning.common import paper_city
+
+    city, d = paper_city(seed)
+    k = int(np.argmin(np.hypot(*(d.centers - START).T)))
+    toward = (GOAL - d.centers[k]) / np.hypot(*(GOAL - d.centers[k]))
+    s = d.centers[k] + d.radii[k] * toward
+    assert containing_disk(d, s) is None  # not inside a neighbouring disk
+    exact = visibility_path(s, GOAL, d)
+    assert exact.success
+    r = rrt_star(s, GOAL, d, planning_area(city, s, GOAL), samples=1500, informed=True,
+                 do_shortcut=True, rng=np.random.default_rng(seed))
+    assert r.success
+    assert exact.optimal_length <= r.length * (1 + 1e-9)
+    assert penetration(exact.waypoints, d) <= 1e-6
