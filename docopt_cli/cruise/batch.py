@@ -185,7 +185,8 @@ def _fixed_program(k: _Constants, w0: float, distance: float, steps: int | None,
             scale = max(scale, abs(target))
         while True:  # the scalar shooting, replayed as the terminal costates arrive
             try:
-                lam0, its, _ = _shoot(terminal, lam_max, rtol * scale, maxiter, guess)
+                lam0, its, _ = _shoot(terminal, lam_max, rtol * scale, maxiter, guess,
+                                      k.a > 0.0)
                 break
             except _Need as need:
                 memo[need.x] = yield ("end", need.x, n)

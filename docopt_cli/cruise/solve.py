@@ -47,7 +47,7 @@ FRONTIER_RTOL = 1e-6
 BRACKET_RTOL = 1e-15
 
 
-def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
+def _shoot(terminal, upper_limit, tol, maxiter, guess=None, limit_defined=False):
     """Find ``x < upper_limit`` with ``terminal(x) = 0``: a secant method kept inside a shrinking
     bracket (bisection when a step leaves it, expansion while one side is open).
 
@@ -55,6 +55,15 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
     ``NoOptimum`` where ``x`` is too large for the quintic to have a root. Returns
     ``(x, iterations, |residual|)``; ``x`` is None when ``maxiter`` is reached, and
     ``NoOptimum`` is raised when the root would lie at or beyond ``upper_limit``.
+
+    ``limit_defined``: ``terminal(upper_limit)`` can be evaluated (the pointwise optimum still
+    exists at ``J_W = c_w`` when battery energy is priced). The first time a step would leave
+    the bracket toward the upper limit, which nothing has evaluated yet, the limit is tried
+    before any bisection: a terminal costate still negative there puts the root beyond it (no
+    optimum, in one evaluation instead of the ~50 halvings that bisection toward the limit
+    needs to close the bracket), a positive one closes the bracket on the limit, and a limit
+    that cannot be flown (an empty envelope, the weight burnt, an overflow) leaves the
+    bisection toward it as it was.
     """
     xp, fp = 0.0, terminal(0.0)
     iterations = 1
@@ -67,14 +76,24 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
     else:  # a negative terminal costate (a fuel reserve) needs a negative start
         lo, hi = -math.inf, 0.0
         x = guess if guess is not None and guess < 0 else -fp
+    # Whether the upper limit may still be tried (only while it bounds the bracket).
+    probe = limit_defined and fp < 0 and math.isfinite(upper_limit) and upper_limit > 0
     while iterations < maxiter:
         try:
             fx = terminal(x)
         except NoOptimum:
             fx = None
+        except (EnvelopeEmpty, WeightExhausted, NoHeadway, ArithmeticError):
+            if x != upper_limit:
+                raise
+            fx = None  # the limit cannot be flown: bisect toward it as without the probe
         iterations += 1
         if fx is not None and abs(fx) <= tol:
             return x, iterations, abs(fx)
+        if x == upper_limit:  # the limit itself was tried
+            probe = False
+            if fx is not None and fx < 0:
+                raise NoOptimum(x)  # the terminal costate is short even at the limit
         if fx is None or fx > 0:
             hi = x
         else:
@@ -90,7 +109,9 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None):
             x_new = x - fx * (x - xp) / (fx - fp) if fx != fp else x
             xp, fp = x, fx
         if not lo < x_new < hi:
-            if math.isfinite(lo) and math.isfinite(hi):
+            if probe and hi == upper_limit and x_new >= hi:
+                x_new = upper_limit
+            elif math.isfinite(lo) and math.isfinite(hi):
                 x_new = 0.5 * (lo + hi)
             elif math.isfinite(lo):
                 x_new = 2.0 * max(x, lo) if max(x, lo) > 0 else lo + 1.0
@@ -138,7 +159,8 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
             if scale is None:
                 scale = k.c_w if k.c_w > 0 else (abs(terminal(0.0)) or 1.0)
                 scale = max(scale, abs(target))
-            lam0, its, residual = _shoot(terminal, lam_max, rtol * scale, maxiter, guess)
+            lam0, its, residual = _shoot(terminal, lam_max, rtol * scale, maxiter, guess,
+                                         k.a > 0.0)
             iterations += its
             if lam0 is None:
                 return _empty_solution("shooting_failed", steps, iterations, maxiter=maxiter,
@@ -163,6 +185,11 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
             return _empty_solution("weight_exhausted", steps, iterations,
                                    at_km=km(exc.distance), length_km=km(m.distance))
         except NoOptimum:
+            if auto and steps < MAX_STEPS and k.a > 0.0 and scale is not None and \
+                    _short_within_error(terminal, lam_max, steps, rtol * scale):
+                steps = min(MAX_STEPS, 2 * steps)  # too close to the frontier to tell: refine
+                guess = None
+                continue
             return _empty_solution("weight_dearer_than_fuel", steps, iterations)
         except NoHeadway as exc:
             return _empty_solution("no_headway", steps, iterations, at_km=km(exc.distance),
@@ -175,6 +202,19 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         return _profile(problem, k, limits, stored, steps, points, iterations, lam0,
                         lam_end, target, scale, shadow)
+
+
+def _short_within_error(terminal, limit, steps, tol) -> bool:
+    """Whether the terminal costate from ``J_W(0) = limit`` (the fuel price) falls short of
+    its target by no more than its RK4 error (step doubling) and ``tol``: then a no-optimum
+    verdict at ``steps`` could be the integration's error, and more steps must decide it."""
+    if not math.isfinite(limit):  # no frontier (all-electric)
+        return False
+    try:
+        end, half = terminal(limit, steps), terminal(limit, steps // 2)
+    except (NoOptimum, EnvelopeEmpty, WeightExhausted, NoHeadway, ArithmeticError):
+        return False
+    return bool(-end <= abs(end - half) / 15.0 + tol)
 
 
 def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_end, target,

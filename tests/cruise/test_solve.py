@@ -15,11 +15,13 @@ from docopt_cli.cruise import (
     Status,
     solve_cruise,
 )
-from docopt_cli.model import Costs, CruiseProblem
+from docopt_cli.cruise.batch import solve_batch
+from docopt_cli.model import Aircraft, Costs, CruiseMission, CruiseProblem
 from tests.problems import KWH, e430_kerosene_problem, e430_problem, efanx_problem
 from tests.reference import (
     cost_per_metre,
     params_from_problem,
+    segment,
     solve_transcription,
     transcription_doc,
 )
@@ -199,3 +201,98 @@ def test_bad_arguments_raise_value_error():
     with pytest.raises(ValueError, match="distance"):
         solve_cruise(e430_problem(distance=-1.0))
     assert math.isfinite(solve_cruise(e430_problem()).total_doc)
+
+
+def _cheap_time_hybrid(distance):
+    """The property test's failing example (hypothesis, test_properties.py): a small hybrid
+    (5 m^2, hybridization 0.875) with a time cost of 1 USD/h, electricity at 0.5 USD/kWh and
+    fuel at 0.01 USD/kWh. Battery energy is so dear against fuel that the weight costate
+    J_W(0) approaches the fuel price per newton c_w as the route grows; at about 320,086.3 m
+    it reaches it, and beyond there is no optimum."""
+    ac = Aircraft(name="random", wing_area=5.0, cd0=0.0546875, cd2=0.09375, tsfc=5e-06,
+                  battery_voltage=50.0, battery_capacity=1e12, electrical_efficiency=0.5,
+                  hybridization=0.875, fuel_heating_value=36e6)
+    costs = Costs(time=1.0 / 3600, electricity=0.5 / KWH, fuel=0.01 / KWH)
+    mission = CruiseMission(distance=distance, air_density=1.0, initial_weight=1500.0,
+                            initial_charge=1e12, gravity=9.80665)
+    return CruiseProblem(ac, costs, mission)
+
+
+def _fuel_price_per_newton(p):
+    return p.costs.fuel * p.aircraft.fuel_heating_value / p.mission.gravity
+
+
+def _dump_then_cruise(p, speeds, dump_airspeed, dump_length):
+    """DOC of burning fuel almost at a standstill over ``dump_length`` metres, then flying the
+    rest of the route at the transcription's ``speeds`` (the exact segment model)."""
+    params = params_from_problem(p)
+    seg = {key: params[key] for key in ("rho", "S", "cd0", "cd2", "tsfc", "beta", "eta", "g")}
+    w1, t, energy, fuel = segment(dump_airspeed, params["w0"], dump_length, **seg)
+    dump = params["c_time"] * t + params["c_elec"] * energy + \
+        params["c_fuel"] * params["heating_value"] / params["g"] * fuel
+    rest = dict(params, distance=params["distance"] - dump_length, w0=w1)
+    return dump + transcription_doc(speeds, **rest)[0], fuel
+
+
+def test_cheap_time_hybrid_just_inside_the_frontier_converges():
+    # 0.27 m short of the frontier: J_W(0) is within 1e-6 of c_w and the shooting still
+    # converges, the costate ends at zero and the DOC is the transcription's.
+    p = _cheap_time_hybrid(320086.0)
+    s = solve_cruise(p)
+    assert s.status == Status.OPTIMAL, s.message
+    c_w = _fuel_price_per_newton(p)
+    assert 1 - 1e-6 < s.initial_costate / c_w < 1
+    assert s.costate_residual < 1e-9
+    assert abs(s.costate[-1]) < 1e-9 * c_w
+    assert s.hamiltonian_relative < 1e-8
+    doc_direct, _, _ = solve_transcription(12, params_from_problem(p), s.airspeed.mean())
+    assert doc_direct >= s.total_doc * (1 - 1e-12)
+    assert doc_direct == pytest.approx(s.total_doc, rel=1e-7)
+
+
+def test_cheap_time_hybrid_past_the_frontier_has_no_optimum():
+    # The failing example itself, 0.73 m past the frontier: even J_W(0) = c_w leaves the
+    # costate 2.3e-8 USD/N short of zero at the destination, so no J_W(0) below the fuel price
+    # ends at zero. The shooting used to bisect toward c_w, which it never evaluates, and ran
+    # out of its 50 iterations ("shooting did not converge") before the bracket closed to
+    # 1e-15; it now tries c_w itself and reports the missing optimum.
+    s = solve_cruise(_cheap_time_hybrid(320087.0))
+    assert s.status == Status.NO_OPTIMUM, s.message
+    assert "the weight costate reaches the fuel price" in s.message
+    # The same verdict at a fixed number of steps, and from the batched solver.
+    assert solve_cruise(_cheap_time_hybrid(320087.0), steps=64).status == Status.NO_OPTIMUM
+    out = solve_batch([_cheap_time_hybrid(320087.0), _cheap_time_hybrid(300e3)])
+    assert out[0].status == Status.NO_OPTIMUM
+    assert out[1].status == Status.OPTIMAL
+    assert out[1].total_doc == pytest.approx(solve_cruise(_cheap_time_hybrid(300e3)).total_doc,
+                                             rel=1e-14)
+
+
+def test_no_optimum_past_the_frontier_is_true():
+    # Past the frontier the minimum-DOC profile does not exist: carrying a newton costs more
+    # than c_w, so burning fuel almost at a standstill (1 cm/s over 0.1 mm: 50 N, hardly any
+    # time or battery energy) and then cruising beats the direct transcription's best profile.
+    # Inside the frontier the same manoeuvre only adds cost.
+    for distance, optimum in ((300e3, True), (400e3, False)):
+        p = _cheap_time_hybrid(distance)
+        s = solve_cruise(p)
+        assert (s.status == Status.OPTIMAL) is optimum, s.message
+        doc_direct, speeds, _ = solve_transcription(12, params_from_problem(p), 29.3)
+        dumped, fuel = _dump_then_cruise(p, speeds, 0.01, 1e-4)
+        assert fuel == pytest.approx(50.0, rel=1e-3)
+        if optimum:
+            assert doc_direct == pytest.approx(s.total_doc, rel=1e-7)
+            assert dumped > doc_direct
+        else:
+            assert dumped < doc_direct - 0.05
+
+
+def test_hybrid_with_battery_energy_dearer_than_fuel_has_no_optimum():
+    # Electricity at 5000 USD/kWh on the E-Fan X (a config's "shooting did not converge"): a
+    # newton carried costs far more in battery energy than the fuel that could shed it.
+    p = efanx_problem()
+    p = dataclasses.replace(p, costs=dataclasses.replace(p.costs, electricity=5000 / KWH))
+    for limits in (True, False):
+        s = solve_cruise(p, limits=limits)
+        assert s.status == Status.NO_OPTIMUM, s.message
+        assert "the weight costate reaches the fuel price" in s.message
