@@ -216,6 +216,77 @@ class UniformWind:
 
 
 @dataclass(frozen=True)
+class WindField:
+    """A wind that varies over a city: east and north components of the air's velocity on a
+    regular grid, interpolated bilinearly between the grid points (each component on its own,
+    never through angles) and held at the edge values beyond the grid.
+
+    Attributes
+    ----------
+    x, y : ndarray
+        Grid coordinates in the city frame (x east, y north), increasing [m]; at least two each.
+    east, north : ndarray
+        Components of the wind velocity (where the air goes) at ``(y[j], x[i])``, shape
+        ``(len(y), len(x))`` [m/s].
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    east: np.ndarray
+    north: np.ndarray
+    _both: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        for name in ("x", "y"):
+            c = getattr(self, name)
+            if c.ndim != 1 or len(c) < 2 or np.any(np.diff(c) <= 0):
+                raise ValueError(f"wind field: {name} must increase, with two values or more")
+        shape = (len(self.y), len(self.x))
+        if self.east.shape != shape or self.north.shape != shape:
+            raise ValueError(f"wind field: components must have shape {shape}")
+        # Both components of each grid point side by side, for one gather per corner.
+        object.__setattr__(self, "_both", np.stack([self.east, self.north], axis=-1))
+
+    @classmethod
+    def uniform(cls, wind: UniformWind, extent) -> WindField:
+        """The same wind on a 2 x 2 grid over ``extent = (xmin, ymin, xmax, ymax)`` [m]."""
+        xmin, ymin, xmax, ymax = extent
+        return cls(np.array([xmin, xmax], dtype=float), np.array([ymin, ymax], dtype=float),
+                   np.full((2, 2), wind.east), np.full((2, 2), wind.north))
+
+    @property
+    def speed_max(self) -> float:
+        """The strongest wind on the grid, and so anywhere (bilinear interpolation mixes the
+        grid's vectors convexly) [m/s]."""
+        return float(np.hypot(self.east, self.north).max())
+
+    @property
+    def spacing(self) -> float:
+        """The smallest grid spacing [m]."""
+        return float(min(np.diff(self.x).min(), np.diff(self.y).min()))
+
+    def at(self, points) -> tuple[np.ndarray, np.ndarray]:
+        """``(east, north)`` at ``points`` (shape ``(..., 2)`` [m]) [m/s]."""
+        p = np.asarray(points, dtype=float)
+        i, tx = _cell(self.x, p[..., 0])
+        j, ty = _cell(self.y, p[..., 1])
+        f = self._both  # both components at once: the four corners of each point's cell
+        low = f[j, i] + tx[..., None] * (f[j, i + 1] - f[j, i])
+        high = f[j + 1, i] + tx[..., None] * (f[j + 1, i + 1] - f[j + 1, i])
+        out = low + ty[..., None] * (high - low)
+        return out[..., 0], out[..., 1]
+
+
+def _cell(grid: np.ndarray, value) -> tuple[np.ndarray, np.ndarray]:
+    """The cell of an increasing grid holding each value (held at the ends) and the fraction
+    across it."""
+    v = np.minimum(np.maximum(value, grid[0]), grid[-1])
+    i = np.searchsorted(grid, v, side="right") - 1
+    i = np.minimum(np.maximum(i, 0), len(grid) - 2)
+    return i, (v - grid[i]) / (grid[i + 1] - grid[i])
+
+
+@dataclass(frozen=True)
 class CruiseMission:
     """A constant-altitude cruise over a fixed ground distance, in still air or in wind.
 

@@ -64,6 +64,33 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
     return _png(fig)
 
 
+def _draw_wind(ax, wind) -> None:
+    """A uniform wind as one arrow where the air goes (upper left); a wind field as arrows on
+    its grid (at most about 20 along each side), scaled so the strongest spans a cell."""
+    if wind is None:
+        return
+    if hasattr(wind, "at"):  # a WindField
+        top = wind.speed_max
+        if top <= 0:
+            return
+        sx = max(1, len(wind.x) // 20)
+        sy = max(1, len(wind.y) // 20)
+        x, y = np.meshgrid(wind.x[::sx], wind.y[::sy])
+        cell = min(np.diff(wind.x[::sx]).min() if len(wind.x[::sx]) > 1 else 1.0,
+                   np.diff(wind.y[::sy]).min() if len(wind.y[::sy]) > 1 else 1.0)
+        ax.quiver(x, y, wind.east[::sy, ::sx], wind.north[::sy, ::sx], color="tab:blue",
+                  alpha=0.6, angles="xy", scale_units="xy", scale=top / (0.9 * cell),
+                  width=0.002, label=f"wind (up to {top:.1f} m/s)", zorder=1)
+        return
+    if wind.speed > 0:
+        ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(0.08 + 0.05 * wind.east / wind.speed,
+                                                      0.88 + 0.05 * wind.north / wind.speed),
+                    xytext=(0.08 - 0.05 * wind.east / wind.speed,
+                            0.88 - 0.05 * wind.north / wind.speed),
+                    xycoords="axes fraction", textcoords="axes fraction",
+                    arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2), color="tab:blue")
+
+
 def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optimal=None,
              title="", wind=None) -> bytes:
     """Top view to scale: blocking cylinders filled, the others faint, the tree faint, the
@@ -91,13 +118,7 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
     ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:red", lw=1.8, label="path")
     ax.plot(*start, "o", color="tab:red", ms=8, label="start")
     ax.plot(*goal, "o", color="black", ms=8, label="goal")
-    if wind is not None and wind.speed > 0:  # an arrow where the air goes, in the upper left
-        ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(0.08 + 0.05 * wind.east / wind.speed,
-                                                      0.88 + 0.05 * wind.north / wind.speed),
-                    xytext=(0.08 - 0.05 * wind.east / wind.speed,
-                            0.88 - 0.05 * wind.north / wind.speed),
-                    xycoords="axes fraction", textcoords="axes fraction",
-                    arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2), color="tab:blue")
+    _draw_wind(ax, wind)
     pts = np.concatenate([waypoints, [start, goal], np.column_stack([city.x, city.y])]) \
         if len(city) else np.concatenate([waypoints, [start, goal]])
     if city.extent is not None:
@@ -159,6 +180,7 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
     ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:blue", lw=2.0, label="path")
     ax.plot(*start, "o", color="tab:blue", ms=8, label="start")
     ax.plot(*goal, "o", color="black", ms=8, label="goal")
+    _draw_wind(ax, wind)
     xmin, ymin, xmax, ymax = city.area(start, goal)
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)

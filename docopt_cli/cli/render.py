@@ -110,8 +110,13 @@ def print_plan_summary(summary: dict, written, console: Console | None = None):
     _row(table, "samples / tree nodes", f"{summary['samples']} / {summary['tree_size']}", "")
     _row(table, "planning time", f"{summary['planning_time_s']:.3f}", "s")
     _row(table, "blocking obstacles", f"{summary['blocking_obstacles']}", "")
-    if summary.get("wind_speed_mps"):
-        _row(table, "wind speed", f"{summary['wind_speed_mps']:.1f}", "m/s")
+    if summary.get("wind_speed_mps") or "wind_field_max_speed_mps" in summary:
+        if "wind_field_max_speed_mps" in summary:
+            nx, ny = summary["wind_field_grid"]
+            _row(table, f"wind field ({nx} x {ny} grid), strongest",
+                 f"{summary['wind_field_max_speed_mps']:.1f}", "m/s")
+        else:
+            _row(table, "wind speed", f"{summary['wind_speed_mps']:.1f}", "m/s")
         still = summary.get("still_air_route_doc_usd")
         _row(table, "DOC of the still-air route in this wind",
              "-" if still is None else f"{still:,.4f}", "USD")

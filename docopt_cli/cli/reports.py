@@ -408,7 +408,11 @@ def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
         "doc_per_km_usd": route.doc_per_metre * KILOMETRE,
     })
     if route.wind is not None:
-        summary["wind_speed_mps"] = route.wind.speed
+        if hasattr(route.wind, "at"):  # a wind field
+            summary["wind_field_max_speed_mps"] = route.wind.speed_max
+            summary["wind_field_grid"] = [len(route.wind.x), len(route.wind.y)]
+        else:
+            summary["wind_speed_mps"] = route.wind.speed
         summary["still_air_route_doc_usd"] = route.still_air_route_doc
         summary["warnings"] = list(summary.get("warnings", [])) + list(route.notes)
     elif route.notes:

@@ -14,7 +14,7 @@ from pydantic import (
     model_validator,
 )
 
-from ..model import UniformWind
+from ..model import UniformWind, WindField
 from .files import FileProblem, read_limited
 from .quantities import Length, UnitError, to_si
 from .solve import MissionBase, WindConfig, _MissionConfig, _Model
@@ -70,19 +70,83 @@ class PlanMission(MissionBase):
         return _POINT.validate_python(value)
     wind: WindConfig | None = Field(None, description="A uniform wind over the city: {speed, "
                                     "direction} (where it blows from, degrees from north).")
+    wind_field: str | None = Field(None, description="CSV of a wind field over the city: a "
+                                   "regular grid of x, y [m, city frame] and u, v (east and "
+                                   "north components, where the air goes) [m/s].")
+    _field: Any = PrivateAttr(None)
 
     @model_validator(mode="after")
-    def _wind_by_direction(self):
+    def _wind_by_direction(self, info: ValidationInfo):
         if self.wind is not None and self.wind.speed is None:
             raise ValueError("wind: a plan needs the wind as speed and direction (headwind and "
                              "crosswind depend on each segment's heading)")
+        if self.wind is not None and self.wind_field is not None:
+            raise ValueError("give at most one of wind and wind_field")
+        if self.wind_field is not None:
+            base = (info.context or {}).get("base_dirs", {}).get("mission", Path("."))
+            self._field = read_wind_field(Path(base) / self.wind_field)
         return self
 
-    def core_wind(self) -> UniformWind | None:
-        """The wind as the core's :class:`~docopt_cli.model.UniformWind`, or None."""
+    def core_wind(self) -> UniformWind | WindField | None:
+        """The wind as the core's :class:`~docopt_cli.model.UniformWind` or
+        :class:`~docopt_cli.model.WindField`, or None for still air."""
+        if self._field is not None:
+            return self._field
         if self.wind is None or self.wind.speed is None or self.wind.direction is None:
             return None
         return UniformWind.from_speed_direction(self.wind.speed, self.wind.direction)
+
+
+#: Most points of a wind field's grid.
+MAX_FIELD_POINTS = 4_000_000
+
+
+def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
+    """A wind field from a CSV file: one row per point of a regular grid (any order), columns
+    ``x``, ``y`` (city frame [m]) and ``u``, ``v`` (east and north components of the wind's
+    velocity, where the air goes [m/s]), each with an optional unit suffix (``x_km``,
+    ``u_kn``).
+
+    Raises
+    ------
+    ValueError
+        With a message that starts with ``wind_field:``.
+    """
+    import numpy as np
+
+    from .solve import read_unit_csv
+
+    def problem(text):
+        return ValueError(f"wind_field: {path} {text}")
+
+    kinds = {"x": "length", "y": "length", "u": "velocity", "v": "velocity"}
+    data = read_unit_csv(path, "wind_field", kinds, "x, y, u and v", limit)
+    missing = [name for name in kinds if name not in data]
+    if missing:
+        raise problem(f"needs the columns x, y, u and v (missing: {', '.join(missing)})")
+    if len(data["x"]) > MAX_FIELD_POINTS:
+        raise problem(f"has {len(data['x']):,} points, more than {MAX_FIELD_POINTS:,}")
+    xs, ix = np.unique(data["x"], return_inverse=True)
+    ys, iy = np.unique(data["y"], return_inverse=True)
+    if len(xs) < 2 or len(ys) < 2:
+        raise problem("needs at least two distinct x and two distinct y values (a grid)")
+    seen = np.zeros((len(ys), len(xs)), dtype=np.int64)
+    np.add.at(seen, (iy, ix), 1)
+    if seen.max() > 1:
+        j, i = np.argwhere(seen > 1)[0]
+        raise problem(f"gives the point x={xs[i]:g} m, y={ys[j]:g} m more than once")
+    if seen.min() == 0:
+        j, i = np.argwhere(seen == 0)[0]
+        raise problem(f"is not a regular grid: no row for x={xs[i]:g} m, y={ys[j]:g} m "
+                      f"({len(xs)} x values times {len(ys)} y values need {seen.size:,} "
+                      f"rows, it has {len(data['x']):,})")
+    east = np.empty(seen.shape)
+    north = np.empty(seen.shape)
+    east[iy, ix] = data["u"]
+    north[iy, ix] = data["v"]
+    if np.hypot(east, north).max() > 200:
+        raise problem("wind speeds must be within 200 m/s")
+    return WindField(xs, ys, east, north)
 
 
 class ObstacleConfig(_Model):
@@ -360,6 +424,10 @@ class PlanConfig(_MissionConfig):
     def _consistent(self, info: ValidationInfo):
         self._check_mission(self.mission)
         m, c = self.mission, self.city
+        if m.wind_field is not None and self.planner.algorithm == "visibility":
+            raise ValueError("planner.algorithm: visibility is exact only in still air or a "
+                             "uniform wind; with mission.wind_field use informed_rrt_star "
+                             "(which starts from the exact still-air route) or rrt_star")
         if c.geographic or isinstance(m.start, GeoPoint) or isinstance(m.goal, GeoPoint):
             # Footprints, zones and the projection are read and checked here, where the
             # mission's start (the default origin) is known.

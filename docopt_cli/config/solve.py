@@ -206,16 +206,17 @@ _WIND_COLUMNS = {"distance": "length", "headwind": "velocity", "crosswind": "vel
                  "speed": "velocity", "direction": "angle"}
 
 
-def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray]:
-    """A wind profile along the route from a CSV file: a column ``distance`` and either
-    ``headwind`` (and optionally ``crosswind``) or ``speed`` and ``direction``, each name with an
-    optional unit suffix (``distance_km``, ``headwind_kn``, ``direction_deg``; without one: m,
-    m/s, and degrees for directions). Distances must increase. Returns SI arrays by column.
+def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
+                  limit: int = 100_000_000) -> dict[str, np.ndarray]:
+    """A CSV file of numbers whose header names columns of ``kinds`` (name -> ``"length"``,
+    ``"velocity"`` or ``"angle"``), each with an optional unit suffix of
+    :data:`WIND_FILE_SUFFIXES` (``distance_km``, ``u_kn``; without one: m, m/s, and degrees for
+    angles). Every row must give every column a finite number. Returns SI arrays by column.
 
     Raises
     ------
     ValueError
-        With a message that starts with ``wind_file:``.
+        With a message that starts with ``label:`` and names the file (and the line).
     """
     import csv
     import io
@@ -223,10 +224,10 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
     from .files import FileProblem, read_limited
 
     def problem(text):
-        return ValueError(f"wind_file: {path} {text}")
+        return ValueError(f"{label}: {path} {text}")
 
     try:
-        text = read_limited(path, limit, "wind files").decode("utf-8-sig")
+        text = read_limited(path, limit, f"{label.replace('_', ' ')}s").decode("utf-8-sig")
     except FileProblem as exc:
         raise problem("not found" if str(exc) == "no such file" else f": {exc}") from None
     except UnicodeDecodeError:
@@ -241,11 +242,13 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
     columns: dict[str, tuple[int, float]] = {}
     for i, raw in enumerate(rows[0]):
         name = raw.strip().lower()
-        base, _, suffix = name.partition("_") if name not in _WIND_COLUMNS else (name, "", "")
-        if base not in _WIND_COLUMNS:
+        base, _, suffix = name.partition("_") if name not in kinds else (name, "", "")
+        if base not in kinds:
             raise problem(f"has a column doc-aero does not use: {raw.strip()!r} (expected "
-                          "distance and headwind[, crosswind] or speed and direction)")
-        kind = _WIND_COLUMNS[base]
+                          f"{expected})")
+        if base in columns:
+            raise problem(f"has the column {base} twice")
+        kind = kinds[base]
         if suffix:
             if suffix not in WIND_FILE_SUFFIXES or WIND_FILE_SUFFIXES[suffix][0] != kind:
                 raise problem(f"column {raw.strip()!r}: unknown unit suffix {suffix!r} for a "
@@ -254,12 +257,6 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
         else:
             factor = math.pi / 180.0 if kind == "angle" else 1.0
         columns[base] = (i, factor)
-    names = set(columns)
-    if "distance" not in names or not ({"headwind"} <= names or {"speed", "direction"} <= names):
-        raise problem("needs the columns distance and headwind (crosswind optional), or "
-                      "distance, speed and direction")
-    if "headwind" in names and ({"speed", "direction"} & names):
-        raise problem("gives both headwind and speed/direction columns: choose one form")
     data = {name: np.empty(len(rows) - 1) for name in columns}
     for line, row in enumerate(rows[1:], start=2):
         if len(row) != len(rows[0]):
@@ -273,6 +270,31 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
             if not math.isfinite(value):
                 raise problem(f"line {line}: {name}: must be a finite number")
             data[name][line - 2] = value * factor
+    return data
+
+
+def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray]:
+    """A wind profile along the route from a CSV file: a column ``distance`` and either
+    ``headwind`` (and optionally ``crosswind``) or ``speed`` and ``direction``, each name with an
+    optional unit suffix (``distance_km``, ``headwind_kn``, ``direction_deg``; without one: m,
+    m/s, and degrees for directions). Distances must increase. Returns SI arrays by column.
+
+    Raises
+    ------
+    ValueError
+        With a message that starts with ``wind_file:``.
+    """
+    def problem(text):
+        return ValueError(f"wind_file: {path} {text}")
+
+    data = read_unit_csv(path, "wind_file", _WIND_COLUMNS, "distance and headwind[, "
+                         "crosswind] or speed and direction", limit)
+    names = set(data)
+    if "distance" not in names or not ({"headwind"} <= names or {"speed", "direction"} <= names):
+        raise problem("needs the columns distance and headwind (crosswind optional), or "
+                      "distance, speed and direction")
+    if "headwind" in names and ({"speed", "direction"} & names):
+        raise problem("gives both headwind and speed/direction columns: choose one form")
     d = data["distance"]
     if np.any(np.diff(d) <= 0) or d[0] < 0:
         raise problem("distances must start at 0 or more and increase from row to row")

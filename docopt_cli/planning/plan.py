@@ -17,13 +17,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..cruise import CruiseSolution, solve_cruise
-from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind
+from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind, WindField
 from .city import City, blocking_disks, containing_disk, planning_area
 from .geometry import Disks, Obstacles
 from .result import PlanResult
 from .rrt import LengthCost, rrt_star
 from .visibility import separated, visibility_path
-from .wind import HeadingCost
+from .wind import FieldCost, HeadingCost
 
 if TYPE_CHECKING:
     from .polygon_city import PolygonCity
@@ -99,7 +99,7 @@ class RoutePlan:
     doc_per_metre: float
     city: City | PolygonCity | None = None
     clearance: float = 0.0
-    wind: UniformWind | None = None
+    wind: UniformWind | WindField | None = None
     notes: tuple[str, ...] = ()
     still_air_route_doc: float | None = None
 
@@ -138,9 +138,11 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
 
 
 def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, edge_cost=None,
-                progress=None, *, check_separation: bool = True) -> PlanResult:
+                progress=None, *, check_separation: bool = True,
+                initial_path=None) -> PlanResult:
     """Run the chosen planner (no cruise solve). A planner that runs out of memory reports it
-    (``success`` False) rather than raising."""
+    (``success`` False) rather than raising. ``initial_path`` seeds the sampling planners'
+    incumbent (see :func:`~.rrt.rrt_star`)."""
     limit = settings.memory_limit
     try:
         if settings.algorithm == "visibility":
@@ -153,7 +155,7 @@ def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, 
                         steer=settings.steer, rewire_factor=settings.rewire_factor,
                         sigma=settings.sigma, time_limit=settings.time_limit,
                         do_shortcut=settings.shortcut, edge_cost=edge_cost, progress=progress,
-                        memory_limit=limit)
+                        memory_limit=limit, initial_path=initial_path)
     except MemoryError:
         return PlanResult(False, f"{settings.algorithm} ran out of memory among {len(disks):,} "
                           "obstacles (lower planner.memory_limit, or plan a smaller area)",
@@ -169,7 +171,7 @@ def _describe(city: City, i: int, clearance: float = 0.0) -> str:
 def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, goal,
                city: City | PolygonCity,
                settings: PlannerSettings, *, clearance: float = 0.0, solver_options=None,
-               progress=None, wind: UniformWind | None = None) -> RoutePlan:
+               progress=None, wind: UniformWind | WindField | None = None) -> RoutePlan:
     """Plan the minimum-DOC route from ``start`` to ``goal`` and solve the cruise along it.
 
     Parameters
@@ -188,9 +190,11 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         Added to the radius of every blocking cylinder [m].
     solver_options : dict, optional
         Keyword arguments of :func:`solve_cruise`.
-    wind : UniformWind, optional
+    wind : UniformWind or WindField, optional
         A uniform wind over the city: edges then cost the DOC of flying them at their own
-        heading (directed), and the cruise along the path flies each segment in its wind.
+        heading (directed), and the cruise along the path flies each segment in its wind. Or a
+        wind field: edges cost the integral of that along them, the exact planner is refused,
+        and informed RRT* starts from the exact still-air route.
 
     Raises
     ------
@@ -260,8 +264,33 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
     if not leg_solution.has_profile:
         raise PlanningError(leg_solution.message, leg_solution.status.value)
     per_metre = leg_solution.doc_usd / straight
-    edge_cost: LengthCost | HeadingCost = LengthCost(per_metre)
-    if wind is not None and wind.speed > 0:
+    edge_cost: LengthCost | HeadingCost | FieldCost = LengthCost(per_metre)
+    separated_checked = isinstance(disks, Disks)  # plan_route ran separated()
+    initial_path = None
+    calm_exact = None
+    if isinstance(wind, WindField):
+        if settings.algorithm == "visibility":
+            raise PlanningError("the exact planner does not take a wind field: plan with "
+                                "informed_rrt_star or rrt_star")
+        edge_cost = FieldCost(leg, wind, float(leg_solution.weight[0]),
+                              float(leg_solution.costate[0]))
+        # The exact still-air route: informed RRT*'s first incumbent, and the comparison.
+        calm_exact = run_planner(s, g, disks, area, dataclasses.replace(
+            settings, algorithm="visibility"), LengthCost(per_metre),
+            check_separation=not separated_checked)
+        if calm_exact.success and settings.algorithm == "informed_rrt_star":
+            initial_path = calm_exact.waypoints
+            if settings.time_limit is not None:
+                settings = dataclasses.replace(settings, time_limit=max(
+                    settings.time_limit - calm_exact.planning_time, 1e-3))
+            notes.append("in a wind field informed RRT* starts from the exact still-air route "
+                         "(costed in the field) and improves on it; no planner's path is "
+                         "proven optimal")
+        else:
+            notes.append("in a wind field no planner's path is proven optimal (rrt_star "
+                         "samples from scratch; informed_rrt_star would start from the exact "
+                         "still-air route)")
+    elif wind is not None and wind.speed > 0:
         edge_cost = HeadingCost(leg, wind, float(leg_solution.weight[0]),
                                 float(leg_solution.costate[0]))
         if not edge_cost.convex:
@@ -272,11 +301,12 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         if settings.algorithm == "visibility" and not isinstance(disks, Disks):
             notes.append("the exact planner among polygons does not take the wind: its path "
                          "is the still-air shortest path, costed and flown in this wind")
-    separated_checked = isinstance(disks, Disks)  # plan_route ran separated()
     path = run_planner(s, g, disks, area, settings, edge_cost, progress,
-                       check_separation=not separated_checked)
+                       check_separation=not separated_checked, initial_path=initial_path)
     reference = None
-    if settings.reference and settings.algorithm != "visibility":
+    if settings.reference and isinstance(wind, WindField):
+        notes.append("no exact reference in a wind field (the exact planner does not take it)")
+    elif settings.reference and settings.algorithm != "visibility":
         reference = run_planner(s, g, disks, area, dataclasses.replace(
             settings, algorithm="visibility"), check_separation=not separated_checked)
     elif settings.algorithm == "visibility":
@@ -288,13 +318,14 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
     if reference is not None and not reference.success:
         notes.append(f"no exact reference: {reference.message}")
     still_air_route_doc = None
-    if isinstance(edge_cost, HeadingCost):
+    if isinstance(edge_cost, (HeadingCost, FieldCost)):
         flown = dataclasses.replace(mission, distance=path.length,
                                     wind=edge_cost.path_wind(path.waypoints))
         # What planning with the wind saves: the still-air route, flown in this wind at its
-        # own optimal airspeeds.
-        calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre),
-                                check_separation=not separated_checked)
+        # own optimal airspeeds (in a wind field the exact one, else the same planner's).
+        calm_path = calm_exact if calm_exact is not None and calm_exact.success else \
+            run_planner(s, g, disks, area, settings, LengthCost(per_metre),
+                        check_separation=not separated_checked)
         if calm_path.success:
             calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
                 mission, distance=calm_path.length,

@@ -85,8 +85,8 @@ def _ellipse_sample(start, goal, c_best, area, rng):
 
 
 def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rounds: int = 4,
-             max_vertices: int = 400, rtol: float = 1e-9, deadline: float | None = None
-             ) -> np.ndarray:
+             max_vertices: int = 400, rtol: float | None = None, deadline: float | None = None,
+             edge_cost=None) -> np.ndarray:
     """Shorten a collision-free polyline without making it collide with ``obstacles``.
 
     Repeats: a greedy line-of-sight pass (from each kept vertex, jump to the farthest visible
@@ -96,6 +96,13 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     shortest path in the same homotopy class; vertices settle where segments graze obstacles.
     ``deadline`` (a ``time.perf_counter()`` value) is checked after every vertex: the path
     returned when it passes is the last collision-free one.
+
+    With an ``edge_cost`` (``edge_cost(a, b)`` for arrays of points; in wind) it lowers that
+    cost instead of the length: a jump is taken only where the straight segment costs no more
+    than the part of the path it replaces (a detour around a headwind is kept), and a vertex
+    moves to the cheapest free point toward the chord. ``rtol`` (the relative improvement of a
+    round below which it stops) is 1e-9 for lengths and :data:`WIND_SHORTCUT_RTOL` for costs by
+    default.
     """
     wp = np.asarray(waypoints, dtype=float)
     if len(wp) < 3:
@@ -116,17 +123,37 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     def late():
         return deadline is not None and time.perf_counter() > deadline
 
+    if edge_cost is None:
+        def measure(w):
+            return path_length(w)
+    else:
+        def measure(w):
+            return float(np.sum(edge_cost(w[:-1], w[1:])))
+
     def greedy(w):
         out = [0]
         i = 0
         last = len(w) - 1
+        if edge_cost is not None:
+            along = np.concatenate([[0.0], np.cumsum(edge_cost(w[:-1], w[1:]))])
         while i < last:
             if late():
                 return w
             ends = w[i + 1:]
             hit = fan(w[i], ends)
             free = np.nonzero(~hit)[0]
-            j = i + 1 + (int(free.max()) if free.size else 0)
+            if edge_cost is None:
+                j = i + 1 + (int(free.max()) if free.size else 0)
+            else:  # the farthest free jump (a few at a time) that costs no more than it skips
+                j = i + 1
+                far = free[::-1]
+                for c0 in range(0, len(far), GREEDY_BATCH):
+                    part = far[c0:c0 + GREEDY_BATCH]
+                    direct = edge_cost(np.broadcast_to(w[i], (len(part), 2)), ends[part])
+                    ok = direct <= (along[i + 1 + part] - along[i]) * (1.0 + 1e-12)
+                    if ok.any():
+                        j = i + 1 + int(part[int(np.argmax(ok))])
+                        break
             out.append(j)
             i = j
         return w[out]
@@ -148,7 +175,42 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
                 w[k] = cand[free[0]]
         return w
 
-    length = path_length(wp)
+    def pull_in_wind(w):
+        """:func:`pull` lowering the cost: every other vertex at once (its neighbours stay
+        put), each moved to its cheapest free point toward the chord."""
+        w = w.copy()
+        for first in (1, 2):
+            if late():
+                break
+            k = np.arange(first, len(w) - 1, 2)
+            if not k.size:
+                continue
+            a, p, b = w[k - 1], w[k], w[k + 1]
+            ab = b - a
+            den = (ab * ab).sum(axis=1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                t = np.where(den > 0, ((p - a) * ab).sum(axis=1) / den, 0.0)
+            q = a + np.clip(t, 0.0, 1.0)[:, None] * ab
+            cand = p[:, None, :] + fractions[None, :, None] * (q - p)[:, None, :]
+            hit = np.empty(cand.shape[:2], dtype=bool)
+            for r in range(len(k)):
+                hit[r] = fan(a[r], cand[r]) | fan(b[r], cand[r])
+            hit[:, -1] = False  # the vertex itself (its own segments are free)
+            flat = cand.reshape(-1, 2)
+            ends_a = np.repeat(a, len(fractions), axis=0)
+            ends_b = np.repeat(b, len(fractions), axis=0)
+            n = len(flat)
+            legs = edge_cost(np.concatenate([ends_a, flat]), np.concatenate([flat, ends_b]))
+            via = np.where(hit, np.inf, (legs[:n] + legs[n:]).reshape(hit.shape))
+            w[k] = cand[np.arange(len(k)), np.argmin(via, axis=1)]
+        return w
+
+    if edge_cost is not None:
+        pull = pull_in_wind  # the cost-lowering pull replaces the length one
+
+    if rtol is None:
+        rtol = 1e-9 if edge_cost is None else WIND_SHORTCUT_RTOL
+    length = measure(wp)
     for i in range(rounds):
         wp = greedy(wp)
         if i < subdivide_rounds and 2 * len(wp) - 1 <= max_vertices and not late():
@@ -157,13 +219,18 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
             sub[0::2], sub[1::2] = wp, mid
             wp = sub
         wp = greedy(pull(pull(wp)))
-        new = path_length(wp)
+        new = measure(wp)
         if late() or (length - new <= rtol * new and i >= subdivide_rounds):
             break
         length = new
     return wp
 
 
+#: Relative improvement per round below which shortening in wind stops (the tabulated cost per
+#: metre is good to about 1e-5 of itself: finer rounds would polish its interpolation error).
+WIND_SHORTCUT_RTOL = 1e-5
+#: Jumps costed at once, farthest first, when shortening in wind.
+GREEDY_BATCH = 8
 #: Share of a time budget kept for the final shortcut (with ``do_shortcut``).
 SHORTCUT_SHARE = 0.15
 #: With a time budget, shortening new best paths during sampling may take at most this share
@@ -181,7 +248,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
              sigma: float | None = None, goal_bias: float = 0.05,
              time_limit: float | None = None, do_shortcut: bool = False, edge_cost=None,
              batch: int = 25, progress=None, shortcut_candidates: int = 4,
-             memory_limit: float | None = None) -> PlanResult:
+             memory_limit: float | None = None, initial_path=None) -> PlanResult:
     """RRT* (or informed RRT*) from ``start`` to ``goal`` among ``obstacles``.
 
     Parameters
@@ -228,6 +295,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     memory_limit : float, optional
         Bytes the tree may take: without a time budget a sample budget that would need more
         is refused (``success`` False, with the reason); with one the tree stops growing there.
+    initial_path : array_like, shape (k, 2), optional
+        A collision-free path to start from (the first incumbent: informed sampling starts in
+        its ellipse, and the result is never worse than it).
 
     Returns
     -------
@@ -251,6 +321,14 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     rng = rng if rng is not None else np.random.default_rng()
     cost_fn = edge_cost if edge_cost is not None else LengthCost()
     per_metre = getattr(cost_fn, "per_metre", None)
+    # Paths are compared by length where the cost is proportional to it, else by cost (in
+    # wind, where shortening must not undo a detour that pays).
+    aware = None if isinstance(cost_fn, LengthCost) else cost_fn
+
+    def measure(w):
+        if aware is None:
+            return path_length(w) * (per_metre or 1.0)
+        return float(np.sum(aware(w[:-1], w[1:])))
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     xmin, ymin, xmax, ymax = area
@@ -276,8 +354,11 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     nodes[0], cost[0], n = s, 0.0, 1
     goal_links: dict[int, float] = {}  # node -> cost of its edge to the goal
     history = []
-    incumbent = None  # best shortcut path (informed + shortcut)
+    incumbent = None  # best shortcut path (informed + shortcut), or the initial path
     incumbent_len = math.inf
+    if initial_path is not None:
+        incumbent = np.asarray(initial_path, dtype=float)
+        incumbent_len = measure(incumbent)
     best_seen = math.inf
 
     def best_goal():
@@ -397,8 +478,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                 may = time_limit is None or incumbent_time <= INCUMBENT_SHARE * (now - t0)
                 if informed and do_shortcut and per_metre is not None and may:
                     sc = shortcut(path_to(node), obstacles, rounds=2, subdivide_rounds=0,
-                                  deadline=None if time_limit is None else sampling_end)
-                    sc_len = path_length(sc) * per_metre
+                                  deadline=None if time_limit is None else sampling_end,
+                                  edge_cost=aware)
+                    sc_len = measure(sc)
                     if sc_len < incumbent_len:
                         incumbent, incumbent_len = sc, sc_len
                     incumbent_time += time.perf_counter() - now
@@ -438,10 +520,15 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             if time_limit is not None:
                 now = time.perf_counter()
                 until = now + max(deadline - now, 0.0) / (len(candidates) - k)
-            short.append(shortcut(w, obstacles, deadline=until))
-        wp = min(short, key=path_length)
+            short.append(shortcut(w, obstacles, deadline=until, edge_cost=aware))
+        wp = min(short, key=measure)
+    elif node is None:
+        assert incumbent is not None
+        wp = incumbent
     else:
         wp = path_to(node)
+        if incumbent is not None and measure(incumbent) < measure(wp):
+            wp = incumbent
     total = float(np.sum(cost_fn(wp[:-1], wp[1:])))
     if progress is not None:
         progress(samples, samples)

@@ -20,7 +20,7 @@ import numpy as np
 from ..cruise.costate import _rates
 from ..cruise.envelope import FlightEnvelope, clip
 from ..cruise.optimality import _constants, min_airspeed_for_headway, optimal_airspeed
-from ..model import CruiseProblem, UniformWind, Wind
+from ..model import CruiseProblem, UniformWind, Wind, WindField
 
 TWO_PI = 2.0 * math.pi
 #: Headings in the table (one degree apart).
@@ -50,27 +50,11 @@ class HeadingCost:
 
     def __init__(self, problem: CruiseProblem, wind: UniformWind, weight: float,
                  costate: float, use_limits: bool = True):
-        k = _constants(problem)
-        envelope = FlightEnvelope(problem, k) if use_limits else None
-        if envelope is not None and not envelope.active:
-            envelope = None
+        k, envelope = _model(problem, use_limits)
         self.wind = wind
         self.headings = np.arange(HEADINGS) * (TWO_PI / HEADINGS)
         head, cross = wind.along(self.headings)
-        table = np.empty(HEADINGS)
-        guess = 100.0
-        for i in range(HEADINGS):
-            hw, cw = float(head[i]), float(cross[i])
-            v = optimal_airspeed(k, weight, costate, guess, hw, cw)
-            if envelope is not None:
-                v, _, _ = clip(envelope, weight, v)
-            if v is None or v <= min_airspeed_for_headway(hw, cw):
-                table[i] = math.inf
-                continue
-            guess = v
-            vg = math.sqrt(v * v - cw * cw) - hw
-            _, _, _, _, rt, re, rf = _rates(k, v, weight, costate)
-            table[i] = (rt + re + rf) / vg
+        table = _per_metre(k, envelope, weight, costate, head, cross)
         if not np.isfinite(table).any():
             raise ValueError("no heading makes headway in this wind")
         self.per_metre_table = table
@@ -105,13 +89,171 @@ class HeadingCost:
         keep = lengths > 0
         seg, lengths = seg[keep], lengths[keep]
         head, cross = self.wind.along(np.mod(np.arctan2(seg[:, 0], seg[:, 1]), TWO_PI))
-        ends = np.cumsum(lengths)
-        starts = ends - lengths
-        # Each segment's value from just after its start to its end (a step in between).
-        eps = 1e-6 * max(1.0, float(ends[-1]))
-        distance = np.column_stack([starts + eps * (np.arange(len(starts)) > 0), ends])
-        return Wind(distance.ravel(), np.repeat(head, 2), np.repeat(cross, 2),
-                    breaks=tuple(float(e) for e in ends[:-1]))
+        return _piecewise(np.cumsum(lengths), head, cross)
+
+
+def _model(problem: CruiseProblem, use_limits: bool):
+    """The solver's constants and the flight envelope (None where no limit is set)."""
+    k = _constants(problem)
+    envelope = FlightEnvelope(problem, k) if use_limits else None
+    if envelope is not None and not envelope.active:
+        envelope = None
+    return k, envelope
+
+
+def _per_metre(k, envelope, weight: float, costate: float, headwind, crosswind) -> np.ndarray:
+    """The optimal cost per ground metre [USD/m] in each wind ``(headwind[i], crosswind[i])``
+    [m/s]: the rate of the pointwise optimum (in the envelope) over its ground speed; inf
+    where no airspeed makes headway. Consecutive winds should be close (each solve starts
+    from the previous airspeed)."""
+    head = np.asarray(headwind, dtype=float).ravel()
+    cross = np.asarray(crosswind, dtype=float).ravel()
+    table = np.empty(head.size)
+    guess = 100.0
+    for i in range(head.size):
+        hw, cw = float(head[i]), float(cross[i])
+        v = optimal_airspeed(k, weight, costate, guess, hw, cw)
+        if envelope is not None:
+            v, _, _ = clip(envelope, weight, v)
+        if v is None or v <= min_airspeed_for_headway(hw, cw):
+            table[i] = math.inf
+            continue
+        guess = v
+        vg = math.sqrt(v * v - cw * cw) - hw
+        _, _, _, _, rt, re, rf = _rates(k, v, weight, costate)
+        table[i] = (rt + re + rf) / vg
+    return table
+
+
+#: Headwinds and crosswind magnitudes in the table of :class:`FieldCost` (each from the
+#: strongest tailwind to the strongest headwind of the field, and from 0 to its strongest
+#: crosswind).
+FIELD_HEADWINDS = 129
+FIELD_CROSSWINDS = 65
+#: Quadrature steps per grid spacing along an edge (midpoint rule).
+FIELD_STEPS_PER_CELL = 8
+
+
+class FieldCost:
+    """Edge cost in a wind field: the integral along the edge of the optimal cost per ground
+    metre in the local wind, at the edge's heading [USD].
+
+    The cost per metre depends on the wind only through its headwind and crosswind components
+    (the sign of the crosswind does not matter), so it is tabulated once per plan over the
+    field's range of both (at the weight and weight costate of the straight leg, as the uniform
+    wind's :class:`HeadingCost`), and interpolated bilinearly. Edges are integrated by the
+    midpoint rule in steps of at most ``step`` (an eighth of the field's grid spacing by
+    default).
+
+    Attributes
+    ----------
+    field : WindField
+        The wind.
+    per_metre : float
+        The smallest cost per metre over the table (a lower bound of every edge: no ground
+        speed exceeds the airspeed plus the strongest wind) [USD/m].
+    step : float
+        Longest quadrature step [m].
+    """
+
+    convex = False
+
+    def __init__(self, problem: CruiseProblem, field: WindField, weight: float,
+                 costate: float, use_limits: bool = True, step: float | None = None):
+        k, envelope = _model(problem, use_limits)
+        self.field = field
+        top = max(field.speed_max, 1e-3) * (1.0 + 1e-9)
+        self.headwinds = np.linspace(-top, top, FIELD_HEADWINDS)
+        self.crosswinds = np.linspace(0.0, top, FIELD_CROSSWINDS)
+        # Row by row along the headwind, so that each pointwise solve starts close.
+        hw, cw = np.meshgrid(self.headwinds, self.crosswinds, indexing="ij")
+        table = _per_metre(k, envelope, weight, costate, hw, cw).reshape(hw.shape)
+        if not np.isfinite(table).any():
+            raise ValueError("no heading makes headway anywhere in this wind field")
+        self.table = table
+        self.inf = np.isinf(table)
+        self.blocked = bool(self.inf.any())
+        self.per_metre = float(table.min())
+        self.step = float(step) if step is not None else field.spacing / FIELD_STEPS_PER_CELL
+
+    def per_metre_in(self, headwind, crosswind):
+        """Cost per ground metre in these wind components [USD/m] (bilinear in the table;
+        inf where a corner makes no headway)."""
+        h = np.asarray(headwind, dtype=float)
+        c = np.abs(np.asarray(crosswind, dtype=float))
+        fh = (h - self.headwinds[0]) * (1.0 / (self.headwinds[1] - self.headwinds[0]))
+        fc = c * (1.0 / (self.crosswinds[1] - self.crosswinds[0]))
+        fh = np.minimum(np.maximum(fh, 0.0), FIELD_HEADWINDS - 1)
+        fc = np.minimum(fc, FIELD_CROSSWINDS - 1)
+        i = np.minimum(fh.astype(np.intp), FIELD_HEADWINDS - 2)
+        j = np.minimum(fc.astype(np.intp), FIELD_CROSSWINDS - 2)
+        th, tc = fh - i, fc - j
+        t = self.table
+        with np.errstate(invalid="ignore"):  # inf - inf where a corner makes no headway
+            low = t[i, j] + tc * (t[i, j + 1] - t[i, j])
+            high = t[i + 1, j] + tc * (t[i + 1, j + 1] - t[i + 1, j])
+            value = low + th * (high - low)
+        if self.blocked:
+            blocked = (self.inf[i, j] | self.inf[i + 1, j] | self.inf[i, j + 1]
+                       | self.inf[i + 1, j + 1])
+            value = np.where(blocked, np.inf, value)
+        return value
+
+    def components(self, points, direction):
+        """``(headwind, crosswind)`` at ``points`` on tracks along the unit vectors
+        ``direction`` (east, north) [m/s]."""
+        east, north = self.field.at(points)
+        ux, uy = direction[..., 0], direction[..., 1]
+        return -(east * ux + north * uy), east * uy - north * ux
+
+    def __call__(self, a, b):
+        """Cost of the edges ``a -> b`` [USD] (arrays of points, broadcast)."""
+        a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+        shape = a.shape[:-1]
+        a, b = a.reshape(-1, 2), b.reshape(-1, 2)
+        d = b - a
+        length = np.hypot(d[:, 0], d[:, 1])
+        steps = np.maximum(1, np.ceil(length / self.step)).astype(np.int64)
+        edge = np.repeat(np.arange(len(a)), steps)
+        first = np.cumsum(steps) - steps
+        t = (np.arange(int(steps.sum())) - first[edge] + 0.5) / steps[edge]
+        points = a[edge] + t[:, None] * d[edge]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            unit = d[edge] / length[edge, None]
+        head, cross = self.components(points, unit)
+        per = self.per_metre_in(head, cross) * (length[edge] / steps[edge])
+        cost = np.add.reduceat(per, first) if len(a) else np.empty(0)
+        return np.where(length > 0, cost, 0.0).reshape(shape)
+
+    def path_wind(self, waypoints) -> Wind:
+        """The wind along a polyline as a profile of headwind and crosswind against distance,
+        for the cruise solve: constant on pieces of at most a quarter of the grid spacing, each
+        with the field at its middle (the cruise then integrates the field by the midpoint rule,
+        exactly on each piece, as the edge costs do)."""
+        w = np.asarray(waypoints, dtype=float)
+        seg = np.diff(w, axis=0)
+        lengths = np.hypot(seg[:, 0], seg[:, 1])
+        keep = lengths > 0
+        w0, seg, lengths = w[:-1][keep], seg[keep], lengths[keep]
+        counts = np.maximum(1, np.ceil(lengths / (0.25 * self.field.spacing))).astype(np.int64)
+        piece = np.repeat(np.arange(len(seg)), counts)
+        first = np.cumsum(counts) - counts
+        k = np.arange(int(counts.sum())) - first[piece]  # position of each piece in its segment
+        mid = w0[piece] + ((k + 0.5) / counts[piece])[:, None] * seg[piece]
+        head, cross = self.components(mid, seg[piece] / lengths[piece, None])
+        ends = (np.cumsum(lengths) - lengths)[piece] + (k + 1) / counts[piece] * lengths[piece]
+        return _piecewise(ends, head, cross)
+
+
+def _piecewise(ends, head, cross) -> Wind:
+    """A wind constant on consecutive pieces of a route ending at ``ends`` [m] (headwind and
+    crosswind per piece [m/s]), jumping between them (the integration never steps across)."""
+    starts = np.concatenate([[0.0], ends[:-1]])
+    # Each piece's value from just after its start to its end (a step in between).
+    eps = 1e-6 * max(1.0, float(ends[-1]))
+    distance = np.column_stack([starts + eps * (np.arange(len(starts)) > 0), ends])
+    return Wind(distance.ravel(), np.repeat(head, 2), np.repeat(cross, 2),
+                breaks=tuple(float(e) for e in ends[:-1]))
 
 
 def _convex(headings, per_metre) -> bool:
