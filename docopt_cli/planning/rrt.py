@@ -144,16 +144,19 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
             free = np.nonzero(~hit)[0]
             if edge_cost is None:
                 j = i + 1 + (int(free.max()) if free.size else 0)
-            else:  # the farthest free jump (a few at a time) that costs no more than it skips
-                j = i + 1
+            else:  # the farthest free jump that costs no more than the path it skips,
+                j = i + 1  # costed farthest first in batches that double, a window ahead
                 far = free[::-1]
-                for c0 in range(0, len(far), GREEDY_BATCH):
-                    part = far[c0:c0 + GREEDY_BATCH]
+                far = far[far < GREEDY_WINDOW]
+                c0, size = 0, GREEDY_BATCH
+                while c0 < len(far):
+                    part = far[c0:c0 + size]
                     direct = edge_cost(np.broadcast_to(w[i], (len(part), 2)), ends[part])
                     ok = direct <= (along[i + 1 + part] - along[i]) * (1.0 + 1e-12)
                     if ok.any():
                         j = i + 1 + int(part[int(np.argmax(ok))])
                         break
+                    c0, size = c0 + size, 2 * size
             out.append(j)
             i = j
         return w[out]
@@ -229,6 +232,9 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
 #: Relative improvement per round below which shortening in wind stops (the tabulated cost per
 #: metre is good to about 1e-5 of itself: finer rounds would polish its interpolation error).
 WIND_SHORTCUT_RTOL = 1e-5
+#: Farthest jump tried when shortening in wind [vertices ahead] (each costs a quadrature along
+#: it; later rounds go farther).
+GREEDY_WINDOW = 24
 #: Jumps costed at once, farthest first, when shortening in wind.
 GREEDY_BATCH = 8
 #: Share of a time budget kept for the final shortcut (with ``do_shortcut``).
@@ -359,6 +365,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     if initial_path is not None:
         incumbent = np.asarray(initial_path, dtype=float)
         incumbent_len = measure(incumbent)
+        if not math.isfinite(incumbent_len):  # it cannot be flown (against the wind)
+            incumbent, incumbent_len = None, math.inf
+    no_headway = 0  # edges that cannot be flown (no airspeed makes headway against the wind)
     best_seen = math.inf
 
     def best_goal():
@@ -420,6 +429,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         to_new = cost_fn(nodes[nbr], x_new)
         total = cost[nbr] + to_new
         order = np.argsort(total, kind="stable")
+        if not np.isfinite(total).all():  # no edge against a wind it cannot beat
+            no_headway += int(np.isinf(to_new).sum())
+            order = order[np.isfinite(total[order])]
         status = np.zeros(len(nbr), dtype=np.int8)  # 0 untested, 1 free, 2 blocked
         pick = -1
         for b0 in range(0, len(order), PARENT_BATCH):
@@ -468,7 +480,11 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         # Link to the goal.
         dg = math.hypot(*(g - x_new))
         if dg <= steer and not index.segments_from_collide(x_new, g[None, :], dg)[0]:
-            goal_links[new] = float(cost_fn(x_new, g))
+            link = float(cost_fn(x_new, g))
+            if math.isfinite(link):
+                goal_links[new] = link
+            else:
+                no_headway += 1
         if goal_links:
             node, c = best_goal()
             if c < best_seen - 1e-9 * c:
@@ -498,6 +514,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         closest = float(np.sqrt(((nodes[:n] - g) ** 2).sum(axis=1)).min())
         why = f"; the tree stopped at {max_nodes:,} nodes (planner.memory_limit)" if full \
             else ""
+        if no_headway:
+            why += (f"; {no_headway:,} edges could not be flown: no airspeed the aircraft may "
+                    "fly makes headway against the wind there")
         return PlanResult(False, f"no path found within the budget ({drawn} samples, "
                           f"{time.perf_counter() - t0:.2f} s): the tree came within "
                           f"{closest / 1000:.2f} km of the goal ({math.hypot(*(g - s)) / 1000:.2f}"

@@ -218,9 +218,8 @@ class FieldCost:
         first = np.cumsum(steps) - steps
         t = (np.arange(int(steps.sum())) - first[edge] + 0.5) / steps[edge]
         points = a[edge] + t[:, None] * d[edge]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            unit = d[edge] / length[edge, None]
-        head, cross = self.components(points, unit)
+        safe = np.where(length > 0, length, 1.0)  # a point edge costs 0 whatever its heading
+        head, cross = self.components(points, d[edge] / safe[edge, None])
         per = self.per_metre_in(head, cross) * (length[edge] / steps[edge])
         cost = np.add.reduceat(per, first) if len(a) else np.empty(0)
         return np.where(length > 0, cost, 0.0).reshape(shape)

@@ -1,0 +1,194 @@
+"""Planning in a wind field: shortening that keeps a detour that pays, informed RRT* never worse
+than the exact still-air route it starts from, a uniform field planning like a uniform wind,
+the shipped sheltered corridor, and the planner's cost against the solver's DOC.
+
+The field's edge costs themselves are checked against an independent quadrature in
+``test_wind_field_reference.py``."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import docopt_cli as d
+from docopt_cli.cli import app
+from docopt_cli.model import CruiseMission, CruiseProblem, UniformWind, WindField
+from docopt_cli.planning.city import City
+from docopt_cli.planning.geometry import Disks, path_length
+from docopt_cli.planning.plan import PlannerSettings, PlanningError, plan_route
+from docopt_cli.planning.rrt import LengthCost, rrt_star, shortcut
+from docopt_cli.planning.wind import FieldCost, HeadingCost
+from tests.problems import E430, E430_COSTS
+
+ROOT = Path(__file__).resolve().parents[2]
+NO_DISKS = Disks(np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int))
+
+
+def leg(distance=10_000.0):
+    return CruiseProblem(E430, E430_COSTS, CruiseMission(
+        distance=distance, air_density=1.2, initial_weight=4600.0, initial_charge=360000.0,
+        gravity=9.8, altitude=300.0))
+
+
+def stream(speed=12.0, width=1000.0, centre=0.0):
+    """Air moving west at up to ``speed`` along y = centre (a headwind for eastbound
+    flights), calm far from it, on a 250 m grid."""
+    x = np.arange(-1000.0, 11001.0, 500.0)
+    y = np.arange(-4000.0, 4001.0, 250.0)
+    east = -speed * np.exp(-((y[:, None] - centre) / width) ** 2) * np.ones_like(x)
+    return WindField(x, y, east, np.zeros_like(east))
+
+
+def field_cost(field, problem=None):
+    return FieldCost(problem or leg(), field, 4600.0, 0.0)
+
+
+def test_shortcut_in_wind_keeps_a_detour_that_pays_and_lengths_straighten_it():
+    cost = field_cost(stream())
+    straight = np.array([[0.0, 0.0], [10_000.0, 0.0]])
+    detour = np.array([[0.0, 0.0], [1500.0, 2500.0], [8500.0, 2500.0], [10_000.0, 0.0]])
+    assert cost(detour[:-1], detour[1:]).sum() < 0.95 * cost(straight[0], straight[1])
+    by_cost = shortcut(detour, NO_DISKS, edge_cost=cost)
+    assert cost(by_cost[:-1], by_cost[1:]).sum() <= cost(detour[:-1], detour[1:]).sum()
+    # Still out of the stream's core (12 m/s at y = 0, 4.4 at 1 km): the optimal detour is a
+    # curve at about 1.2 km, which shortening and pulling approach from the box.
+    assert by_cost[:, 1].max() > 1000.0
+    by_length = shortcut(detour, NO_DISKS)
+    assert path_length(by_length) == pytest.approx(10_000.0)  # lengths pull it straight
+
+
+def test_shortcut_with_a_length_cost_is_the_length_shortcut():
+    rng = np.random.default_rng(4)
+    w = np.column_stack([np.linspace(0, 5000, 9), rng.uniform(-800, 800, 9)])
+    w[[0, -1], 1] = 0.0
+    disks = Disks(np.array([[2500.0, 0.0]]), np.array([300.0]), np.array([0]))
+    np.testing.assert_array_equal(shortcut(w, disks), shortcut(w, disks, edge_cost=None))
+
+
+def test_rrt_star_is_never_worse_than_its_initial_path():
+    cost = field_cost(stream())
+    detour = np.array([[0.0, 0.0], [1500.0, 2500.0], [8500.0, 2500.0], [10_000.0, 0.0]])
+    start, goal = detour[0], detour[-1]
+    area = (-1000.0, -4000.0, 11_000.0, 4000.0)
+    few = rrt_star(start, goal, NO_DISKS, area, samples=3, rng=np.random.default_rng(0),
+                   informed=True, edge_cost=cost, initial_path=detour, steer=100.0)
+    np.testing.assert_array_equal(few.waypoints, detour)  # the tree reached nothing
+    assert few.cost == pytest.approx(cost(detour[:-1], detour[1:]).sum())
+    more = rrt_star(start, goal, NO_DISKS, area, samples=400, rng=np.random.default_rng(0),
+                    informed=True, edge_cost=cost, initial_path=detour, do_shortcut=True)
+    assert more.cost <= few.cost * (1 + 1e-12)
+    assert more.cost < cost(start, goal)  # better than the straight line through the stream
+
+
+def test_uniform_field_plans_like_the_uniform_wind():
+    cfg = d.load_config(ROOT / "configs/city.yaml")
+    args = (cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
+            cfg.mission.start, cfg.mission.goal, cfg.city.to_core())
+    wind = UniformWind.from_speed_direction(8.0, math.radians(250.0))
+    exact = plan_route(*args, PlannerSettings(algorithm="visibility"), wind=wind)
+    field = WindField.uniform(wind, (-5000.0, -5000.0, 15000.0, 10000.0))
+    sampled = plan_route(*args, PlannerSettings(algorithm="informed_rrt_star", samples=300,
+                                                shortcut=True, seed=1), wind=field)
+    # The exact directed planner is optimal in a uniform wind; informed RRT* in the same wind
+    # as a field starts from the still-air route and cannot beat it (beyond the two tables'
+    # interpolation, ~1e-5), and stays close.
+    assert sampled.cruise.doc_usd >= exact.cruise.doc_usd * (1 - 1e-4)
+    assert sampled.cruise.doc_usd <= exact.cruise.doc_usd * (1 + 5e-3)
+    assert sampled.still_air_route_doc == pytest.approx(exact.still_air_route_doc, rel=1e-4)
+    # Flying one path in the uniform wind or in the uniform field: the same DOC.
+    w = exact.path.waypoints
+    p = exact.problem
+    heading_cost = HeadingCost(p, wind, 4600.0, 0.0)
+    fc = FieldCost(p, field, 4600.0, 0.0)
+    docs = []
+    for profile in (heading_cost.path_wind(w), fc.path_wind(w)):
+        m = CruiseMission(distance=exact.path.length, air_density=1.2, initial_weight=4600.0,
+                          initial_charge=360000.0, gravity=9.8, altitude=300.0, wind=profile)
+        docs.append(d.solve_cruise(CruiseProblem(p.aircraft, p.costs, m)).doc_usd)
+    assert docs[1] == pytest.approx(docs[0], rel=1e-9)
+
+
+def test_no_obstacles_and_a_uniform_field_the_route_is_straight():
+    p = leg()
+    city = City(np.array([50000.0]), np.array([50000.0]), np.array([10.0]), np.array([1.0]))
+    wind = UniformWind.from_speed_direction(10.0, math.radians(30.0))
+    field = WindField.uniform(wind, (-1000.0, -1000.0, 6000.0, 6000.0))
+    route = plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [3000.0, 4000.0], city,
+                       PlannerSettings(algorithm="informed_rrt_star", samples=300,
+                                       shortcut=True), wind=field)
+    assert route.path.length == pytest.approx(5000.0, rel=1e-9)
+
+
+def test_a_field_no_heading_can_beat_is_a_planning_error():
+    import dataclasses
+
+    p = leg()
+    p = dataclasses.replace(p, aircraft=dataclasses.replace(p.aircraft, max_airspeed=40.0))
+    strong = stream(speed=60.0, width=1e6)  # everywhere faster than it may fly
+    city = City(np.array([50000.0]), np.array([50000.0]), np.array([10.0]), np.array([1.0]))
+    with pytest.raises(PlanningError, match="headway"):
+        plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [5000.0, 0.0], city,
+                   PlannerSettings(algorithm="rrt_star", samples=50), wind=strong)
+
+
+@pytest.fixture(scope="module")
+def corridor(tmp_path_factory):
+    """The shipped sheltered-corridor example, with fewer samples, through the CLI."""
+    import yaml
+
+    data = yaml.safe_load((ROOT / "configs/city-wind-field.yaml").read_text())
+    data["aircraft"] = str(ROOT / "configs/aircraft/e430.yaml")
+    data["mission"]["wind_field"] = str(ROOT / "configs" / data["mission"]["wind_field"])
+    data["planner"]["samples"] = 1000
+    folder = tmp_path_factory.mktemp("corridor")
+    path = folder / "corridor.yaml"
+    path.write_text(yaml.safe_dump(data))
+    result = CliRunner().invoke(app, ["plan", str(path), "--out", str(folder / "out"),
+                                      "--quiet"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((folder / "out" / "summary.json").read_text())
+    path_csv = np.genfromtxt(folder / "out" / "path.csv", delimiter=",", names=True,
+                             comments="#")
+    return summary, path_csv
+
+
+def test_sheltered_corridor_the_route_leaves_the_stream_and_saves(corridor):
+    summary, path = corridor
+    assert summary["wind_field_max_speed_mps"] == pytest.approx(12.0)
+    assert summary["wind_field_grid"] == [41, 33]
+    # The still-air route (the straight line through the stream, bent round buildings) flown
+    # in this wind costs over 15 % more than the route planned in the wind.
+    assert summary["doc_usd"] < 0.85 * summary["still_air_route_doc_usd"]
+    assert np.abs(path["y_m"] - 4000.0).max() > 1500.0
+    assert any("informed RRT* starts from the exact still-air route" in w
+               for w in summary["warnings"])
+
+
+def test_planner_cost_is_the_solver_doc_for_an_all_electric_aircraft():
+    # All-electric: the weight never changes, so the cost per metre the planner tabulates is
+    # the solver's pointwise optimum, and the planned cost equals the DOC of the cruise along
+    # the path (up to the table and the two quadratures).
+    field = stream(speed=10.0)
+    p = leg()
+    city = City(np.array([5000.0]), np.array([0.0]), np.array([400.0]), np.array([400.0]))
+    route = plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [10_000.0, 0.0], city,
+                       PlannerSettings(algorithm="informed_rrt_star", samples=300,
+                                       shortcut=True), wind=field)
+    assert route.path.cost == pytest.approx(route.cruise.doc_usd, rel=2e-4)
+    assert route.still_air_route_doc is not None
+    assert route.cruise.doc_usd < route.still_air_route_doc
+
+
+def test_length_cost_never_takes_the_cost_aware_path():
+    # A LengthCost compares paths by length: rrt_star is unchanged by the wind code.
+    disks = Disks(np.array([[2500.0, 0.0]]), np.array([300.0]), np.array([0]))
+    area = (-500.0, -2000.0, 5500.0, 2000.0)
+    runs = [rrt_star([0.0, 0.0], [5000.0, 0.0], disks, area, samples=300, do_shortcut=True,
+                     rng=np.random.default_rng(3), edge_cost=c)
+            for c in (None, LengthCost(1.0))]
+    np.testing.assert_array_equal(runs[0].waypoints, runs[1].waypoints)
