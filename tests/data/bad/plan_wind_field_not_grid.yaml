@@ -1,4 +1,4 @@
-# expect: 2 | mission: | wind_field: | plan_wind_field_not_grid.csv | is not a regular grid | x=1000 m, y=1000 m
+# expect: 2 | mission.wind_field: | plan_wind_field_not_grid.csv | is not a regular grid | x=1000 m, y=1000 m
 aircraft: ../../../configs/aircraft/e430.yaml
 costs: {time: 1.8 USD/h, electricity: 0.06 USD/kWh, fuel: 0}
 mission: {start: [0, 0], goal: [1000, 0], altitude: 300 m, initial_weight: 4600 N, initial_charge: 360000 C, wind_field: plan_wind_field_not_grid.csv}
