@@ -4,6 +4,8 @@ convergence. Each function returns PNG bytes, so that reports are written atomic
 
 from __future__ import annotations
 
+import math
+
 import io
 from typing import Any
 
@@ -64,6 +66,10 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
     return _png(fig)
 
 
+#: Wind-field arrows along each side of a path plot (about).
+ARROWS = 12
+
+
 def _draw_wind(ax, wind) -> None:
     """A uniform wind as one arrow where the air goes (upper left); a wind field as arrows on
     its grid (at most about 20 along each side), scaled so the strongest spans a cell."""
@@ -73,14 +79,16 @@ def _draw_wind(ax, wind) -> None:
         top = wind.speed_max
         if top <= 0:
             return
-        sx = max(1, len(wind.x) // 20)
-        sy = max(1, len(wind.y) // 20)
-        x, y = np.meshgrid(wind.x[::sx], wind.y[::sy])
-        cell = min(np.diff(wind.x[::sx]).min() if len(wind.x[::sx]) > 1 else 1.0,
-                   np.diff(wind.y[::sy]).min() if len(wind.y[::sy]) > 1 else 1.0)
-        ax.quiver(x, y, wind.east[::sy, ::sx], wind.north[::sy, ::sx], color="tab:blue",
-                  alpha=0.6, angles="xy", scale_units="xy", scale=top / (0.9 * cell),
-                  width=0.002, label=f"wind (up to {top:.1f} m/s)", zorder=1)
+        # About a dozen arrows along each side, the strongest as long as their spacing.
+        sx = max(1, math.ceil(len(wind.x) / ARROWS))
+        sy = max(1, math.ceil(len(wind.y) / ARROWS))
+        xs, ys = wind.x[::sx], wind.y[::sy]
+        x, y = np.meshgrid(xs, ys)
+        gaps = [np.diff(c).min() for c in (xs, ys) if len(c) > 1]
+        cell = min(gaps) if gaps else 1.0
+        ax.quiver(x, y, wind.east[::sy, ::sx], wind.north[::sy, ::sx], color="tab:purple",
+                  alpha=0.8, angles="xy", scale_units="xy", scale=top / (0.9 * cell),
+                  width=0.003, label=f"wind (up to {top:.1f} m/s)", zorder=3)
         return
     if wind.speed > 0:
         ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(0.08 + 0.05 * wind.east / wind.speed,
