@@ -41,6 +41,37 @@ def brute_force_polygon_length(start, goal, polygons):
     return float(dijkstra(graph, directed=False, indices=0)[1])
 
 
+def brute_force_polygon_cost(start, goal, polygons, per_metre):
+    """Least cost from ``start`` to ``goal`` among shapely polygons when a straight segment
+    costs its length times ``per_metre(heading)`` (heading in radians clockwise from north,
+    the direction flown): the same all-vertex visibility graph as
+    :func:`brute_force_polygon_length`, directed, each direction weighted by its heading."""
+    polys = list(polygons)
+    nodes = [tuple(start), tuple(goal)]
+    for p in polys:
+        nodes.extend(tuple(c) for c in list(p.exterior.coords)[:-1])
+    nodes = np.array(nodes, float)
+    n = len(nodes)
+    ii, jj = np.array(list(itertools.combinations(range(n), 2))).T
+    lines = shapely.linestrings(np.stack([nodes[ii], nodes[jj]], axis=1))
+    free = np.ones(len(ii), bool)
+    tree = shapely.STRtree(polys)
+    for line_idx, poly_idx in tree.query(lines).T:
+        if free[line_idx] and shapely.relate_pattern(lines[line_idx], polys[poly_idx],
+                                                     "T********"):
+            free[line_idx] = False
+    ii, jj = ii[free], jj[free]
+    d = nodes[jj] - nodes[ii]
+    length = np.hypot(d[:, 0], d[:, 1])
+    forward = np.mod(np.arctan2(d[:, 0], d[:, 1]), 2 * math.pi)
+    backward = np.mod(forward + math.pi, 2 * math.pi)
+    rows = np.concatenate([ii, jj])
+    cols = np.concatenate([jj, ii])
+    w = np.concatenate([length * per_metre(forward), length * per_metre(backward)])
+    graph = csr_matrix((np.maximum(w, 1e-300), (rows, cols)), shape=(n, n))
+    return float(dijkstra(graph, directed=True, indices=0)[1])
+
+
 def path_penetration(waypoints, polygons):
     """Largest depth [m] by which a polyline enters any polygon: the largest distance from
     the polygon's boundary of a point of the path inside it (0 when the path stays out)."""

@@ -4,9 +4,8 @@ convergence. Each function returns PNG bytes, so that reports are written atomic
 
 from __future__ import annotations
 
-import math
-
 import io
+import math
 from typing import Any
 
 import numpy as np

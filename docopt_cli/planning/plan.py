@@ -118,10 +118,11 @@ def along_path(waypoints, distance) -> np.ndarray:
 
 
 def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
-               memory_limit: float | None = None, check_separation: bool = True) -> PlanResult:
-    """The exact planner for these obstacles: the tangent graph among disks (directed and
-    heading-costed with a :class:`~.wind.HeadingCost`), the visibility graph over convex
-    vertices among polygons (lengths)."""
+               memory_limit: float | None = None, check_separation: bool = True,
+               time_limit: float | None = None) -> PlanResult:
+    """The exact planner for these obstacles: the tangent graph among disks, the visibility
+    graph over convex vertices among polygons (``time_limit`` [s] bounds its rounds); both
+    directed and heading-costed with a convex :class:`~.wind.HeadingCost`."""
     if isinstance(obstacles, Disks):
         return visibility_path(start, goal, obstacles, edge_cost=edge_cost,
                                memory_limit=memory_limit, check_separation=check_separation)
@@ -130,8 +131,10 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
 
     if not isinstance(obstacles, Polygons):
         raise TypeError(f"no exact planner for {type(obstacles).__name__}")
-    result = polygon_visibility_path(start, goal, obstacles)
-    if edge_cost is not None and result.success:
+    directed = edge_cost if isinstance(edge_cost, HeadingCost) and edge_cost.convex else None
+    result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
+                                     edge_cost=directed)
+    if edge_cost is not None and directed is None and result.success:
         wp = result.waypoints
         result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))
     return result
@@ -146,7 +149,8 @@ def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, 
     limit = settings.memory_limit
     try:
         if settings.algorithm == "visibility":
-            return exact_path(start, goal, disks, edge_cost, limit, check_separation)
+            return exact_path(start, goal, disks, edge_cost, limit, check_separation,
+                              time_limit=settings.time_limit)
         if settings.algorithm not in ALGORITHMS:
             raise ValueError(f"unknown planner algorithm {settings.algorithm!r}")
         return rrt_star(start, goal, disks, area, samples=settings.samples,
@@ -298,9 +302,11 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                          "displacement (the wind is strong against the airspeed): straight "
                          "segments may not be optimal between obstacles, and no planner's "
                          "path is proven optimal")
-        if settings.algorithm == "visibility" and not isinstance(disks, Disks):
-            notes.append("the exact planner among polygons does not take the wind: its path "
-                         "is the still-air shortest path, costed and flown in this wind")
+        if settings.algorithm == "visibility" and not isinstance(disks, Disks) \
+                and not edge_cost.convex:
+            notes.append("the exact planner among polygons takes the wind only where its cost "
+                         "is convex: its path is the still-air shortest path, costed and "
+                         "flown in this wind")
     path = run_planner(s, g, disks, area, settings, edge_cost, progress,
                        check_separation=not separated_checked, initial_path=initial_path)
     reference = None

@@ -91,14 +91,17 @@ class _SegmentCache:
         return out
 
 
-def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None):
+def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None, stretch=None):
     """Shortest path among ``sub`` through nodes inside the ellipse of ``bound``, by A* with
     the straight distance to the goal as heuristic and edges tested when their first end is
     expanded (lazily): only nodes ``v`` with ``d(s, v) + |v g| <= bound`` are expanded, and
     from each only the tangent segments that could still improve a node within the bound.
 
     ``vertex_ids`` (global ids of ``sub``'s vertices) and ``cache`` (a :class:`_SegmentCache`)
-    let rounds share their segment tests.
+    let rounds share their segment tests. ``stretch(theta)``, when given, multiplies the
+    length of a segment of heading ``theta`` (at least 1: a uniform wind's cost per metre over
+    its smallest value), so that edges are directed; lengths stay lower bounds of the cost, and
+    the heuristic and the ellipse stay admissible.
 
     Returns ``(length, waypoints, nodes)`` or None when no path within ``bound`` exists.
     """
@@ -138,6 +141,8 @@ def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None):
             return float(cost[1]), pts[path[::-1]], k
         d = pts - pts[v]
         length = np.hypot(d[:, 0], d[:, 1])
+        if stretch is not None:
+            length = length * stretch(np.mod(np.arctan2(d[:, 0], d[:, 1]), 2.0 * math.pi))
         reach = cost[v] + length
         w = np.nonzero(~closed & (reach + h <= limit) & (reach < cost) & (length > 0))[0]
         if w.size == 0:
@@ -187,7 +192,7 @@ def _near_path(polygons: Polygons, waypoints, margin: float) -> np.ndarray:
 
 def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e-3,
                             margin: float | None = None, max_rounds: int = 10_000,
-                            time_limit: float | None = None) -> PlanResult:
+                            time_limit: float | None = None, edge_cost=None) -> PlanResult:
     """Exact shortest path from ``start`` to ``goal`` among disjoint simple polygons.
 
     Parameters
@@ -206,6 +211,11 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
         Safety limit on relaxation and widening rounds.
     time_limit : float, optional
         Give up (``success`` False) after a round that ends past this many seconds [s].
+    edge_cost : HeadingCost, optional
+        A uniform wind's directed cost per metre against heading (convex in the displacement:
+        free-space optima stay straight, so the graph over convex vertices still holds the
+        optimum); the search then minimizes that cost, with every bound scaled by its smallest
+        value over all headings.
 
     Returns
     -------
@@ -217,11 +227,22 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     direct = math.hypot(*(g - s))
+    unit, stretch, widest = 1.0, None, 1.0  # costs are lengths
+    if edge_cost is not None:
+        unit = float(edge_cost.per_metre)
+
+        def stretch(theta):
+            return edge_cost.per_metre_at(theta) / unit
+        widest = float(np.max(edge_cost.per_metre_table)) / unit
     hit = polygons.entered(s[None, :], g[None, :])
     if len(polygons) == 0 or hit.size == 0:
         wp = np.array([s, g])
-        return PlanResult(True, "the straight line is free", "visibility", wp, direct, direct,
-                          direct, tree_size=2, planning_time=time.perf_counter() - t0)
+        cost = direct if edge_cost is None else float(edge_cost(s, g))
+        return PlanResult(True, "the straight line is free", "visibility", wp, direct,
+                          cost=cost, optimal_length=direct, tree_size=2,
+                          planning_time=time.perf_counter() - t0)
+    if stretch is not None:  # the straight line is the free-space optimum: a lower bound
+        direct = direct * float(stretch(np.mod(math.atan2(*(g - s)), 2.0 * math.pi)))
     margin = 0.0 if margin is None else float(margin)
     active = np.zeros(len(polygons), dtype=bool)
     active[hit] = True
@@ -242,8 +263,11 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
         sub = polygons.subset(active)
         b = sub.bounds()
         corners = np.stack([b[:, [0, 1]], b[:, [2, 1]], b[:, [0, 3]], b[:, [2, 3]]], axis=1)
-        complete_bound = float((np.hypot(*(corners - s).T) + np.hypot(*(corners - g).T)).max())
-        found = _graph(s, g, sub, bound, vertex_ids[np.repeat(active, counts)], cache)
+        # Every node lies within this ellipse, so every path among them is this long at most
+        # (times the widest stretch of a heading): with no path by then, there is none.
+        complete_bound = widest * float((np.hypot(*(corners - s).T)
+                                         + np.hypot(*(corners - g).T)).max())
+        found = _graph(s, g, sub, bound, vertex_ids[np.repeat(active, counts)], cache, stretch)
         if found is None or found[0] > bound * (1 + 1e-12):
             if found is None and bound >= complete_bound:
                 return PlanResult(False, "the goal cannot be reached: restricted airspace walls "
@@ -263,10 +287,12 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
             near = _near_path(polygons, wp, margin)
             new = np.union1d(new, near[~active[near]])
         if new.size == 0:
-            return PlanResult(True, f"exact shortest path ({relaxations + 1} relaxation rounds, "
+            what = "shortest path" if edge_cost is None else "minimum-cost path in this wind"
+            return PlanResult(True, f"exact {what} ({relaxations + 1} relaxation rounds, "
                               f"{int(active.sum())} of {len(polygons)} polygons, {nodes} nodes)",
-                              "visibility", wp, path_length(wp), path_length(wp), length,
-                              tree_size=nodes, planning_time=time.perf_counter() - t0)
+                              "visibility", wp, path_length(wp), cost=length * unit,
+                              optimal_length=path_length(wp), tree_size=nodes,
+                              planning_time=time.perf_counter() - t0)
         relaxations += 1
         active[new] = True
         cache.new_round(new)

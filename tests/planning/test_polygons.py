@@ -13,6 +13,7 @@ from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # no
 from docopt_cli.planning.polygons import Polygons, circumscribed_polygon  # noqa: E402
 from docopt_cli.planning.rrt import rrt_star  # noqa: E402
 from tests.brute_polygons import (  # noqa: E402
+    brute_force_polygon_cost,
     brute_force_polygon_length,
     path_penetration,
     random_polygons,
@@ -81,6 +82,42 @@ def test_exact_path_matches_brute_force(seed):
     assert result.success
     assert result.length == pytest.approx(ref, rel=1e-9)
     assert path_penetration(result.waypoints, shapes) < 1e-6
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_exact_path_in_a_uniform_wind_matches_a_directed_brute_force(seed):
+    # In a uniform wind the cost per metre depends on the heading (convex in the
+    # displacement): the directed search over convex vertices against a directed all-vertex
+    # graph with the same heading costs.
+    import math
+
+    from docopt_cli.model import UniformWind
+    from docopt_cli.planning.plan import exact_path
+    from docopt_cli.planning.wind import HeadingCost
+    from tests.planning.test_wind_field import leg
+
+    rng = np.random.default_rng(300 + seed)
+    shapes = random_polygons(rng, int(rng.integers(5, 30)))
+    s = np.array([-50.0, rng.uniform(0, 1000)])
+    g = np.array([1050.0, rng.uniform(0, 1000)])
+    if not _outside(shapes, s, g):
+        pytest.skip("start or goal inside a polygon")
+    wind = UniformWind.from_speed_direction(float(rng.uniform(8, 20)),
+                                            math.radians(float(rng.uniform(0, 360))))
+    cost = HeadingCost(leg(), wind, 4600.0, 0.0)
+    assert cost.convex
+    result = exact_path(s, g, _polys(shapes), edge_cost=cost)
+    ref = brute_force_polygon_cost(s, g, shapes, cost.per_metre_at)
+    assert result.success
+    assert result.cost == pytest.approx(ref, rel=1e-9)
+    wp = result.waypoints
+    assert result.cost == pytest.approx(float(np.sum(cost(wp[:-1], wp[1:]))), rel=1e-12)
+    assert path_penetration(wp, shapes) < 1e-6
+    # It is the minimum cost, not the minimum length: never cheaper than it, and the
+    # still-air shortest path costs at least as much in this wind.
+    calm = polygon_visibility_path(s, g, _polys(shapes))
+    assert float(np.sum(cost(calm.waypoints[:-1], calm.waypoints[1:]))) >= result.cost * (
+        1 - 1e-12)
 
 
 def test_concave_pocket_and_narrow_gap():
