@@ -72,12 +72,11 @@ __all__ = [
 
 
 def _version() -> str:
-    from importlib.metadata import PackageNotFoundError, version
+    # Written once in _version.py (pyproject.toml reads it there at build time), so that the
+    # commands need not import importlib.metadata (15 ms) to name themselves in reports.
+    from ._version import __version__
 
-    try:
-        return version("doc-aero")
-    except PackageNotFoundError:  # run from a source tree that is not installed
-        return "0+unknown"
+    return __version__
 
 
 def __getattr__(name: str) -> Any:

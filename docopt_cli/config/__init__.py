@@ -13,7 +13,6 @@ from pydantic import ValidationError
 
 from .errors import ConfigError, format_errors
 from .files import load_document
-from .plan import PlanConfig
 from .solve import SECTIONS, SolveConfig
 
 __all__ = ["ConfigError", "PlanConfig", "SolveConfig", "config_model_for", "load_config",
@@ -46,10 +45,11 @@ def load_config(path, model=None):
     model = model or config_model_for(path)
     data, sources = load_document(path, SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
     has_city = "city" in data
+    is_plan = model.__name__ == "PlanConfig"
     if model is SolveConfig and has_city:
         raise ConfigError(f"{path}: this is a plan config (it has a city section): run "
                           "doc-aero plan")
-    if model is PlanConfig and not has_city:
+    if is_plan and not has_city:
         raise ConfigError(f"{path}: this is a solve config (it has no city section): run "
                           "doc-aero solve, or add a city and mission.start / mission.goal")
     base_dirs = {name: Path(sources.get(name, path)).parent for name in data}
@@ -64,7 +64,20 @@ def config_model_for(path):
     from .files import read_yaml
 
     data = read_yaml(Path(path))
-    return PlanConfig if isinstance(data, dict) and "city" in data else SolveConfig
+    if isinstance(data, dict) and "city" in data:
+        from .plan import PlanConfig
+
+        return PlanConfig
+    return SolveConfig
+
+
+def __getattr__(name: str):
+    # The plan models are imported when first used: ``doc-aero solve`` never builds them.
+    if name == "PlanConfig":
+        from .plan import PlanConfig
+
+        return PlanConfig
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def resolved(cfg) -> dict:

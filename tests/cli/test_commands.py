@@ -93,8 +93,8 @@ def test_every_subcommand_in_a_subprocess(args, tmp_path):
     if "--json" in args:
         json.loads(result.stdout)
     if args == ["--version"]:
-        # The installed distribution's version (pyproject.toml, through the package
-        # metadata), not a second copy of it in the code.
+        # The installed distribution's version (the package metadata, which pyproject.toml
+        # takes from docopt_cli/_version.py): one source, the same in both.
         from importlib.metadata import version
 
         assert result.stdout == f"doc-aero {version('doc-aero')}\n"
