@@ -316,7 +316,9 @@ class _SubsetIndex:
         d = np.hypot(dv[:, 0], dv[:, 1])
         beta = np.arctan2(dv[:, 1], dv[:, 0])
         inner = d > ri + rj + GAP_TOLERANCE
-        with np.errstate(invalid="ignore"):
+        # Concentric circles (d = 0) have no bitangent: their angles come out inf or nan, and
+        # their shortest tangent 0 is never "far", so they are never marked blocked here.
+        with np.errstate(invalid="ignore", divide="ignore"):
             shortest = np.sqrt(np.maximum(d * d - (ri + rj) ** 2, 0.0))
             phi_o = np.arccos(np.clip((ri - rj) / d, -1.0, 1.0))
             phi_in = np.where(inner, np.arccos(np.clip((ri + rj) / d, -1.0, 1.0)), phi_o)
