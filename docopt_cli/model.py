@@ -265,6 +265,10 @@ class WindField:
         """The smallest grid spacing [m]."""
         return float(min(np.diff(self.x).min(), np.diff(self.y).min()))
 
+    def covers(self, point) -> bool:
+        """Whether ``point`` [m] lies on the grid (beyond it the edge values hold)."""
+        return bool(self.x[0] <= point[0] <= self.x[-1] and self.y[0] <= point[1] <= self.y[-1])
+
     def at(self, points) -> tuple[np.ndarray, np.ndarray]:
         """``(east, north)`` at ``points`` (shape ``(..., 2)`` [m]) [m/s]."""
         p = np.asarray(points, dtype=float)

@@ -71,23 +71,34 @@ ARROWS = 12
 
 def _draw_wind(ax, wind) -> None:
     """A uniform wind as one arrow where the air goes (upper left); a wind field as arrows on
-    its grid (at most about 20 along each side), scaled so the strongest spans a cell."""
+    its grid points inside the plotted window (thinned to about :data:`ARROWS` along each
+    side), scaled so the strongest spans the spacing between arrows. Call it once the axes'
+    limits are set."""
     if wind is None:
         return
     if hasattr(wind, "at"):  # a WindField
-        top = wind.speed_max
+        (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+        ix = np.nonzero((wind.x >= x0) & (wind.x <= x1))[0]
+        iy = np.nonzero((wind.y >= y0) & (wind.y <= y1))[0]
+        if ix.size == 0 or iy.size == 0:  # the window lies between grid lines or beyond
+            xs, ys = np.linspace(x0, x1, ARROWS + 2)[1:-1], np.linspace(y0, y1, ARROWS + 2)[1:-1]
+        else:
+            xs = wind.x[ix[::max(1, math.ceil(ix.size / ARROWS))]]
+            ys = wind.y[iy[::max(1, math.ceil(iy.size / ARROWS))]]
+            if xs.size < 3:  # a coarse grid: arrows between its lines too
+                xs = np.linspace(x0, x1, ARROWS + 2)[1:-1]
+            if ys.size < 3:
+                ys = np.linspace(y0, y1, ARROWS + 2)[1:-1]
+        x, y = np.meshgrid(xs, ys)
+        east, north = wind.at(np.stack([x, y], axis=-1))
+        top = float(np.hypot(east, north).max())
         if top <= 0:
             return
-        # About a dozen arrows along each side, the strongest as long as their spacing.
-        sx = max(1, math.ceil(len(wind.x) / ARROWS))
-        sy = max(1, math.ceil(len(wind.y) / ARROWS))
-        xs, ys = wind.x[::sx], wind.y[::sy]
-        x, y = np.meshgrid(xs, ys)
-        gaps = [np.diff(c).min() for c in (xs, ys) if len(c) > 1]
+        gaps = [float(np.diff(c).min()) for c in (xs, ys) if len(c) > 1]
         cell = min(gaps) if gaps else 1.0
-        ax.quiver(x, y, wind.east[::sy, ::sx], wind.north[::sy, ::sx], color="tab:purple",
-                  alpha=0.8, angles="xy", scale_units="xy", scale=top / (0.9 * cell),
-                  width=0.003, label=f"wind (up to {top:.1f} m/s)", zorder=3)
+        ax.quiver(x, y, east, north, color="tab:purple", alpha=0.8, angles="xy",
+                  scale_units="xy", scale=top / (0.9 * cell), width=0.003,
+                  label=f"wind (up to {top:.1f} m/s here)", zorder=3)
         return
     if wind.speed > 0:
         ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(0.08 + 0.05 * wind.east / wind.speed,
@@ -125,7 +136,6 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
     ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:red", lw=1.8, label="path")
     ax.plot(*start, "o", color="tab:red", ms=8, label="start")
     ax.plot(*goal, "o", color="black", ms=8, label="goal")
-    _draw_wind(ax, wind)
     pts = np.concatenate([waypoints, [start, goal], np.column_stack([city.x, city.y])]) \
         if len(city) else np.concatenate([waypoints, [start, goal]])
     if city.extent is not None:
@@ -135,6 +145,7 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
         pad = 0.03 * max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1.0)
         ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
         ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
+    _draw_wind(ax, wind)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -187,10 +198,10 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
     ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:blue", lw=2.0, label="path")
     ax.plot(*start, "o", color="tab:blue", ms=8, label="start")
     ax.plot(*goal, "o", color="black", ms=8, label="goal")
-    _draw_wind(ax, wind)
     xmin, ymin, xmax, ymax = city.area(start, goal)
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
+    _draw_wind(ax, wind)
     ax.set_aspect("equal")
     ax.set_xlabel("x east [m]")
     ax.set_ylabel("y north [m]")

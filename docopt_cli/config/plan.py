@@ -99,10 +99,13 @@ class PlanMission(MissionBase):
 
 #: Most points of a wind field's grid.
 MAX_FIELD_POINTS = 4_000_000
+#: Closest grid lines of a wind field [m].
+MIN_FIELD_SPACING = 1.0
 
 
 def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
-    """A wind field from a CSV file: one row per point of a regular grid (any order), columns
+    """A wind field from a CSV file: one row per point of a rectilinear grid (every x with every
+    y, spacings free, lines at least :data:`MIN_FIELD_SPACING` apart; rows in any order), columns
     ``x``, ``y`` (city frame [m]) and ``u``, ``v`` (east and north components of the wind's
     velocity, where the air goes [m/s]), each with an optional unit suffix (``x_km``,
     ``u_kn``).
@@ -120,16 +123,23 @@ def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
         return ValueError(f"wind_field: {path} {text}")
 
     kinds = {"x": "length", "y": "length", "u": "velocity", "v": "velocity"}
-    data = read_unit_csv(path, "wind_field", kinds, "x, y, u and v", limit)
+    data = read_unit_csv(path, "wind_field", kinds, "x, y, u and v", limit,
+                         max_rows=MAX_FIELD_POINTS)
     missing = [name for name in kinds if name not in data]
     if missing:
         raise problem(f"needs the columns x, y, u and v (missing: {', '.join(missing)})")
-    if len(data["x"]) > MAX_FIELD_POINTS:
-        raise problem(f"has {len(data['x']):,} points, more than {MAX_FIELD_POINTS:,}")
     xs, ix = np.unique(data["x"], return_inverse=True)
     ys, iy = np.unique(data["y"], return_inverse=True)
     if len(xs) < 2 or len(ys) < 2:
         raise problem("needs at least two distinct x and two distinct y values (a grid)")
+    for name, c in (("x", xs), ("y", ys)):
+        gap = float(np.diff(c).min())
+        if gap < MIN_FIELD_SPACING:
+            k = int(np.argmin(np.diff(c)))
+            raise problem(f"has {name} values only {gap:.3g} m apart ({c[k]:g} and "
+                          f"{c[k + 1]:g} m): grid lines must be at least "
+                          f"{MIN_FIELD_SPACING:g} m apart (a unit suffix missing, such as "
+                          f"{name}_km?)")
     seen = np.zeros((len(ys), len(xs)), dtype=np.int64)
     np.add.at(seen, (iy, ix), 1)
     if seen.max() > 1:
@@ -144,8 +154,11 @@ def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
     north = np.empty(seen.shape)
     east[iy, ix] = data["u"]
     north[iy, ix] = data["v"]
-    if np.hypot(east, north).max() > 200:
-        raise problem("wind speeds must be within 200 m/s")
+    speed = np.hypot(east, north)
+    if speed.max() > 200:
+        j, i = np.unravel_index(int(np.argmax(speed)), speed.shape)
+        raise problem(f"wind speeds must be within 200 m/s ({speed[j, i]:.4g} m/s at "
+                      f"x={xs[i]:g} m, y={ys[j]:g} m)")
     return WindField(xs, ys, east, north)
 
 

@@ -207,7 +207,8 @@ _WIND_COLUMNS = {"distance": "length", "headwind": "velocity", "crosswind": "vel
 
 
 def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
-                  limit: int = 100_000_000) -> dict[str, np.ndarray]:
+                  limit: int = 100_000_000, max_rows: int | None = None
+                  ) -> dict[str, np.ndarray]:
     """A CSV file of numbers whose header names columns of ``kinds`` (name -> ``"length"``,
     ``"velocity"`` or ``"angle"``), each with an optional unit suffix of
     :data:`WIND_FILE_SUFFIXES` (``distance_km``, ``u_kn``; without one: m, m/s, and degrees for
@@ -224,7 +225,7 @@ def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
     from .files import FileProblem, read_limited
 
     def problem(text):
-        return ValueError(f"{label}: {path} {text}")
+        return ValueError(f"{label}: {path}{'' if text.startswith(':') else ' '}{text}")
 
     try:
         text = read_limited(path, limit, f"{label.replace('_', ' ')}s").decode("utf-8-sig")
@@ -232,6 +233,8 @@ def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
         raise problem("not found" if str(exc) == "no such file" else f": {exc}") from None
     except UnicodeDecodeError:
         raise problem("is not UTF-8 text") from None
+    if max_rows is not None and text.count("\n") > max_rows + 1:  # before parsing them all
+        raise problem(f"has more than {max_rows:,} rows")
     try:
         rows = list(csv.reader(io.StringIO(text, newline="")))
     except csv.Error as exc:

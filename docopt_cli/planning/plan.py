@@ -278,18 +278,36 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                                 "informed_rrt_star or rrt_star")
         edge_cost = FieldCost(leg, wind, float(leg_solution.weight[0]),
                               float(leg_solution.costate[0]))
-        # The exact still-air route: informed RRT*'s first incumbent, and the comparison.
+        outside = [name for name, p in (("start", s), ("goal", g)) if not wind.covers(p)]
+        if outside:
+            notes.append(f"the wind field's grid does not cover the {' and the '.join(outside)}"
+                         ": its edge values hold there")
+        # The exact still-air route: informed RRT*'s first incumbent, and the comparison. Its
+        # time counts in the planner's budget and its planning time.
         calm_exact = run_planner(s, g, disks, area, dataclasses.replace(
             settings, algorithm="visibility"), LengthCost(per_metre),
             check_separation=not separated_checked)
-        if calm_exact.success and settings.algorithm == "informed_rrt_star":
+        if settings.time_limit is not None:
+            left = settings.time_limit - calm_exact.planning_time
+            if left < 0.1 * settings.time_limit:
+                notes.append(f"the exact still-air route took {calm_exact.planning_time:.2f} s "
+                             f"of the {settings.time_limit:g} s budget: little or none was "
+                             "left for sampling")
+            settings = dataclasses.replace(settings, time_limit=max(left, 1e-3))
+        flyable = calm_exact.success and bool(np.isfinite(np.sum(edge_cost(
+            calm_exact.waypoints[:-1], calm_exact.waypoints[1:]))))
+        if calm_exact.success and not flyable:
+            notes.append("the exact still-air route cannot be flown in this wind field (no "
+                         "airspeed makes headway on part of it)")
+        if not calm_exact.success:
+            notes.append(f"no exact still-air route ({calm_exact.message}): "
+                         f"{settings.algorithm} samples from scratch, and there is no "
+                         "still-air route to compare with")
+        elif settings.algorithm == "informed_rrt_star" and flyable:
             initial_path = calm_exact.waypoints
-            if settings.time_limit is not None:
-                settings = dataclasses.replace(settings, time_limit=max(
-                    settings.time_limit - calm_exact.planning_time, 1e-3))
             notes.append("in a wind field informed RRT* starts from the exact still-air route "
-                         "(costed in the field) and improves on it; no planner's path is "
-                         "proven optimal")
+                         "(costed in the field) and keeps it unless it finds a cheaper one; no "
+                         "planner's path is proven optimal")
         else:
             notes.append("in a wind field no planner's path is proven optimal (rrt_star "
                          "samples from scratch; informed_rrt_star would start from the exact "
@@ -309,6 +327,9 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                          "flown in this wind")
     path = run_planner(s, g, disks, area, settings, edge_cost, progress,
                        check_separation=not separated_checked, initial_path=initial_path)
+    if calm_exact is not None:
+        path = dataclasses.replace(path, planning_time=path.planning_time
+                                   + calm_exact.planning_time)
     reference = None
     if settings.reference and isinstance(wind, WindField):
         notes.append("no exact reference in a wind field (the exact planner does not take it)")
@@ -329,9 +350,11 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                                     wind=edge_cost.path_wind(path.waypoints))
         # What planning with the wind saves: the still-air route, flown in this wind at its
         # own optimal airspeeds (in a wind field the exact one, else the same planner's).
-        calm_path = calm_exact if calm_exact is not None and calm_exact.success else \
-            run_planner(s, g, disks, area, settings, LengthCost(per_metre),
-                        check_separation=not separated_checked)
+        if calm_exact is not None:  # a wind field: the exact still-air route, if found
+            calm_path = calm_exact
+        else:
+            calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre),
+                                    check_separation=not separated_checked)
         if calm_path.success:
             calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
                 mission, distance=calm_path.length,

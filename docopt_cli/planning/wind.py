@@ -130,8 +130,13 @@ def _per_metre(k, envelope, weight: float, costate: float, headwind, crosswind) 
 #: crosswind).
 FIELD_HEADWINDS = 129
 FIELD_CROSSWINDS = 65
-#: Quadrature steps per grid spacing along an edge (midpoint rule).
-FIELD_STEPS_PER_CELL = 8
+#: Three-point Gauss-Legendre on [0, 1]: nodes and weights.
+_GAUSS_NODES = 0.5 + 0.5 * np.array([-math.sqrt(0.6), 0.0, math.sqrt(0.6)])
+_GAUSS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 18.0
+#: Most quadrature steps along one edge, and constant-wind pieces along one path segment for
+#: the cruise (a fine grid then samples less finely than its spacing asks, but never hangs).
+FIELD_MAX_STEPS = 256
+FIELD_MAX_PIECES = 1024
 
 
 class FieldCost:
@@ -141,9 +146,10 @@ class FieldCost:
     The cost per metre depends on the wind only through its headwind and crosswind components
     (the sign of the crosswind does not matter), so it is tabulated once per plan over the
     field's range of both (at the weight and weight costate of the straight leg, as the uniform
-    wind's :class:`HeadingCost`), and interpolated bilinearly. Edges are integrated by the
-    midpoint rule in steps of at most ``step`` (an eighth of the field's grid spacing by
-    default).
+    wind's :class:`HeadingCost`), and interpolated bilinearly. Edges are integrated piece by
+    piece between the grid lines they cross, where the wind is smooth, by three-point
+    Gauss-Legendre (or, with an explicit ``step``, by the midpoint rule in steps of at most
+    ``step``).
 
     Attributes
     ----------
@@ -152,8 +158,8 @@ class FieldCost:
     per_metre : float
         The smallest cost per metre over the table (a lower bound of every edge: no ground
         speed exceeds the airspeed plus the strongest wind) [USD/m].
-    step : float
-        Longest quadrature step [m].
+    step : float or None
+        Longest midpoint step [m], or None for the piecewise Gauss-Legendre rule.
     """
 
     convex = False
@@ -174,7 +180,7 @@ class FieldCost:
         self.inf = np.isinf(table)
         self.blocked = bool(self.inf.any())
         self.per_metre = float(table.min())
-        self.step = float(step) if step is not None else field.spacing / FIELD_STEPS_PER_CELL
+        self.step = float(step) if step is not None else None
 
     def per_metre_in(self, headwind, crosswind):
         """Cost per ground metre in these wind components [USD/m] (bilinear in the table;
@@ -213,16 +219,59 @@ class FieldCost:
         a, b = a.reshape(-1, 2), b.reshape(-1, 2)
         d = b - a
         length = np.hypot(d[:, 0], d[:, 1])
-        steps = np.maximum(1, np.ceil(length / self.step)).astype(np.int64)
-        edge = np.repeat(np.arange(len(a)), steps)
-        first = np.cumsum(steps) - steps
-        t = (np.arange(int(steps.sum())) - first[edge] + 0.5) / steps[edge]
+        if self.step is None:
+            edge, t, weight = self._cells(a, d)
+        else:  # the midpoint rule in equal steps of at most ``step``
+            steps = np.maximum(1, np.ceil(length / self.step)).astype(np.int64)
+            edge = np.repeat(np.arange(len(a)), steps)
+            first = np.cumsum(steps) - steps
+            t = (np.arange(int(steps.sum())) - first[edge] + 0.5) / steps[edge]
+            weight = 1.0 / steps[edge]
         points = a[edge] + t[:, None] * d[edge]
         safe = np.where(length > 0, length, 1.0)  # a point edge costs 0 whatever its heading
         head, cross = self.components(points, d[edge] / safe[edge, None])
-        per = self.per_metre_in(head, cross) * (length[edge] / steps[edge])
-        cost = np.add.reduceat(per, first) if len(a) else np.empty(0)
+        per = self.per_metre_in(head, cross) * (weight * length[edge])
+        with np.errstate(invalid="ignore"):  # inf * 0 for a point edge
+            cost = np.bincount(edge, weights=per, minlength=len(a))
         return np.where(length > 0, cost, 0.0).reshape(shape)
+
+    def _cells(self, a, d):
+        """Gauss-Legendre nodes along the edges ``a -> a + d``, three on each piece between
+        the grid lines an edge crosses (where the bilinear wind is smooth; equal pieces for an
+        edge that crosses more than :data:`FIELD_MAX_STEPS` lines): ``(edge, t, weight)``, the
+        edge of each node, its parameter in [0, 1] and its weight (summing to 1 an edge)."""
+        m = len(a)
+        ids, ts = [np.arange(m), np.arange(m)], [np.zeros(m), np.ones(m)]
+        counts = []
+        for axis, grid in ((0, self.field.x), (1, self.field.y)):
+            lo = np.minimum(a[:, axis], a[:, axis] + d[:, axis])
+            hi = np.maximum(a[:, axis], a[:, axis] + d[:, axis])
+            i0 = np.searchsorted(grid, lo, side="right")  # the lines strictly inside
+            i1 = np.searchsorted(grid, hi, side="left")
+            counts.append((i0, np.maximum(i1 - i0, 0)))
+        many = counts[0][1] + counts[1][1] > FIELD_MAX_STEPS
+        for axis, (grid, (i0, n)) in enumerate(zip((self.field.x, self.field.y), counts)):
+            n = np.where(many, 0, n)
+            edge = np.repeat(np.arange(m), n)
+            first = np.cumsum(n) - n
+            line = i0[edge] + np.arange(int(n.sum())) - first[edge]
+            ids.append(edge)
+            ts.append((grid[line] - a[edge, axis]) / d[edge, axis])
+        if many.any():
+            edge = np.repeat(np.nonzero(many)[0], FIELD_MAX_STEPS - 1)
+            ids.append(edge)
+            ts.append(np.tile(np.arange(1, FIELD_MAX_STEPS) / FIELD_MAX_STEPS,
+                              int(many.sum())))
+        edge = np.concatenate(ids)
+        t = np.clip(np.concatenate(ts), 0.0, 1.0)
+        order = np.lexsort((t, edge))
+        edge, t = edge[order], t[order]
+        same = edge[:-1] == edge[1:]
+        e, t0, t1 = edge[:-1][same], t[:-1][same], t[1:][same]
+        span = t1 - t0
+        nodes = t0[:, None] + span[:, None] * _GAUSS_NODES[None, :]
+        weights = span[:, None] * _GAUSS_WEIGHTS[None, :]
+        return np.repeat(e, len(_GAUSS_NODES)), nodes.ravel(), weights.ravel()
 
     def path_wind(self, waypoints) -> Wind:
         """The wind along a polyline as a profile of headwind and crosswind against distance,
@@ -234,7 +283,8 @@ class FieldCost:
         lengths = np.hypot(seg[:, 0], seg[:, 1])
         keep = lengths > 0
         w0, seg, lengths = w[:-1][keep], seg[keep], lengths[keep]
-        counts = np.maximum(1, np.ceil(lengths / (0.25 * self.field.spacing))).astype(np.int64)
+        counts = np.clip(np.ceil(lengths / (0.25 * self.field.spacing)), 1,
+                         FIELD_MAX_PIECES).astype(np.int64)
         piece = np.repeat(np.arange(len(seg)), counts)
         first = np.cumsum(counts) - counts
         k = np.arange(int(counts.sum())) - first[piece]  # position of each piece in its segment
@@ -248,8 +298,9 @@ def _piecewise(ends, head, cross) -> Wind:
     """A wind constant on consecutive pieces of a route ending at ``ends`` [m] (headwind and
     crosswind per piece [m/s]), jumping between them (the integration never steps across)."""
     starts = np.concatenate([[0.0], ends[:-1]])
-    # Each piece's value from just after its start to its end (a step in between).
-    eps = 1e-6 * max(1.0, float(ends[-1]))
+    # Each piece's value from just after its start to its end (a step in between), the offset
+    # a small part of the piece so that the distances keep increasing.
+    eps = np.minimum(1e-6 * max(1.0, float(ends[-1])), 0.25 * (ends - starts))
     distance = np.column_stack([starts + eps * (np.arange(len(starts)) > 0), ends])
     return Wind(distance.ravel(), np.repeat(head, 2), np.repeat(cross, 2),
                 breaks=tuple(float(e) for e in ends[:-1]))

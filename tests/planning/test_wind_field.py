@@ -192,3 +192,45 @@ def test_length_cost_never_takes_the_cost_aware_path():
                      rng=np.random.default_rng(3), edge_cost=c)
             for c in (None, LengthCost(1.0))]
     np.testing.assert_array_equal(runs[0].waypoints, runs[1].waypoints)
+
+
+def test_a_wind_file_too_long_is_refused_before_it_is_parsed(tmp_path, monkeypatch):
+    from docopt_cli.config import solve as solve_config
+
+    path = tmp_path / "w.csv"
+    path.write_text("x,y,u,v\n" + "0,0,1,0\n" * 50)
+    parsed = []
+    monkeypatch.setattr("csv.reader", lambda *a, **k: parsed.append(1) or iter(()))
+    with pytest.raises(ValueError, match="has more than 10 rows"):
+        solve_config.read_unit_csv(path, "wind_field", {"x": "length"}, "x", max_rows=10)
+    assert not parsed
+
+
+def test_short_pieces_keep_the_wind_profile_increasing():
+    from docopt_cli.planning.wind import _piecewise
+
+    wind = _piecewise(np.array([1e4, 1e4 + 1e-3, 2e4]), np.array([1.0, 2.0, 3.0]),
+                      np.zeros(3))
+    assert np.all(np.diff(wind.distance) > 0)
+    assert wind.at(1e4 + 5e-4)[0] == pytest.approx(2.0)  # the short piece's own wind
+
+
+def test_a_grid_that_misses_the_start_is_said_and_its_edge_wind_holds():
+    p = leg()
+    field = WindField(np.array([2000.0, 3000.0]), np.array([-500.0, 500.0]),
+                      np.full((2, 2), -5.0), np.zeros((2, 2)))
+    city = City(np.array([50000.0]), np.array([50000.0]), np.array([10.0]), np.array([1.0]))
+    route = plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [2500.0, 0.0], city,
+                       PlannerSettings(algorithm="informed_rrt_star", samples=50),
+                       wind=field)
+    assert any("does not cover the start" in n for n in route.notes)
+    np.testing.assert_allclose(route.cruise.headwind, 5.0)  # held beyond the grid
+
+
+def test_gauss_edges_agree_with_a_fine_midpoint_rule():
+    cost = field_cost(stream(width=600.0))
+    fine = FieldCost(leg(), stream(width=600.0), 4600.0, 0.0, step=1.0)
+    rng = np.random.default_rng(11)
+    a = rng.uniform([-2000, -5000], [12000, 5000], (200, 2))
+    b = rng.uniform([-2000, -5000], [12000, 5000], (200, 2))
+    np.testing.assert_allclose(cost(a, b), fine(a, b), rtol=2e-6)
