@@ -121,11 +121,12 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
                memory_limit: float | None = None, check_separation: bool = True,
                time_limit: float | None = None) -> PlanResult:
     """The exact planner for these obstacles: the tangent graph among disks, the visibility
-    graph over convex vertices among polygons (``time_limit`` [s] bounds its rounds); both
-    directed and heading-costed with a convex :class:`~.wind.HeadingCost`."""
+    graph over convex vertices among polygons (``time_limit`` [s] bounds the rounds of
+    either); both directed and heading-costed with a convex :class:`~.wind.HeadingCost`."""
     if isinstance(obstacles, Disks):
         return visibility_path(start, goal, obstacles, edge_cost=edge_cost,
-                               memory_limit=memory_limit, check_separation=check_separation)
+                               memory_limit=memory_limit, check_separation=check_separation,
+                               time_limit=time_limit)
     from .polygon_visibility import polygon_visibility_path
     from .polygons import Polygons
 
@@ -334,8 +335,10 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
     if settings.reference and isinstance(wind, WindField):
         notes.append("no exact reference in a wind field (the exact planner does not take it)")
     elif settings.reference and settings.algorithm != "visibility":
+        # The optional reference is outside the planner's time budget.
         reference = run_planner(s, g, disks, area, dataclasses.replace(
-            settings, algorithm="visibility"), check_separation=not separated_checked)
+            settings, algorithm="visibility", time_limit=None),
+            check_separation=not separated_checked)
     elif settings.algorithm == "visibility":
         reference = path
     if not path.success:

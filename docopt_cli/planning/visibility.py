@@ -858,7 +858,8 @@ def separated(start, goal, disks: Disks, *, memory_limit: float | None = None) -
 def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.radians(1.0),
                     initial_slack=3e-3, memory_limit: float | None = None,
                     check_separation: bool = True, complete: bool = False,
-                    margin: float | None = None) -> PlanResult:
+                    margin: float | None = None, time_limit: float | None = None
+                    ) -> PlanResult:
     """Exact minimum-cost path from ``start`` to ``goal`` among ``disks``.
 
     Parameters
@@ -888,6 +889,8 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
     margin : float, optional
         Disks within this distance [m] of a path are added to the relaxation with the ones it
         enters (fewer rounds, more disks); by default a twentieth of the largest radius.
+    time_limit : float, optional
+        Give up (``success`` False) when a relaxation round starts past this many seconds [s].
 
     Returns
     -------
@@ -934,6 +937,10 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
         relax.add(_near_path(disks, np.array([s, g]), margin, first))
         relax.rebuild(cost_bound / costs.unit)
         while True:
+            if time_limit is not None and time.perf_counter() - t0 > time_limit:
+                return fail(f"the exact planner gave up after {time_limit:g} s ({rounds} "
+                            f"relaxation rounds, {len(relax.members):,} of {len(disks):,} "
+                            "disks; planner.time_limit)", len(relax.members))
             rounds += 1
             found = relax.solve()
             if found is None:

@@ -234,3 +234,23 @@ def test_gauss_edges_agree_with_a_fine_midpoint_rule():
     a = rng.uniform([-2000, -5000], [12000, 5000], (200, 2))
     b = rng.uniform([-2000, -5000], [12000, 5000], (200, 2))
     np.testing.assert_allclose(cost(a, b), fine(a, b), rtol=2e-6)
+
+
+def test_the_exact_planner_gives_up_at_its_time_limit(monkeypatch):
+    # A fake clock that jumps 10 s at every reading: the first round check is past 1 s.
+    import itertools
+
+    from docopt_cli.planning import visibility as v
+
+    cfg = d.load_config(ROOT / "configs/city.yaml")
+    city = cfg.city.to_core()
+    from docopt_cli.planning.city import blocking_disks
+
+    disks = blocking_disks(city, 300.0)
+    clock = itertools.count(0.0, 10.0)
+    monkeypatch.setattr(v.time, "perf_counter", lambda: next(clock))
+    result = v.visibility_path(np.array(cfg.mission.start, float),
+                               np.array(cfg.mission.goal, float), disks, time_limit=1.0,
+                               check_separation=False)
+    assert not result.success
+    assert "gave up after 1 s" in result.message and "planner.time_limit" in result.message
