@@ -254,3 +254,93 @@ def test_the_exact_planner_gives_up_at_its_time_limit(monkeypatch):
                                check_separation=False)
     assert not result.success
     assert "gave up after 1 s" in result.message and "planner.time_limit" in result.message
+
+
+def _limited(max_airspeed):
+    import dataclasses
+
+    p = leg()
+    return dataclasses.replace(p, aircraft=dataclasses.replace(p.aircraft,
+                                                               max_airspeed=max_airspeed))
+
+
+def test_the_envelope_binds_in_a_field_as_in_a_uniform_wind():
+    # With max_airspeed below the optimum, the tabulated cost is that of the capped airspeed:
+    # a uniform field equals the uniform wind's heading cost, and costs more than unlimited.
+    wind = UniformWind.from_speed_direction(10.0, math.radians(80.0))
+    field = WindField.uniform(wind, (-1000.0, -1000.0, 6000.0, 6000.0))
+    rng = np.random.default_rng(5)
+    a = rng.uniform(0, 5000, (50, 2))
+    b = rng.uniform(0, 5000, (50, 2))
+    capped = FieldCost(_limited(30.0), field, 4600.0, 0.0)(a, b)
+    np.testing.assert_allclose(capped, HeadingCost(_limited(30.0), wind, 4600.0, 0.0)(a, b),
+                               rtol=5e-5)
+    assert np.all(capped > FieldCost(leg(), field, 4600.0, 0.0)(a, b))
+
+
+def test_headings_past_one_without_headway_are_still_tabulated():
+    # A 45 m/s wind from the north against a 40 m/s airspeed limit: no headway northward,
+    # and each other heading's cost equals an independent bounded minimization.
+    from scipy.optimize import minimize_scalar
+
+    p = _limited(40.0)
+    table = HeadingCost(p, UniformWind.from_speed_direction(45.0, 0.0), 4600.0, 0.0)
+    ac, c, m = p.aircraft, p.costs, p.mission
+
+    def independent(course):
+        tail = -45.0 * math.cos(course)
+        cross = 45.0 * math.sin(course)
+
+        def per_metre(v):
+            q = m.air_density * ac.wing_area * v * v
+            drag = 0.5 * ac.cd0 * q + 2.0 * ac.cd2 * 4600.0 ** 2 / q
+            ground = math.sqrt(max(v * v - cross * cross, 0.0)) + tail
+            return (c.time + c.electricity * drag * v / ac.electrical_efficiency) / ground \
+                if ground > 0 else math.inf
+
+        lo = abs(cross) + 1e-6
+        return minimize_scalar(per_metre, bounds=(lo, 40.0), method="bounded",
+                               options={"xatol": 1e-10}).fun
+
+    assert math.isinf(table.per_metre_at(0.0))
+    for deg in (120.0, 180.0, 215.0):
+        assert table.per_metre_at(math.radians(deg)) == pytest.approx(
+            independent(math.radians(deg)), rel=2e-4)
+
+
+def test_a_field_edge_without_headway_costs_inf_and_the_other_way_is_finite():
+    field = WindField.uniform(UniformWind.from_speed_direction(45.0, math.radians(90.0)),
+                              (-1000.0, -1000.0, 6000.0, 6000.0))  # from the east
+    cost = FieldCost(_limited(40.0), field, 4600.0, 0.0)
+    east = cost(np.array([0.0, 0.0]), np.array([3000.0, 0.0]))
+    west = cost(np.array([3000.0, 0.0]), np.array([0.0, 0.0]))
+    assert math.isinf(east) and np.isfinite(west)
+
+
+@pytest.mark.parametrize("shape, convex", [
+    (lambda th: 1.0 + 0.0 * th, True),                      # calm: a circle
+    (lambda th: 1.0 / (1.0 + 0.3 * np.cos(th)), True),      # 1/c a circle off the centre
+    (lambda th: 1.0 + 0.5 * np.cos(4 * th), False),         # a four-lobed star: dents
+    (lambda th: 1.0 + 0.2 * np.cos(2 * th) ** 8, False),    # flat sides pushed in
+])
+def test_convexity_check_of_the_unit_ball(shape, convex):
+    from docopt_cli.planning.wind import HEADINGS, _convex
+
+    theta = np.arange(HEADINGS) * (2 * math.pi / HEADINGS)
+    assert _convex(theta, shape(theta)) is convex
+
+
+def test_edges_crossing_many_grid_lines_are_cut_into_equal_pieces():
+    # 600 grid lines 10 m apart: more than the 256 pieces an edge may have, so long edges are
+    # integrated in 256 equal pieces; still close to a fine midpoint rule on a smooth field.
+    x = np.arange(0.0, 6001.0, 10.0)
+    y = np.array([-3000.0, 0.0, 3000.0])
+    east = -8.0 * np.sin(x / 900.0)[None, :] * np.ones((3, 1))
+    field = WindField(x, y, east, np.zeros_like(east))
+    pieces = FieldCost(leg(), field, 4600.0, 0.0)
+    fine = FieldCost(leg(), field, 4600.0, 0.0, step=0.5)
+    a = np.array([[0.0, 0.0], [100.0, -2000.0], [5900.0, 1000.0]])
+    b = np.array([[6000.0, 0.0], [5800.0, 2500.0], [50.0, -100.0]])
+    np.testing.assert_allclose(pieces(a, b), fine(a, b), rtol=1e-5)
+    short = (np.array([0.0, 0.0]), np.array([95.0, 0.0]))  # nine lines: piece by piece
+    assert pieces(*short) == pytest.approx(fine(*short), rel=1e-7)
