@@ -12,15 +12,10 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 
-def brute_force_polygon_length(start, goal, polygons):
-    """Shortest length from ``start`` to ``goal`` among shapely polygons (without holes).
-
-    The graph's nodes are the start, the goal and *every* vertex of every polygon (convex or
-    not, no tangency filter); two nodes are joined when the open segment between them shares
-    no point with the interior of any polygon (DE-9IM: the interiors do not meet, GEOS's
-    ``relate``), which allows running along an edge or through a vertex. Dijkstra gives the
-    answer; ``math.inf`` when the goal is not reached.
-    """
+def _visible_pairs(start, goal, polygons):
+    """The nodes (start, goal, every vertex of every polygon) and the pairs ``i < j`` whose
+    open segment shares no point with the interior of any polygon (DE-9IM through GEOS's
+    ``relate``: running along an edge or through a vertex is allowed)."""
     polys = list(polygons)
     nodes = [tuple(start), tuple(goal)]
     for p in polys:
@@ -35,8 +30,20 @@ def brute_force_polygon_length(start, goal, polygons):
         if free[line_idx] and shapely.relate_pattern(lines[line_idx], polys[poly_idx],
                                                      "T********"):
             free[line_idx] = False
+    return nodes, ii[free], jj[free]
+
+
+def brute_force_polygon_length(start, goal, polygons):
+    """Shortest length from ``start`` to ``goal`` among shapely polygons (without holes).
+
+    The graph's nodes are the start, the goal and *every* vertex of every polygon (convex or
+    not, no tangency filter); two nodes are joined when the open segment between them shares
+    no point with the interior of any polygon. Dijkstra gives the answer; ``math.inf`` when
+    the goal is not reached.
+    """
+    nodes, ii, jj = _visible_pairs(start, goal, polygons)
+    n = len(nodes)
     w = np.linalg.norm(nodes[jj] - nodes[ii], axis=1)
-    ii, jj, w = ii[free], jj[free], w[free]
     graph = csr_matrix((np.maximum(w, 1e-300), (ii, jj)), shape=(n, n))
     return float(dijkstra(graph, directed=False, indices=0)[1])
 
@@ -46,21 +53,8 @@ def brute_force_polygon_cost(start, goal, polygons, per_metre):
     costs its length times ``per_metre(heading)`` (heading in radians clockwise from north,
     the direction flown): the same all-vertex visibility graph as
     :func:`brute_force_polygon_length`, directed, each direction weighted by its heading."""
-    polys = list(polygons)
-    nodes = [tuple(start), tuple(goal)]
-    for p in polys:
-        nodes.extend(tuple(c) for c in list(p.exterior.coords)[:-1])
-    nodes = np.array(nodes, float)
+    nodes, ii, jj = _visible_pairs(start, goal, polygons)
     n = len(nodes)
-    ii, jj = np.array(list(itertools.combinations(range(n), 2))).T
-    lines = shapely.linestrings(np.stack([nodes[ii], nodes[jj]], axis=1))
-    free = np.ones(len(ii), bool)
-    tree = shapely.STRtree(polys)
-    for line_idx, poly_idx in tree.query(lines).T:
-        if free[line_idx] and shapely.relate_pattern(lines[line_idx], polys[poly_idx],
-                                                     "T********"):
-            free[line_idx] = False
-    ii, jj = ii[free], jj[free]
     d = nodes[jj] - nodes[ii]
     length = np.hypot(d[:, 0], d[:, 1])
     forward = np.mod(np.arctan2(d[:, 0], d[:, 1]), 2 * math.pi)
