@@ -47,6 +47,12 @@ FRONTIER_RTOL = 1e-6
 BRACKET_RTOL = 1e-15
 
 
+def _counted(exc: NoOptimum, iterations: int) -> NoOptimum:
+    """``exc`` carrying the number of shooting iterations spent before it (for the report)."""
+    exc.iterations = iterations  # type: ignore[attr-defined]
+    return exc
+
+
 def _shoot(terminal, upper_limit, tol, maxiter, guess=None, limit_defined=False):
     """Find ``x < upper_limit`` with ``terminal(x) = 0``: a secant method kept inside a shrinking
     bracket (bisection when a step leaves it, expansion while one side is open).
@@ -93,7 +99,7 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None, limit_defined=False)
         if x == upper_limit:  # the limit itself was tried
             probe = False
             if fx is not None and fx < 0:
-                raise NoOptimum(x)  # the terminal costate is short even at the limit
+                raise _counted(NoOptimum(x), iterations)  # short even at the limit
         if fx is None or fx > 0:
             hi = x
         else:
@@ -101,7 +107,7 @@ def _shoot(terminal, upper_limit, tol, maxiter, guess=None, limit_defined=False)
         if math.isfinite(hi) and math.isfinite(lo) and \
                 hi - lo <= BRACKET_RTOL * max(abs(hi), abs(lo)):
             if hi >= upper_limit * (1.0 - 1e-9):
-                raise NoOptimum(hi)
+                raise _counted(NoOptimum(hi), iterations)
             return x, iterations, abs(fx) if fx is not None else math.inf
         if fx is None:
             x_new = 0.5 * (lo + hi) if math.isfinite(lo) else hi - 2.0 * abs(hi)
@@ -184,7 +190,8 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
         except WeightExhausted as exc:
             return _empty_solution("weight_exhausted", steps, iterations,
                                    at_km=km(exc.distance), length_km=km(m.distance))
-        except NoOptimum:
+        except NoOptimum as exc:
+            iterations += getattr(exc, "iterations", 0)
             if auto and steps < MAX_STEPS and k.a > 0.0 and scale is not None and \
                     _short_within_error(terminal, lam_max, steps, rtol * scale):
                 steps = min(MAX_STEPS, 2 * steps)  # too close to the frontier to tell: refine
