@@ -84,7 +84,11 @@ class PlanMission(MissionBase):
             raise ValueError("give at most one of wind and wind_field")
         if self.wind_field is not None:
             base = (info.context or {}).get("base_dirs", {}).get("mission", Path("."))
-            self._field = read_wind_field(Path(base) / self.wind_field)
+            path = Path(base) / self.wind_field
+            if path.suffix.lower() in (".nc", ".nc4", ".netcdf", ".cdf"):
+                self._field = read_wind_field_netcdf(path)
+            else:
+                self._field = read_wind_field(path)
         return self
 
     def core_wind(self) -> UniformWind | WindField | None:
@@ -132,14 +136,6 @@ def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
     ys, iy = np.unique(data["y"], return_inverse=True)
     if len(xs) < 2 or len(ys) < 2:
         raise problem("needs at least two distinct x and two distinct y values (a grid)")
-    for name, c in (("x", xs), ("y", ys)):
-        gap = float(np.diff(c).min())
-        if gap < MIN_FIELD_SPACING:
-            k = int(np.argmin(np.diff(c)))
-            raise problem(f"has {name} values only {gap:.3g} m apart ({c[k]:g} and "
-                          f"{c[k + 1]:g} m): grid lines must be at least "
-                          f"{MIN_FIELD_SPACING:g} m apart (a unit suffix missing, such as "
-                          f"{name}_km?)")
     seen = np.zeros((len(ys), len(xs)), dtype=np.int64)
     np.add.at(seen, (iy, ix), 1)
     if seen.max() > 1:
@@ -154,12 +150,114 @@ def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
     north = np.empty(seen.shape)
     east[iy, ix] = data["u"]
     north[iy, ix] = data["v"]
+    return _checked_field(xs, ys, east, north, problem)
+
+
+def _checked_field(xs, ys, east, north, problem) -> WindField:
+    """The field, once its grid lines are far enough apart and its winds plausible."""
+    import numpy as np
+
+    for name, c in (("x", xs), ("y", ys)):
+        if len(c) < 2:
+            raise problem("needs at least two distinct x and two distinct y values (a grid)")
+        gap = float(np.diff(c).min())
+        if gap < MIN_FIELD_SPACING:
+            k = int(np.argmin(np.diff(c)))
+            raise problem(f"has {name} values only {gap:.3g} m apart ({c[k]:g} and "
+                          f"{c[k + 1]:g} m): grid lines must be at least "
+                          f"{MIN_FIELD_SPACING:g} m apart (a unit suffix missing, such as "
+                          f"{name}_km?)")
+    if not (np.isfinite(east).all() and np.isfinite(north).all()):
+        raise problem("has winds that are not finite numbers")
     speed = np.hypot(east, north)
     if speed.max() > 200:
         j, i = np.unravel_index(int(np.argmax(speed)), speed.shape)
         raise problem(f"wind speeds must be within 200 m/s ({speed[j, i]:.4g} m/s at "
                       f"x={xs[i]:g} m, y={ys[j]:g} m)")
-    return WindField(xs, ys, east, north)
+    return WindField(np.asarray(xs, dtype=float), np.asarray(ys, dtype=float),
+                     np.asarray(east, dtype=float), np.asarray(north, dtype=float))
+
+
+#: Units of a NetCDF wind field's coordinates and components (``units`` attributes; none: SI).
+NETCDF_LENGTHS = {"m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1.0,
+                  "km": 1000.0, "kilometer": 1000.0, "kilometers": 1000.0}
+NETCDF_SPEEDS = {"m s-1": 1.0, "m/s": 1.0, "m s**-1": 1.0, "meter second-1": 1.0,
+                 "km/h": 1.0 / 3.6, "km h-1": 1.0 / 3.6, "knots": 1852.0 / 3600.0,
+                 "knot": 1852.0 / 3600.0, "kt": 1852.0 / 3600.0, "kn": 1852.0 / 3600.0}
+#: Largest NetCDF wind field read [bytes].
+MAX_NETCDF_BYTES = 200_000_000
+
+
+def read_wind_field_netcdf(path: Path) -> WindField:
+    """A wind field from a NetCDF file (through xarray, the ``netcdf`` extra): variables ``u``
+    and ``v`` (or ``eastward_wind`` and ``northward_wind``) on the coordinates ``x`` and ``y``
+    of the city frame, in either order; other dimensions of length 1 (a time, a level) are
+    dropped. ``units`` attributes are honoured (m or km; m s-1, km/h or knots).
+
+    Raises
+    ------
+    ValueError
+        With a message that starts with ``wind_field:``.
+    """
+    import numpy as np
+
+    def problem(text):
+        return ValueError(f"wind_field: {path} {text}")
+
+    try:
+        size = path.stat().st_size
+    except OSError:
+        raise problem("not found") from None
+    if not path.is_file():
+        raise problem("is not a regular file")
+    if size > MAX_NETCDF_BYTES:
+        raise problem(f"is {size / 1e6:.0f} MB, more than {MAX_NETCDF_BYTES / 1e6:.0f} MB")
+    try:
+        import xarray
+    except ImportError:
+        raise problem("is NetCDF, which needs xarray: pip install 'doc-aero[netcdf]'") from None
+    try:
+        ds = xarray.open_dataset(path)
+    except Exception as exc:  # xarray raises many kinds for unreadable files
+        raise problem(f"cannot be read as NetCDF ({type(exc).__name__})") from None
+    with ds:
+        names = [n for n in (("u", "v"), ("eastward_wind", "northward_wind"))
+                 if n[0] in ds and n[1] in ds]
+        if not names:
+            raise problem(f"needs the variables u and v (or eastward_wind and northward_wind); "
+                          f"it has {', '.join(map(str, ds.data_vars)) or 'none'}")
+        u_name, v_name = names[0]
+
+        def scaled(var, table, what):
+            unit = str(var.attrs.get("units", "")).strip()
+            if unit and unit not in table:
+                raise problem(f"{var.name}: unknown {what} unit {unit!r}")
+            return table.get(unit, 1.0) if unit else 1.0
+
+        fields = []
+        for name in (u_name, v_name):
+            var = ds[name].squeeze(drop=True)
+            if set(var.dims) != {"x", "y"}:
+                raise problem(f"{name} has dimensions {tuple(var.dims)}: expected x and y "
+                              "(select one time and level first)")
+            fields.append(var.transpose("y", "x").values * scaled(var, NETCDF_SPEEDS,
+                                                                  "speed"))
+        coords = []
+        for name in ("x", "y"):
+            c = ds[name]
+            values = np.asarray(c.values, dtype=float) * scaled(c, NETCDF_LENGTHS, "length")
+            coords.append(values)
+    xs, ys = coords
+    east, north = fields
+    # Decreasing coordinates are reversed (with the winds), so that the grid increases.
+    if len(xs) > 1 and xs[1] < xs[0]:
+        xs, east, north = xs[::-1], east[:, ::-1], north[:, ::-1]
+    if len(ys) > 1 and ys[1] < ys[0]:
+        ys, east, north = ys[::-1], east[::-1], north[::-1]
+    if not (np.isfinite(xs).all() and np.isfinite(ys).all()) or np.any(np.diff(xs) <= 0) \
+            or np.any(np.diff(ys) <= 0):
+        raise problem("needs x and y coordinates that are finite and strictly monotonic")
+    return _checked_field(xs, ys, east, north, problem)
 
 
 class ObstacleConfig(_Model):
