@@ -65,6 +65,20 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
     return _png(fig)
 
 
+def _draw_route(ax, waypoints, start, goal, tree, optimal, color, width) -> None:
+    """The planner's tree (faint), the exact optimum (dashed), the path, start and goal."""
+    from matplotlib.collections import LineCollection
+
+    if tree is not None and len(tree):
+        ax.add_collection(LineCollection(tree, colors="tab:blue", linewidths=0.4, alpha=0.25))
+    if optimal is not None:
+        ax.plot(optimal[:, 0], optimal[:, 1], "--", color="tab:orange", lw=1.4,
+                label="exact optimum")
+    ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color=color, lw=width, label="path")
+    ax.plot(*start, "o", color=color, ms=8, label="start")
+    ax.plot(*goal, "o", color="black", ms=8, label="goal")
+
+
 #: Wind-field arrows along each side of a path plot (about).
 ARROWS = 12
 
@@ -117,7 +131,7 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
         return polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree,
                                 optimal, title, wind)
     plt = _pyplot()
-    from matplotlib.collections import LineCollection, PatchCollection
+    from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle
 
     fig, ax = plt.subplots(figsize=(10, 5.6))
@@ -128,14 +142,7 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
                                                               city.radius[blocking])]
     ax.add_collection(PatchCollection(low, facecolor="0.85", edgecolor="none", alpha=0.6))
     ax.add_collection(PatchCollection(high, facecolor="0.35", edgecolor="none"))
-    if tree is not None and len(tree):
-        ax.add_collection(LineCollection(tree, colors="tab:blue", linewidths=0.4, alpha=0.25))
-    if optimal is not None:
-        ax.plot(optimal[:, 0], optimal[:, 1], "--", color="tab:orange", lw=1.4,
-                label="exact optimum")
-    ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:red", lw=1.8, label="path")
-    ax.plot(*start, "o", color="tab:red", ms=8, label="start")
-    ax.plot(*goal, "o", color="black", ms=8, label="goal")
+    _draw_route(ax, waypoints, start, goal, tree, optimal, "tab:red", 1.8)
     pts = np.concatenate([waypoints, [start, goal], np.column_stack([city.x, city.y])]) \
         if len(city) else np.concatenate([waypoints, [start, goal]])
     if city.extent is not None:
@@ -190,14 +197,7 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
                                          label=f"blocking at {altitude:g} m"
                                                + (f" + {clearance:g} m clearance"
                                                   if clearance else "")))
-    if tree is not None and len(tree):
-        ax.add_collection(LineCollection(tree, colors="tab:blue", linewidths=0.4, alpha=0.25))
-    if optimal is not None:
-        ax.plot(optimal[:, 0], optimal[:, 1], "--", color="tab:orange", lw=1.4,
-                label="exact optimum")
-    ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color="tab:blue", lw=2.0, label="path")
-    ax.plot(*start, "o", color="tab:blue", ms=8, label="start")
-    ax.plot(*goal, "o", color="black", ms=8, label="goal")
+    _draw_route(ax, waypoints, start, goal, tree, optimal, "tab:blue", 2.0)
     xmin, ymin, xmax, ymax = city.area(start, goal)
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)

@@ -203,6 +203,13 @@ def efanx():
     return problem, weight, costate, Pointwise(problem, weight, costate)
 
 
+def _case(pointwise, field, a, b):
+    """A field, its edges, and their reference costs (order 6, and order 3 for the
+    convergence check)."""
+    edges = list(zip(a, b))
+    return field, a, b, ref_edges(pointwise, field, edges), ref_edges(pointwise, field, edges, 3)
+
+
 @pytest.fixture(scope="module")
 def smooth(e430):
     """The E430 in a smooth field of winds up to 40 % of its still-air optimum: the field,
@@ -211,8 +218,7 @@ def smooth(e430):
     rng = np.random.default_rng(20240611)
     field = smooth_field(rng, CITY, 13, 9, 0.4 * pointwise.v_still)
     a, b = random_edges(rng, CITY, 20)
-    edges = list(zip(a, b))
-    return field, a, b, ref_edges(pointwise, field, edges), ref_edges(pointwise, field, edges, 3)
+    return _case(pointwise, field, a, b)
 
 
 @pytest.fixture(scope="module")
@@ -224,8 +230,7 @@ def stream(e430):
     # Eastbound through the band, along it, and across it at a slant.
     a = np.vstack([a, [[500.0, 2500.0], [9500.0, 2450.0], [1000.0, 1000.0], [3000.0, 4000.0]]])
     b = np.vstack([b, [[9500.0, 2500.0], [500.0, 2450.0], [6000.0, 4000.0], [3500.0, 1500.0]]])
-    edges = list(zip(a, b))
-    return field, a, b, ref_edges(pointwise, field, edges), ref_edges(pointwise, field, edges, 3)
+    return _case(pointwise, field, a, b)
 
 
 @pytest.fixture(scope="module")
@@ -234,8 +239,7 @@ def hybrid(efanx):
     rng = np.random.default_rng(99)
     field = smooth_field(rng, WIDE, 9, 7, 0.4 * pointwise.v_still)
     a, b = random_edges(rng, WIDE, 12)
-    edges = list(zip(a, b))
-    return field, a, b, ref_edges(pointwise, field, edges), ref_edges(pointwise, field, edges, 3)
+    return _case(pointwise, field, a, b)
 
 
 # ----------------------------------------------------------------------------------------------
