@@ -73,7 +73,8 @@ __all__ = [
 
 def _version() -> str:
     # Written once in _version.py (pyproject.toml reads it there at build time), so that the
-    # commands need not import importlib.metadata (15 ms) to name themselves in reports.
+    # commands need not search the installed distributions' metadata to name themselves in
+    # reports.
     from ._version import __version__
 
     return __version__

@@ -111,3 +111,18 @@ def test_a_plan_config_takes_a_netcdf_field_and_without_xarray_says_what_to_inst
     monkeypatch.setattr(builtins, "__import__", no_xarray)
     with pytest.raises(ConfigError, match=r"needs xarray: pip install 'doc-aero\[netcdf\]'"):
         load_config(cfg_path)
+
+
+def test_coordinates_that_are_not_monotonic_a_folder_and_a_huge_file(tmp_path, monkeypatch):
+    from docopt_cli.config import plan as plan_config
+
+    with pytest.raises(ValueError, match="finite and strictly monotonic"):
+        read_wind_field_netcdf(_write(tmp_path / "z.nc", x=X[[0, 2, 1, 3]]))
+    (tmp_path / "dir.nc").mkdir()
+    with pytest.raises(ValueError, match="is not a regular file"):
+        read_wind_field_netcdf(tmp_path / "dir.nc")
+    with pytest.raises(ValueError, match="not found"):
+        read_wind_field_netcdf(tmp_path / "missing.nc")
+    monkeypatch.setattr(plan_config, "MAX_NETCDF_BYTES", 100)
+    with pytest.raises(ValueError, match="MB, more than"):
+        read_wind_field_netcdf(_write(tmp_path / "w.nc"))

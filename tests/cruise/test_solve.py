@@ -259,7 +259,8 @@ def test_cheap_time_hybrid_past_the_frontier_has_no_optimum():
     s = solve_cruise(_cheap_time_hybrid(320087.0))
     assert s.status == Status.NO_OPTIMUM, s.message
     assert "the weight costate reaches the fuel price" in s.message
-    # The shooting evaluations spent before the verdict are reported (0 before).
+    # The shooting evaluations spent before the verdict are reported (0 before): measured 3,
+    # J_W(0) = 0, a secant step, then the limit c_w itself.
     assert 2 <= s.iterations <= 10
     # The same verdict at a fixed number of steps, and from the batched solver.
     assert solve_cruise(_cheap_time_hybrid(320087.0), steps=64).status == Status.NO_OPTIMUM

@@ -52,6 +52,7 @@ def test_shortcut_in_wind_keeps_a_detour_that_pays_and_lengths_straighten_it():
     cost = field_cost(stream())
     straight = np.array([[0.0, 0.0], [10_000.0, 0.0]])
     detour = np.array([[0.0, 0.0], [1500.0, 2500.0], [8500.0, 2500.0], [10_000.0, 0.0]])
+    # Measured: the detour costs 0.927 of the straight line through the stream.
     assert cost(detour[:-1], detour[1:]).sum() < 0.95 * cost(straight[0], straight[1])
     by_cost = shortcut(detour, NO_DISKS, edge_cost=cost)
     assert cost(by_cost[:-1], by_cost[1:]).sum() <= cost(detour[:-1], detour[1:]).sum()
@@ -97,6 +98,9 @@ def test_uniform_field_plans_like_the_uniform_wind():
     # The exact directed planner is optimal in a uniform wind; informed RRT* in the same wind
     # as a field starts from the still-air route and cannot beat it (beyond the two tables'
     # interpolation, ~1e-5), and stays close.
+    # Measured 2026-12-15: the two DOCs agree to 4e-16 (informed RRT* keeps its seed, which
+    # is the exact directed path here); the bounds allow the tables' ~1e-5 and a better or
+    # worse sampled route on another machine's numpy.
     assert sampled.cruise.doc_usd >= exact.cruise.doc_usd * (1 - 1e-4)
     assert sampled.cruise.doc_usd <= exact.cruise.doc_usd * (1 + 5e-3)
     assert sampled.still_air_route_doc == pytest.approx(exact.still_air_route_doc, rel=1e-4)
@@ -162,7 +166,8 @@ def test_sheltered_corridor_the_route_leaves_the_stream_and_saves(corridor):
     assert summary["wind_field_max_speed_mps"] == pytest.approx(12.0)
     assert summary["wind_field_grid"] == [41, 33]
     # The still-air route (the straight line through the stream, bent round buildings) flown
-    # in this wind costs over 15 % more than the route planned in the wind.
+    # in this wind costs over 15 % more than the route planned in the wind (measured with
+    # 3,000 samples: 21 %, the route 2.6 km out of the stream; README, Wind fields).
     assert summary["doc_usd"] < 0.85 * summary["still_air_route_doc_usd"]
     assert np.abs(path["y_m"] - 4000.0).max() > 1500.0
     assert any("informed RRT* starts from the exact still-air route" in w
@@ -179,7 +184,9 @@ def test_planner_cost_is_the_solver_doc_for_an_all_electric_aircraft():
     route = plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [10_000.0, 0.0], city,
                        PlannerSettings(algorithm="informed_rrt_star", samples=300,
                                        shortcut=True), wind=field)
-    assert route.path.cost == pytest.approx(route.cruise.doc_usd, rel=2e-4)
+    # Measured: 1.9e-6 (the table's bilinear interpolation against the solver's pointwise
+    # optimum, and Gauss-Legendre against the cruise's midpoint pieces).
+    assert route.path.cost == pytest.approx(route.cruise.doc_usd, rel=2e-5)
     assert route.still_air_route_doc is not None
     assert route.cruise.doc_usd < route.still_air_route_doc
 
@@ -233,7 +240,7 @@ def test_gauss_edges_agree_with_a_fine_midpoint_rule():
     rng = np.random.default_rng(11)
     a = rng.uniform([-2000, -5000], [12000, 5000], (200, 2))
     b = rng.uniform([-2000, -5000], [12000, 5000], (200, 2))
-    np.testing.assert_allclose(cost(a, b), fine(a, b), rtol=2e-6)
+    np.testing.assert_allclose(cost(a, b), fine(a, b), rtol=2e-6)  # measured 6.0e-7
 
 
 def test_the_exact_planner_gives_up_at_its_time_limit(monkeypatch):
@@ -273,6 +280,8 @@ def test_the_envelope_binds_in_a_field_as_in_a_uniform_wind():
     a = rng.uniform(0, 5000, (50, 2))
     b = rng.uniform(0, 5000, (50, 2))
     capped = FieldCost(_limited(30.0), field, 4600.0, 0.0)(a, b)
+    # Measured: 2.8e-5, the heading table's one-degree interpolation against the field's
+    # headwind-crosswind table.
     np.testing.assert_allclose(capped, HeadingCost(_limited(30.0), wind, 4600.0, 0.0)(a, b),
                                rtol=5e-5)
     assert np.all(capped > FieldCost(leg(), field, 4600.0, 0.0)(a, b))
@@ -304,6 +313,7 @@ def test_headings_past_one_without_headway_are_still_tabulated():
 
     assert math.isinf(table.per_metre_at(0.0))
     for deg in (120.0, 180.0, 215.0):
+        # The one-degree heading table, as in test_wind_plan's comparison.
         assert table.per_metre_at(math.radians(deg)) == pytest.approx(
             independent(math.radians(deg)), rel=2e-4)
 
@@ -341,6 +351,88 @@ def test_edges_crossing_many_grid_lines_are_cut_into_equal_pieces():
     fine = FieldCost(leg(), field, 4600.0, 0.0, step=0.5)
     a = np.array([[0.0, 0.0], [100.0, -2000.0], [5900.0, 1000.0]])
     b = np.array([[6000.0, 0.0], [5800.0, 2500.0], [50.0, -100.0]])
-    np.testing.assert_allclose(pieces(a, b), fine(a, b), rtol=1e-5)
+    np.testing.assert_allclose(pieces(a, b), fine(a, b), rtol=1e-6)  # measured 1.2e-8
     short = (np.array([0.0, 0.0]), np.array([95.0, 0.0]))  # nine lines: piece by piece
-    assert pieces(*short) == pytest.approx(fine(*short), rel=1e-7)
+    assert pieces(*short) == pytest.approx(fine(*short), rel=1e-7)  # measured 4e-9
+
+
+def test_plan_route_refuses_the_exact_planner_in_a_field():
+    # The config refuses it first (tests/data/bad/plan_wind_field_with_visibility.yaml); the
+    # API says the same in a PlanningError.
+    p = leg()
+    city = City(np.array([5000.0]), np.array([0.0]), np.array([400.0]), np.array([400.0]))
+    with pytest.raises(PlanningError, match="the exact planner does not take a wind field"):
+        plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [10_000.0, 0.0], city,
+                   PlannerSettings(algorithm="visibility"), wind=stream())
+
+
+def _fake_exact(monkeypatch, seconds, waypoints=None):
+    """The exact still-air run replaced by one that reports ``seconds`` of planning (and
+    returns ``waypoints`` if given); the sampling runs' settings are recorded."""
+    import dataclasses
+
+    from docopt_cli.planning import plan as plan_module
+
+    real = plan_module.run_planner
+    sampled = []
+
+    def fake(s, g, disks, area, settings, *args, **kwargs):
+        result = real(s, g, disks, area, settings, *args, **kwargs)
+        if settings.algorithm == "visibility":
+            wp = result.waypoints if waypoints is None else np.asarray(waypoints, float)
+            return dataclasses.replace(result, planning_time=seconds, waypoints=wp)
+        sampled.append(settings)
+        return result
+    monkeypatch.setattr(plan_module, "run_planner", fake)
+    return sampled
+
+
+def test_the_exact_still_air_run_counts_in_the_budget_and_the_planning_time(monkeypatch):
+    p = leg()
+    city = City(np.array([5000.0]), np.array([0.0]), np.array([400.0]), np.array([400.0]))
+    args = (p.aircraft, p.costs, p.mission, [0.0, 0.0], [10_000.0, 0.0], city)
+    sampled = _fake_exact(monkeypatch, 5.0)
+    route = plan_route(*args, PlannerSettings(algorithm="informed_rrt_star", samples=50,
+                                              time_limit=6.0), wind=stream())
+    assert sampled[0].time_limit == pytest.approx(1.0)  # 6 s less the 5 s already spent
+    assert route.path.planning_time >= 5.0
+    assert not any("little or none" in n for n in route.notes)
+    route = plan_route(*args, PlannerSettings(algorithm="rrt_star", samples=50,
+                                              time_limit=5.2), wind=stream())
+    assert sampled[-1].time_limit == pytest.approx(0.2)
+    assert any("took 5.00 s of the 5.2 s budget" in n for n in route.notes)
+
+
+def test_a_still_air_route_the_field_cannot_fly_is_said_and_not_used(monkeypatch):
+    # Air moving west at 45 m/s everywhere, 40 m/s at most: no eastbound headway. A still-air
+    # route that starts east cannot be flown; the westbound goal can be reached without it.
+    field = WindField.uniform(UniformWind.from_speed_direction(45.0, math.radians(90.0)),
+                              (-7000.0, -2000.0, 2000.0, 2000.0))
+    p = _limited(40.0)
+    city = City(np.array([50000.0]), np.array([50000.0]), np.array([10.0]), np.array([1.0]))
+    _fake_exact(monkeypatch, 0.01, [[0.0, 0.0], [1000.0, 0.0], [-5000.0, 0.0]])
+    route = plan_route(p.aircraft, p.costs, p.mission, [0.0, 0.0], [-5000.0, 0.0], city,
+                       PlannerSettings(algorithm="informed_rrt_star", samples=100),
+                       wind=field)
+    assert any("cannot be flown in this wind field" in n for n in route.notes)
+    assert not any("starts from the exact still-air route" in n for n in route.notes)
+    assert route.path.waypoints[:, 0].max() < 1000.0  # not the eastward seed
+    assert np.isfinite(route.path.cost)
+
+
+def test_solve_never_imports_the_plan_models(tmp_path):
+    # Fast start: `doc-aero solve` builds only the solve config's pydantic models.
+    import subprocess
+    import sys
+
+    code = ("import runpy, sys\n"
+            f"sys.argv = ['doc-aero', 'solve', 'configs/efanx.yaml', '-q', '--out', "
+            f"{str(tmp_path / 'o')!r}]\n"
+            "try:\n    runpy.run_module('docopt_cli', run_name='__main__')\n"
+            "except SystemExit:\n    pass\n"
+            "print('docopt_cli.config.plan' in sys.modules, 'docopt_cli.planning' in "
+            "sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False", "False"]
