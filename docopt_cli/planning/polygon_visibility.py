@@ -32,7 +32,7 @@ import time
 
 import numpy as np
 
-from .geometry import path_length
+from .geometry import TWO_PI, path_length
 from .polygons import Polygons, tangent_at
 from .result import PlanResult
 
@@ -40,17 +40,28 @@ from .result import PlanResult
 class _SegmentCache:
     """What earlier rounds learnt about segments between nodes (keyed by the nodes' global
     vertex ids): a segment blocked by some polygons stays blocked when polygons are added, and
-    one found free in round ``r`` needs testing only against the polygons added since."""
+    one found free in round ``r`` needs testing only against the polygons added since.
+
+    The keys live in a sorted array (looked up with a binary search, a batch at a time); new
+    entries wait in a list and are merged when it grows or a search ends.
+    """
+
+    #: Status of a blocked segment (free ones store the round they were found free in).
+    BLOCKED = -2
 
     def __init__(self, polygons: Polygons, max_entries: int = 3_000_000):
         self.polygons = polygons
-        self.max_entries = max_entries  # about 100 bytes each
-        self.blocked: set[int] = set()
-        self.free: dict[int, int] = {}
+        self.max_entries = max_entries  # about 16 bytes each
+        self.keys = np.empty(0, np.int64)
+        self.status = np.empty(0, np.int64)
+        self._new_keys: list[np.ndarray] = []
+        self._new_status: list[np.ndarray] = []
+        self._new_count = 0
         self.added: list[np.ndarray] = []  # polygon positions added in each round
         self._since: dict[int, Polygons] = {}
 
     def new_round(self, added: np.ndarray) -> None:
+        self.merge()
         self.added.append(np.asarray(added, dtype=np.int64))
         self._since = {}
 
@@ -64,31 +75,181 @@ class _SegmentCache:
             self._since[r] = self.polygons.subset(np.unique(np.concatenate(self.added[r + 1:])))
         return self._since[r]
 
-    def blocked_from(self, origin, ends, keys, sub: Polygons) -> np.ndarray:
-        """Whether each segment ``origin -> ends[k]`` enters a polygon of ``sub`` (the round's
-        polygons), using and updating what is known."""
+    def merge(self) -> None:
+        """Fold the new entries into the sorted store (a later entry of a key wins)."""
+        if not self._new_count:
+            return
+        keys = np.concatenate([self.keys, *self._new_keys])
+        status = np.concatenate([self.status, *self._new_status])
+        self._new_keys, self._new_status, self._new_count = [], [], 0
+        order = np.argsort(keys, kind="stable")
+        keys, status = keys[order], status[order]
+        last = np.ones(len(keys), dtype=bool)
+        last[:-1] = keys[1:] != keys[:-1]
+        self.keys, self.status = keys[last], status[last]
+
+    def lookup(self, keys: np.ndarray) -> np.ndarray:
+        """The stored status of each key: :data:`BLOCKED`, the round it was found free in,
+        or -1 when unknown."""
+        out = np.full(len(keys), -1, dtype=np.int64)
+        if len(self.keys) == 0 or len(keys) == 0:
+            return out
+        at = np.minimum(np.searchsorted(self.keys, keys), len(self.keys) - 1)
+        hit = self.keys[at] == keys
+        out[hit] = self.status[at[hit]]
+        return out
+
+    def blocked(self, origins, ends, keys, sub: Polygons) -> np.ndarray:
+        """Whether each segment ``origins[k] -> ends[k]`` enters a polygon of ``sub`` (the
+        round's polygons), using and updating what is known."""
         now = self.round
-        known = np.fromiter((k in self.blocked for k in keys), dtype=bool, count=len(keys))
-        seen = np.fromiter((self.free.get(k, -1) for k in keys), dtype=np.int64,
-                           count=len(keys))
-        out = known.copy()
-        todo = ~known & (seen < now)
+        seen = self.lookup(keys)
+        out = seen == self.BLOCKED
+        todo = ~out & (seen < now)
         for r in np.unique(seen[todo]):
             idx = np.nonzero(todo & (seen == r))[0]
             against = sub if r < 0 else self.since(int(r))
-            hit = against.segments_blocked(np.broadcast_to(origin, (idx.size, 2)), ends[idx],
-                                           ends_free=True)
-            out[idx] = hit
-        if len(self.blocked) + len(self.free) > self.max_entries:
+            out[idx] = against.segments_blocked(origins[idx], ends[idx], ends_free=True)
+        if len(self.keys) + self._new_count > self.max_entries:
             return out  # full: memory stays bounded, later rounds test again
-        for k, b, t in zip(keys, out.tolist(), todo.tolist()):
-            if t:
-                if b:
-                    self.blocked.add(k)
-                    self.free.pop(k, None)
-                else:
-                    self.free[k] = now
+        t = np.nonzero(todo)[0]
+        if t.size:
+            self._new_keys.append(keys[t])
+            self._new_status.append(np.where(out[t], self.BLOCKED, now))
+            self._new_count += t.size
+            if self._new_count > max(100_000, len(self.keys) // 4):
+                self.merge()
         return out
+
+
+class _Occluders:
+    """Directions from a node that certainly enter a polygon before a given distance: the
+    angles its nearest polygon edges subtend.
+
+    A segment from ``v`` whose direction lies strictly inside the angle an edge subtends from
+    ``v``, and that ends beyond the edge, crosses the edge properly in the edge's interior: it
+    enters that polygon, whatever the polygon's shape. For each node the ``nearest`` edges (by
+    their midpoints) give angular intervals, shrunk at each end so that the edge's ends lie
+    at least :data:`MARGIN` from the segment's line; edges that pass within ``MARGIN`` of
+    ``v``, or seen so obliquely that a crossing could be shallower than ``MARGIN``, are left
+    out. A candidate farther than every kept edge (plus ``MARGIN / sin`` of the most oblique
+    incidence) whose direction falls in the union of the intervals is blocked; the exact test
+    would find the same crossing, with margins far above its tolerance.
+    """
+
+    #: Smallest clearance [m] of every crossing the filter relies on (the exact test's
+    #: tolerance is 1e-6 m).
+    MARGIN = 1e-2
+
+    def __init__(self, sub: Polygons, nearest: int = 48):
+        from scipy.spatial import cKDTree
+
+        self.a = sub.vertices
+        self.b = sub.vertices[sub.next]
+        self.k = min(nearest, len(self.a))
+        self.tree = cKDTree(0.5 * (self.a + self.b)) if self.k else None
+
+    def blocked(self, src_pts, rows, target):
+        """Whether the segment from ``src_pts[rows[j]]`` to ``target[j]`` certainly enters a
+        polygon (False where the filter cannot tell)."""
+        out = np.zeros(len(rows), dtype=bool)
+        if self.tree is None or len(rows) == 0:
+            return out
+        m = len(src_pts)
+        _, e = self.tree.query(src_pts, k=self.k)
+        e = np.asarray(e, dtype=np.int64).reshape(m, self.k)
+        row = np.repeat(np.arange(m), self.k)
+        a, b = self.a[e.ravel()] - src_pts[row], self.b[e.ravel()] - src_pts[row]
+        ra, rb = np.hypot(a[:, 0], a[:, 1]), np.hypot(b[:, 0], b[:, 1])
+        ab = b - a
+        ell = np.hypot(ab[:, 0], ab[:, 1])
+        cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]  # > 0: b counter-clockwise of a
+        perp = np.abs(cross) / np.where(ell > 0, ell, 1.0)  # distance of v from the line
+        rmax = np.maximum(ra, rb)
+        rmin = np.minimum(ra, rb)
+        tol = self.MARGIN
+        # sin of the most oblique incidence is perp / rmax; keep edges seen at 0.01 or more.
+        use = (ell > 0) & (rmin > 10.0 * tol) & (perp > 0.01 * rmax) & (perp > tol)
+        lo_vec = np.where((cross > 0)[:, None], a, b)
+        width = np.arccos(np.clip((a * b).sum(axis=1) / np.maximum(ra * rb, 1e-300), -1, 1))
+        r_lo = np.where(cross > 0, ra, rb)
+        r_hi = np.where(cross > 0, rb, ra)
+        d_lo = 2.0 * tol / np.maximum(r_lo, 1e-300)
+        d_hi = 2.0 * tol / np.maximum(r_hi, 1e-300)
+        lo = np.mod(np.arctan2(lo_vec[:, 1], lo_vec[:, 0]) + d_lo, TWO_PI)
+        width = width - d_lo - d_hi
+        use &= width > 0
+        # Beyond every kept edge by enough that the crossing is at least tol deep.
+        reach = np.where(use, rmax * (1.0 + 100.0 * tol / np.maximum(perp, 1e-300)) + tol,
+                         0.0)
+        far = reach.reshape(m, self.k).max(axis=1)
+        row, lo, width = row[use], lo[use], width[use]
+        if row.size == 0:
+            return out
+        # Merge the intervals of each node into runs (as _SubsetIndex does for circles).
+        wrap = lo + width > TWO_PI
+        key = np.concatenate([row, row[wrap]]).astype(float) * (2.0 * TWO_PI)
+        s_lo = np.concatenate([lo, np.zeros(int(wrap.sum()))])
+        s_hi = np.concatenate([np.minimum(lo + width, TWO_PI), lo[wrap] + width[wrap] - TWO_PI])
+        enc_lo, enc_hi = key + s_lo, key + s_hi
+        order = np.argsort(enc_lo)
+        enc_lo, enc_hi = enc_lo[order], enc_hi[order]
+        run_hi = np.maximum.accumulate(enc_hi)
+        new_run = np.ones(len(enc_lo), dtype=bool)
+        new_run[1:] = enc_lo[1:] > run_hi[:-1]
+        first = np.nonzero(new_run)[0]
+        last = np.append(first[1:], len(enc_lo)) - 1
+        run_lo, run_hi = enc_lo[first], run_hi[last]
+        d = target - src_pts[rows]
+        dist = np.hypot(d[:, 0], d[:, 1])
+        ang = np.mod(np.arctan2(d[:, 1], d[:, 0]), TWO_PI)
+        enc = rows * (2.0 * TWO_PI) + ang
+        at = np.maximum(np.searchsorted(run_lo, enc, side="right") - 1, 0)
+        # Closed ends: the intervals were shrunk already (and a split at 0 is no end).
+        out = (run_lo[at] <= enc) & (enc <= run_hi[at]) & (dist > far[rows])
+        return out
+
+
+#: Open nodes expanded together, as one batch of array operations.
+BATCH = 32
+
+
+def _turns(pts, prev, nxt, parent, src):
+    """What the taut test needs of each source node: the unit vector of its arrival from its
+    parent, of its two polygon edges, and the side ``sigma`` (+1 left, -1 right) its polygon
+    lies on; ``sigma`` is 0 where nothing is pruned (the start, the goal, no parent yet, or an
+    arrival along both edges)."""
+    def unit(x):
+        n = np.hypot(x[:, 0], x[:, 1])
+        return x / np.where(n > 0, n, 1.0)[:, None]
+
+    par = parent[src]
+    a = unit(pts[src] - pts[np.maximum(par, 0)])
+    e1, e2 = unit(prev[src] - pts[src]), unit(nxt[src] - pts[src])
+    side = (a[:, 0] * e1[:, 1] - a[:, 1] * e1[:, 0]) + (a[:, 0] * e2[:, 1] - a[:, 1] * e2[:, 0])
+    sigma = np.where(np.abs(side) > 1e-12, np.sign(side), 0.0)
+    sigma[(src <= 1) | (par < 0)] = 0.0
+    return a, e1, e2, sigma
+
+
+def _taut(turns, rows, out, length):
+    """Whether the path that reaches source ``rows[j]`` (of :func:`_turns`) and leaves along
+    ``out[j]`` (of ``length[j]``) is tangent and taut there: it turns towards the source's
+    polygon (or goes straight on) and keeps the polygon on that side of the outgoing line,
+    as of the incoming one.
+
+    A shortest path is taut at every vertex: where it turns away from the polygon, or past
+    it, a short cut near the vertex is free and shorter. So an optimal continuation from a
+    node reached optimally is taut with respect to any optimal parent; a node reached at a
+    higher cost is expanded again when its cost falls. Only clear failures are pruned.
+    """
+    a, e1, e2, sigma = (x[rows] for x in turns)
+    bx, by = out[:, 0], out[:, 1]
+    tiny = 1e-9 * length
+    turn = sigma * (a[:, 0] * by - a[:, 1] * bx)
+    c1 = sigma * (bx * e1[:, 1] - by * e1[:, 0])
+    c2 = sigma * (bx * e2[:, 1] - by * e2[:, 0])
+    return (sigma == 0) | ((turn >= -tiny) & (c1 >= -tiny) & (c2 >= -tiny))
 
 
 def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None, stretch=None):
@@ -96,6 +257,12 @@ def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None, stret
     the straight distance to the goal as heuristic and edges tested when their first end is
     expanded (lazily): only nodes ``v`` with ``d(s, v) + |v g| <= bound`` are expanded, and
     from each only the tangent segments that could still improve a node within the bound.
+
+    The open nodes are expanded up to :data:`BATCH` at a time, in the order of ``g + h``, with
+    their segments tested together. A node of a batch may be reached more cheaply by another
+    one of the same batch after it was expanded; it is then opened again (A* with
+    re-expansion, exact for a consistent heuristic). The search stops when the cheapest open
+    node's ``g + h`` reaches the goal's cost: no open node can then improve it.
 
     ``vertex_ids`` (global ids of ``sub``'s vertices) and ``cache`` (a :class:`_SegmentCache`)
     let rounds share their segment tests. ``stretch(theta)``, when given, multiplies the
@@ -122,51 +289,93 @@ def _graph(s, g, sub: Polygons, bound: float, vertex_ids=None, cache=None, stret
         span = len(cache.polygons.vertices) + 2  # the same keys in every round
     h = np.hypot(*(pts - g).T)
     cost = np.full(k, np.inf)
+    expanded = np.full(k, np.inf)  # the cost each node had when last expanded
     parent = np.full(k, -1, dtype=np.int64)
-    closed = np.zeros(k, dtype=bool)
     cost[0] = 0.0
     heap = [(float(h[0]), 0)]
+    occluders = _Occluders(sub)
     limit = bound * (1 + 1e-12)
-    while heap:
-        f, v = heapq.heappop(heap)
-        if closed[v] or f > cost[v] + h[v] + 1e-9 * (1.0 + f):
-            continue  # a stale entry
-        if f > limit:
-            return None
-        closed[v] = True
-        if v == 1:
-            path = [1]
-            while path[-1] != 0:
-                path.append(int(parent[path[-1]]))
-            return float(cost[1]), pts[path[::-1]], k
-        d = pts - pts[v]
-        length = np.hypot(d[:, 0], d[:, 1])
-        if stretch is not None:
-            length = length * stretch(np.mod(np.arctan2(d[:, 0], d[:, 1]), 2.0 * math.pi))
-        reach = cost[v] + length
-        w = np.nonzero(~closed & (reach + h <= limit) & (reach < cost) & (length > 0))[0]
-        if w.size == 0:
-            continue
-        dw = d[w]
-        ok = tangent_at(pts[w], prev[w], nxt[w], -dw)
-        if v > 1:
-            ok &= tangent_at(np.broadcast_to(pts[v], dw.shape), np.broadcast_to(prev[v], dw.shape),
-                             np.broadcast_to(nxt[v], dw.shape), dw)
-        w = w[ok]
-        if w.size == 0:
-            continue
-        if ids is not None and cache is not None:
-            a, b = np.minimum(ids[v], ids[w]), np.maximum(ids[v], ids[w])
-            free = ~cache.blocked_from(pts[v], pts[w], (a * span + b).tolist(), sub)
-        else:
-            free = ~sub.segments_blocked(np.broadcast_to(pts[v], (w.size, 2)), pts[w],
-                                         ends_free=True)
-        w = w[free]
-        cost[w] = reach[w]
-        parent[w] = v
-        for j, fj in zip(w.tolist(), (reach[w] + h[w]).tolist()):
-            heapq.heappush(heap, (fj, j))
-    return None
+    try:
+        while heap:
+            batch: list[int] = []
+            while heap and len(batch) < BATCH:
+                f, node = heap[0]
+                if cost[node] >= expanded[node] or f > cost[node] + h[node] + 1e-9 * (1.0 + f):
+                    heapq.heappop(heap)  # stale: superseded, or already expanded at this cost
+                    continue
+                if f >= cost[1] * (1 - 1e-15) or f > limit:
+                    break  # no open node can improve the goal
+                heapq.heappop(heap)
+                batch.append(node)
+            if not batch:
+                break
+            src = np.array(batch, dtype=np.int64)
+            expanded[src] = cost[src]
+            upper = min(limit, float(cost[1]))
+            d = pts[None, :, :] - pts[src][:, None, :]  # (batch, k, 2)
+            length = np.hypot(d[..., 0], d[..., 1])
+            if stretch is not None:
+                length = length * stretch(np.mod(np.arctan2(d[..., 0], d[..., 1]),
+                                                 2.0 * math.pi))
+            reach = cost[src][:, None] + length
+            bi, w = np.nonzero((reach + h[None, :] <= upper) & (reach < cost[None, :])
+                               & (length > 0))
+            if w.size == 0:
+                continue
+            v = src[bi]
+            dw = pts[w] - pts[v]
+            # The source's side first (tangent, and taut after its parent), then the target's.
+            inner = np.nonzero(v > 1)[0]
+            if inner.size:
+                vi = v[inner]
+                if stretch is None:
+                    turns = _turns(pts, prev, nxt, parent, src)
+                    ok = _taut(turns, bi[inner], dw[inner], length[bi[inner], w[inner]])
+                    loose = turns[3][bi[inner]] == 0  # no taut test: the tangent one
+                    if loose.any():
+                        li = np.nonzero(loose)[0]
+                        ok[li] = tangent_at(pts[vi[li]], prev[vi[li]], nxt[vi[li]],
+                                            dw[inner[li]])
+                else:
+                    ok = tangent_at(pts[vi], prev[vi], nxt[vi], dw[inner])
+                keep = np.ones(len(v), dtype=bool)
+                keep[inner[~ok]] = False
+                bi, v, w, dw = bi[keep], v[keep], w[keep], dw[keep]
+            ok = tangent_at(pts[w], prev[w], nxt[w], -dw)
+            bi, v, w = bi[ok], v[ok], w[ok]
+            if w.size == 0:
+                continue
+            hidden = occluders.blocked(pts[src], bi, pts[w])
+            bi, v, w = bi[~hidden], v[~hidden], w[~hidden]
+            if w.size == 0:
+                continue
+            if ids is not None and cache is not None:
+                a, b = np.minimum(ids[v], ids[w]), np.maximum(ids[v], ids[w])
+                free = ~cache.blocked(pts[v], pts[w], a * span + b, sub)
+            else:
+                free = ~sub.segments_blocked(pts[v], pts[w], ends_free=True)
+            bi, v, w = bi[free], v[free], w[free]
+            if w.size == 0:
+                continue
+            r = reach[bi, w]
+            order = np.lexsort((r, w))  # the cheapest source of each target first
+            v, w, r = v[order], w[order], r[order]
+            first = np.ones(len(w), dtype=bool)
+            first[1:] = w[1:] != w[:-1]
+            v, w, r = v[first], w[first], r[first]
+            cost[w] = r
+            parent[w] = v
+            for j, fj in zip(w.tolist(), (r + h[w]).tolist()):
+                heapq.heappush(heap, (fj, j))
+    finally:
+        if cache is not None:
+            cache.merge()
+    if not np.isfinite(cost[1]):
+        return None
+    path = [1]
+    while path[-1] != 0:
+        path.append(int(parent[path[-1]]))
+    return float(cost[1]), pts[path[::-1]], k
 
 
 def _near_path(polygons: Polygons, waypoints, margin: float) -> np.ndarray:

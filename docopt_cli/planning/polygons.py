@@ -310,7 +310,8 @@ class Polygons(Obstacles):
             The caller knows that no ``a[k]`` lies strictly inside a polygon (graph nodes), so
             that test is skipped.
         window : float, optional
-            Length of the pieces a segment is walked in [m] (16 grid cells by default).
+            Length of the first piece a segment is walked in [m] (16 grid cells by default);
+            each next piece is twice as long.
         """
         a = np.atleast_2d(np.asarray(a, dtype=float))
         b = np.atleast_2d(np.asarray(b, dtype=float))
@@ -337,6 +338,7 @@ class Polygons(Obstacles):
             out[alive[hit]] = True
             offset += step
             alive = alive[~hit & (la > offset)]
+            step *= 2.0  # most blocked segments stop in their first pieces
         return out
 
     def _pieces_blocked(self, pa, pb, full_length, grid, chunk=4_000_000):
