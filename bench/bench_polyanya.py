@@ -114,7 +114,6 @@ def main():
 
     t0, c0 = time.perf_counter(), time.process_time()
     mesh = NavMesh(obstacles)
-    mesh._tables()  # built on the first query otherwise
     build, build_cpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"mesh: {len(mesh)} triangles, {len(mesh.vertices)} vertices, "
           f"{int(mesh.corner.sum())} corners, {int((mesh.pocket_exit >= 0).sum())} triangles in "

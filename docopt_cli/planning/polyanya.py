@@ -12,13 +12,13 @@ obstacle corner). Expanding a node projects the interval through the triangle be
   (outside the cone) is seen from that corner: *non-observable* successors, rooted at the
   corner (a shortest path turns only there);
 - a root on the edge it looks through (a corner the path turns round, the start on an edge
-  or a vertex) sees the whole next triangle (a *full* node, expanded at once: a fan of
-  triangles round the corner).
+  or a vertex) sees the whole next triangle (a *full* node; one after the other they fan
+  round the corner).
 
 The heuristic is the exact length from the root through the interval to the goal (the goal
-reflected across the interval's line when it lies on the root's side, paper sec. 3.2), which
-never overestimates; a node whose root was reached more cheaply before is pruned
-(root-level pruning, sec. 4.1). The first goal reached at a cost no open node can beat is the
+reflected across the interval's line when it lies on the root's side), which never
+overestimates; a node whose root was reached more cheaply before is pruned (the paper's
+root-level pruning). The first goal reached at a cost no open node can beat is the
 Euclidean shortest path among the polygons inside the box (any angle, turning only at
 obstacle corners). No visibility test is ever made: the mesh is the free space.
 
@@ -39,8 +39,9 @@ The mesh is built with GEOS's constrained Delaunay triangulation
 about quadratically with the number of holes (a city is one polygon with 12,580 holes), so
 the box is cut by vertical lines into strips of a few thousand vertices; the polygons' edges
 are split beforehand where they cross a cut, with the same computed point for both strips,
-so that the strips' triangles share their edges exactly. Adjacency, corners, pockets and the
-point-location grid are numpy.
+so that the strips' triangles share their edges exactly (checked; else one piece). Adjacency,
+corners, pockets and the point-location grid (:class:`~.polygons._BoxGrid` on the triangles'
+boxes) are numpy.
 
 Tolerances. ``tolerance`` (default :data:`~.polygons.POLYGON_TOLERANCE`, 1e-6 m) is the
 package's boundary tolerance: an end within it of a building counts as on its boundary. The
@@ -205,17 +206,13 @@ def _free_space(polygons: Polygons, box, cuts):
     _, owner = np.unique(owner[keep_vertex], return_inverse=True)
     rings = shapely.linearrings(verts[keep_vertex], indices=owner)
     if inside.all():
-        return shapely.polygons(shell, holes=rings)  # disjoint holes: valid as it stands
+        free = shapely.polygons(shell, holes=rings)  # disjoint polygons: valid as it stands
+        if shapely.is_valid(free):
+            return free
+    # Polygons crossing the box, or not disjoint (one inside another, overlapping): the
+    # union's way, slower.
     box_poly = shapely.polygons(shell)
     return shapely.difference(box_poly, shapely.union_all(shapely.polygons(rings)))
-
-
-def _nested(polygons: Polygons) -> np.ndarray:
-    """Which polygons lie inside another one (their first vertex strictly inside it: the
-    polygons are disjoint or nested; overlapping ones make the triangulation fail)."""
-    if len(polygons) == 0:
-        return np.zeros(0, dtype=bool)
-    return polygons.contains(polygons.vertices[polygons.offsets[:-1]])
 
 
 def _triangulate(free, box, cuts):
@@ -399,9 +396,8 @@ class NavMesh:
     ----------
     polygons : Polygons
         Blocking polygons: disjoint simple polygons without holes (as
-        :meth:`~.polygon_city.PolygonCity.blocking` makes them). One inside another (in a
-        filled courtyard) is left out of the mesh; overlapping ones raise ``ValueError`` (the
-        triangulation fails).
+        :meth:`~.polygon_city.PolygonCity.blocking` makes them). Overlapping or nested ones
+        are merged first (their union, slower).
         Polygons that touch should be merged first: the mesh takes the point where they
         touch as closed, so no path passes between them there (the visibility planner
         would let one through).
@@ -444,9 +440,6 @@ class NavMesh:
         if not (box[2] > box[0] and box[3] > box[1]) or not np.all(np.isfinite(box)):
             raise ValueError(f"box: needs xmin < xmax and ymin < ymax, got {box.tolist()}")
         self.box = box
-        nested = _nested(polygons)
-        if nested.any():  # inside another one (a filled courtyard's): not an obstacle more
-            polygons = polygons.subset(~nested)
         verts = polygons.vertices
         inside = (verts[:, 0] > box[0]) & (verts[:, 0] < box[2])
         xs = np.sort(np.concatenate([verts[inside, 0], box[[0, 2]]]))
@@ -465,6 +458,7 @@ class NavMesh:
                 vertices, tri = _unique_vertices(corners)
                 nbr, nbr_edge = _adjacency(tri, len(vertices))
         self._finish(vertices, tri, nbr, nbr_edge)
+        self._tables()
         self.build_time = time.perf_counter() - t0
 
     @staticmethod
@@ -921,8 +915,8 @@ class _Search:
         rx, ry = self.RX[ri], self.RY[ri]
         at_goal = self.goal_mask[t]
         if at_goal.any():
-            self._reach(g[at_goal] + np.hypot(self.tx - rx[at_goal], self.ty - ry[at_goal]),
-                        ri[at_goal])
+            self._reach(g[at_goal] + np.sqrt((self.tx - rx[at_goal]) ** 2
+                                             + (self.ty - ry[at_goal]) ** 2), ri[at_goal])
         zeros, ones = np.zeros(len(t)), np.ones(len(t))
         for k in (0, 1, 2):
             sel = m != k
@@ -1084,7 +1078,7 @@ class _Search:
         wx, wy = self.VX[w], self.VY[w]
         ux, uy = self.VX[u], self.VY[u]
         ex, ey = ux - wx, uy - wy
-        ile = 1.0 / np.hypot(ex, ey)
+        ile = 1.0 / np.sqrt(ex * ex + ey * ey)
         d = (ex * (ry - wy) - ey * (rx - wx)) * ile
         cone = d <= -eps
         c = np.nonzero(cone)[0]
@@ -1113,7 +1107,7 @@ class _Search:
         if len(f):
             block = out[:, nc:]
             block[:] = 0.0
-            block[_F] = g[f] + np.hypot(self.tx - rx[f], self.ty - ry[f])
+            block[_F] = g[f] + np.sqrt((self.tx - rx[f]) ** 2 + (self.ty - ry[f]) ** 2)
             block[_G] = g[f]
             block[_R] = ri[f]
             block[_T] = n[f]
