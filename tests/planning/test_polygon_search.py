@@ -18,15 +18,7 @@ from tests.brute_polygons import (  # noqa: E402
     path_penetration,
     random_polygons,
 )
-
-
-def _polys(shapes):
-    return Polygons.from_rings([np.asarray(p.exterior.coords) for p in shapes])
-
-
-def _outside(shapes, *points):
-    return not any(p.contains(shapely.Point(q)) or p.boundary.distance(shapely.Point(q)) < 1e-3
-                   for p in shapes for q in points)
+from tests.planning.test_polygons import _outside, _polys  # noqa: E402
 
 
 def _enters(shapes, a, b):
