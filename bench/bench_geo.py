@@ -2,15 +2,26 @@
 about 23,000 OpenStreetMap footprints without heights, all given the default height), from one
 corner of the footprints' bounding box to the other (and, for scale, across the centre).
 
-Loading (reading the extract, projecting, heights), merging (clearance buffer, union, holes
-filled: the blocking polygons) and planning are timed apart (wall time); memory is the
-process's maximum resident set (ru_maxrss) after each phase, and with --trace Python's traced
-peak of the phase (tracemalloc, which slows the phases down). Besides the corner-to-corner
-routes (diagonals of the footprints' bounding box, 12.9 km), diagonals of growing boxes about the
-frame's centre show how planning time grows with the route. Run by hand (it reads
-../shared/data, which a clone does not have):
+Phases, timed apart (wall time; CPU time for the routes):
 
-    python bench/bench_geo.py [--time-limit 600] [--clearance 0] [--trace]
+- load: read the extract, project, heights;
+- merge: clearance buffer, union, holes filled (the blocking polygons);
+- mesh: the navigation mesh of the free space (Polyanya's preprocessing, built once per city,
+  altitude and clearance, and kept with the blocking polygons);
+- plan: each route by ``exact_path``, the exact planner ``doc-aero plan`` runs among
+  polygons (Polyanya on that mesh), and, with ``--visibility``, by the visibility-graph planner
+  (``polygon_visibility_path``, which ``plan`` runs for a directed cost) side by side, to check
+  that the lengths agree.
+
+Memory is the process's maximum resident set (ru_maxrss) after each phase, and with --trace
+Python's traced peak of the phase (tracemalloc, which slows the phases down). Besides the
+corner-to-corner routes (diagonals of the footprints' bounding box, 12.9 km), diagonals of
+growing boxes about the frame's centre show how planning time grows with the route. Ends inside
+a footprint move out along the diagonal by 1 m steps. Wall times on a shared machine vary: the
+load average is printed before and after. Run by hand (it reads ../shared/data, which a clone
+does not have):
+
+    python bench/bench_geo.py [--visibility short|all] [--repeat 3] [--trace]
 """
 
 import argparse
@@ -27,18 +38,23 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from docopt_cli.geo.load import footprints  # noqa: E402
-from docopt_cli.geo.osm import read_osm_buildings  # noqa: E402
-from docopt_cli.geo.projection import LocalFrame  # noqa: E402
-from docopt_cli.planning.city import City  # noqa: E402
-from docopt_cli.planning.polygon_city import PolygonCity  # noqa: E402
+from docopt_cli.planning.plan import exact_path  # noqa: E402
+from docopt_cli.planning.polyanya import NavMesh  # noqa: E402
 from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
 
 SOURCE = ROOT.parent / "shared" / "data" / "monaco-2016.osm.pbf"
+SHORT = ("centre diagonal 1.1 km", "centre diagonal 2.2 km")
 
 
 def rss_mb():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def loadavg():
+    try:
+        return " ".join(open("/proc/loadavg").read().split()[:3])
+    except OSError:
+        return "?"
 
 
 TRACE = False
@@ -59,39 +75,30 @@ def phase(name, fn):
     return out, dt
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--time-limit", type=float, default=600.0)
-    ap.add_argument("--clearance", type=float, default=0.0)
-    ap.add_argument("--altitude", type=float, default=30.0)
-    ap.add_argument("--default-height", type=float, default=40.0)
-    ap.add_argument("--trace", action="store_true")
-    args = ap.parse_args()
-    global TRACE
-    TRACE = args.trace
+def load_city(default_height):
+    """``(city, footprints, notes)``: the extract as a PolygonCity in a frame at its centre."""
+    from docopt_cli.geo.load import footprints
+    from docopt_cli.geo.osm import read_osm_buildings
+    from docopt_cli.geo.projection import LocalFrame
+    from docopt_cli.planning.city import City
+    from docopt_cli.planning.polygon_city import PolygonCity
 
-    def load():
-        feats = read_osm_buildings(SOURCE)
-        allc = np.concatenate(feats.rings)
-        lo, hi = allc.min(axis=0), allc.max(axis=0)
-        frame = LocalFrame(*(0.5 * (lo + hi)))
-        polys, heights, names, notes = footprints(feats, frame, what="osm",
-                                                  default_height=args.default_height)
-        city = PolygonCity(np.array(polys + [None], dtype=object)[:-1], np.zeros(len(polys)),
-                           heights, tuple(names), ("building",) * len(polys),
-                           City(*(np.empty(0),) * 4), frame)
-        return city, len(feats.ids), notes
+    feats = read_osm_buildings(SOURCE)
+    allc = np.concatenate(feats.rings)
+    lo, hi = allc.min(axis=0), allc.max(axis=0)
+    frame = LocalFrame(*(0.5 * (lo + hi)))
+    polys, heights, names, notes = footprints(feats, frame, what="osm",
+                                              default_height=default_height)
+    city = PolygonCity(np.array(polys + [None], dtype=object)[:-1], np.zeros(len(polys)),
+                       heights, tuple(names), ("building",) * len(polys),
+                       City(*(np.empty(0),) * 4), frame)
+    return city, len(feats.ids), notes
 
-    print(f"{time.strftime('%Y-%m-%d %H:%M')}, {os.cpu_count()} cores, Python "
-          f"{sys.version.split()[0]}, {platform.processor() or platform.machine()}")
-    (city, n_feats, notes), _t_load = phase("load (read, project, heights)", load)
-    obstacles, _t_merge = phase("merge (buffer, union, fill)",
-                               lambda: city.blocking(args.altitude, args.clearance))
+
+def routes_of(obstacles):
+    """The benchmark's routes among these blocking polygons: ``{label: (start, goal)}``."""
     b = obstacles.bounds()
     lo, hi = b[:, :2].min(axis=0), b[:, 2:].max(axis=0)
-    print(f"{n_feats} footprints -> {len(obstacles)} blocking polygons, "
-          f"{len(obstacles.vertices)} vertices ({int(obstacles.convex.sum())} convex); "
-          f"area {hi[0] - lo[0]:.0f} m x {hi[1] - lo[1]:.0f} m; {notes[-1] if notes else ''}")
     routes = {}
     for half in (500.0, 1000.0, 2000.0, 3000.0):
         routes[f"centre diagonal {2.236 * half / 1000:.1f} km"] = (
@@ -99,20 +106,83 @@ def main():
     routes["corner to corner (SW -> NE)"] = (lo - 1.0, hi + 1.0)
     routes["corner to corner (NW -> SE)"] = (np.array([lo[0] - 1, hi[1] + 1]),
                                              np.array([hi[0] + 1, lo[1] - 1]))
+    out = {}
     for label, (s, g) in routes.items():
-        # Ends inside a footprint move along the diagonal until they are out (by 1 m steps).
         u = (g - s) / np.hypot(*(g - s))
         while obstacles.contains(s)[0]:
             s = s - u
         while obstacles.contains(g)[0]:
             g = g + u
-        result, _t_plan = phase(f"plan {label}",
-                               lambda: polygon_visibility_path(s, g, obstacles,
-                                                               time_limit=args.time_limit))
+        out[label] = (s, g)
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--time-limit", type=float, default=900.0,
+                    help="of the visibility-graph planner [s]")
+    ap.add_argument("--clearance", type=float, default=0.0)
+    ap.add_argument("--altitude", type=float, default=30.0)
+    ap.add_argument("--default-height", type=float, default=40.0)
+    ap.add_argument("--visibility", choices=("none", "short", "all"), default="short",
+                    help="routes also planned by the visibility-graph planner (the long ones "
+                         "take minutes)")
+    ap.add_argument("--repeat", type=int, default=1, help="plan each route this many times "
+                                                          "(the fastest is shown)")
+    ap.add_argument("--trace", action="store_true")
+    args = ap.parse_args()
+    global TRACE
+    TRACE = args.trace
+
+    print(f"{time.strftime('%Y-%m-%d %H:%M')}, {os.cpu_count()} cores, Python "
+          f"{sys.version.split()[0]}, {platform.processor() or platform.machine()}; load "
+          f"average {loadavg()}")
+    (city, n_feats, notes), _ = phase("load (read, project, heights)",
+                                      lambda: load_city(args.default_height))
+    obstacles, _ = phase("merge (buffer, union, fill)",
+                         lambda: city.blocking(args.altitude, args.clearance))
+    b = obstacles.bounds()
+    lo, hi = b[:, :2].min(axis=0), b[:, 2:].max(axis=0)
+    print(f"{n_feats} footprints -> {len(obstacles)} blocking polygons, "
+          f"{len(obstacles.vertices)} vertices ({int(obstacles.convex.sum())} convex); "
+          f"area {hi[0] - lo[0]:.0f} m x {hi[1] - lo[1]:.0f} m; {notes[-1] if notes else ''}")
+    routes = routes_of(obstacles)
+    # The box exact_path would build for the first route (the polygons' and the ends' box,
+    # padded), built here so that its time is reported apart.
+    from docopt_cli.planning.polyanya import default_box
+
+    ends = np.array([p for pair in routes.values() for p in pair])
+    mesh, _ = phase("mesh (navigation mesh of the free space)",
+                    lambda: NavMesh(obstacles, default_box(obstacles, *ends)))
+    obstacles.navigation_mesh = mesh
+    print(f"  {len(mesh)} triangles, {len(mesh.vertices)} vertices, "
+          f"{int(mesh.corner.sum())} corners, {int((mesh.pocket_exit >= 0).sum())} triangles in "
+          f"pockets")
+
+    print(f"\n{'route':<30} {'straight':>9} {'exact (Polyanya)':>20} {'s wall':>7} {'s CPU':>6} "
+          f"{'expanded':>9} {'visibility graph':>20} {'s wall':>7}  agree")
+    for label, (s, g) in routes.items():
+        walls, cpus = [], []
+        for _ in range(max(args.repeat, 1)):
+            t1, c1 = time.perf_counter(), time.process_time()
+            found = exact_path(s, g, obstacles)
+            walls.append(time.perf_counter() - t1)
+            cpus.append(time.process_time() - c1)
         straight = float(np.hypot(*(g - s)))
-        print(f"  {result.message}; straight {straight:.1f} m, path "
-              f"{result.length:.1f} m ({(result.length / straight - 1) * 100:.3f} % longer)"
-              if result.success else f"  {result.message}")
+        row = (f"{label:<30} {straight:9.1f} {found.length:20.12f} {min(walls):7.2f} "
+               f"{min(cpus):6.2f} {found.tree_size:9d}")
+        if not found.success:
+            row += f"  ({found.message})"
+        elif "mesh built" in found.message:
+            row += "  (a mesh was built in the query)"
+        if args.visibility == "all" or (args.visibility == "short" and label in SHORT):
+            t1 = time.perf_counter()
+            vis = polygon_visibility_path(s, g, obstacles, time_limit=args.time_limit)
+            dt = time.perf_counter() - t1
+            agree = vis.success and abs(vis.length - found.length) <= 1e-9 * found.length
+            row += f" {vis.length:20.12f} {dt:7.2f}  {'yes' if agree else 'NO'}"
+        print(row, flush=True)
+    print(f"\nmax RSS {rss_mb():.1f} MiB; load average {loadavg()}")
 
 
 if __name__ == "__main__":

@@ -120,21 +120,28 @@ def along_path(waypoints, distance) -> np.ndarray:
 def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
                memory_limit: float | None = None, check_separation: bool = True,
                time_limit: float | None = None) -> PlanResult:
-    """The exact planner for these obstacles: the tangent graph among disks, the visibility
-    graph over convex vertices among polygons (``time_limit`` [s] bounds the rounds of
-    either); both directed and heading-costed with a convex :class:`~.wind.HeadingCost`."""
+    """The exact planner for these obstacles: the tangent graph among disks; among polygons
+    Polyanya on a navigation mesh for a cost per metre, the visibility graph over convex
+    vertices for a directed cost (a convex :class:`~.wind.HeadingCost`, which the tangent
+    graph takes too). ``time_limit`` [s] bounds the search (not the mesh build)."""
     if isinstance(obstacles, Disks):
         return visibility_path(start, goal, obstacles, edge_cost=edge_cost,
                                memory_limit=memory_limit, check_separation=check_separation,
                                time_limit=time_limit)
-    from .polygon_visibility import polygon_visibility_path
     from .polygons import Polygons
 
     if not isinstance(obstacles, Polygons):
         raise TypeError(f"no exact planner for {type(obstacles).__name__}")
     directed = edge_cost if isinstance(edge_cost, HeadingCost) and edge_cost.convex else None
-    result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
-                                     edge_cost=directed)
+    if directed is None:  # the shortest path: Polyanya on a mesh kept with the polygons
+        from .polyanya import polyanya_path
+
+        result = polyanya_path(start, goal, obstacles, time_limit=time_limit)
+    else:  # a directed cost: the visibility graph, relaxed round by round
+        from .polygon_visibility import polygon_visibility_path
+
+        result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
+                                         edge_cost=directed)
     if edge_cost is not None and directed is None and result.success:
         wp = result.waypoints
         result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))

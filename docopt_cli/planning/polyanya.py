@@ -1187,7 +1187,8 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         Give up (``success`` False) after this many seconds of search [s].
     mesh : NavMesh, optional
         A mesh built before from the same polygons (building it is the expensive part: a
-        few seconds for a city; a query is then fast).
+        few seconds for a city; a query is then fast). By default the last mesh built for
+        these polygons (kept as ``polygons.navigation_mesh``), if any.
 
     Returns
     -------
@@ -1222,12 +1223,18 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
             return PlanResult(False, found.message, "visibility", np.empty((0, 2)),
                               tree_size=found.expanded, planning_time=elapsed)
         extra = f"; {built} mesh{'es' if built > 1 else ''} built" if built else ""
-        return PlanResult(True, found.message.replace("navigation mesh", "navigation mesh "
-                                                      "(Polyanya)") + extra, "visibility",
-                          found.waypoints, found.length, cost=found.length,
-                          optimal_length=found.length, tree_size=found.expanded,
+        message = found.message + extra
+        if found.expanded:  # a search ran
+            message = (f"exact shortest path on the navigation mesh (Polyanya; {found.expanded}"
+                       f" nodes expanded, {len(found.waypoints) - 2} turns{extra})")
+            if not found.exact:
+                message += " inside the box (a shorter path might leave it)"
+        return PlanResult(True, message, "visibility", found.waypoints, found.length,
+                          cost=found.length, optimal_length=found.length, tree_size=found.expanded,
                           planning_time=elapsed)
 
+    if mesh is None:
+        mesh = polygons.navigation_mesh
     built = 0
     if len(polygons) == 0 or not polygons.entered(s[None, :], g[None, :]).size:
         if polygons.contains(np.array([s, g])).any():
@@ -1245,6 +1252,7 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         if mesh is not None:
             target = _union_box(target, mesh.box)
         mesh = NavMesh(polygons, target)
+        polygons.navigation_mesh = mesh
         built += 1
     searched = 0.0  # the time limit bounds the searches, not the mesh builds
     for _ in range(8):
@@ -1266,6 +1274,7 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
             pad = 0.05 * float(np.max(e[2:] - e[:2])) + 100.0
             wider = _union_box(mesh.box, e + np.array([-pad, -pad, pad, pad]))
         mesh = NavMesh(polygons, wider)
+        polygons.navigation_mesh = mesh
         built += 1
     return result(found, built)
 

@@ -461,6 +461,12 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
     cache.new_round(hit)
     lower = direct
     bound = direct * (1 + initial_slack)
+    # A path that follows the straight line and goes round the whole boundary of each polygon
+    # it meets is free (the polygons are disjoint): the optimum is this long at most (times
+    # the widest stretch of a heading), so with no path by then there is none.
+    edges = polygons.vertices[polygons.next] - polygons.vertices
+    perimeter = np.bincount(polygons.poly_of, np.hypot(*edges.T), len(polygons))
+    complete_bound = widest * (math.hypot(*(g - s)) + float(perimeter[hit].sum()))
     relaxations = widenings = 0
     nodes = 0
     for _ in range(max_rounds):
@@ -470,12 +476,6 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
                               f"{len(polygons)} polygons)", "visibility", np.empty((0, 2)),
                               planning_time=time.perf_counter() - t0)
         sub = polygons.subset(active)
-        b = sub.bounds()
-        corners = np.stack([b[:, [0, 1]], b[:, [2, 1]], b[:, [0, 3]], b[:, [2, 3]]], axis=1)
-        # Every node lies within this ellipse, so every path among them is this long at most
-        # (times the widest stretch of a heading): with no path by then, there is none.
-        complete_bound = widest * float((np.hypot(*(corners - s).T)
-                                         + np.hypot(*(corners - g).T)).max())
         found = _graph(s, g, sub, bound, vertex_ids[np.repeat(active, counts)], cache, stretch)
         if found is None or found[0] > bound * (1 + 1e-12):
             if found is None and bound >= complete_bound:

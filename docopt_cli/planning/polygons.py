@@ -170,6 +170,9 @@ class Polygons(Obstacles):
         self._edge_grid: _BoxGrid | None = None
         self._poly_grid: _BoxGrid | None = None
         self._bounds: np.ndarray | None = None
+        #: The last navigation mesh built for these polygons (see
+        #: :func:`~.polyanya.polyanya_path`), reused by later queries.
+        self.navigation_mesh = None
 
     @classmethod
     def from_rings(cls, rings, index=None, names=None) -> Polygons:

@@ -150,3 +150,29 @@ def test_batched_search_is_exact_on_dense_cities(seed):
     assert result.success
     assert result.length == pytest.approx(ref, rel=1e-9)
     assert path_penetration(result.waypoints, shapes) < 1e-6
+
+
+def test_long_wall_between_close_ends_is_not_called_walled_in():
+    # Round a 200 m wall between ends 2 m apart: 201.0025 m, longer than the ends' distance
+    # to any corner of the wall's box summed (200.0125 m), which the planner once took for
+    # the longest possible path and then gave up ("walled in").
+    wall = [np.array([[-100.0, -0.5], [100.0, -0.5], [100.0, 0.5], [-100.0, 0.5]])]
+    result = pv.polygon_visibility_path((0.0, -1.0), (0.0, 1.0), Polygons.from_rings(wall))
+    assert result.success, result.message
+    assert result.length == pytest.approx(2 * np.hypot(100.0, 0.5) + 1.0, rel=1e-12)
+
+
+def test_multi_corner_detour_found_where_the_old_bound_gave_up():
+    # A random city where the shortest path turns at many corners: the brute force (and
+    # Polyanya) find 1139.85 m; the planner's old give-up bound reported it walled in.
+    rng = np.random.default_rng(5)
+    for n in (10, 25, 60):
+        shapes = random_polygons(rng, n)
+    s, g = np.array([-50.0, 500.0]), np.array([1050.0, 480.0])
+    assert _outside(shapes, s, g)
+    result = pv.polygon_visibility_path(s, g, _polys(shapes))
+    assert result.success, result.message
+    ref = brute_force_polygon_length(s, g, shapes)
+    assert ref == pytest.approx(1139.8475, abs=1e-4)
+    assert result.length == pytest.approx(ref, rel=1e-9)
+    assert path_penetration(result.waypoints, shapes) < 1e-6
