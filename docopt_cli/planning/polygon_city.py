@@ -233,8 +233,17 @@ def _merge(geoms):
     counts = np.bincount(label)
     starts = np.concatenate([[0], np.cumsum(counts)])
     out, groups = [], []
+    # Lone polygons (most shapes) in bulk: their exterior, holes filled.
+    lone = order[starts[:-1][counts == 1]]
+    simple = lone[(shapely.get_type_id(geoms[lone]) == 3) & (shapely.area(geoms[lone]) > 0)]
+    filled = np.empty(n, dtype=object)
+    filled[simple] = shapely.polygons(shapely.get_exterior_ring(geoms[simple]))
     for c in range(len(counts)):
         idx = order[starts[c]:starts[c + 1]]
+        if filled[idx[0]] is not None:
+            out.append(filled[idx[0]])
+            groups.append([int(idx[0])])
+            continue
         geom = geoms[idx[0]] if len(idx) == 1 else shapely.union_all(geoms[idx])
         parts = _parts(geom)
         for p in parts:

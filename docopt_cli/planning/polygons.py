@@ -178,21 +178,43 @@ class Polygons(Obstacles):
     def from_rings(cls, rings, index=None, names=None) -> Polygons:
         """From a list of rings (arrays of shape (k, 2), any orientation, closed or not):
         repeated vertices are dropped and every ring is made counter-clockwise."""
-        out = []
-        for ring in rings:
-            r = np.asarray(ring, dtype=float).reshape(-1, 2)
-            if len(r) > 1 and np.array_equal(r[0], r[-1]):
-                r = r[:-1]
-            keep = np.any(r != np.roll(r, 1, axis=0), axis=1)
-            r = r[keep] if keep.any() else r[:1]
-            if len(r) < 3:
-                raise ValueError("a polygon needs at least three distinct vertices")
-            x, y = r[:, 0], r[:, 1]
-            area2 = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-            out.append(r if area2 > 0 else r[::-1])
-        counts = [len(r) for r in out]
+        arrays = [np.asarray(ring, dtype=float).reshape(-1, 2) for ring in rings]
+        if not arrays:
+            return cls(np.empty((0, 2)), np.zeros(1, dtype=np.int64), index, names)
+        counts = np.array([len(r) for r in arrays], dtype=np.int64)
+        if counts.min() < 1:
+            raise ValueError("a polygon needs at least three distinct vertices")
+        v = np.concatenate(arrays)
+        start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        ring = np.repeat(np.arange(len(arrays)), counts)
+        # A closing vertex that repeats the first is dropped.
+        last = start + counts - 1
+        closed = (counts > 1) & np.all(v[start] == v[last], axis=1)
+        keep = np.ones(len(v), dtype=bool)
+        keep[last[closed]] = False
+        v, ring = v[keep], ring[keep]
+        counts = np.bincount(ring, minlength=len(arrays))
+        start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        # A vertex equal to the one before it (cyclically) is dropped.
+        pos = np.arange(len(v)) - start[ring]
+        prev = np.where(pos == 0, start[ring] + counts[ring] - 1, np.arange(len(v)) - 1)
+        keep = np.any(v != v[prev], axis=1)
+        none = np.bincount(ring, keep, minlength=len(arrays)) == 0
+        keep[start[none]] = True  # a ring of one repeated point keeps one (and fails below)
+        v, ring = v[keep], ring[keep]
+        counts = np.bincount(ring, minlength=len(arrays))
+        if counts.min() < 3:
+            raise ValueError("a polygon needs at least three distinct vertices")
+        start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        # Counter-clockwise: a ring of negative (or zero) signed area is reversed.
+        pos = np.arange(len(v)) - start[ring]
+        nxt = np.where(pos == counts[ring] - 1, start[ring], np.arange(len(v)) + 1)
+        cross = v[:, 0] * v[nxt, 1] - v[nxt, 0] * v[:, 1]
+        area2 = np.bincount(ring, cross, minlength=len(arrays))
+        flip = area2[ring] <= 0
+        order = np.where(flip, start[ring] + counts[ring] - 1 - pos, np.arange(len(v)))
+        verts = v[order]
         offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-        verts = np.concatenate(out) if out else np.empty((0, 2))
         return cls(verts, offsets, index, names)
 
     def __len__(self):

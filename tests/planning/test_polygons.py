@@ -29,6 +29,45 @@ def _outside(shapes, *points):
                    for p in shapes for q in points)
 
 
+def test_from_rings_drops_repeats_and_orients_counter_clockwise():
+    # Rings of either orientation, closed or not, with repeated vertices (also across the
+    # closing edge): each comes out counter-clockwise (shapely's is_ccw) with the distinct
+    # vertices in cyclic order, starting where the input did.
+    rng = np.random.default_rng(3)
+    rings, expected = [], []
+    for _ in range(200):
+        k = int(rng.integers(3, 12))
+        ang = np.sort(rng.uniform(0, 2 * np.pi, k))
+        ring = rng.uniform(-1e4, 1e4, 2) + np.column_stack([np.cos(ang), np.sin(ang)]) * \
+            rng.uniform(5, 50, (k, 1))
+        if not shapely.Polygon(ring).is_valid:
+            continue
+        ring = ring if shapely.LinearRing(ring).is_ccw else ring[::-1]
+        ccw = ring if rng.random() < 0.5 else ring[::-1]
+        expected.append(ring)
+        noisy = np.repeat(ccw, rng.integers(1, 3, len(ccw)), axis=0)  # repeats
+        if rng.random() < 0.5:
+            noisy = np.vstack([noisy, noisy[:1]])  # closed
+        if rng.random() < 0.3:
+            noisy = np.vstack([noisy, noisy[:1], noisy[:1]])  # closed twice over
+        rings.append(noisy)
+    P = Polygons.from_rings(rings)
+    assert len(P) == len(rings)
+    for i, ring in enumerate(expected):
+        got = P.ring(i)
+        assert shapely.LinearRing(got).is_ccw
+        # The same cycle as the counter-clockwise input, from the same first vertex (or its
+        # mirror image when the input was clockwise).
+        assert len(got) == len(ring)
+        j = int(np.nonzero(np.all(got == ring[0], axis=1))[0][0])
+        assert np.array_equal(np.roll(got, -j, axis=0), ring)
+    with pytest.raises(ValueError, match="three distinct"):
+        Polygons.from_rings([np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 0.0]])])
+    with pytest.raises(ValueError, match="three distinct"):
+        Polygons.from_rings([np.array([[2.0, 2.0]] * 4)])
+    assert len(Polygons.from_rings([])) == 0
+
+
 def test_segments_against_shapely():
     # Random segments (many touching vertices: ends on vertices, through vertices) against
     # random polygons; shapely's DE-9IM says whether the segment meets an interior.
