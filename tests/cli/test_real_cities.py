@@ -176,6 +176,23 @@ def test_start_in_a_building_is_exit_3(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+def test_exact_planner_past_its_time_limit_is_exit_3(tmp_path):
+    # The navigation-mesh search stops at planner.time_limit (the mesh build is not counted):
+    # exit 3 naming the limit, and no report folder.
+    cfg = tmp_path / "tight.yaml"
+    text = HELSINKI.read_text().replace("aircraft/drone.yaml",
+                                        str(CONFIGS / "aircraft" / "drone.yaml"))
+    text = text.replace("helsinki-", str(CONFIGS / "helsinki-"))
+    assert "algorithm: visibility" in text
+    cfg.write_text(text.replace("algorithm: visibility",
+                                "algorithm: visibility\n  time_limit: 1e-7"))
+    result = _run("plan", cfg, "--out", tmp_path / "o")
+    assert result.exit_code == 3, result.output
+    assert "gave up after 1e-07 s" in result.stderr and "planner.time_limit" in result.stderr
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "o").exists()
+
+
 def test_cylinders_mixed_with_footprints(tmp_path):
     # A 40 m cylinder (200 m tall) on the straight line, in the start's frame: the route must
     # keep out of it as well as out of the buildings.

@@ -123,6 +123,34 @@ def test_exact_path_matches_brute_force(seed):
     assert path_penetration(result.waypoints, shapes) < 1e-6
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_plan_exact_planner_in_still_air_is_polyanya_at_the_optimum(seed):
+    # What plan runs among polygons for a cost per metre: Polyanya's mesh search (no
+    # relaxation rounds), the brute force's length, the cost per metre times it; the mesh is
+    # kept with the polygons and reused by the next query.
+    from docopt_cli.planning.plan import exact_path
+    from docopt_cli.planning.rrt import LengthCost
+
+    rng = np.random.default_rng(500 + seed)
+    shapes = random_polygons(rng, int(rng.integers(40, 70)))
+    s = np.array([-50.0, rng.uniform(0, 1000)])
+    g = np.array([1050.0, rng.uniform(0, 1000)])
+    if not _outside(shapes, s, g):
+        pytest.skip("start or goal inside a polygon")
+    assert any(shapely.LineString([s, g]).crosses(p) for p in shapes)  # a search is needed
+    P = _polys(shapes)
+    result = exact_path(s, g, P, edge_cost=LengthCost(0.0425))
+    ref = brute_force_polygon_length(s, g, shapes)
+    assert result.success and "Polyanya" in result.message and "1 mesh built" in result.message
+    assert result.length == pytest.approx(ref, rel=1e-9)
+    assert result.cost == pytest.approx(0.0425 * ref, rel=1e-9)
+    assert path_penetration(result.waypoints, shapes) < 1e-6
+    mesh = P.navigation_mesh
+    again = exact_path(g, s, P)  # reversed: the same length on the same mesh
+    assert P.navigation_mesh is mesh and "mesh built" not in again.message
+    assert again.length == pytest.approx(ref, rel=1e-9)
+
+
 @pytest.mark.parametrize("seed", range(8))
 def test_exact_path_in_a_uniform_wind_matches_a_directed_brute_force(seed):
     # In a uniform wind the cost per metre depends on the heading (convex in the
