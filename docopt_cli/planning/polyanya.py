@@ -59,6 +59,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _polyanya_numba as _compiled
 from .geometry import path_length
 from .polygons import POLYGON_TOLERANCE, Polygons, _BoxGrid
 from .result import PlanResult
@@ -70,6 +71,11 @@ GEOMETRIC_TOLERANCE = 1e-9
 #: Relative slack of the root-level pruning: a corner reached within this fraction of its
 #: best cost is expanded again (equal-cost paths round an obstacle both count).
 ROOT_SLACK = 1e-12
+
+#: The search's implementation when :meth:`NavMesh.path` is not told: ``"auto"`` (the
+#: compiled scalar A* of :mod:`._polyanya_numba` when numba is installed, else the numpy
+#: waves of :class:`_Search`), ``"numba"`` or ``"numpy"``.
+KERNEL = "auto"
 
 #: Triangles with a height below this [m] are flipped against their longest edge (a zero-area
 #: triangle from collinear vertices has no inside to look through).
@@ -564,7 +570,8 @@ class NavMesh:
         return bool(b[0] >= self.box[0] and b[1] >= self.box[1] and b[2] <= self.box[2]
                     and b[3] <= self.box[3])
 
-    def path(self, start, goal, time_limit: float | None = None) -> MeshPath:
+    def path(self, start, goal, time_limit: float | None = None, *,
+             kernel: str | None = None) -> MeshPath:
         """Shortest path from ``start`` to ``goal`` inside the box, among the polygons.
 
         Parameters
@@ -573,6 +580,10 @@ class NavMesh:
             Ends [m]: in the free space, or on a building's boundary (within the tolerance).
         time_limit : float, optional
             Give up after this many seconds [s].
+        kernel : {"auto", "numba", "numpy"}, optional
+            The search's implementation: a scalar A* compiled with numba (the ``fast``
+            extra; :mod:`._polyanya_numba`), or numpy waves (:class:`_Search`); the same
+            lengths. ``"auto"``: numba when it is installed. By default :data:`KERNEL`.
 
         Returns
         -------
@@ -585,6 +596,12 @@ class NavMesh:
         g = np.asarray(goal, dtype=float).reshape(2)
         if not (np.all(np.isfinite(s)) and np.all(np.isfinite(g))):
             raise ValueError("start, goal: must be finite")
+        kernel = KERNEL if kernel is None else kernel
+        if kernel not in ("auto", "numba", "numpy"):
+            raise ValueError(f"kernel: expected 'auto', 'numba' or 'numpy', not {kernel!r}")
+        if kernel == "numba" and not _compiled.AVAILABLE:
+            raise ValueError("kernel: 'numba' needs numba (pip install doc-aero[fast])")
+        compiled = kernel == "numba" or (kernel == "auto" and _compiled.AVAILABLE)
 
         def fail(message):
             return MeshPath(False, message, np.empty((0, 2)),
@@ -608,7 +625,8 @@ class NavMesh:
         if not np.intersect1d(self.component[s_tris], self.component[g_tris]).size:
             return fail("the goal cannot be reached: restricted airspace walls it in (or walls "
                         "in the start)")
-        found = self._search(s, g, s_tris.tolist(), g_tris.tolist(), time_limit, t0)
+        search = self._compiled_search if compiled else self._search
+        found = search(s, g, s_tris.tolist(), g_tris.tolist(), time_limit, t0)
         if isinstance(found, str):
             return fail(found)
         wp, expanded, generated = found
@@ -623,6 +641,22 @@ class NavMesh:
     def _search(self, s, g, s_tris, g_tris, time_limit, t0):
         """Polyanya's search: ``(waypoints, expanded, generated)``, or a message."""
         return _Search(self, s, g, s_tris, g_tris).run(time_limit, t0)
+
+    def _compiled_search(self, s, g, s_tris, g_tris, time_limit, t0):
+        """The same search as :meth:`_search`, one node at a time in A*'s order, compiled
+        (:func:`._polyanya_numba.search`)."""
+        prep = _Search(self, s, g, s_tris, g_tris)  # the goal's pockets, the start's corners
+        found = _compiled.search(
+            prep.TAB, prep.VX, prep.VY, prep.TV, prep.NB, prep.NE, prep.PX, prep.keep,
+            prep.goal_mask, prep.best_root, s, g, prep.s_tris, eps=prep.eps, slack=ROOT_SLACK,
+            deadline=None if time_limit is None else t0 + time_limit,
+            clock=time.perf_counter)
+        if found is None:
+            return "the goal cannot be reached: restricted airspace walls it in (or walls in " \
+                   "the start)"
+        if isinstance(found, str):
+            return f"the navigation-mesh search gave up after {time_limit:g} s"
+        return found
 
 
 # -- the search ------------------------------------------------------------------------------

@@ -14,6 +14,7 @@ shapely = pytest.importorskip("shapely")
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from docopt_cli.planning import _polyanya_numba, polyanya  # noqa: E402
 from docopt_cli.planning.polyanya import (  # noqa: E402
     NavMesh,
     _adjacency,
@@ -24,10 +25,35 @@ from docopt_cli.planning.polyanya import (  # noqa: E402
 from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
 from docopt_cli.planning.polygons import Polygons  # noqa: E402
 from tests.brute_polygons import (  # noqa: E402
-    brute_force_polygon_length,
+    brute_force_polygon_length as _brute_force_polygon_length,
+)
+from tests.brute_polygons import (  # noqa: E402
     path_penetration,
     random_polygons,
 )
+
+_BRUTE: dict = {}
+
+
+def brute_force_polygon_length(s, g, shapes):
+    """The brute force's length, computed once for both kernels' runs of a test."""
+    key = (np.asarray(s, dtype=float).tobytes(), np.asarray(g, dtype=float).tobytes(),
+           tuple(p.wkb for p in shapes))
+    if key not in _BRUTE:
+        _BRUTE[key] = _brute_force_polygon_length(s, g, shapes)
+    return _BRUTE[key]
+
+
+#: Both implementations of the search when numba is installed, the numpy one always.
+KERNELS = ["numpy"] + (["numba"] if _polyanya_numba.AVAILABLE else [])
+
+
+@pytest.fixture(autouse=True, params=KERNELS)
+def kernel(request, monkeypatch):
+    """Every test runs with each kernel as the default of NavMesh.path (and so of
+    polyanya_path)."""
+    monkeypatch.setattr(polyanya, "KERNEL", request.param)
+    return request.param
 
 
 def _polys(shapes):
@@ -473,7 +499,8 @@ def test_the_mesh_is_the_free_space_and_its_strips_meet_edge_to_edge():
         assert one.path(s, g).length == pytest.approx(many.path(s, g).length, rel=1e-12)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=12, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(st.data())
 def test_property_ends_on_boundaries_and_anywhere(data):
     # Ends drawn anywhere in the box or on a building's boundary (corner or edge point):
