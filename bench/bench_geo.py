@@ -2,17 +2,19 @@
 about 23,000 OpenStreetMap footprints without heights, all given the default height), from one
 corner of the footprints' bounding box to the other (and, for scale, across the centre).
 
-Phases, timed apart (wall time; CPU time for the routes):
+Phases, timed apart (wall time):
 
 - load: read the extract, project, heights;
 - merge: clearance buffer, union, holes filled (the blocking polygons);
-- mesh: the navigation mesh of the free space (Polyanya's preprocessing, built once per city,
-  altitude and clearance, and kept with the blocking polygons);
-- plan: each route by ``exact_path``, the exact planner ``doc-aero plan`` runs among
-  polygons (Polyanya on that mesh), and, with ``--visibility``, by the visibility-graph planner
+- plan, as ``doc-aero plan`` does (``exact_path``): for each route, the navigation mesh of its
+  ellipse in the route's frame (``route_mesh``; timed apart) and Polyanya's search on it (with
+  any wider mesh the search needed); with ``--visibility``, the visibility-graph planner
   (``polygon_visibility_path``, which ``plan`` runs for a directed cost) side by side, to check
-  that the lengths agree.
+  that the lengths agree;
+- with ``--whole``, one mesh of the whole city built once and every route searched on it.
 
+A warm-up query first loads the compiled search kernel when numba is installed (the ``fast``
+extra), so that its one-off compile is not charged to a route.
 Memory is the process's maximum resident set (ru_maxrss) after each phase, and with --trace
 Python's traced peak of the phase (tracemalloc, which slows the phases down). Besides the
 corner-to-corner routes (diagonals of the footprints' bounding box, 12.9 km), diagonals of
@@ -27,6 +29,7 @@ does not have):
 import argparse
 import os
 import platform
+import re
 import resource
 import sys
 import time
@@ -38,6 +41,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from docopt_cli.planning import route_mesh  # noqa: E402
 from docopt_cli.planning.plan import exact_path  # noqa: E402
 from docopt_cli.planning.polyanya import NavMesh  # noqa: E402
 from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
@@ -117,6 +121,15 @@ def routes_of(obstacles):
     return out
 
 
+def warm_up(obstacles, routes):
+    """Load the compiled search kernel (if numba is installed) before timing: its one-off
+    compile (or load from numba's cache) is not a planning cost of any route."""
+    t0 = time.perf_counter()
+    exact_path(*routes["centre diagonal 1.1 km"], obstacles)
+    route_mesh._FRAMES.clear()
+    print(f"warm-up query (kernel compile or cache load): {time.perf_counter() - t0:.2f} s")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--time-limit", type=float, default=900.0,
@@ -129,6 +142,8 @@ def main():
                          "take minutes)")
     ap.add_argument("--repeat", type=int, default=1, help="plan each route this many times "
                                                           "(the fastest is shown)")
+    ap.add_argument("--whole", action="store_true",
+                    help="also plan every route on one mesh of the whole city, built once")
     ap.add_argument("--trace", action="store_true")
     args = ap.parse_args()
     global TRACE
@@ -147,34 +162,36 @@ def main():
           f"{len(obstacles.vertices)} vertices ({int(obstacles.convex.sum())} convex); "
           f"area {hi[0] - lo[0]:.0f} m x {hi[1] - lo[1]:.0f} m; {notes[-1] if notes else ''}")
     routes = routes_of(obstacles)
-    # The box exact_path would build for the first route (the polygons' and the ends' box,
-    # padded), built here so that its time is reported apart.
-    from docopt_cli.planning.polyanya import default_box
+    warm_up(obstacles, routes)
 
-    ends = np.array([p for pair in routes.values() for p in pair])
-    mesh, _ = phase("mesh (navigation mesh of the free space)",
-                    lambda: NavMesh(obstacles, default_box(obstacles, *ends)))
-    obstacles.navigation_mesh = mesh
-    print(f"  {len(mesh)} triangles, {len(mesh.vertices)} vertices, "
-          f"{int(mesh.corner.sum())} corners, {int((mesh.pocket_exit >= 0).sum())} triangles in "
-          f"pockets")
-
-    print(f"\n{'route':<30} {'straight':>9} {'exact (Polyanya)':>20} {'s wall':>7} {'s CPU':>6} "
-          f"{'expanded':>9} {'visibility graph':>20} {'s wall':>7}  agree")
+    # What plan runs: each route on a mesh of its own ellipse (route_mesh_path); the first
+    # mesh is timed apart (``mesh``), then the search (``search``: with any wider mesh the
+    # search needed, counted in ``meshes``).
+    print(f"\nplanning as `plan` does: a mesh of each route's ellipse, then the search "
+          f"(fastest of {max(args.repeat, 1)})")
+    print(f"{'route':<30} {'straight':>9} {'exact (Polyanya)':>20} {'mesh s':>7} {'tri':>7} "
+          f"{'search s':>8} {'meshes':>6} {'total s':>7} {'expanded':>9} {'visibility graph':>20} "
+          f"{'s wall':>7}  agree")
     for label, (s, g) in routes.items():
-        walls, cpus = [], []
+        builds, searches = [], []
         for _ in range(max(args.repeat, 1)):
-            t1, c1 = time.perf_counter(), time.process_time()
+            route_mesh._FRAMES.clear()
+            t1 = time.perf_counter()
+            turned = route_mesh._polygons_in_frame(obstacles, s, g)
+            length = float(np.hypot(*(g - s)))
+            turned.navigation_mesh = NavMesh(turned, route_mesh.route_box(length))
+            t2 = time.perf_counter()
             found = exact_path(s, g, obstacles)
-            walls.append(time.perf_counter() - t1)
-            cpus.append(time.process_time() - c1)
-        straight = float(np.hypot(*(g - s)))
-        row = (f"{label:<30} {straight:9.1f} {found.length:20.12f} {min(walls):7.2f} "
-               f"{min(cpus):6.2f} {found.tree_size:9d}")
+            t3 = time.perf_counter()
+            builds.append(t2 - t1)
+            searches.append(t3 - t2)
+        more = re.search(r"(\d+) mesh(?:es)? built", found.message)
+        meshes = 1 + (int(more.group(1)) if more else 0)
+        row = (f"{label:<30} {length:9.1f} {found.length:20.12f} {min(builds):7.2f} "
+               f"{len(turned.navigation_mesh):7d} {min(searches):8.2f} {meshes:6d} "
+               f"{min(b + q for b, q in zip(builds, searches)):7.2f} {found.tree_size:9d}")
         if not found.success:
             row += f"  ({found.message})"
-        elif "mesh built" in found.message:
-            row += "  (a mesh was built in the query)"
         if args.visibility == "all" or (args.visibility == "short" and label in SHORT):
             t1 = time.perf_counter()
             vis = polygon_visibility_path(s, g, obstacles, time_limit=args.time_limit)
@@ -182,6 +199,29 @@ def main():
             agree = vis.success and abs(vis.length - found.length) <= 1e-9 * found.length
             row += f" {vis.length:20.12f} {dt:7.2f}  {'yes' if agree else 'NO'}"
         print(row, flush=True)
+    print(f"after the routes: max RSS {rss_mb():.1f} MiB")
+
+    if args.whole:
+        # One mesh of the whole city, built once, then every route on it (for many queries
+        # in one city; the box of the polygons and every route's ends, padded).
+        from docopt_cli.planning.polyanya import default_box
+
+        ends = np.array([p for pair in routes.values() for p in pair])
+        mesh, _ = phase("\nmesh of the whole city", lambda: NavMesh(obstacles, default_box(
+            obstacles, *ends)))
+        obstacles.navigation_mesh = mesh
+        print(f"  {len(mesh)} triangles, {len(mesh.vertices)} vertices, "
+              f"{int(mesh.corner.sum())} corners")
+        print(f"{'route':<30} {'search s':>8} {'expanded':>9}  same length")
+        for label, (s, g) in routes.items():
+            times = []
+            for _ in range(max(args.repeat, 1)):
+                t1 = time.perf_counter()
+                whole = exact_path(s, g, obstacles)
+                times.append(time.perf_counter() - t1)
+            print(f"{label:<30} {min(times):8.2f} {whole.tree_size:9d}  "
+                  f"{'yes' if whole.success and 'of the route' not in whole.message else 'NO'}"
+                  f" ({whole.length!r})", flush=True)
     print(f"\nmax RSS {rss_mb():.1f} MiB; load average {loadavg()}")
 
 

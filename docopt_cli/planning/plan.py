@@ -133,10 +133,10 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
     if not isinstance(obstacles, Polygons):
         raise TypeError(f"no exact planner for {type(obstacles).__name__}")
     directed = edge_cost if isinstance(edge_cost, HeadingCost) and edge_cost.convex else None
-    if directed is None:  # the shortest path: Polyanya on a mesh kept with the polygons
-        from .polyanya import polyanya_path
+    if directed is None:  # the shortest path: Polyanya on a mesh of the route's ellipse
+        from .route_mesh import route_mesh_path
 
-        result = polyanya_path(start, goal, obstacles, time_limit=time_limit)
+        result = route_mesh_path(start, goal, obstacles, time_limit=time_limit)
     else:  # a directed cost: the visibility graph, relaxed round by round
         from .polygon_visibility import polygon_visibility_path
 

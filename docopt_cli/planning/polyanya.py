@@ -215,9 +215,27 @@ def _free_space(polygons: Polygons, box, cuts):
         free = shapely.polygons(shell, holes=rings)  # disjoint polygons: valid as it stands
         if shapely.is_valid(free):
             return free
-    # Polygons crossing the box, or not disjoint (one inside another, overlapping): the
-    # union's way, slower.
     box_poly = shapely.polygons(shell)
+    inner = inside[meets]
+    if inner.any() and not inner.all():
+        # Polygons crossing the box: the box minus those (few), then the ones inside as holes
+        # of the part that holds them (disjoint polygons: valid as it stands).
+        crossing = shapely.polygons(rings[~inner])
+        parts = shapely.get_parts(shapely.difference(box_poly, shapely.union_all(crossing)))
+        holes = rings[inner]
+        at = shapely.get_point(holes, 0)
+        hole_i, part_i = shapely.STRtree(parts).query(at, predicate="within")
+        if len(hole_i) == len(holes) and np.array_equal(np.sort(hole_i), np.arange(len(holes))):
+            owner = np.empty(len(holes), dtype=np.int64)
+            owner[hole_i] = part_i
+            pieces = []
+            for k, part in enumerate(parts):
+                own = list(holes[owner == k])
+                pieces.append(shapely.Polygon(part.exterior, [*part.interiors, *own]))
+            free = shapely.MultiPolygon(pieces) if len(pieces) > 1 else pieces[0]
+            if shapely.is_valid(free):
+                return free
+    # Polygons not disjoint (one inside another, overlapping): the union's way, slower.
     return shapely.difference(box_poly, shapely.union_all(shapely.polygons(rings)))
 
 

@@ -125,9 +125,10 @@ def test_exact_path_matches_brute_force(seed):
 
 @pytest.mark.parametrize("seed", range(4))
 def test_plan_exact_planner_in_still_air_is_polyanya_at_the_optimum(seed):
-    # What plan runs among polygons for a cost per metre: Polyanya's mesh search (no
-    # relaxation rounds), the brute force's length, the cost per metre times it; the mesh is
-    # kept with the polygons and reused by the next query.
+    # What plan runs among polygons for a cost per metre: Polyanya on a mesh of the route's
+    # ellipse (no relaxation rounds), the brute force's length, the cost per metre times it,
+    # turning only at the polygons' own vertices; a second query along the route reuses the
+    # mesh, and no mesh of the whole city is built.
     from docopt_cli.planning.plan import exact_path
     from docopt_cli.planning.rrt import LengthCost
 
@@ -141,14 +142,19 @@ def test_plan_exact_planner_in_still_air_is_polyanya_at_the_optimum(seed):
     P = _polys(shapes)
     result = exact_path(s, g, P, edge_cost=LengthCost(0.0425))
     ref = brute_force_polygon_length(s, g, shapes)
-    assert result.success and "Polyanya" in result.message and "1 mesh built" in result.message
+    assert result.success and "Polyanya" in result.message and "built" in result.message
     assert result.length == pytest.approx(ref, rel=1e-9)
     assert result.cost == pytest.approx(0.0425 * ref, rel=1e-9)
-    assert path_penetration(result.waypoints, shapes) < 1e-6
-    mesh = P.navigation_mesh
-    again = exact_path(g, s, P)  # reversed: the same length on the same mesh
-    assert P.navigation_mesh is mesh and "mesh built" not in again.message
-    assert again.length == pytest.approx(ref, rel=1e-9)
+    wp = result.waypoints
+    assert np.array_equal(wp[0], s) and np.array_equal(wp[-1], g)
+    corners = {tuple(v) for v in P.vertices}
+    assert all(tuple(p) in corners for p in wp[1:-1])
+    assert result.length == pytest.approx(float(np.sum(np.hypot(*np.diff(wp, axis=0).T))),
+                                          rel=1e-14)
+    assert path_penetration(wp, shapes) < 1e-6
+    again = exact_path(s, g, P)
+    assert "built" not in again.message and np.array_equal(again.waypoints, wp)
+    assert P.navigation_mesh is None
 
 
 @pytest.mark.parametrize("seed", range(8))
