@@ -15,8 +15,11 @@ Without numba the module still imports (:data:`AVAILABLE` is False) and
 The search runs in slices of a fixed number of expansions (:func:`run`), so that the caller can
 keep to a time limit; the state lives in arrays handed back and forth.
 
-The first call in a fresh environment compiles the kernel (about 3-4 s here); the compiled code
-is cached on disk (``cache=True``) and later processes load it in a few tenths of a second.
+The first call in a fresh environment compiles the kernel: about 15 s on the 2-core machine of
+the benchmarks (numba's type inference and LLVM, once per installation and whenever this file
+changes); the compiled code is cached on disk next to the module (``cache=True``) and a later
+process loads it in about 0.6 s on its first query. A node's successors are written into a
+small table and pushed from one place (:func:`_emit`), which keeps the compiled code small.
 """
 
 from __future__ import annotations
@@ -152,53 +155,81 @@ def _turn(v, parent, cost, vx, vy, best_root, roots, state, fstate):
     return k
 
 
+# Columns of a successor's specification (see _spec).
+_SG, _SRI, _SRX, _SRY, _SN, _SM, _SWX, _SWY, _SUX, _SUY, _SLO, _SHI, _SDIRECT = range(13)
+_SPEC_COLS = 13
+#: Successors of one node, at most (a cone: two observable, two for its far vertex, two
+#: round each end).
+_SPEC_ROWS = 10
+
+
 @_jit
-def _emit(g, ri, rx, ry, t, k, lo, hi, vx, vy, tv, nb, ne, px, keep,
-          nodes, heap_f, heap_slot, free, state, fstate):
-    """The node looking from root ``r`` through ``[lo, hi]`` of edge ``k`` of triangle ``t``
-    (parameters from the edge's left end as seen from ``t``) into the triangle beyond: a full
-    node where the root lies on that edge, none where it lies on the edge's line outside it,
-    in a wall, or in a pocket without the goal (see :meth:`~.polyanya._Search._emit`)."""
-    e = 3 * t + k
-    n = nb[e]
-    if n < 0:
-        return
-    m = ne[e]
-    if px[n] == m and not keep[n]:
-        return
+def _spec(spec, k, g, ri, rx, ry, n, m, pocket, wx, wy, ux, uy, lo, hi, direct, keep):
+    """Write the ``k``-th successor of a node: from root ``r`` (cost ``g``) through ``[lo,
+    hi]`` of the edge ``w -> u`` into triangle ``n`` (entered by its edge ``m``; ``pocket``:
+    crossing enters a pocket); ``direct``: the root is known to lie off the edge's line.
+    None into a wall or a pocket without the goal. Returns the new count."""
+    if n < 0 or (pocket and not keep[n]):
+        return k
+    row = spec[k]
+    row[_SG], row[_SRI], row[_SRX], row[_SRY], row[_SN], row[_SM] = g, ri, rx, ry, n, m
+    row[_SWX], row[_SWY], row[_SUX], row[_SUY] = wx, wy, ux, uy
+    row[_SLO], row[_SHI], row[_SDIRECT] = lo, hi, direct
+    return k + 1
+
+
+@_jit
+def _emit(row, nodes, heap_f, heap_slot, free, state, fstate):
+    """Push the successor specified by ``row`` (see :func:`_spec`) unless its estimate
+    reaches the best path found: an observable node; a full node where the root lies on the
+    edge; none where it lies on the edge's line outside it (see
+    :meth:`~.polyanya._Search._emit` and :meth:`~.polyanya._Search._cone`)."""
+    g, ri, rx, ry = row[_SG], row[_SRI], row[_SRX], row[_SRY]
+    n, m = row[_SN], row[_SM]
+    wx, wy, ux, uy, lo, hi = row[_SWX], row[_SWY], row[_SUX], row[_SUY], row[_SLO], row[_SHI]
     eps = fstate[_EPS]
-    u = tv[e]
-    w = tv[3 * t + (k + 1) % 3]
-    wx, wy, ux, uy = vx[w], vy[w], vx[u], vy[u]
-    ex, ey = ux - wx, uy - wy
-    ile = 1.0 / math.sqrt(ex * ex + ey * ey)
-    d = (ex * (ry - wy) - ey * (rx - wx)) * ile
     tx, ty = fstate[_TX], fstate[_TY]
-    if d <= -eps:
-        if lo <= 0:
-            a_x, a_y = wx, wy
-        elif lo >= 1:
+    ex, ey = ux - wx, uy - wy
+    if row[_SDIRECT] > 0:
+        if lo >= 1:
             a_x, a_y = ux, uy
         else:
             a_x, a_y = wx + lo * ex, wy + lo * ey
         if hi >= 1:
             b_x, b_y = ux, uy
-        elif hi <= 0:
-            b_x, b_y = wx, wy
         else:
             b_x, b_y = wx + hi * ex, wy + hi * ey
-        h, _ = _through(rx, ry, a_x, a_y, b_x, b_y, tx, ty)
-        f = g + h
-        if f < fstate[_BEST]:
-            _push(nodes, heap_f, heap_slot, free, state, f, g, ri, a_x, a_y, b_x, b_y,
-                  1.0 if lo <= 0 else 0.0, 1.0 if hi >= 1 else 0.0, n, m, 0.0)
-        return
-    along = ((rx - wx) * ex + (ry - wy) * ey) * ile
-    if d < eps and along >= -eps and along * ile <= 1.0 + eps * ile:
-        f = g + math.sqrt((tx - rx) ** 2 + (ty - ry) ** 2)
-        if f < fstate[_BEST]:
-            _push(nodes, heap_f, heap_slot, free, state, f, g, ri, 0.0, 0.0, 0.0, 0.0,
-                  0.0, 0.0, n, m, 1.0)
+        cone = True
+    else:
+        ile = 1.0 / math.sqrt(ex * ex + ey * ey)
+        d = (ex * (ry - wy) - ey * (rx - wx)) * ile
+        cone = d <= -eps
+        if cone:
+            if lo <= 0:
+                a_x, a_y = wx, wy
+            elif lo >= 1:
+                a_x, a_y = ux, uy
+            else:
+                a_x, a_y = wx + lo * ex, wy + lo * ey
+            if hi >= 1:
+                b_x, b_y = ux, uy
+            elif hi <= 0:
+                b_x, b_y = wx, wy
+            else:
+                b_x, b_y = wx + hi * ex, wy + hi * ey
+        else:
+            along = ((rx - wx) * ex + (ry - wy) * ey) * ile
+            if d < eps and along >= -eps and along * ile <= 1.0 + eps * ile:
+                f = g + math.sqrt((tx - rx) ** 2 + (ty - ry) ** 2)
+                if f < fstate[_BEST]:
+                    _push(nodes, heap_f, heap_slot, free, state, f, g, ri, 0.0, 0.0, 0.0,
+                          0.0, 0.0, 0.0, n, m, 1.0)
+            return
+    h, _ = _through(rx, ry, a_x, a_y, b_x, b_y, tx, ty)
+    f = g + h
+    if f < fstate[_BEST]:
+        _push(nodes, heap_f, heap_slot, free, state, f, g, ri, a_x, a_y, b_x, b_y,
+              1.0 if lo <= 0 else 0.0, 1.0 if hi >= 1 else 0.0, n, m, 0.0)
 
 
 @_jit
@@ -211,11 +242,12 @@ def _snap(c, length, eps):
 
 
 @_jit
-def _expand_cone(g, ri, ax, ay, bx, by, av, bv, t, j, tab, vx, vy, tv, nb, ne, px, keep,
-                 goal_mask, best_root, roots, nodes, heap_f, heap_slot, free, state, fstate):
+def _expand_cone(g, ri, ax, ay, bx, by, av, bv, t, j, tab, vx, vy, keep, goal_mask, best_root,
+                 roots, spec, state, fstate):
     """A node looking from its root through an interval: project it through the triangle
     (observable successors) and turn round its ends where they are corners (see
-    :meth:`~.polyanya._Search._expand_cone`)."""
+    :meth:`~.polyanya._Search._expand_cone`). Writes its successors into ``spec``; returns
+    their count."""
     eps = fstate[_EPS]
     tx, ty = fstate[_TX], fstate[_TY]
     row = tab[3 * t + j]
@@ -263,113 +295,95 @@ def _expand_cone(g, ri, ax, ay, bx, by, av, bv, t, j, tab, vx, vy, tv, nb, ne, p
     point = ax == bx and ay == by
     left = sap <= eps and (a_left < b_left or (point and a_left == b_left))
     right = sbp >= -eps and (a_right < b_right or (point and a_right == b_right))
-    jn = (j + 1) % 3
-    jp = (j + 2) % 3
-    # The observable successors, through the far edges' parts inside the cone.
-    for side in range(2):
-        if side == 0:
-            if not left:
-                continue
-            n, m, pocket = int(row[8]), int(row[10]), row[14] > 0
-            wx, wy, ux, uy, lo, hi, length, edge = xx, xy, ppx, ppy, a_left, b_left, len0, jp
-        else:
-            if not right:
-                continue
-            n, m, pocket = int(row[9]), int(row[11]), row[15] > 0
-            wx, wy, ux, uy, lo, hi, length, edge = ppx, ppy, yx, yy, a_right, b_right, len1, jn
-        if n < 0 or (pocket and not keep[n]):
-            continue
-        ex, ey = ux - wx, uy - wy
-        if ex * (ry - wy) - ey * (rx - wx) > -eps * length:  # the root on the edge's line
-            _emit(g, ri, rx, ry, t, edge, lo, hi, vx, vy, tv, nb, ne, px, keep,
-                  nodes, heap_f, heap_slot, free, state, fstate)
-            continue
-        if lo >= 1:
-            nax, nay = ux, uy
-        else:
-            nax, nay = wx + lo * ex, wy + lo * ey
-        if hi >= 1:
-            nbx, nby = ux, uy
-        else:
-            nbx, nby = wx + hi * ex, wy + hi * ey
-        h, _ = _through(rx, ry, nax, nay, nbx, nby, tx, ty)
-        f = g + h
-        if f < fstate[_BEST]:
-            _push(nodes, heap_f, heap_slot, free, state, f, g, ri, nax, nay, nbx, nby,
-                  1.0 if lo <= 0 else 0.0, 1.0 if hi >= 1 else 0.0, n, m, 0.0)
+    # The far edges x -> p (left) and p -> y (right): the triangles across, those edges'
+    # indices there, whether crossing enters a pocket.
+    nl, ml, pl = int(row[8]), int(row[10]), row[14] > 0
+    nr, mr, pr = int(row[9]), int(row[11]), row[15] > 0
+    k = 0
+    # The observable successors, through the far edges' parts inside the cone (the general
+    # way where the root lies on the edge's line).
+    if left:
+        on_line = e0x * (ry - xy) - e0y * (rx - xx) > -eps * len0
+        k = _spec(spec, k, g, ri, rx, ry, nl, ml, pl, xx, xy, ppx, ppy, a_left, b_left,
+                  0.0 if on_line else 1.0, keep)
+    if right:
+        on_line = e1x * (ry - ppy) - e1y * (rx - ppx) > -eps * len1
+        k = _spec(spec, k, g, ri, rx, ry, nr, mr, pr, ppx, ppy, yx, yy, a_right, b_right,
+                  0.0 if on_line else 1.0, keep)
     # p seen along a single ray: passed on as a point, on both sides.
     if (not point and sap <= eps and sbp >= -eps
             and not ((left and b_left == 1.0) or (right and a_right == 0.0))):
-        _emit(g, ri, rx, ry, t, jp, 1.0, 1.0, vx, vy, tv, nb, ne, px, keep,
-              nodes, heap_f, heap_slot, free, state, fstate)
-        _emit(g, ri, rx, ry, t, jn, 0.0, 0.0, vx, vy, tv, nb, ne, px, keep,
-              nodes, heap_f, heap_slot, free, state, fstate)
+        k = _spec(spec, k, g, ri, rx, ry, nl, ml, pl, xx, xy, ppx, ppy, 1.0, 1.0, 0.0, keep)
+        k = _spec(spec, k, g, ri, rx, ry, nr, mr, pr, ppx, ppy, yx, yy, 0.0, 0.0, 0.0, keep)
     # Behind an end that is a corner, where the ray to it passes into the triangle: the fan
     # round the corner, and the part of the far edge the ray leaves out.
     if av and sap >= -eps and row[12] > 0:
         cost = g + math.sqrt(qxx * qxx + qxy * qxy)
-        k = _turn(int(row[6]), ri, cost, vx, vy, best_root, roots, state, fstate)
-        if k >= 0:
-            _emit(cost, k, xx, xy, t, jp, 0.0, 1.0, vx, vy, tv, nb, ne, px, keep,
-                  nodes, heap_f, heap_slot, free, state, fstate)
+        q = _turn(int(row[6]), ri, cost, vx, vy, best_root, roots, state, fstate)
+        if q >= 0:
+            k = _spec(spec, k, cost, q, xx, xy, nl, ml, pl, xx, xy, ppx, ppy, 0.0, 1.0, 0.0,
+                      keep)
             if 0.0 < a_right:
-                _emit(cost, k, xx, xy, t, jn, 0.0, a_right, vx, vy, tv, nb, ne, px, keep,
-                      nodes, heap_f, heap_slot, free, state, fstate)
+                k = _spec(spec, k, cost, q, xx, xy, nr, mr, pr, ppx, ppy, yx, yy, 0.0, a_right,
+                          0.0, keep)
     if bv and sbp <= eps and row[13] > 0:
         cost = g + math.sqrt(qyx * qyx + qyy * qyy)
-        k = _turn(int(row[7]), ri, cost, vx, vy, best_root, roots, state, fstate)
-        if k >= 0:
-            _emit(cost, k, yx, yy, t, jn, 0.0, 1.0, vx, vy, tv, nb, ne, px, keep,
-                  nodes, heap_f, heap_slot, free, state, fstate)
+        q = _turn(int(row[7]), ri, cost, vx, vy, best_root, roots, state, fstate)
+        if q >= 0:
+            k = _spec(spec, k, cost, q, yx, yy, nr, mr, pr, ppx, ppy, yx, yy, 0.0, 1.0, 0.0,
+                      keep)
             if b_left < 1.0:
-                _emit(cost, k, yx, yy, t, jp, b_left, 1.0, vx, vy, tv, nb, ne, px, keep,
-                      nodes, heap_f, heap_slot, free, state, fstate)
+                k = _spec(spec, k, cost, q, yx, yy, nl, ml, pl, xx, xy, ppx, ppy, b_left, 1.0,
+                          0.0, keep)
+    return k
 
 
 @_jit
-def _expand_full(g, ri, t, j, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, roots,
-                 nodes, heap_f, heap_slot, free, state, fstate):
+def _expand_full(g, ri, t, j, tab, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, roots,
+                 spec, state, fstate):
     """A node whose root sees all of the triangle: every other edge, whole (the start's
-    triangles once each)."""
+    triangles once each). Writes its successors into ``spec``; returns their count."""
     if ri == 0:
         if seen_start[t]:
-            return
+            return 0
         seen_start[t] = True
     rx, ry = roots[ri, _RX], roots[ri, _RY]
     if goal_mask[t]:
         _reach(fstate, state, g + math.sqrt((fstate[_TX] - rx) ** 2 + (fstate[_TY] - ry) ** 2),
                ri, np.nan, np.nan)
-    for k in range(3):
-        if k != j:
-            _emit(g, ri, rx, ry, t, k, 0.0, 1.0, vx, vy, tv, nb, ne, px, keep,
-                  nodes, heap_f, heap_slot, free, state, fstate)
-
-
-@_jit
-def _grow(a, size):
-    out = np.empty((size,) + a.shape[1:], dtype=a.dtype)
-    out[:a.shape[0]] = a
-    return out
+    k = 0
+    if j < 0:  # the start, inside the triangle (or on its boundary): all three edges
+        for i in range(3):
+            e = 3 * t + i
+            n = nb[e]
+            if n >= 0:
+                u, w = tv[e], tv[3 * t + (i + 1) % 3]
+                k = _spec(spec, k, g, ri, rx, ry, n, ne[e], px[n] == ne[e], vx[w], vy[w],
+                          vx[u], vy[u], 0.0, 1.0, 0.0, keep)
+        return k
+    row = tab[3 * t + j]  # the far edges x -> p and p -> y, as in _expand_cone
+    k = _spec(spec, k, g, ri, rx, ry, int(row[8]), int(row[10]), row[14] > 0, row[0], row[1],
+              row[4], row[5], 0.0, 1.0, 0.0, keep)
+    return _spec(spec, k, g, ri, rx, ry, int(row[9]), int(row[11]), row[15] > 0, row[4],
+                 row[5], row[2], row[3], 0.0, 1.0, 0.0, keep)
 
 
 @_jit
 def run(budget, tab, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, best_root,
         nodes, heap_f, heap_slot, free, roots, state, fstate):
-    """Expand up to ``budget`` nodes in A*'s order; ``state[_DONE]`` is set once the search
-    is over (no open node can lead to a shorter path than the best found). Returns the node
-    table, heap, free list and roots, grown as needed."""
+    """Expand up to ``budget`` nodes in A*'s order, returning early when the node table or
+    the roots are full (the caller grows them); ``state[_DONE]`` is set once the search is
+    over (no open node can lead to a shorter path than the best found)."""
     slack, eps = fstate[_SLACK], fstate[_EPS]
+    spec = np.empty((_SPEC_ROWS, _SPEC_COLS))
     for _ in range(budget):
         if state[_HEAP] == 0 or heap_f[0] >= fstate[_BEST]:
             state[_DONE] = 1
             break
-        # Room for the successors of one node (at most 9) and its two new roots.
-        if state[_NEXT] + 16 > nodes.shape[0]:
-            size = 2 * nodes.shape[0]
-            nodes, heap_f = _grow(nodes, size), _grow(heap_f, size)
-            heap_slot, free = _grow(heap_slot, size), _grow(free, size)
-        if state[_NROOTS] + 2 > roots.shape[0]:
-            roots = _grow(roots, 2 * roots.shape[0])
+        # Room for the successors of one node and its two new roots.
+        if (state[_NEXT] + _SPEC_ROWS > nodes.shape[0]
+                or state[_NROOTS] + 2 > roots.shape[0]):
+            break
         slot = _pop(heap_f, heap_slot, state)
         row = nodes[slot]
         g, ri = row[_G], int(row[_RI])
@@ -378,16 +392,22 @@ def run(budget, tab, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, best_r
             state[_EXPANDED] += 1
             t, j = int(row[_T]), int(row[_J])
             if row[_FULL] > 0:
-                _expand_full(g, ri, t, j, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start,
-                             roots, nodes, heap_f, heap_slot, free, state, fstate)
+                k = _expand_full(g, ri, t, j, tab, vx, vy, tv, nb, ne, px, keep, goal_mask,
+                                 seen_start, roots, spec, state, fstate)
             else:
-                _expand_cone(g, ri, row[_AX], row[_AY], row[_BX], row[_BY], row[_AV] > 0,
-                             row[_BV] > 0, t, j, tab, vx, vy, tv, nb, ne, px, keep,
-                             goal_mask, best_root, roots, nodes, heap_f, heap_slot, free,
-                             state, fstate)
+                k = _expand_cone(g, ri, row[_AX], row[_AY], row[_BX], row[_BY], row[_AV] > 0,
+                                 row[_BV] > 0, t, j, tab, vx, vy, keep, goal_mask, best_root,
+                                 roots, spec, state, fstate)
+            for i in range(k):
+                _emit(spec[i], nodes, heap_f, heap_slot, free, state, fstate)
         free[state[_NFREE]] = slot  # after: the successors must not overwrite the node
         state[_NFREE] += 1
-    return nodes, heap_f, heap_slot, free, roots
+
+
+def _grown(a, size):
+    out = np.zeros((size,) + a.shape[1:], dtype=a.dtype)
+    out[:len(a)] = a
+    return out
 
 
 def search(tab, vx, vy, tv, nb, ne, px, keep, goal_mask, best_root, start, goal, s_tris, *,
@@ -397,7 +417,7 @@ def search(tab, vx, vy, tv, nb, ne, px, keep, goal_mask, best_root, start, goal,
     ``clock`` between slices of ``budget`` expansions). ``best_root`` (per vertex, the start's
     corners at 0) is changed in place. ``capacity``: the first size of the node table and
     of the roots (doubled as needed)."""
-    cap = max(int(capacity), 16 + len(s_tris))
+    cap = max(int(capacity), _SPEC_ROWS + len(s_tris))
     nodes = np.zeros((cap, _NODE_COLS))
     heap_f, heap_slot = np.zeros(cap), np.zeros(cap, dtype=np.int64)
     free = np.zeros(cap, dtype=np.int64)
@@ -414,9 +434,14 @@ def search(tab, vx, vy, tv, nb, ne, px, keep, goal_mask, best_root, start, goal,
     while not state[_DONE]:
         if deadline is not None and clock() > deadline:
             return "time"
-        nodes, heap_f, heap_slot, free, roots = run(
-            budget, tab, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, best_root,
+        run(budget, tab, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, best_root,
             nodes, heap_f, heap_slot, free, roots, state, fstate)
+        if state[_NEXT] + _SPEC_ROWS > len(nodes):
+            size = 2 * len(nodes)
+            nodes, heap_f = _grown(nodes, size), _grown(heap_f, size)
+            heap_slot, free = _grown(heap_slot, size), _grown(free, size)
+        if state[_NROOTS] + 2 > len(roots):
+            roots = _grown(roots, 2 * len(roots))
     if state[_GOAL_ROOT] < 0:
         return None
     pts = [(float(goal[0]), float(goal[1]))]
