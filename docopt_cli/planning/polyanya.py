@@ -54,12 +54,12 @@ waypoints are always vertices (or the ends), so lengths carry no tolerance.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _polyanya_numba as _compiled
 from .geometry import path_length
 from .polygons import POLYGON_TOLERANCE, Polygons, _BoxGrid
 from .result import PlanResult
@@ -76,6 +76,9 @@ ROOT_SLACK = 1e-12
 #: compiled scalar A* of :mod:`._polyanya_numba` when numba is installed, else the numpy
 #: waves of :class:`_Search`), ``"numba"`` or ``"numpy"``.
 KERNEL = "auto"
+
+#: Threads triangulating the strips of a mesh at once (GEOS releases the GIL).
+MESH_THREADS = min(4, os.cpu_count() or 1)
 
 #: Triangles with a height below this [m] are flipped against their longest edge (a zero-area
 #: triangle from collinear vertices has no inside to look through).
@@ -115,6 +118,14 @@ class MeshPath:
     expanded: int = 0
     generated: int = 0
     planning_time: float = 0.0
+
+
+def numba_available() -> bool:
+    """Whether numba (the ``fast`` extra) can be imported, for the compiled search kernel.
+    The first call imports it (about half a second), not the import of this module."""
+    from . import _polyanya_numba
+
+    return _polyanya_numba.AVAILABLE
 
 
 def default_box(polygons: Polygons, *points, margin: float | None = None) -> np.ndarray:
@@ -246,24 +257,32 @@ def _triangulate(free, box, cuts):
 
     x0, y0, x1, y1 = (float(v) for v in box)
     edges = np.concatenate([[x0], cuts, [x1]])
-    parts = []
-    for i in range(len(edges) - 1):
+
+    def strip(i):
         piece = free if len(edges) == 2 else shapely.clip_by_rect(free, edges[i], y0,
                                                                   edges[i + 1], y1)
         if not shapely.is_valid(piece):
             piece = shapely.intersection(free, shapely.box(edges[i], y0, edges[i + 1], y1))
         if piece.is_empty:
-            continue
+            return np.empty((0, 3, 2))
         try:
             tri = shapely.get_parts(shapely.constrained_delaunay_triangles(piece))
         except shapely.errors.GEOSException as err:
             raise ValueError(f"the free space could not be triangulated (GEOS: {err}); are "
                              "the polygons disjoint and simple?") from err
-        if len(tri):
-            parts.append(shapely.get_coordinates(tri).reshape(-1, 4, 2)[:, :3])
-    if not parts:
-        return np.empty((0, 3, 2))
-    return np.concatenate(parts)
+        return shapely.get_coordinates(tri).reshape(-1, 4, 2)[:, :3]
+
+    # GEOS releases the GIL: the strips are triangulated on several cores, each the same
+    # triangles as alone, put together in the strips' order.
+    workers = min(MESH_THREADS, len(edges) - 1)
+    if workers > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(workers) as pool:
+            parts = list(pool.map(strip, range(len(edges) - 1)))
+    else:
+        parts = [strip(i) for i in range(len(edges) - 1)]
+    return np.concatenate(parts) if parts else np.empty((0, 3, 2))
 
 
 def _unique_vertices(corners):
@@ -617,9 +636,9 @@ class NavMesh:
         kernel = KERNEL if kernel is None else kernel
         if kernel not in ("auto", "numba", "numpy"):
             raise ValueError(f"kernel: expected 'auto', 'numba' or 'numpy', not {kernel!r}")
-        if kernel == "numba" and not _compiled.AVAILABLE:
+        if kernel == "numba" and not numba_available():
             raise ValueError("kernel: 'numba' needs numba (pip install doc-aero[fast])")
-        compiled = kernel == "numba" or (kernel == "auto" and _compiled.AVAILABLE)
+        compiled = kernel == "numba" or (kernel == "auto" and numba_available())
 
         def fail(message):
             return MeshPath(False, message, np.empty((0, 2)),
@@ -663,8 +682,10 @@ class NavMesh:
     def _compiled_search(self, s, g, s_tris, g_tris, time_limit, t0):
         """The same search as :meth:`_search`, one node at a time in A*'s order, compiled
         (:func:`._polyanya_numba.search`)."""
+        from . import _polyanya_numba
+
         prep = _Search(self, s, g, s_tris, g_tris)  # the goal's pockets, the start's corners
-        found = _compiled.search(
+        found = _polyanya_numba.search(
             prep.TAB, prep.VX, prep.VY, prep.TV, prep.NB, prep.NE, prep.PX, prep.keep,
             prep.goal_mask, prep.best_root, s, g, prep.s_tris, eps=prep.eps, slack=ROOT_SLACK,
             deadline=None if time_limit is None else t0 + time_limit,

@@ -531,3 +531,18 @@ _PROPERTY_CITY = random_polygons(np.random.default_rng(12), 14, extent=400.0, si
                                  concave=0.5)
 _PROPERTY_POLYS = _polys(_PROPERTY_CITY)
 _PROPERTY_MESH = NavMesh(_PROPERTY_POLYS, box=(-60.0, -60.0, 460.0, 460.0))
+
+
+def test_strips_triangulated_on_several_threads_give_the_same_mesh(monkeypatch):
+    # The strips are triangulated in threads (GEOS releases the GIL); the mesh must be the
+    # one triangulated strip after strip, array for array.
+    rng = np.random.default_rng(31)
+    P = _polys(random_polygons(rng, 80, extent=900.0, size=(15.0, 70.0), concave=0.4))
+    meshes = []
+    for threads in (1, 3):
+        monkeypatch.setattr(polyanya, "MESH_THREADS", threads)
+        meshes.append(NavMesh(P, strip_vertices=100))
+    a, b = meshes
+    assert len(a) > 500
+    for name in ("vertices", "triangles", "neighbours", "neighbour_edge", "pocket_exit"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
