@@ -595,10 +595,13 @@ class NavMesh:
                 return (n >= 0) & (self.pocket_exit[np.maximum(n, 0)] == k)
 
             v = self.vertices
-            self._table = np.column_stack([
-                v[x], v[y], v[p], x, y, n_left, n_right, m_left, m_right,
-                self.corner[x], self.corner[y], pocket(n_left, m_left),
-                pocket(n_right, m_right)]).astype(float)
+            table = np.empty((3 * m, 16))
+            for k, column in enumerate((v[x, 0], v[x, 1], v[y, 0], v[y, 1], v[p, 0], v[p, 1],
+                                        x, y, n_left, n_right, m_left, m_right,
+                                        self.corner[x], self.corner[y],
+                                        pocket(n_left, m_left), pocket(n_right, m_right))):
+                table[:, k] = column
+            self._table = table
         return self._table
 
     def contains_box(self, lo_hi) -> bool:
