@@ -15,11 +15,12 @@ Without numba the module still imports (:data:`AVAILABLE` is False) and
 The search runs in slices of a fixed number of expansions (:func:`run`), so that the caller can
 keep to a time limit; the state lives in arrays handed back and forth.
 
-The first call in a fresh environment compiles the kernel: about 15 s on the 2-core machine of
-the benchmarks (numba's type inference and LLVM, once per installation and whenever this file
-changes); the compiled code is cached on disk next to the module (``cache=True``) and a later
-process loads it in about 0.6 s on its first query. A node's successors are written into a
-small table and pushed from one place (:func:`_emit`), which keeps the compiled code small.
+The first call in a fresh environment compiles the kernel: 8-15 s on the 2-core machine of
+the benchmarks, depending on its load (numba's type inference and LLVM, once per
+installation and whenever this file changes); the compiled code is cached on disk next to
+the module (``cache=True``) and a later process loads it in about 0.6 s on its first query.
+A node's successors are written into a small table and pushed from one place
+(:func:`_emit`), which keeps the compiled code small.
 """
 
 from __future__ import annotations

@@ -34,12 +34,21 @@ open node's estimate is below the cost of the best path found. A node whose cone
 triangle to a single far edge (Polyanya's one-successor case, most nodes) is moved on through a
 few triangles in the same step by a lighter kernel.
 
+With numba installed (the ``fast`` extra) the same search runs instead as a plain scalar A*
+with a binary heap, compiled (:mod:`._polyanya_numba`: a node's successors and the
+tolerances are those of the waves, the order is A*'s; about 1 µs a node): on the whole of
+Monaco, corner to corner, 0.3-0.6 s and 0.4-0.5 M nodes, against 1.8-3.6 s and 0.7-1.1 M
+nodes for the waves. Its first call in a new environment compiles it (8-15 s on the 2-core
+benchmark machine, then cached on disk; a later process loads it in about 0.6 s).
+``NavMesh.path(..., kernel=...)`` or :data:`KERNEL` choose.
+
 The mesh is built with GEOS's constrained Delaunay triangulation
 (:func:`shapely.constrained_delaunay_triangles`), strip by strip: its hole joining grows
 about quadratically with the number of holes (a city is one polygon with 12,580 holes), so
 the box is cut by vertical lines into strips of a few thousand vertices; the polygons' edges
 are split beforehand where they cross a cut, with the same computed point for both strips,
-so that the strips' triangles share their edges exactly (checked; else one piece). Adjacency,
+so that the strips' triangles share their edges exactly (checked; else one piece); the strips
+are triangulated on :data:`MESH_THREADS` threads (GEOS releases the GIL). Adjacency,
 corners, pockets and the point-location grid (:class:`~.polygons._BoxGrid` on the triangles'
 boxes) are numpy.
 
