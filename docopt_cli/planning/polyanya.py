@@ -82,9 +82,15 @@ GEOMETRIC_TOLERANCE = 1e-9
 ROOT_SLACK = 1e-12
 
 #: The search's implementation when :meth:`NavMesh.path` is not told: ``"auto"`` (the
-#: compiled scalar A* of :mod:`._polyanya_numba` when numba is installed, else the numpy
-#: waves of :class:`_Search`), ``"numba"`` or ``"numpy"``.
+#: compiled scalar A* of :mod:`._polyanya_numba` when numba is installed and the mesh has at
+#: least :data:`COMPILED_MIN_TRIANGLES`, else the numpy waves of :class:`_Search`),
+#: ``"numba"`` or ``"numpy"``.
 KERNEL = "auto"
+
+#: Meshes below this many triangles are searched by the numpy waves under ``"auto"``: their
+#: search takes a few tenths of a second at most, less than loading the compiled kernel in a
+#: new process (about 0.6 s; its first compile in an environment 8-15 s).
+COMPILED_MIN_TRIANGLES = 20_000
 
 #: Threads triangulating the strips of a mesh at once (GEOS releases the GIL).
 MESH_THREADS = min(4, os.cpu_count() or 1)
@@ -632,7 +638,8 @@ class NavMesh:
         kernel : {"auto", "numba", "numpy"}, optional
             The search's implementation: a scalar A* compiled with numba (the ``fast``
             extra; :mod:`._polyanya_numba`), or numpy waves (:class:`_Search`); the same
-            lengths. ``"auto"``: numba when it is installed. By default :data:`KERNEL`.
+            lengths. ``"auto"``: numba when it is installed and the mesh has at least
+            :data:`COMPILED_MIN_TRIANGLES`. By default :data:`KERNEL`.
 
         Returns
         -------
@@ -650,7 +657,8 @@ class NavMesh:
             raise ValueError(f"kernel: expected 'auto', 'numba' or 'numpy', not {kernel!r}")
         if kernel == "numba" and not numba_available():
             raise ValueError("kernel: 'numba' needs numba (pip install doc-aero[fast])")
-        compiled = kernel == "numba" or (kernel == "auto" and numba_available())
+        compiled = kernel == "numba" or (kernel == "auto" and len(self) >= COMPILED_MIN_TRIANGLES
+                                         and numba_available())
 
         def fail(message):
             return MeshPath(False, message, np.empty((0, 2)),

@@ -174,3 +174,17 @@ def test_the_kernel_argument():
     expected = math.hypot(4.0, 1.0) + 2.0 + math.hypot(4.0, 0.5)
     assert a.length == pytest.approx(expected, rel=1e-12)
     assert b.length == pytest.approx(expected, rel=1e-12)
+
+
+def test_auto_compiles_only_large_meshes(monkeypatch):
+    # The two kernels expand different numbers of nodes (waves against a heap): "auto" takes
+    # the numpy waves below COMPILED_MIN_TRIANGLES and the compiled heap from there on.
+    rng = np.random.default_rng(12)
+    mesh = NavMesh(_polys(random_polygons(rng, 60)))
+    s, g = (-50.0, 480.0), (1050.0, 530.0)
+    heap, waves = mesh.path(s, g, kernel="numba"), mesh.path(s, g, kernel="numpy")
+    assert heap.expanded != waves.expanded and heap.length == pytest.approx(waves.length)
+    assert len(mesh) < polyanya.COMPILED_MIN_TRIANGLES
+    assert mesh.path(s, g, kernel="auto").expanded == waves.expanded
+    monkeypatch.setattr(polyanya, "COMPILED_MIN_TRIANGLES", len(mesh))
+    assert mesh.path(s, g, kernel="auto").expanded == heap.expanded
