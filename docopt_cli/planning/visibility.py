@@ -558,10 +558,20 @@ class _Relaxation:
         new = new[self.lower[new] <= self.bound * (1 + 1e-12)]
         if new.size == 0:
             return
-        # Old segments against the new disks only (through a grid of the new disks).
+        # Old segments against the new disks only (bounding boxes first).
         if len(self.length):
-            c, r = self.city.centers[new], self.city.radii[new]
-            keep = ~_walk(_Grid(c, r), self.P, self.Q, c, _limit(r))
+            blocked = np.zeros(len(self.length), dtype=bool)
+            lo = np.minimum(self.P, self.Q)
+            hi = np.maximum(self.P, self.Q)
+            lim = np.maximum(_limit(self.city.radii[new]), 0.0)
+            for c, r, lim_k in zip(self.city.centers[new], self.city.radii[new], lim):
+                near = np.nonzero((lo[:, 0] - r < c[0]) & (hi[:, 0] + r > c[0])
+                                  & (lo[:, 1] - r < c[1]) & (hi[:, 1] + r > c[1]))[0]
+                if near.size:
+                    d2 = _pair_distance_sq(self.P[near], self.Q[near],
+                                           np.broadcast_to(c, (near.size, 2)))
+                    blocked[near[d2 < lim_k * lim_k]] = True
+            keep = ~blocked
             for name in self.FIELDS:
                 setattr(self, name, getattr(self, name)[keep])
         index = self._index(np.concatenate([old, new]))
