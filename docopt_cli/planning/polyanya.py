@@ -88,9 +88,10 @@ ROOT_SLACK = 1e-12
 KERNEL = "auto"
 
 #: Meshes below this many triangles are searched by the numpy waves under ``"auto"``: their
-#: search takes a few tenths of a second at most, less than loading the compiled kernel in a
-#: new process (about 0.6 s; its first compile in an environment 8-15 s).
-COMPILED_MIN_TRIANGLES = 20_000
+#: search takes hundredths of a second, less than loading the compiled kernel in a new
+#: process (about 0.6 s; its first compile in an environment 8-15 s). Above it the waves'
+#: overhead grows quickly (0.7 s for 10,000 nodes of Monaco's 1.1 km route, 3 s for 87,000).
+COMPILED_MIN_TRIANGLES = 2_000
 
 #: Threads triangulating the strips of a mesh at once (GEOS releases the GIL).
 MESH_THREADS = min(4, os.cpu_count() or 1)
