@@ -428,10 +428,17 @@ def search(tab, vx, vy, tv, nb, ne, px, keep, goal_mask, best_root, start, goal,
     state[_NROOTS], state[_GOAL_ROOT] = 1, -1
     fstate = np.array([math.inf, np.nan, np.nan, goal[0], goal[1], eps, slack])
     direct = math.hypot(goal[0] - start[0], goal[1] - start[1])
+    loading = None if deadline is None else clock()
     for t in s_tris:
         _push(nodes, heap_f, heap_slot, free, state, direct, 0.0, 0, 0.0, 0.0, 0.0, 0.0,
               0.0, 0.0, t, -1, 1.0)
     seen_start = np.zeros(len(goal_mask), dtype=np.bool_)
+    # No expansion: the first call in a process loads the compiled kernel (in a fresh
+    # environment compiles it), which is not the search's time.
+    run(0, tab, vx, vy, tv, nb, ne, px, keep, goal_mask, seen_start, best_root, nodes, heap_f,
+        heap_slot, free, roots, state, fstate)
+    if deadline is not None:
+        deadline += clock() - loading
     while not state[_DONE]:
         if deadline is not None and clock() > deadline:
             return "time"

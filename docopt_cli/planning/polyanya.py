@@ -684,7 +684,10 @@ class NavMesh:
             return fail("the goal cannot be reached: restricted airspace walls it in (or walls "
                         "in the start)")
         search = self._compiled_search if compiled else self._search
-        found = search(s, g, s_tris.tolist(), g_tris.tolist(), time_limit, t0)
+        # The time limit runs from here: choosing the kernel may import numba (0.5 s), and
+        # the compiled search leaves out its own first load (see _polyanya_numba.search).
+        found = search(s, g, s_tris.tolist(), g_tris.tolist(), time_limit,
+                       time.perf_counter())
         if isinstance(found, str):
             return fail(found)
         wp, expanded, generated = found

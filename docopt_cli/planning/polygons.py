@@ -146,8 +146,12 @@ class Polygons(Obstacles):
     """
 
     def __init__(self, vertices, offsets, index=None, names=None):
-        self.vertices = np.ascontiguousarray(vertices, dtype=float).reshape(-1, 2)
-        self.offsets = np.asarray(offsets, dtype=np.int64)
+        # Copies, read-only: the meshes and frames kept for these polygons (see
+        # navigation_mesh) stay theirs.
+        self.vertices = np.array(vertices, dtype=float).reshape(-1, 2)
+        self.offsets = np.array(offsets, dtype=np.int64)
+        self.vertices.setflags(write=False)
+        self.offsets.setflags(write=False)
         n = len(self.offsets) - 1
         self.index = np.arange(n) if index is None else np.asarray(index, dtype=np.int64)
         self.names = tuple(names) if names is not None else tuple(f"polygon {i}"

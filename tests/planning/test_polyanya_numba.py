@@ -188,3 +188,30 @@ def test_auto_compiles_only_large_meshes(monkeypatch):
     assert mesh.path(s, g, kernel="auto").expanded == waves.expanded
     monkeypatch.setattr(polyanya, "COMPILED_MIN_TRIANGLES", len(mesh))
     assert mesh.path(s, g, kernel="auto").expanded == heap.expanded
+
+
+def test_loading_the_kernel_is_not_charged_to_the_time_limit():
+    # In a fresh process the first compiled search loads the kernel (0.6-1 s; in a fresh
+    # environment it compiles it, 8-15 s): a 0.3 s limit must still hold for the search
+    # itself, which takes hundredths of a second here.
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy as np, sys\n"
+        "sys.path.insert(0, '.')\n"
+        "from tests.brute_polygons import random_polygons\n"
+        "from docopt_cli.planning.polygons import Polygons\n"
+        "from docopt_cli.planning.polyanya import NavMesh\n"
+        "shapes = random_polygons(np.random.default_rng(3), 200, extent=2000.0, "
+        "size=(15.0, 60.0))\n"
+        "mesh = NavMesh(Polygons.from_rings([np.asarray(p.exterior.coords) for p in shapes]))\n"
+        "found = mesh.path((-50.0, 1000.0), (2050.0, 900.0), time_limit=0.3, kernel='numba')\n"
+        "print(found.success, found.message)\n"
+    )
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=root, check=True)
+    assert out.stdout.startswith("True"), out.stdout + out.stderr

@@ -63,18 +63,37 @@ def test_free_space_of_a_box_cutting_polygons_is_shapelys_difference(seed):
     P = _polys(shapes)
     box = np.array([rng.uniform(0, 300), rng.uniform(0, 300), rng.uniform(600, 1000),
                     rng.uniform(600, 1000)])
-    free = polyanya._free_space(P, box, np.empty(0))
+    unions = []
+    real_union = shapely.union_all
+
+    def spy(geoms, *args, **kwargs):
+        unions.append(len(geoms))
+        return real_union(geoms, *args, **kwargs)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(shapely, "union_all", spy)
+        free = polyanya._free_space(P, box, np.empty(0))
     ref = shapely.difference(shapely.box(*box), shapely.union_all(shapes))
     assert shapely.is_valid(free)
     cut = [p for p in shapes if p.intersects(shapely.box(*box).exterior)]
     assert cut and len(cut) < len(shapes)  # the case under test: some cut, some inside
     assert shapely.symmetric_difference(free, ref).area < 1e-6 * ref.area
+    # The fast way: one union, of the polygons whose boxes the box's sides cut (not all).
+    b = shapely.bounds(np.array(shapes, dtype=object))
+    meets = (b[:, 2] >= box[0]) & (b[:, 0] <= box[2]) & (b[:, 3] >= box[1]) & (b[:, 1] <= box[3])
+    inside = (b[:, 0] > box[0]) & (b[:, 1] > box[1]) & (b[:, 2] < box[2]) & (b[:, 3] < box[3])
+    assert unions == [int((meets & ~inside).sum())] and len(cut) <= unions[0] < meets.sum()
 
 
+KERNELS = ["numpy"] + (["numba"] if polyanya.numba_available() else [])
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
 @pytest.mark.parametrize("seed", range(10))
-def test_route_mesh_path_matches_the_brute_force(seed):
-    # Routes in every direction across random cities; the path turns at the polygons' own
-    # vertices (their coordinates exactly) and enters none.
+def test_route_mesh_path_matches_the_brute_force(seed, kernel, monkeypatch):
+    # Routes in every direction across random cities, with each search kernel; the path
+    # turns at the polygons' own vertices (their coordinates exactly) and enters none.
+    monkeypatch.setattr(polyanya, "KERNEL", kernel)
     rng = np.random.default_rng(700 + seed)
     shapes = random_polygons(rng, int(rng.integers(30, 70)), concave=0.6)
     angle = rng.uniform(0, 2 * np.pi)
@@ -129,3 +148,44 @@ def test_a_whole_city_mesh_kept_with_the_polygons_is_used():
     assert "of the route" in along.message and "of the route" not in whole.message
     assert "built" not in whole.message
     assert whole.length == pytest.approx(along.length, rel=1e-12)
+
+
+def test_two_routes_among_the_same_polygons():
+    # Each route has its own frame and mesh: the second is not planned on the first's.
+    rng = np.random.default_rng(21)
+    shapes = random_polygons(rng, 50)
+    P = _polys(shapes)
+    routes = [(np.array([-50.0, 300.0]), np.array([1050.0, 700.0])),
+              (np.array([500.0, -50.0]), np.array([480.0, 1050.0])),
+              (np.array([-50.0, 300.0]), np.array([1050.0, 700.0]))]
+    for s, g in routes:
+        if not _outside(shapes, s, g):
+            pytest.skip("start or goal inside a polygon")
+        found = route_mesh_path(s, g, P)
+        assert found.success, found.message
+        assert found.length == pytest.approx(brute_force_polygon_length(s, g, shapes),
+                                             rel=1e-9)
+        assert np.array_equal(found.waypoints[0], s) and np.array_equal(found.waypoints[-1], g)
+
+
+def test_polygons_cannot_change_under_their_meshes():
+    ring = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    P = _polys([shapely.Polygon(ring)])
+    with pytest.raises(ValueError, match="read-only"):
+        P.vertices[0] = (5.0, 5.0)
+    ring[0] = (-5.0, -5.0)  # the caller's array is copied, not shared
+    Q = polyanya.Polygons(ring, np.array([0, 4]))
+    ring[1] = (99.0, 99.0)
+    assert np.array_equal(Q.vertices[1], [10.0, 0.0])
+
+
+def test_ends_on_a_boundary_inside_a_polygon_and_at_the_same_point():
+    box = shapely.box(100.0, -50.0, 200.0, 50.0)
+    P = _polys([box])
+    on = route_mesh_path((100.0, 0.0), (400.0, 0.0), P)  # the start on the west face
+    assert on.success
+    assert on.length == pytest.approx(50.0 + 100.0 + math.hypot(200.0, 50.0), rel=1e-12)
+    inside = route_mesh_path((150.0, 0.0), (400.0, 0.0), P)
+    assert not inside.success and "start lies inside" in inside.message
+    same = route_mesh_path((0.0, 0.0), (0.0, 0.0), P)
+    assert same.success and same.length == 0.0
