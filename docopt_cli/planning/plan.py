@@ -142,7 +142,8 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
 
         result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
                                          edge_cost=directed)
-    if not result.success and "gave up" in result.message:
+    if not result.success and "gave up" in result.message \
+            and "planner.time_limit" not in result.message:
         result = dataclasses.replace(result, message=result.message + " (planner.time_limit)")
     if edge_cost is not None and directed is None and result.success:
         wp = result.waypoints

@@ -94,7 +94,8 @@ KERNEL = "auto"
 COMPILED_MIN_TRIANGLES = 2_000
 
 #: Threads triangulating the strips of a mesh at once (GEOS releases the GIL).
-MESH_THREADS = min(4, os.cpu_count() or 1)
+MESH_THREADS = min(4, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                   else os.cpu_count() or 1)
 
 #: Triangles with a height below this [m] are flipped against their longest edge (a zero-area
 #: triangle from collinear vertices has no inside to look through).
@@ -274,11 +275,14 @@ def _triangulate(free, box, cuts):
     x0, y0, x1, y1 = (float(v) for v in box)
     edges = np.concatenate([[x0], cuts, [x1]])
 
-    def strip(i):
+    def clip(i):
         piece = free if len(edges) == 2 else shapely.clip_by_rect(free, edges[i], y0,
                                                                   edges[i + 1], y1)
         if not shapely.is_valid(piece):
             piece = shapely.intersection(free, shapely.box(edges[i], y0, edges[i + 1], y1))
+        return piece
+
+    def strip(piece):
         if piece.is_empty:
             return np.empty((0, 3, 2))
         try:
@@ -288,16 +292,18 @@ def _triangulate(free, box, cuts):
                              "the polygons disjoint and simple?") from err
         return shapely.get_coordinates(tri).reshape(-1, 4, 2)[:, :3]
 
-    # GEOS releases the GIL: the strips are triangulated on several cores, each the same
-    # triangles as alone, put together in the strips' order.
-    workers = min(MESH_THREADS, len(edges) - 1)
+    # The strips are cut out one after the other (every cut reads the one free space), then
+    # triangulated on several cores, each thread on a geometry of its own (GEOS releases the
+    # GIL), each the same triangles as alone, put together in the strips' order.
+    pieces = [clip(i) for i in range(len(edges) - 1)]
+    workers = min(MESH_THREADS, len(pieces))
     if workers > 1:
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(workers) as pool:
-            parts = list(pool.map(strip, range(len(edges) - 1)))
+            parts = list(pool.map(strip, pieces))
     else:
-        parts = [strip(i) for i in range(len(edges) - 1)]
+        parts = [strip(piece) for piece in pieces]
     return np.concatenate(parts) if parts else np.empty((0, 3, 2))
 
 
