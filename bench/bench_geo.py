@@ -144,14 +144,21 @@ def main():
                                                           "(the fastest is shown)")
     ap.add_argument("--whole", action="store_true",
                     help="also plan every route on one mesh of the whole city, built once")
+    ap.add_argument("--kernel", choices=("auto", "numba", "numpy"), default="auto",
+                    help="Polyanya's search kernel (polyanya.KERNEL)")
     ap.add_argument("--trace", action="store_true")
     args = ap.parse_args()
+    from docopt_cli.planning import polyanya
+
+    polyanya.KERNEL = args.kernel
     global TRACE
     TRACE = args.trace
 
     print(f"{time.strftime('%Y-%m-%d %H:%M')}, {os.cpu_count()} cores, Python "
-          f"{sys.version.split()[0]}, {platform.processor() or platform.machine()}; load "
-          f"average {loadavg()}")
+          f"{sys.version.split()[0]}, {platform.processor() or platform.machine()}, numpy "
+          f"{np.__version__}; kernel {args.kernel} (numba "
+          f"{'installed' if polyanya.numba_available() else 'absent'}); load average "
+          f"{loadavg()}")
     (city, n_feats, notes), _ = phase("load (read, project, heights)",
                                       lambda: load_city(args.default_height))
     obstacles, _ = phase("merge (buffer, union, fill)",
