@@ -461,12 +461,14 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
     cache.new_round(hit)
     lower = direct
     bound = direct * (1 + initial_slack)
-    # A path that follows the straight line and goes round the whole boundary of each polygon
-    # it meets is free (the polygons are disjoint): the optimum is this long at most (times
-    # the widest stretch of a heading), so with no path by then there is none.
+    # A path that follows the straight line and, at each polygon it meets, goes the shorter
+    # way round its boundary from where the line first enters it to where the line last
+    # leaves it (at most half the perimeter) is free (the polygons are disjoint): the optimum
+    # is this long at most (times the widest stretch of a heading), so with no path by then
+    # there is none.
     edges = polygons.vertices[polygons.next] - polygons.vertices
     perimeter = np.bincount(polygons.poly_of, np.hypot(*edges.T), len(polygons))
-    complete_bound = widest * (math.hypot(*(g - s)) + float(perimeter[hit].sum()))
+    complete_bound = widest * (math.hypot(*(g - s)) + 0.5 * float(perimeter[hit].sum()))
     relaxations = widenings = 0
     nodes = 0
     for _ in range(max_rounds):

@@ -102,7 +102,10 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
     if len(wp) > 2:  # turning points are corners: their coordinates in the city, exactly
         from scipy.spatial import cKDTree
 
-        dist, at = cKDTree(turned.vertices).query(found.waypoints[1:-1])
+        entry = _FRAMES[polygons]
+        if len(entry) < 3:  # the frame's vertex tree, kept with it
+            entry = _FRAMES[polygons] = (*entry, cKDTree(turned.vertices))
+        dist, at = entry[2].query(found.waypoints[1:-1])
         exact = np.asarray(dist) <= 1e-9 * max(length, 1.0)
         inner = wp[1:-1]
         inner[exact] = polygons.vertices[np.asarray(at)[exact]]
