@@ -29,6 +29,18 @@ def _outside(shapes, *points):
                    for p in shapes for q in points)
 
 
+def _west_east_case(seed, count):
+    """A random city of ``count`` (a range) polygons and ends west and east of it, with the
+    generator for further draws; skips the case when an end falls inside a polygon."""
+    rng = np.random.default_rng(seed)
+    shapes = random_polygons(rng, int(rng.integers(*count)))
+    s = np.array([-50.0, rng.uniform(0, 1000)])
+    g = np.array([1050.0, rng.uniform(0, 1000)])
+    if not _outside(shapes, s, g):
+        pytest.skip("start or goal inside a polygon")
+    return shapes, s, g, rng
+
+
 def test_from_rings_drops_repeats_and_orients_counter_clockwise():
     # Rings of either orientation, closed or not, with repeated vertices (also across the
     # closing edge): each comes out counter-clockwise (shapely's is_ccw) with the distinct
@@ -109,12 +121,7 @@ def test_contains_against_shapely():
 
 @pytest.mark.parametrize("seed", range(12))
 def test_exact_path_matches_brute_force(seed):
-    rng = np.random.default_rng(100 + seed)
-    shapes = random_polygons(rng, int(rng.integers(5, 30)))
-    s = np.array([-50.0, rng.uniform(0, 1000)])
-    g = np.array([1050.0, rng.uniform(0, 1000)])
-    if not _outside(shapes, s, g):
-        pytest.skip("start or goal inside a polygon")
+    shapes, s, g, _ = _west_east_case(100 + seed, (5, 30))
     result = polygon_visibility_path(s, g, _polys(shapes))
     # Independent optimum: all-vertex visibility graph with GEOS predicates.
     ref = brute_force_polygon_length(s, g, shapes)
@@ -132,12 +139,7 @@ def test_plan_exact_planner_in_still_air_is_polyanya_at_the_optimum(seed):
     from docopt_cli.planning.plan import exact_path
     from docopt_cli.planning.rrt import LengthCost
 
-    rng = np.random.default_rng(500 + seed)
-    shapes = random_polygons(rng, int(rng.integers(40, 70)))
-    s = np.array([-50.0, rng.uniform(0, 1000)])
-    g = np.array([1050.0, rng.uniform(0, 1000)])
-    if not _outside(shapes, s, g):
-        pytest.skip("start or goal inside a polygon")
+    shapes, s, g, _ = _west_east_case(500 + seed, (40, 70))
     assert any(shapely.LineString([s, g]).crosses(p) for p in shapes)  # a search is needed
     P = _polys(shapes)
     result = exact_path(s, g, P, edge_cost=LengthCost(0.0425))
@@ -169,12 +171,7 @@ def test_exact_path_in_a_uniform_wind_matches_a_directed_brute_force(seed):
     from docopt_cli.planning.wind import HeadingCost
     from tests.planning.test_wind_field import leg
 
-    rng = np.random.default_rng(300 + seed)
-    shapes = random_polygons(rng, int(rng.integers(5, 30)))
-    s = np.array([-50.0, rng.uniform(0, 1000)])
-    g = np.array([1050.0, rng.uniform(0, 1000)])
-    if not _outside(shapes, s, g):
-        pytest.skip("start or goal inside a polygon")
+    shapes, s, g, rng = _west_east_case(300 + seed, (5, 30))
     wind = UniformWind.from_speed_direction(float(rng.uniform(8, 20)),
                                             math.radians(float(rng.uniform(0, 360))))
     cost = HeadingCost(leg(), wind, 4600.0, 0.0)
