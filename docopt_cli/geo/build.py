@@ -4,6 +4,7 @@ that ``validate`` and ``plan`` agree and every problem is an invalid config, exi
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,8 +25,37 @@ def _missing_extra(exc: ImportError) -> ValueError:
                       "missing): pip install 'doc-aero[geo]'")
 
 
+#: The cities read last in this process (see :func:`_city_key`): the cases of a sweep that
+#: share a city and a frame read its files once per worker.
+_CITIES: OrderedDict = OrderedDict()
+#: How many cities :data:`_CITIES` keeps.
+CITY_CACHE_SIZE = 2
+
+
+def _city_key(cfg, base: Path, origin) -> tuple | None:
+    """What the city read from a config depends on: the frame's origin, the city section
+    (but its clearance, applied later) and each file it names, by resolved path, size and
+    modification time; None when a named file cannot be read (the reading reports it)."""
+    c = cfg.city
+    files = []
+    for spec in (c.buildings, c.osm, c.no_fly_zones):
+        if spec is None:
+            continue
+        path = (base / (spec if isinstance(spec, str) else spec.file)).resolve()
+        try:
+            st = path.stat()
+        except OSError:
+            return None
+        files.append((str(path), st.st_size, st.st_mtime_ns))
+    cylinders = c._obstacles_from_file
+    return (tuple(origin), c.model_dump_json(exclude={"clearance"}), tuple(files),
+            None if cylinders is None else np.asarray(cylinders).tobytes())
+
+
 def build_city(cfg, base: Path) -> GeoSetup:
-    """Read and project everything geographic in a plan config.
+    """Read and project everything geographic in a plan config. The city is read once for
+    configs that differ only outside it (another start or goal with ``city.origin`` given,
+    another aircraft or planner): the last :data:`CITY_CACHE_SIZE` cities are kept.
 
     Raises
     ------
@@ -65,6 +95,11 @@ def build_city(cfg, base: Path) -> GeoSetup:
             else:
                 x, y = frame.to_local(p.lon, p.lat)
                 ends.append(np.array([float(x), float(y)]))
+
+        key = _city_key(cfg, base, origin)
+        if key is not None and key in _CITIES:
+            _CITIES.move_to_end(key)
+            return GeoSetup(_CITIES[key], ends[0], ends[1])
 
         shapes, floor, ceiling, names, kinds, notes = [], [], [], [], [], []
         attribution = []
@@ -116,4 +151,8 @@ def build_city(cfg, base: Path) -> GeoSetup:
                        np.array(ceiling, dtype=float), tuple(names), tuple(kinds), c.to_core(),
                        frame, extent, tuple(notes),
                        "; ".join(dict.fromkeys(attribution)) or None)
+    if key is not None:
+        _CITIES[key] = city
+        while len(_CITIES) > CITY_CACHE_SIZE:
+            _CITIES.popitem(last=False)
     return GeoSetup(city, ends[0], ends[1])
