@@ -26,6 +26,7 @@ of a visibility graph are blocked near their start.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -176,7 +177,7 @@ class Polygons(Obstacles):
         self._bounds: np.ndarray | None = None
         #: The last navigation mesh built for these polygons (see
         #: :func:`~.polyanya.polyanya_path`), reused by later queries.
-        self.navigation_mesh = None
+        self.navigation_mesh: Any = None
 
     @classmethod
     def from_rings(cls, rings, index=None, names=None) -> Polygons:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 import weakref
 
 import numpy as np
@@ -31,6 +32,15 @@ from .result import PlanResult
 
 #: The first box holds the ellipse of paths up to this fraction longer than the straight line.
 ROUTE_SLACK = 5e-3
+
+#: After this many different routes among the same polygons in one process (a sweep's
+#: vertiport network), a mesh of the whole city is built once and kept with them: every later
+#: route is a search only (Monaco: 3.4 s once, then 0.01-0.6 s a route, against 0.3-2.5 s a
+#: route with its own mesh).
+WHOLE_CITY_AFTER = 3
+
+#: Routes planned so far among each set of polygons (their ends' bytes).
+_ROUTES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 #: The polygons in a route's frame, with their mesh (on ``navigation_mesh``), for the last
 #: route planned among each set of blocking polygons: a second query along the same route
@@ -80,17 +90,30 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
     :func:`~.polyanya.polyanya_path`.
 
     A mesh of the whole city already kept with the polygons (``polygons.navigation_mesh``,
-    for instance built once for many queries) is used as it is when it holds the first box.
+    for instance built once for many queries) is used as it is when it holds the first box;
+    the :data:`WHOLE_CITY_AFTER`-th different route among the same polygons builds one.
     """
-    from .polyanya import ellipse_box, polyanya_path
+    from .polyanya import NavMesh, default_box, ellipse_box, polyanya_path
 
     s = np.asarray(start, dtype=float).reshape(2)
     g = np.asarray(goal, dtype=float).reshape(2)
     length = math.hypot(*(g - s))
+    seen = _ROUTES.setdefault(polygons, set())
+    seen.add(s.tobytes() + g.tobytes())
+    built = 0.0
+    if polygons.navigation_mesh is None and len(seen) >= WHOLE_CITY_AFTER and len(polygons):
+        t0 = time.perf_counter()
+        polygons.navigation_mesh = NavMesh(polygons, default_box(polygons, s, g))
+        built = time.perf_counter() - t0
     whole = polygons.navigation_mesh
     if length == 0 or len(polygons) == 0 or (
             whole is not None and whole.contains_box(ellipse_box(s, g, length * (1 + slack)))):
-        return polyanya_path(s, g, polygons, time_limit=time_limit)
+        found = polyanya_path(s, g, polygons, time_limit=time_limit)
+        if built:  # this route's planning built the whole city's mesh: its time counts
+            found = dataclasses.replace(found, planning_time=found.planning_time + built,
+                                        message=found.message + "; the whole city's mesh "
+                                        f"built ({len(polygons.navigation_mesh)} triangles)")
+        return found
     turned = _polygons_in_frame(polygons, s, g)
     found = polyanya_path(np.zeros(2), np.array([length, 0.0]), turned,
                           box=route_box(length, slack), time_limit=time_limit)

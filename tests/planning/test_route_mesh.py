@@ -189,3 +189,29 @@ def test_ends_on_a_boundary_inside_a_polygon_and_at_the_same_point():
     assert not inside.success and "start lies inside" in inside.message
     same = route_mesh_path((0.0, 0.0), (0.0, 0.0), P)
     assert same.success and same.length == 0.0
+
+
+def test_a_whole_city_mesh_after_a_few_routes(monkeypatch):
+    # A vertiport network: from the WHOLE_CITY_AFTER-th different route on, one mesh of the
+    # whole city serves (its build counted in that route's time); every length is exact.
+    from docopt_cli.planning import route_mesh
+
+    monkeypatch.setattr(route_mesh, "WHOLE_CITY_AFTER", 3)
+    rng = np.random.default_rng(33)
+    shapes = random_polygons(rng, 40)
+    P = _polys(shapes)
+    ends = [((-50.0, 200.0), (1050.0, 800.0)), ((-50.0, 800.0), (1050.0, 200.0)),
+            ((500.0, -50.0), (520.0, 1050.0)), ((-50.0, 500.0), (1050.0, 450.0))]
+    messages = []
+    for k, (s, g) in enumerate(ends):
+        s, g = np.array(s), np.array(g)
+        if not _outside(shapes, s, g):
+            pytest.skip("start or goal inside a polygon")
+        found = route_mesh_path(s, g, P)
+        assert found.success, found.message
+        assert found.length == pytest.approx(brute_force_polygon_length(s, g, shapes), rel=1e-9)
+        messages.append(found.message)
+        assert (P.navigation_mesh is None) == (k < 2)
+    assert all("of the route" in m for m in messages[:2])
+    assert "whole city's mesh built" in messages[2] and "of the route" not in messages[2]
+    assert "of the route" not in messages[3] and "built" not in messages[3]
