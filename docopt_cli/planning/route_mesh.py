@@ -125,10 +125,15 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
     if len(wp) > 2:  # turning points are corners: their coordinates in the city, exactly
         from scipy.spatial import cKDTree
 
-        entry = _FRAMES[polygons]
-        if len(entry) < 3:  # the frame's vertex tree, kept with it
-            entry = _FRAMES[polygons] = (*entry, cKDTree(turned.vertices))
-        dist, at = entry[2].query(found.waypoints[1:-1])
+        entry = _FRAMES.get(polygons)
+        if entry is None or entry[1] is not turned:  # another route's frame meanwhile
+            tree = cKDTree(turned.vertices)
+        elif len(entry) < 3:  # the frame's vertex tree, kept with it
+            tree = cKDTree(turned.vertices)
+            _FRAMES[polygons] = (*entry, tree)
+        else:
+            tree = entry[2]
+        dist, at = tree.query(found.waypoints[1:-1])
         exact = np.asarray(dist) <= 1e-9 * max(length, 1.0)
         inner = wp[1:-1]
         inner[exact] = polygons.vertices[np.asarray(at)[exact]]
