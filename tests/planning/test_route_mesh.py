@@ -192,15 +192,16 @@ def test_ends_on_a_boundary_inside_a_polygon_and_at_the_same_point():
 
 
 def test_a_whole_city_mesh_after_a_few_routes(monkeypatch):
-    # A vertiport network: from the WHOLE_CITY_AFTER-th different route on, one mesh of the
-    # whole city serves (its build counted in that route's time); every length is exact.
+    # A vertiport network: from the WHOLE_CITY_AFTER-th different route on (routes, not
+    # starts: the first two share theirs), one mesh of the whole city serves (its build
+    # counted in that route's time); every length is exact.
     from docopt_cli.planning import route_mesh
 
     monkeypatch.setattr(route_mesh, "WHOLE_CITY_AFTER", 3)
     rng = np.random.default_rng(33)
     shapes = random_polygons(rng, 40)
     P = _polys(shapes)
-    ends = [((-50.0, 200.0), (1050.0, 800.0)), ((-50.0, 800.0), (1050.0, 200.0)),
+    ends = [((-50.0, 200.0), (1050.0, 800.0)), ((-50.0, 200.0), (1050.0, 200.0)),
             ((500.0, -50.0), (520.0, 1050.0)), ((-50.0, 500.0), (1050.0, 450.0))]
     messages = []
     for k, (s, g) in enumerate(ends):
