@@ -184,7 +184,7 @@ def main():
         for _ in range(max(args.repeat, 1)):
             route_mesh._FRAMES.clear()
             t1 = time.perf_counter()
-            turned = route_mesh._polygons_in_frame(obstacles, s, g)
+            turned = route_mesh._frame(obstacles, s, g).turned
             length = float(np.hypot(*(g - s)))
             turned.navigation_mesh = NavMesh(turned, route_mesh.route_box(length))
             t2 = time.perf_counter()

@@ -42,9 +42,10 @@ WHOLE_CITY_AFTER = 3
 #: Routes planned so far among each set of polygons (their ends' bytes).
 _ROUTES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
-#: The polygons in a route's frame, with their mesh (on ``navigation_mesh``), for the last
-#: route planned among each set of blocking polygons: a second query along the same route
-#: (the still-air route of a wind run, a reference) reuses the mesh.
+#: The route's frame (:class:`_Frame`: the polygons turned into it, with their mesh on
+#: ``navigation_mesh``) of the last route planned among each set of blocking polygons: a
+#: second query along the same route (the still-air route of a wind run, a reference) reuses
+#: the mesh.
 _FRAMES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
@@ -59,17 +60,37 @@ def route_frame(start, goal):
     return s, np.array([[ux, uy], [-uy, ux]])
 
 
-def _polygons_in_frame(polygons: Polygons, start, goal) -> Polygons:
-    key = (np.asarray(start, dtype=float).tobytes(), np.asarray(goal, dtype=float).tobytes())
+@dataclasses.dataclass
+class _Frame:
+    """A route's frame: its ends' bytes, the polygons turned into it, the turn, and the tree
+    of the turned vertices (made on the first path that turns)."""
+
+    key: bytes
+    turned: Polygons
+    origin: np.ndarray
+    rotation: np.ndarray
+    tree: object = None
+
+    def vertex_tree(self):
+        if self.tree is None:
+            from scipy.spatial import cKDTree
+
+            self.tree = cKDTree(self.turned.vertices)
+        return self.tree
+
+
+def _frame(polygons: Polygons, start, goal) -> _Frame:
+    """The route's frame among these polygons (kept for the last route planned)."""
+    key = np.asarray(start, dtype=float).tobytes() + np.asarray(goal, dtype=float).tobytes()
     cached = _FRAMES.get(polygons)
-    if cached is not None and cached[0] == key:
-        return cached[1]
+    if cached is not None and cached.key == key:
+        return cached
     origin, rot = route_frame(start, goal)
     # A rotation keeps every ring counter-clockwise and every polygon disjoint from the rest.
     turned = Polygons((polygons.vertices - origin) @ rot.T, polygons.offsets,
                       polygons.index, polygons.names)
-    _FRAMES[polygons] = (key, turned)
-    return turned
+    frame = _FRAMES[polygons] = _Frame(key, turned, origin, rot)
+    return frame
 
 
 def route_box(length: float, slack: float = ROUTE_SLACK) -> np.ndarray:
@@ -114,26 +135,15 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
                                         message=found.message + "; the whole city's mesh "
                                         f"built ({len(polygons.navigation_mesh)} triangles)")
         return found
-    turned = _polygons_in_frame(polygons, s, g)
-    found = polyanya_path(np.zeros(2), np.array([length, 0.0]), turned,
+    frame = _frame(polygons, s, g)
+    found = polyanya_path(np.zeros(2), np.array([length, 0.0]), frame.turned,
                           box=route_box(length, slack), time_limit=time_limit)
     if not found.success or len(found.waypoints) == 0:
         return found
-    origin, rot = route_frame(s, g)
-    wp = found.waypoints @ rot + origin
+    wp = found.waypoints @ frame.rotation + frame.origin
     wp[0], wp[-1] = s, g
     if len(wp) > 2:  # turning points are corners: their coordinates in the city, exactly
-        from scipy.spatial import cKDTree
-
-        entry = _FRAMES.get(polygons)
-        if entry is None or entry[1] is not turned:  # another route's frame meanwhile
-            tree = cKDTree(turned.vertices)
-        elif len(entry) < 3:  # the frame's vertex tree, kept with it
-            tree = cKDTree(turned.vertices)
-            _FRAMES[polygons] = (*entry, tree)
-        else:
-            tree = entry[2]
-        dist, at = tree.query(found.waypoints[1:-1])
+        dist, at = frame.vertex_tree().query(found.waypoints[1:-1])
         exact = np.asarray(dist) <= 1e-9 * max(length, 1.0)
         inner = wp[1:-1]
         inner[exact] = polygons.vertices[np.asarray(at)[exact]]

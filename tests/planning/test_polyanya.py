@@ -77,6 +77,17 @@ def _check(found, s, g, shapes, expected, rel=1e-9):
     assert path_penetration(wp, shapes) < 1e-6
 
 
+def _check_against_brute_force(mesh, s, g, shapes):
+    """The mesh's path from s to g against the all-vertex brute force: the same length, or
+    no path where the brute force has none."""
+    ref = brute_force_polygon_length(s, g, shapes)
+    found = mesh.path(s, g)
+    if np.isfinite(ref):
+        _check(found, s, g, shapes, ref)
+    else:
+        assert not found.success
+
+
 def _on_boundary(shape, a, b, w):
     """The point ``(1 - w) a + w b`` of the edge ``a -> b`` of ``shape``, moved off it by
     1e-9 m where rounding put it inside (GEOS's exact predicates would see it inside; the
@@ -171,12 +182,7 @@ def test_axis_aligned_blocks_with_collinear_ends_match_the_brute_force(seed):
         s, g = pick(), pick()
         if P.contains(np.array([s, g])).any():
             continue
-        ref = brute_force_polygon_length(s, g, shapes)
-        found = mesh.path(s, g)
-        if np.isfinite(ref):
-            _check(found, s, g, shapes, ref)
-        else:
-            assert not found.success
+        _check_against_brute_force(mesh, s, g, shapes)
         done += 1
         if done == 3:
             break
@@ -210,12 +216,7 @@ def test_rotated_blocks_with_collinear_ends_match_the_brute_force(seed):
         if P.contains(np.array([s, g])).any() or any(
                 p.contains(shapely.Point(q)) for p in shapes for q in (s, g)):
             continue  # inside, or on an edge but rounded inside (which GEOS would see)
-        ref = brute_force_polygon_length(s, g, shapes)
-        found = mesh.path(s, g)
-        if np.isfinite(ref):
-            _check(found, s, g, shapes, ref)
-        else:
-            assert not found.success
+        _check_against_brute_force(mesh, s, g, shapes)
         done += 1
         if done == 3:
             break
@@ -519,12 +520,7 @@ def test_property_ends_on_boundaries_and_anywhere(data):
     s, g = end(), end()
     if _PROPERTY_POLYS.contains(np.array([s, g])).any():
         return
-    ref = brute_force_polygon_length(s, g, shapes)
-    found = _PROPERTY_MESH.path(s, g)
-    if np.isfinite(ref):
-        _check(found, s, g, shapes, ref)
-    else:
-        assert not found.success
+    _check_against_brute_force(_PROPERTY_MESH, s, g, shapes)
 
 
 _PROPERTY_CITY = random_polygons(np.random.default_rng(12), 14, extent=400.0, size=(20.0, 70.0),
