@@ -42,8 +42,12 @@ nodes for the waves. Its first call in a new environment compiles it (8-15 s on 
 benchmark machine, then cached on disk; a later process loads it in about 0.6 s).
 ``NavMesh.path(..., kernel=...)`` or :data:`KERNEL` choose.
 
-The mesh is built with GEOS's constrained Delaunay triangulation
-(:func:`shapely.constrained_delaunay_triangles`), strip by strip: its hole joining grows
+The mesh is the constrained Delaunay triangulation of the free space. With ``pythoncdt``
+installed (the ``geo`` extra) it is made by the CDT library (Amirkhanov; MPL-2.0) in one piece:
+every ring's edges are constraints, and the triangles outside the box or in a hole are erased
+by the parity of the rings crossed from outside (Monaco SW -> NE, 97,000 triangles in 0.23 s).
+Otherwise, GEOS's (:func:`shapely.constrained_delaunay_triangles`) is used, strip by strip: its
+hole joining grows
 about quadratically with the number of holes (a city is one polygon with 12,580 holes), so
 the box is cut by vertical lines into strips of a few thousand vertices; the polygons' edges
 are split beforehand where they cross a cut, with the same computed point for both strips,
@@ -92,6 +96,13 @@ KERNEL = "auto"
 #: process (about 0.6 s; its first compile in an environment 8-15 s). Above it the waves'
 #: overhead grows quickly (0.7 s for 10,000 nodes of Monaco's 1.1 km route, 3 s for 87,000).
 COMPILED_MIN_TRIANGLES = 2_000
+
+#: The triangulation of the free space: ``"auto"`` (the CDT library through ``pythoncdt``
+#: when installed, the ``geo`` extra, else GEOS), ``"cdt"`` or ``"geos"``. Any triangulation
+#: of the free space is a navigation mesh: the paths are the same, only the build time
+#: differs (Monaco SW -> NE, 97,000 triangles: CDT 0.23 s in one piece, GEOS 6.5 s in one
+#: piece, 0.75 s in strips on two threads).
+TRIANGULATOR = "auto"
 
 #: Threads triangulating the strips of a mesh at once (GEOS releases the GIL).
 MESH_THREADS = min(4, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
@@ -307,17 +318,76 @@ def _triangulate(free, box, cuts):
     return np.concatenate(parts) if parts else np.empty((0, 3, 2))
 
 
-def _unique_vertices(corners):
-    """Vertex ids of the triangles' corners (equal coordinates, one vertex)."""
-    flat = corners.reshape(-1, 2)
-    order = np.lexsort((flat[:, 1], flat[:, 0]))
-    s = flat[order]
+def _cdt_module(triangulator: str | None):
+    """The ``pythoncdt`` module when it is to triangulate (:data:`TRIANGULATOR`), else None."""
+    choice = TRIANGULATOR if triangulator is None else triangulator
+    if choice not in ("auto", "cdt", "geos"):
+        raise ValueError(f"triangulator: expected 'auto', 'cdt' or 'geos', not {choice!r}")
+    if choice == "geos":
+        return None
+    try:
+        import pythoncdt
+    except ImportError:
+        if choice == "cdt":
+            raise ImportError("triangulator 'cdt' needs pythoncdt: pip install "
+                              "'doc-aero[geo]'") from None
+        return None
+    return pythoncdt
+
+
+def _cdt_triangles(cdt, free):
+    """``(vertices, triangles)`` of the free space (a shapely Polygon or MultiPolygon) by the
+    CDT library: every ring's edges are constraints, and the triangles outside the box or
+    inside a hole (an even number of rings crossed from outside) are erased. Equal
+    coordinates (rings touching at a point) are one vertex."""
+    import shapely
+
+    rings = shapely.get_rings(shapely.get_parts(free))
+    coords, ring = shapely.get_coordinates(rings, return_index=True)
+    last = np.ones(len(ring), dtype=bool)  # each ring's closing point repeats its first
+    last[:-1] = ring[1:] != ring[:-1]
+    coords, ring = coords[~last], ring[~last]
+    if len(coords) < 3:
+        return np.empty((0, 2)), np.empty((0, 3), dtype=np.int64)
+    start = np.ones(len(ring), dtype=bool)
+    start[1:] = ring[1:] != ring[:-1]
+    first = np.flatnonzero(start)
+    nxt = np.arange(1, len(ring) + 1)
+    ends = np.append(first[1:], len(ring)) - 1
+    nxt[ends] = first
+    vertices, ids = _unique_points(coords)
+    edges = np.column_stack([ids, ids[nxt]])
+    edges = edges[edges[:, 0] != edges[:, 1]]
+    t = cdt.Triangulation(cdt.VertexInsertionOrder.AUTO,
+                          cdt.IntersectingConstraintEdges.NOT_ALLOWED, 0.0)
+    try:
+        t.insert_vertices(np.ascontiguousarray(vertices, dtype=np.float64))
+        t.insert_edges(np.ascontiguousarray(edges, dtype=np.uint32))
+        t.erase_outer_triangles_and_holes()
+    except Exception as err:  # the library's own errors (intersecting or duplicate edges)
+        raise ValueError(f"the free space could not be triangulated (CDT: {err}); are the "
+                         "polygons disjoint and simple?") from err
+    tri = t.triangles_array()["vertices"].astype(np.int64)
+    if t.vertices_count() != len(vertices):  # the library added none: it was told not to
+        raise ValueError("the free space could not be triangulated (CDT added vertices)")
+    return vertices, tri
+
+
+def _unique_points(points):
+    """``(unique, ids)``: the distinct rows of ``points`` (n, 2), sorted, and each row's id."""
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    s = points[order]
     new = np.ones(len(s), dtype=bool)
     new[1:] = np.any(s[1:] != s[:-1], axis=1)
-    ids = np.cumsum(new) - 1
-    inv = np.empty(len(flat), dtype=np.int64)
-    inv[order] = ids
-    return s[new], inv.reshape(-1, 3)
+    ids = np.empty(len(points), dtype=np.int64)
+    ids[order] = np.cumsum(new) - 1
+    return s[new], ids
+
+
+def _unique_vertices(corners):
+    """Vertex ids of the triangles' corners (equal coordinates, one vertex)."""
+    vertices, ids = _unique_points(corners.reshape(-1, 2))
+    return vertices, ids.reshape(-1, 3)
 
 
 def _adjacency(tri, n_vertices):
@@ -475,8 +545,11 @@ class NavMesh:
     tolerance : float
         An end within this distance [m] of a building counts as on its boundary.
     strip_vertices : int
-        About this many vertices per strip of the triangulation (its cost grows about
-        quadratically with a strip's holes).
+        About this many vertices per strip of GEOS's triangulation (its cost grows about
+        quadratically with a strip's holes); the CDT library takes the free space in one piece.
+    triangulator : {"auto", "cdt", "geos"}, optional
+        By default :data:`TRIANGULATOR`. Under ``"auto"``, a free space that CDT refuses (a
+        ring's vertex on another's edge) goes to GEOS; :attr:`triangulator` says which ran.
 
     Notes
     -----
@@ -486,7 +559,8 @@ class NavMesh:
     """
 
     def __init__(self, polygons: Polygons, box=None, margin: float | None = None, *,
-                 tolerance: float = POLYGON_TOLERANCE, strip_vertices: int = 4000):
+                 tolerance: float = POLYGON_TOLERANCE, strip_vertices: int = 4000,
+                 triangulator: str | None = None):
         t0 = time.perf_counter()
         if not isinstance(polygons, Polygons):
             raise TypeError(f"polygons: expected Polygons, not {type(polygons).__name__}")
@@ -509,11 +583,23 @@ class NavMesh:
         inside = (verts[:, 0] > box[0]) & (verts[:, 0] < box[2])
         xs = np.sort(np.concatenate([verts[inside, 0], box[[0, 2]]]))
         count = max(1, math.ceil(len(xs) / max(int(strip_vertices), 100)))
-        cuts = _cuts(xs, box[0], box[2], count)
-        free = _free_space(polygons, box, cuts)
-        corners = _triangulate(free, box, cuts)
         self.stitched = True
-        vertices, tri = _unique_vertices(corners)
+        cdt = _cdt_module(triangulator)
+        if cdt is not None:  # one piece: no cuts
+            free = _free_space(polygons, box, np.empty(0))
+            cuts = np.empty(0)
+            try:
+                vertices, tri = _cdt_triangles(cdt, free)
+            except ValueError:  # a valid free space CDT refuses (a vertex on another ring's
+                if triangulator == "cdt":  # edge, where rings touch): GEOS takes it
+                    raise
+                cdt = None
+        if cdt is None:
+            cuts = _cuts(xs, box[0], box[2], count)
+            free = _free_space(polygons, box, cuts)
+            vertices, tri = _unique_vertices(_triangulate(free, box, cuts))
+        #: The triangulation used: ``"cdt"`` or ``"geos"``.
+        self.triangulator = "geos" if cdt is None else "cdt"
         nbr, nbr_edge = _adjacency(tri, len(vertices))
         if cuts.size:
             on_cut = self._boundary_on_cuts(vertices, tri, nbr, cuts)

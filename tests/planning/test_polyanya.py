@@ -46,14 +46,22 @@ def brute_force_polygon_length(s, g, shapes):
 
 #: Both implementations of the search when numba is installed, the numpy one always.
 KERNELS = ["numpy"] + (["numba"] if _polyanya_numba.AVAILABLE else [])
+#: Both triangulations of the free space when pythoncdt is installed, GEOS's always.
+TRIANGULATORS = ["geos"] + (["cdt"] if polyanya._cdt_module("auto") is not None else [])
+#: (kernel, triangulator) pairs: each kernel and each triangulation runs every test, the
+#: numpy waves on GEOS's strips, the compiled kernel on CDT's one piece.
+SETUPS = [(KERNELS[k % len(KERNELS)], TRIANGULATORS[k % len(TRIANGULATORS)])
+          for k in range(max(len(KERNELS), len(TRIANGULATORS)))]
 
 
-@pytest.fixture(autouse=True, params=KERNELS)
+@pytest.fixture(autouse=True, params=SETUPS, ids=["-".join(p) for p in SETUPS])
 def kernel(request, monkeypatch):
     """Every test runs with each kernel as the default of NavMesh.path (and so of
-    polyanya_path)."""
-    monkeypatch.setattr(polyanya, "KERNEL", request.param)
-    return request.param
+    polyanya_path), and each triangulation as NavMesh's default."""
+    kernel, triangulator = request.param
+    monkeypatch.setattr(polyanya, "KERNEL", kernel)
+    monkeypatch.setattr(polyanya, "TRIANGULATOR", triangulator)
+    return kernel
 
 
 def _polys(shapes):
@@ -537,8 +545,80 @@ def test_strips_triangulated_on_several_threads_give_the_same_mesh(monkeypatch):
     meshes = []
     for threads in (1, 3):
         monkeypatch.setattr(polyanya, "MESH_THREADS", threads)
-        meshes.append(NavMesh(P, strip_vertices=100))
+        meshes.append(NavMesh(P, strip_vertices=100, triangulator="geos"))
     a, b = meshes
     assert len(a) > 500
     for name in ("vertices", "triangles", "neighbours", "neighbour_edge", "pocket_exit"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
+def _triangle_areas(vertices, tri):
+    p = vertices[tri]
+    return 0.5 * ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                  - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+
+
+@pytest.mark.skipif("cdt" not in TRIANGULATORS, reason="needs pythoncdt (the geo extra)")
+def test_cdt_keeps_nested_parts_and_rings_touching_at_a_point():
+    # The free space as shapely gives it: a part with a courtyard-like hole, a second part
+    # inside that hole with a hole of its own (depth 3: kept), and two holes of the first part
+    # touching at a corner (one vertex in the triangulation). The triangles tile exactly it.
+    outer = shapely.Polygon([(0, 0), (100, 0), (100, 100), (0, 100)],
+                            [[(20, 20), (80, 20), (80, 80), (20, 80)],
+                             [(5, 5), (15, 5), (15, 15), (5, 15)],
+                             [(15, 15), (19, 15), (19, 19), (15, 19)]])
+    inner = shapely.Polygon([(30, 30), (70, 30), (70, 70), (30, 70)],
+                            [[(45, 45), (55, 45), (55, 55), (45, 55)]])
+    free = shapely.MultiPolygon([outer, inner])
+    assert free.is_valid
+    vertices, tri = polyanya._cdt_triangles(polyanya._cdt_module("cdt"), free)
+    area = _triangle_areas(vertices, tri)
+    assert np.all(np.abs(area) > 0)
+    assert np.abs(area).sum() == pytest.approx(free.area, rel=1e-12)
+    centroids = shapely.points(vertices[tri].mean(axis=1))
+    assert shapely.contains(free, centroids).all()
+    assert len(vertices) == 4 + 4 + 4 + 4 + 4 + 4 - 1  # the touching corner once
+
+
+@pytest.mark.skipif("cdt" not in TRIANGULATORS, reason="needs pythoncdt (the geo extra)")
+def test_cdt_and_geos_meshes_tile_the_same_free_space_with_the_same_paths():
+    rng = np.random.default_rng(44)
+    shapes = random_polygons(rng, 70, extent=900.0, size=(15.0, 70.0), concave=0.5)
+    P = _polys(shapes)
+    box = (-60.0, 100.0, 960.0, 700.0)  # cuts through buildings on two sides
+    cdt = NavMesh(P, box=box, triangulator="cdt")
+    geos = NavMesh(P, box=box, triangulator="geos", strip_vertices=150)
+    assert (cdt.triangulator, geos.triangulator) == ("cdt", "geos")
+    free = shapely.box(*box).difference(shapely.union_all(shapes))
+    for mesh in (cdt, geos):
+        area = _triangle_areas(mesh.vertices, mesh.triangles)
+        assert np.all(area > 0)  # counter-clockwise, none degenerate
+        assert area.sum() == pytest.approx(free.area, rel=1e-9)
+    for _ in range(6):
+        s, g = rng.uniform((-50, 110), (950, 690)), rng.uniform((-50, 110), (950, 690))
+        if not _outside(shapes, s, g):
+            continue
+        a, b = cdt.path(s, g), geos.path(s, g)
+        assert a.success == b.success
+        if a.success:
+            assert a.length == pytest.approx(b.length, rel=1e-12)
+
+
+def test_a_free_space_cdt_refuses_goes_to_geos_under_auto(monkeypatch):
+    def refuse(cdt, free):
+        raise ValueError("the free space could not be triangulated (CDT: test)")
+
+    monkeypatch.setattr(polyanya, "_cdt_module", lambda choice: object())
+    monkeypatch.setattr(polyanya, "_cdt_triangles", refuse)
+    P = _polys([shapely.box(0, 0, 10, 10)])
+    mesh = NavMesh(P, box=(-20.0, -20.0, 30.0, 30.0), triangulator="auto")
+    assert mesh.triangulator == "geos"
+    assert mesh.path((-10.0, 5.0), (20.0, 5.0)).length == pytest.approx(
+        2 * math.hypot(10.0, 5.0) + 10.0, rel=1e-12)
+    with pytest.raises(ValueError, match="CDT: test"):
+        NavMesh(P, box=(-20.0, -20.0, 30.0, 30.0), triangulator="cdt")
+
+
+def test_an_unknown_triangulator_is_refused():
+    with pytest.raises(ValueError, match="triangulator"):
+        NavMesh(_polys([shapely.box(0, 0, 1, 1)]), triangulator="earcut")
