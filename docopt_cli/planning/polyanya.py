@@ -156,6 +156,34 @@ def numba_available() -> bool:
     return _polyanya_numba.AVAILABLE
 
 
+_PRELOAD: list = []
+
+
+def _load_kernel() -> None:
+    """One compiled search on a one-square mesh: numba imported, the kernel loaded (or
+    compiled) for the argument types of every search."""
+    square = Polygons.from_rings([np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])])
+    NavMesh(square, box=(-1.0, -1.0, 2.0, 2.0)).path((-0.5, 0.5), (1.5, 0.5), kernel="numba")
+
+
+def preload_kernel(vertices: int) -> None:
+    """Start loading the compiled search kernel in a background thread (once a process) when
+    the mesh about to be built, over ``vertices`` polygon corners, will likely be searched
+    by it: importing numba and loading the cached kernel (about 1 s in a fresh process) then
+    overlaps the mesh's build instead of following it. A no-op without numba, under
+    ``KERNEL = "numpy"``, or for small meshes."""
+    if _PRELOAD or KERNEL == "numpy" or 2 * vertices < COMPILED_MIN_TRIANGLES:
+        return
+    import importlib.util
+    import threading
+
+    if importlib.util.find_spec("numba") is None:
+        return
+    thread = threading.Thread(target=_load_kernel, name="doc-aero-kernel-load", daemon=True)
+    _PRELOAD.append(thread)
+    thread.start()
+
+
 def default_box(polygons: Polygons, *points, margin: float | None = None) -> np.ndarray:
     """The bounding box of the polygons and the points, widened on every side by ``margin``
     [m] (default 5 % of its larger side plus 100 m): ``(xmin, ymin, xmax, ymax)`` [m]."""

@@ -114,11 +114,12 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
     for instance built once for many queries) is used as it is when it holds the first box;
     the :data:`WHOLE_CITY_AFTER`-th different route among the same polygons builds one.
     """
-    from .polyanya import NavMesh, default_box, ellipse_box, polyanya_path
+    from .polyanya import NavMesh, default_box, ellipse_box, polyanya_path, preload_kernel
 
     s = np.asarray(start, dtype=float).reshape(2)
     g = np.asarray(goal, dtype=float).reshape(2)
     length = math.hypot(*(g - s))
+    preload_kernel(len(polygons.vertices))  # overlaps the mesh's build
     seen = _ROUTES.setdefault(polygons, set())
     seen.add(s.tobytes() + g.tobytes())
     built = 0.0

@@ -215,3 +215,39 @@ def test_loading_the_kernel_is_not_charged_to_the_time_limit():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          cwd=root, check=True)
     assert out.stdout.startswith("True"), out.stdout + out.stderr
+
+
+def test_the_background_load_uses_the_searches_argument_types(monkeypatch):
+    # preload_kernel's thread runs one search on a tiny mesh so that a real search finds the
+    # kernel loaded: it must have the argument types of every search, or the real search
+    # would compile (8-15 s) a second specialisation.
+    polyanya._load_kernel()
+    rng = np.random.default_rng(5)
+    mesh = NavMesh(_polys(random_polygons(rng, 40)), triangulator="geos")
+    assert mesh.path((-50.0, 480.0), (1050.0, 530.0), kernel="numba").success
+    assert len(compiled.run.signatures) == 1
+
+
+def test_the_background_load_starts_once_and_only_for_large_meshes(monkeypatch):
+    started = []
+
+    class Thread:
+        def __init__(self, target, name, daemon):
+            assert target is polyanya._load_kernel and daemon
+            started.append(name)
+
+        def start(self):
+            pass
+
+    import threading
+
+    monkeypatch.setattr(threading, "Thread", Thread)
+    monkeypatch.setattr(polyanya, "_PRELOAD", [])
+    polyanya.preload_kernel(polyanya.COMPILED_MIN_TRIANGLES // 4)  # a small mesh: no
+    monkeypatch.setattr(polyanya, "KERNEL", "numpy")
+    polyanya.preload_kernel(10 ** 6)  # the numpy waves asked for: no
+    assert started == []
+    monkeypatch.setattr(polyanya, "KERNEL", "auto")
+    polyanya.preload_kernel(10 ** 6)
+    polyanya.preload_kernel(10 ** 6)
+    assert started == ["doc-aero-kernel-load"]
