@@ -12,8 +12,8 @@ does, so the answer is exact in the plane whatever ``slack`` is (a smaller one o
 second build). The waypoints are turned back, and the turning points (always corners of the
 polygons) are given their coordinates in the city exactly.
 
-On Monaco, corner to corner along the coast (SW -> NE), the route's mesh has 98,000 of the
-city's 161,000 triangles and the search expands fewer nodes (the box's walls end the
+On Monaco, corner to corner along the coast (SW -> NE), the route's mesh has 97,000 of the
+city's 160,000 triangles and the search expands fewer nodes (the box's walls end the
 visibility fans that leave the ellipse).
 """
 
@@ -35,7 +35,7 @@ ROUTE_SLACK = 5e-3
 
 #: After this many different routes among the same polygons in one process (a sweep's
 #: vertiport network), a mesh of the whole city is built once and kept with them: every later
-#: route is a search only (Monaco: 3.4 s once, then 0.01-0.6 s a route, against 0.3-2.5 s a
+#: route is a search only (Monaco: 1.5 s once, then 0.01-0.33 s a route, against 0.2-1.3 s a
 #: route with its own mesh).
 WHOLE_CITY_AFTER = 3
 
