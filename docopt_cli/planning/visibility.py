@@ -16,8 +16,12 @@ Two bounds keep the work near the route (the README proves them):
   them (fewer obstacles), so a path that is optimal among ``S`` and enters none of the other
   disks is optimal among all. The planner starts with the disks that the straight line
   enters, solves among them, tests the path against the whole city through its grid, adds
-  the disks the path enters, and repeats until the path is free. Between rounds the graph is
-  updated, not rebuilt: old segments are tested against the new disks only, and only pairs
+  the disks the path enters, and repeats until the path is free. Each round also tests the
+  segments of its graph that lie on paths within :data:`NEAR_SLACK` of its optimum (their
+  costs from the start and to the goal come from two Dijkstra runs), and adds the disks they
+  enter too, so that the next rounds do not try those paths one by one; adding disks never
+  changes the answer, only how soon it comes. Between rounds the graph is updated, not
+  rebuilt: old segments are tested against the new disks only, and only pairs
   with a new disk are added.
 - **Ellipse.** Every point of a path of cost at most ``C`` lies in the ellipse with foci at the
   start and goal and major axis ``C / c`` (``c`` the smallest cost per metre over headings).
@@ -59,6 +63,13 @@ from .result import PlanResult
 #: Pairs of disks whose bitangents are generated and tested at once (fewer under a tight
 #: memory limit).
 PAIR_CHUNK = 200_000
+#: Each relaxation round also tests against the city every segment of its graph on a path
+#: at most this fraction dearer than the round's optimum, and adds the disks they enter: the
+#: paths the next rounds would try, caught at once (fewer rounds). 0 tests the path only. A
+#: larger slack adds more disks than it saves rounds (100,000 buildings: 1e-4 took 3.5 s
+#: against 2.5 s for 0; 1e-5, 2.3 s in 10 rounds against 2.7 s in 17; 400,000: 111 s in 34
+#: rounds against 123 s in 49, 2026-12-17).
+NEAR_SLACK = 1e-5
 #: Nearest disks of each circle whose shadows reject long tangents (see _SubsetIndex).
 NEIGHBOURS = 64
 #: Nearest disks of a segment's end circles tested densely before the grid walk.
@@ -394,7 +405,7 @@ class _Relaxation:
         self.bound = math.inf
         self._clear()
 
-    FIELDS = ("P", "Q", "cp", "cq", "ap", "aq", "length", "fwd", "bwd")
+    FIELDS = ("P", "Q", "cp", "cq", "ap", "aq", "length", "fwd", "bwd", "verified")
 
     def _clear(self):
         self._pending: list = []
@@ -408,6 +419,8 @@ class _Relaxation:
         self.length = np.empty(0)
         self.fwd = np.empty(0)
         self.bwd = np.empty(0)
+        self.verified = np.empty(0, dtype=bool)  # found free of the whole city
+        self._solved = None
         self.peak_segments = 0
 
     # -- memory -------------------------------------------------------------------------------
@@ -452,7 +465,8 @@ class _Relaxation:
         self._pending_count += len(P)
         self._check_memory(0)
         fwd, bwd = self.costs.segments(P, Q, length)
-        self._pending.append((P, Q, cp, cq, ap, aq, length, fwd, bwd))
+        self._pending.append((P, Q, cp, cq, ap, aq, length, fwd, bwd,
+                              np.zeros(len(P), dtype=bool)))
 
     def _flush(self):
         """Append the segments kept since the last flush to the store."""
@@ -551,6 +565,7 @@ class _Relaxation:
         new = np.setdiff1d(np.asarray(new, dtype=np.int64), self.members)
         if new.size == 0:
             return
+        self._solved = None
         old = self.active()
         self.members = np.concatenate([self.members, new])
         self.in_s[new] = True
@@ -640,6 +655,7 @@ class _Relaxation:
                               limit=cost_bound - h[0] + 1e-9 * cost_bound)
         if not np.isfinite(dist[1]):
             return None
+        self._solved = (graph, dist, h, u, v)
         path = [1]
         while path[-1] != 0:
             path.append(int(pred[path[-1]]))
@@ -702,6 +718,42 @@ class _Relaxation:
         self._cov_width = np.concatenate([self._cov_width, w[meet]])
 
     # -- checking against the city ------------------------------------------------------------
+
+    def near_optimal_entered(self, cost, slack):
+        """Positions (in the city) of the disks outside ``S`` entered by the segments of the
+        last solved graph that lie on some path costing at most ``cost * (1 + slack)``, the
+        paths the next rounds would try; the segments found free are marked so, and not
+        tested again."""
+        from scipy.sparse.csgraph import dijkstra
+
+        if self._solved is None or len(self.length) == 0:
+            return np.empty(0, np.int64)
+        graph, dist, h, u, v = self._solved
+        limit = cost * (1 + slack + 1e-12)  # the path itself, whatever the rounding
+        # The graph's weights are A*'s reduced ones, w - h(a) + h(b) >= 0 with h(goal) = 0:
+        # a path from x costs dist(x) + h(x) - h(start) from the start, and to the goal
+        # (Dijkstra on the reversed graph) its reduced cost plus h(x).
+        from_s = dist + h[0] - h
+        to_g = dijkstra(graph.T.tocsr(), directed=True, indices=1, limit=limit) + h
+        near = ((from_s[u] + self.fwd + to_g[v] <= limit)
+                | (from_s[v] + self.bwd + to_g[u] <= limit)) & ~self.verified
+        k = np.nonzero(near)[0]
+        if k.size == 0:
+            return np.empty(0, np.int64)
+        city = self.city
+        seg, disk = city.grid.candidates(self.P[k], self.Q[k])
+        if seg.size == 0:
+            self.verified[k] = True
+            return np.empty(0, np.int64)
+        out = ~self.in_s[disk]
+        seg, disk = seg[out], disk[out]
+        lim = np.maximum(_limit(city.radii[disk]), 0.0)
+        d2 = _pair_distance_sq(self.P[k[seg]], self.Q[k[seg]], city.centers[disk])
+        inside = d2 < lim * lim
+        free = np.ones(k.size, dtype=bool)
+        free[seg[inside]] = False
+        self.verified[k[free]] = True
+        return np.unique(disk[inside])
 
     def entered(self, steps, nodes):
         """Positions (in the city) of the disks outside ``S`` that the path enters."""
@@ -858,8 +910,8 @@ def separated(start, goal, disks: Disks, *, memory_limit: float | None = None) -
 def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.radians(1.0),
                     initial_slack=3e-3, memory_limit: float | None = None,
                     check_separation: bool = True, complete: bool = False,
-                    margin: float | None = None, time_limit: float | None = None
-                    ) -> PlanResult:
+                    margin: float | None = None, time_limit: float | None = None,
+                    near_slack: float = NEAR_SLACK) -> PlanResult:
     """Exact minimum-cost path from ``start`` to ``goal`` among ``disks``.
 
     Parameters
@@ -891,6 +943,9 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
         enters (fewer rounds, more disks); by default a twentieth of the largest radius.
     time_limit : float, optional
         Give up (``success`` False) when a relaxation round starts past this many seconds [s].
+    near_slack : float
+        Each round also tests the graph's segments on paths at most this fraction dearer than
+        its optimum against the city (:data:`NEAR_SLACK`); 0 tests the round's path only.
 
     Returns
     -------
@@ -958,6 +1013,8 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
             if hit.size == 0:
                 break
             wp = _waypoints(steps, nodes, disks, arc_step, refine=False)
+            if near_slack > 0:
+                hit = np.union1d(hit, relax.near_optimal_entered(cost, near_slack))
             relax.add(_near_path(disks, wp, margin, hit))
     except MemoryLimitExceeded as exc:
         return fail(str(exc), len(relax.members))

@@ -165,3 +165,68 @@ def test_a_million_buildings_build_and_index():
     inside = (dist + np.minimum(d.radii[pairs[:, 0]], d.radii[pairs[:, 1]])
               <= np.maximum(d.radii[pairs[:, 0]], d.radii[pairs[:, 1]]))
     assert not inside.any()
+
+
+def test_near_optimal_segments_change_the_rounds_never_the_path():
+    # Testing the round's near-optimal segments against the city only adds disks to the
+    # relaxation sooner: the same exact length, in no more rounds (on these dense cities,
+    # fewer on at least one), and always the brute force's bounds.
+    fewer = False
+    for seed in range(4):
+        city = random_city(300, (3000, 1500), (20, 80), (200, 400), np.random.default_rng(seed))
+        d = blocking_disks(city, 300.0)
+        s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
+        if any(np.hypot(*(d.centers - p).T).min() < d.radii.max() + 1 for p in (s, g)):
+            continue
+        path_only = visibility_path(s, g, d, near_slack=0.0)
+        near = visibility_path(s, g, d, near_slack=1e-3)
+        assert path_only.success and near.success
+        assert near.optimal_length == pytest.approx(path_only.optimal_length, rel=1e-12)
+        rounds = [int(r.message.split("(")[1].split()[0]) for r in (path_only, near)]
+        assert rounds[1] <= rounds[0]
+        fewer |= rounds[1] < rounds[0]
+        assert path_penetration(near.waypoints, d.centers, d.radii) <= 1e-6
+    assert fewer
+
+
+def test_near_optimal_segments_include_the_rounds_own_path():
+    # The selection of segments on paths at most (1 + slack) times the round's optimum, from
+    # the costs to and from every node: the round's own path is on such a path (slack 0), so
+    # each of its free segments is marked verified and the disks its segments enter are
+    # exactly those the path check finds on its segments.
+    from docopt_cli.planning import visibility as v
+
+    city = random_city(300, (3000, 1500), (20, 80), (200, 400), np.random.default_rng(1))
+    d = blocking_disks(city, 300.0)
+    s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
+    relax = v._Relaxation(s, g, d, v._Costs(None), None, 0)
+    relax.add(d.entered(s[None], g[None]))
+    relax.rebuild(1.01 * math.hypot(*(g - s)))
+    checked = 0
+    for _ in range(6):
+        found = relax.solve()
+        assert found is not None
+        cost, _length, steps, nodes = found
+        path, xy, _ = nodes
+        ends = [(xy[a], xy[b]) for (a, b), how in zip(zip(path[:-1], path[1:]), steps)
+                if how[0] == "segment"]
+        on_path = []
+        for p, q in ends:
+            same = (np.all(relax.P == p, axis=1) & np.all(relax.Q == q, axis=1)) | \
+                (np.all(relax.P == q, axis=1) & np.all(relax.Q == p, axis=1))
+            on_path.append(np.flatnonzero(same))
+        hit = relax.near_optimal_entered(cost, 0.0)
+        # ... and little else: most segments of the graph are on no optimal path.
+        assert relax.verified.sum() < 0.2 * len(relax.length)
+        seg_hits = d.entered(np.array([p for p, _ in ends]), np.array([q for _, q in ends]))
+        seg_hits = seg_hits[~relax.in_s[seg_hits]]
+        assert set(seg_hits.tolist()) <= set(hit.tolist())
+        for k, (p, q) in zip(on_path, ends):
+            free = d.entered(p[None], q[None]).size == 0
+            assert relax.verified[k].all() == free
+            checked += 1
+        whole = relax.entered(steps, nodes)
+        if whole.size == 0:
+            break
+        relax.add(np.union1d(whole, hit))
+    assert checked >= 10
