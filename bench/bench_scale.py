@@ -3,7 +3,8 @@
 10 km x 5 km to 100 km x 100 km, crossed corner to corner.
 
 For each city: the exact planner's wall time (the walled-in test and the search, as
-``plan_route`` runs them; city generation excluded) and the peak resident memory of its
+``plan_route`` runs them; city generation and scipy's first imports excluded, the imports
+reported apart) and the peak resident memory of its
 process (each exact run in a fresh process, so the figure is that run's own, Python and
 numpy included); then the sampling planners with a time budget (informed RRT* with
 shortcutting, plain RRT*) and, when installed (``pip install '.[bench]'``), OMPL's RRT*,
@@ -75,12 +76,20 @@ def exact_child(buildings, width, depth, seed):
     from docopt_cli.planning.visibility import separated, visibility_path
 
     _city, disks, s, g = build(buildings, (width, depth), seed)
+    # scipy's sparse-graph and spatial modules, imported on first use, are a fresh process's
+    # start-up (about 0.7 s here), not planning: imported before timing, reported apart.
+    t_import = time.perf_counter()
+    import scipy.sparse.csgraph
+    import scipy.spatial  # noqa: F401
+
+    imports = time.perf_counter() - t_import
     t0 = time.perf_counter()
     walled = separated(s, g, disks)
     r = visibility_path(s, g, disks, check_separation=False)
     elapsed = time.perf_counter() - t0
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # kB -> MB on Linux
-    print(json.dumps(dict(time=elapsed, rss_mb=rss, success=r.success and not walled,
+    print(json.dumps(dict(time=elapsed, imports=imports, rss_mb=rss,
+                          success=r.success and not walled,
                           length=r.optimal_length, considered=r.obstacles_considered,
                           blocking=len(disks), straight=math.hypot(*(g - s)),
                           message=r.message)))
@@ -140,9 +149,9 @@ def main():
           f"{time.strftime('%Y-%m-%d')}; seeds: {args.seeds}; budget {args.budget:g} s; "
           f"OMPL: {'yes' if ompl else 'not installed'}")
     print()
-    print("| city | buildings (blocking) | exact: time [s] | exact: peak memory [MB] | "
-          "disks considered | exact length [km] (straight) |")
-    print("|---|---|---|---|---|---|")
+    print("| city | buildings (blocking) | exact: time [s] | scipy imports [s] | "
+          "exact: peak memory [MB] | disks considered | exact length [km] (straight) |")
+    print("|---|---|---|---|---|---|---|")
     sampling_rows = []
     for k in (int(x) for x in args.cities.split(",")):
         label, buildings, extent = CITIES[k]
@@ -151,6 +160,7 @@ def main():
         print(f"| {label} | {buildings:,} ({e0['blocking']:,}) | "
               f"{statistics.median(e['time'] for e in exact):.2f} (max "
               f"{max(e['time'] for e in exact):.2f}) | "
+              f"{statistics.median(e['imports'] for e in exact):.2f} | "
               f"{max(e['rss_mb'] for e in exact):.0f} | "
               f"{statistics.median(e['considered'] for e in exact):.0f} | "
               f"{e0['length'] / 1000:.3f} ({e0['straight'] / 1000:.3f}) |", flush=True)
