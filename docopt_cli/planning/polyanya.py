@@ -396,7 +396,8 @@ def _cdt_triangles(cdt, free):
         raise ValueError(f"the free space could not be triangulated (CDT: {err}); are the "
                          "polygons disjoint and simple?") from err
     tri = t.triangles_array()["vertices"].astype(np.int64)
-    if t.vertices_count() != len(vertices):  # the library added none: it was told not to
+    if t.vertices_count() != len(vertices):  # the triangles must index our vertices: CDT
+        # adds none for constraints that do not cross (the super-triangle's are erased)
         raise ValueError("the free space could not be triangulated (CDT added vertices)")
     return vertices, tri
 
