@@ -66,9 +66,10 @@ PAIR_CHUNK = 200_000
 #: Each relaxation round also tests against the city every segment of its graph on a path
 #: at most this fraction dearer than the round's optimum, and adds the disks they enter: the
 #: paths the next rounds would try, caught at once (fewer rounds). 0 tests the path only. A
-#: larger slack adds more disks than it saves rounds (100,000 buildings: 1e-4 took 3.5 s
-#: against 2.5 s for 0; 1e-5, 2.3 s in 10 rounds against 2.7 s in 17; 400,000: 111 s in 34
-#: rounds against 123 s in 49, 2026-12-17).
+#: larger slack adds more disks than it saves rounds (bench_scale's cities, 2026-12-17:
+#: 100,000 buildings, seed 0, 1e-4 took 3.5 s against 2.5 s for 0; seed 1, interleaved on a
+#: quiet machine, 1e-5 1.77-1.80 s in 7 rounds against 1.91-2.11 s in 11; 400,000, seed 0,
+#: 111 s in 34 rounds against 123 s in 49; 16,000, unchanged).
 NEAR_SLACK = 1e-5
 #: Nearest disks of each circle whose shadows reject long tangents (see _SubsetIndex).
 NEIGHBOURS = 64
