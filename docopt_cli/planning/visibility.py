@@ -39,6 +39,7 @@ polygons bring their own planner (:mod:`.polygon_visibility`).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -63,6 +64,14 @@ from .result import PlanResult
 #: Pairs of disks whose bitangents are generated and tested at once (fewer under a tight
 #: memory limit).
 PAIR_CHUNK = 200_000
+#: The exact planner among disks for lengths: ``"auto"`` (the compiled lazy tangent-graph A*
+#: of :mod:`._tangent_numba` when numba is installed and the city has at least
+#: :data:`KERNEL_MIN_DISKS` blocking disks, else the relaxation below), ``"compiled"`` or
+#: ``"relaxation"``. A cost that depends on the heading (wind) always takes the relaxation.
+EXACT_KERNEL = "auto"
+#: Blocking disks from which ``"auto"`` takes the compiled planner: below, the relaxation
+#: plans in well under a second, less than a new process needs to load the compiled code.
+KERNEL_MIN_DISKS = 30_000
 #: Each relaxation round also tests against the city every segment of its graph on a path
 #: at most this fraction dearer than the round's optimum, and adds the disks they enter: the
 #: paths the next rounds would try, caught at once (fewer rounds). 0 tests the path only. A
@@ -980,6 +989,10 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
                           planning_time=time.perf_counter() - t0)
     if check_separation and separated(s, g, disks, memory_limit=memory_limit):
         return fail(WALLED_IN)
+    if _use_kernel(disks, costs, complete):
+        return _kernel_path(s, g, disks, costs, arc_step, initial_slack, memory_limit,
+                            None if time_limit is None else time_limit - (time.perf_counter()
+                                                                          - t0), t0)
     if margin is None:
         margin = 0.05 * disks.max_radius
     base = direct * costs.unit  # no path costs less (graph units)
@@ -1026,6 +1039,38 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
                       path_length(wp), costs.total(length, cost), length,
                       tree_size=nodes[2], planning_time=time.perf_counter() - t0,
                       obstacles_considered=len(relax.members))
+
+
+def _use_kernel(disks: Disks, costs: _Costs, complete: bool) -> bool:
+    """Whether the compiled lazy tangent-graph A* (:mod:`._tangent_numba`) plans instead of
+    the relaxation: under :data:`EXACT_KERNEL`, for lengths (no directed cost), with numba
+    installed, and under ``"auto"`` for cities of :data:`KERNEL_MIN_DISKS` blocking disks or
+    more (below, the relaxation takes less than loading the compiled code in a new process)."""
+    if EXACT_KERNEL not in ("auto", "compiled", "relaxation"):
+        raise ValueError(f"EXACT_KERNEL: expected 'auto', 'compiled' or 'relaxation', not "
+                         f"{EXACT_KERNEL!r}")
+    if EXACT_KERNEL == "relaxation" or costs.directed or complete:
+        return False
+    if EXACT_KERNEL == "auto" and len(disks) < KERNEL_MIN_DISKS:
+        return False
+    from . import _tangent_numba
+
+    return _tangent_numba.AVAILABLE
+
+
+def _kernel_path(s, g, disks: Disks, costs: _Costs, arc_step, initial_slack, memory_limit,
+                 time_limit, t0) -> PlanResult:
+    """:func:`._tangent_numba.tangent_path` as this module's planner reports it."""
+    from . import _tangent_numba
+
+    found = _tangent_numba.tangent_path(s, g, disks, arc_step=arc_step,
+                                        initial_slack=initial_slack, time_limit=time_limit)
+    elapsed = time.perf_counter() - t0
+    if not found.success:
+        return dataclasses.replace(found, planner="visibility", planning_time=elapsed)
+    length = float(found.optimal_length if found.optimal_length is not None else found.length)
+    return dataclasses.replace(found, planner="visibility", planning_time=elapsed,
+                               cost=costs.total(length, length))
 
 
 def _near_path(disks: Disks, waypoints, margin, hit):
