@@ -990,9 +990,7 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
     if check_separation and separated(s, g, disks, memory_limit=memory_limit):
         return fail(WALLED_IN)
     if _use_kernel(disks, costs, complete):
-        return _kernel_path(s, g, disks, costs, arc_step, initial_slack, memory_limit,
-                            None if time_limit is None else time_limit - (time.perf_counter()
-                                                                          - t0), t0)
+        return _kernel_path(s, g, disks, costs, arc_step, initial_slack, time_limit, t0)
     if margin is None:
         margin = 0.05 * disks.max_radius
     base = direct * costs.unit  # no path costs less (graph units)
@@ -1058,11 +1056,17 @@ def _use_kernel(disks: Disks, costs: _Costs, complete: bool) -> bool:
     return _tangent_numba.AVAILABLE
 
 
-def _kernel_path(s, g, disks: Disks, costs: _Costs, arc_step, initial_slack, memory_limit,
-                 time_limit, t0) -> PlanResult:
-    """:func:`._tangent_numba.tangent_path` as this module's planner reports it."""
+def _kernel_path(s, g, disks: Disks, costs: _Costs, arc_step, initial_slack, time_limit,
+                 t0) -> PlanResult:
+    """:func:`._tangent_numba.tangent_path` as this module's planner reports it. With a time
+    limit, the compiled code is loaded first (a one-disk query: about 0.4 s in a new process,
+    its first compile 25-35 s), which is start-up, not the search's time."""
     from . import _tangent_numba
 
+    if time_limit is not None:
+        time_limit -= time.perf_counter() - t0  # the walled-in test counts, the load not
+        _tangent_numba.tangent_search(np.array([-2.0, 0.0]), np.array([2.0, 0.0]),
+                                      Disks(np.zeros((1, 2)), np.ones(1), np.arange(1)))
     found = _tangent_numba.tangent_path(s, g, disks, arc_step=arc_step,
                                         initial_slack=initial_slack, time_limit=time_limit)
     elapsed = time.perf_counter() - t0

@@ -108,3 +108,24 @@ def test_a_heading_cost_always_takes_the_relaxation(monkeypatch):
     s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
     got = _plan("compiled", monkeypatch, s, g, d, edge_cost=ConicCost())
     assert got.success and "relaxation rounds" in got.message
+
+
+def test_the_time_limit_leaves_out_the_compiled_codes_load(monkeypatch):
+    # With a time limit the kernel is loaded by a one-disk query first (in a new environment
+    # its compile takes 25-35 s): the limit is then the search's (the kernel's own test,
+    # test_tangent_numba.py, checks that it gives up past it).
+    d = _city(3, 600, (3000.0, 1500.0))
+    s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
+    calls = []
+    search = _tangent_numba.tangent_search
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get("time_limit"))
+        return search(*args, **kwargs)
+
+    monkeypatch.setattr(_tangent_numba, "tangent_search", spy)
+    ok = _plan("compiled", monkeypatch, s, g, d, time_limit=60.0)
+    assert ok.success
+    assert calls[0] is None and 0 < calls[1] <= 60.0  # the load first, without a limit
+    assert ok.optimal_length == pytest.approx(
+        _plan("relaxation", monkeypatch, s, g, d).optimal_length, rel=1e-9)
