@@ -29,20 +29,8 @@ import math
 
 import numpy as np
 
-try:  # the optional "fast" extra
-    import numba
-except ImportError:  # pragma: no cover - exercised when numba is absent
-    numba = None  # type: ignore[assignment]
-
-#: Whether the kernel is compiled (numba is installed).
-AVAILABLE = numba is not None
-
-
-def _jit(function):
-    if numba is None:  # pragma: no cover
-        return function
-    return numba.njit(cache=True, error_model="numpy", nogil=True)(function)
-
+from ._jit import AVAILABLE as AVAILABLE  # whether the kernel is compiled
+from ._jit import jit as _jit
 
 # Columns of the node table.
 _G, _RI, _AX, _AY, _BX, _BY, _AV, _BV, _T, _J, _FULL = range(11)

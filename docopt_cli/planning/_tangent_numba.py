@@ -93,30 +93,17 @@ from typing import Any
 
 import numpy as np
 
+from ._jit import AVAILABLE as AVAILABLE  # whether the kernel is compiled
+from ._jit import jit
+from ._jit import jit as _jit
 from .geometry import GAP_TOLERANCE, GRAZE_TOLERANCE, Disks, path_length
 from .result import PlanResult
-
-try:  # the optional "fast" extra
-    import numba
-except ImportError:  # pragma: no cover - exercised when numba is absent
-    numba = None  # type: ignore[assignment]
-
-#: Whether the kernel is compiled (numba is installed).
-AVAILABLE = numba is not None
-
-
-def _jit(function):
-    if numba is None:  # pragma: no cover
-        return function
-    return numba.njit(cache=True, error_model="numpy", nogil=True)(function)
 
 
 def _jit_inline(function):
     """A small scalar helper, inlined into its callers by numba (a call would keep numba
     from pruning the reference counting of its caller's arrays)."""
-    if numba is None:  # pragma: no cover
-        return function
-    return numba.njit(cache=True, error_model="numpy", nogil=True, inline="always")(function)
+    return jit(function, inline="always")
 
 
 TWO_PI = 2.0 * math.pi
