@@ -234,6 +234,10 @@ class Disks(Obstacles):
         b = np.atleast_2d(np.asarray(b, dtype=float))
         a, b = np.broadcast_arrays(a, b)
         if (len(a) * len(self) > _DENSE_PAIRS and len(self) > 16) or len(self) > 2048:
+            kernel = _segment_kernel(len(a))
+            if kernel is not None:
+                return kernel.segments_blocked(self.grid, a, b, self.centers,
+                                               _limit(self.radii))
             return _walk(self.grid, a, b, self.centers, _limit(self.radii))
         return segments_collide(a, b, self.centers, self.radii)
 
@@ -283,6 +287,37 @@ class Disks(Obstacles):
     def spatial_index(self) -> DiskIndex:
         """A :class:`DiskIndex` (k-d tree on the centres)."""
         return DiskIndex(self)
+
+
+#: Segment tests through the disks' grid: "auto" (compiled where numba is installed, for calls
+#: of :data:`KERNEL_MIN_SEGMENTS` segments or more, or any call once it is loaded), "compiled"
+#: (wherever numba is installed) or "numpy" (:func:`_walk`). The results are the same.
+SEGMENT_KERNEL = "auto"
+#: Segments of a call for which "auto" loads the compiled test (importing numba and loading
+#: the cached kernel take about half a second in a fresh process).
+KERNEL_MIN_SEGMENTS = 2048
+
+
+def _segment_kernel(segments: int):
+    """The compiled segment test's module, or None where the numpy walk runs."""
+    if SEGMENT_KERNEL == "numpy":
+        return None
+    if SEGMENT_KERNEL not in ("auto", "compiled"):
+        raise ValueError(f"unknown SEGMENT_KERNEL {SEGMENT_KERNEL!r}")
+    import sys
+
+    loaded = sys.modules.get("docopt_cli.planning._segments_numba")
+    if loaded is not None:
+        return loaded if loaded.AVAILABLE else None
+    if SEGMENT_KERNEL == "auto" and segments < KERNEL_MIN_SEGMENTS:
+        return None
+    import importlib.util
+
+    if importlib.util.find_spec("numba") is None:
+        return None
+    from . import _segments_numba
+
+    return _segments_numba if _segments_numba.AVAILABLE else None
 
 
 def bridge_gaps(disks: Disks) -> Disks:
