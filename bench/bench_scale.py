@@ -7,7 +7,9 @@ For each city: the exact planner's wall time (the walled-in test and the search,
 reported apart) and the peak resident memory of its
 process (each exact run in a fresh process, so the figure is that run's own, Python and
 numpy included); then the sampling planners with a time budget (informed RRT* with
-shortcutting, plain RRT*) and, when installed (``pip install '.[bench]'``), OMPL's RRT*,
+shortcutting, its first path from the informed batch roadmap and from RRT-Connect, plain
+RRT*; the compiled segment test loaded before each timed call, as ``rrt_star`` does before
+its clock starts) and, when installed (``pip install '.[bench]'``), OMPL's RRT*,
 InformedRRT* and BIT* on the same city and budget, each as the excess of its path over the
 exact one and its wall time.
 
@@ -102,15 +104,18 @@ def run_exact(buildings, extent, seed):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def run_ours(disks, city, s, g, seed, budget, informed):
+def run_ours(disks, city, s, g, seed, budget, informed, first_path="roadmap"):
     from docopt_cli.planning.city import planning_area
-    from docopt_cli.planning.rrt import rrt_star
+    from docopt_cli.planning.rrt import _load_segment_kernel, rrt_star
 
     area = planning_area(city, s, g, disks)
+    # Start-up, before the planner's clock as in rrt_star: the compiled segment test loaded
+    # (numba imported: about 0.5 s in a fresh process, once).
+    _load_segment_kernel(disks)
     t0 = time.perf_counter()
     r = rrt_star(s, g, disks, area, samples=10 ** 7, time_limit=budget, informed=informed,
                  do_shortcut=informed, sampling="gaussian" if informed else "uniform",
-                 rng=np.random.default_rng(seed))
+                 rng=np.random.default_rng(seed), first_path=first_path)
     elapsed = time.perf_counter() - t0
     return (r.length if r.success else None), elapsed, r.samples
 
@@ -180,6 +185,9 @@ def main():
         b = args.budget
         add(f"informed_rrt_star + shortcut, {b:g} s", lambda seed, city, disks, s, g:
             run_ours(disks, city, s, g, seed, b, True)[:2])
+        add(f"informed_rrt_star + shortcut, RRT-Connect first path, {b:g} s",
+            lambda seed, city, disks, s, g:
+            run_ours(disks, city, s, g, seed, b, True, "connect")[:2])
         add(f"rrt_star (uniform), {b:g} s", lambda seed, city, disks, s, g:
             run_ours(disks, city, s, g, seed, b, False)[:2])
         if ompl:

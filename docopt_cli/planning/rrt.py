@@ -8,12 +8,16 @@ only the ellipse of points that could lie on a shorter one. Sampling is uniform 
 planning area, or Gaussian about the start-goal line (the paper's choice; our reading of its
 reference: uniform along the line, normal across it).
 
-With ``informed`` and no ``initial_path``, a bidirectional phase finds the first path:
-RRT-Connect (Kuffner & LaValle 2000) grows a tree from each end, each extension of one
-followed by a greedy "connect" of the other toward the new node, in a few runs within
-:data:`CONNECT_SHARE` of the budget; the shortest of their paths, shortened, is the first
-incumbent (informed sampling starts in its ellipse). One tree from the start alone often
-finds no path in time across a large dense city.
+With ``informed`` and no ``initial_path``, a first-path phase finds the first incumbent
+(informed sampling starts in its ellipse). By default it is the informed batch roadmap
+(:mod:`.roadmap`): batches of samples of a narrow ellipse, widened until a path exists, then
+of the incumbent's ellipse, joined to their nearest neighbours, tested all at once and
+searched with Dijkstra's algorithm, their paths straightened and shortened. In wind, or with
+``first_path="connect"``, it is bidirectional: RRT-Connect (Kuffner & LaValle 2000) grows a
+tree from each end, each extension of one followed by a greedy "connect" of the other toward
+the new node, in a few runs within :data:`CONNECT_SHARE` of the budget; the shortest of their
+paths, shortened, is the first incumbent. One tree from the start alone often finds no path
+in time across a large dense city.
 
 Edge costs are a function of the edge (``edge_cost(a, b)``), DOC in USD by default through
 the cruise solver; the informed ellipse needs a cost per metre that bounds every edge's cost
@@ -32,8 +36,9 @@ import time
 
 import numpy as np
 
-from .geometry import Obstacles, path_length
+from .geometry import Disks, Obstacles, path_length
 from .result import PlanResult
+from .roadmap import roadmap_path
 
 
 class LengthCost:
@@ -432,6 +437,20 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
         while i < last:
             if late():
                 return w
+            if edge_cost is None:
+                # The farthest visible vertex of a window ahead, the window doubled while its
+                # last vertex is visible (a far jump around a blocked stretch can be missed).
+                size = GREEDY_WINDOW
+                while True:
+                    ends = w[i + 1:i + 1 + size]
+                    free = np.nonzero(~fan(w[i], ends))[0]
+                    if not free.size or free[-1] < len(ends) - 1 or i + size >= last:
+                        break
+                    size *= 2
+                j = i + 1 + (int(free.max()) if free.size else 0)
+                out.append(j)
+                i = j
+                continue
             ends = w[i + 1:]
             hit = fan(w[i], ends)
             free = np.nonzero(~hit)[0]
@@ -455,20 +474,31 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
         return w[out]
 
     def pull(w):
+        """Every other interior vertex at once (its neighbours stay put), then the others:
+        each moves as far toward the segment joining its neighbours as both its segments
+        stay free (the first free of ``fractions``; the vertex itself is free)."""
         w = w.copy()
-        for k in range(1, len(w) - 1):
+        for first in (1, 2):
             if late():
                 break
+            k = np.arange(first, len(w) - 1, 2)
+            if not k.size:
+                continue
             a, p, b = w[k - 1], w[k], w[k + 1]
             ab = b - a
-            den = float(ab @ ab)
-            t = 0.0 if den == 0 else min(1.0, max(0.0, float((p - a) @ ab) / den))
-            q = a + t * ab
-            cand = p[None, :] + fractions[:, None] * (q - p)[None, :]
-            hit = fan(a, cand) | fan(b, cand)
-            free = np.nonzero(~hit)[0]
-            if free.size:
-                w[k] = cand[free[0]]
+            den = (ab * ab).sum(axis=1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                t = np.where(den > 0, ((p - a) * ab).sum(axis=1) / den, 0.0)
+            q = a + np.clip(t, 0.0, 1.0)[:, None] * ab
+            cand = p[:, None, :] + fractions[None, :-1, None] * (q - p)[:, None, :]
+            flat = cand.reshape(-1, 2)
+            ends_a = np.repeat(a, len(fractions) - 1, axis=0)
+            ends_b = np.repeat(b, len(fractions) - 1, axis=0)
+            hit = local.segments_blocked(np.concatenate([ends_a, flat]),
+                                         np.concatenate([flat, ends_b]))
+            free = ~(hit[:len(flat)] | hit[len(flat):]).reshape(len(k), -1)
+            move = free.any(axis=1)
+            w[k[move]] = cand[move, np.argmax(free[move], axis=1)]
         return w
 
     def pull_in_wind(w):
@@ -542,6 +572,9 @@ NODE_BYTES = 160
 #: Share of the time budget in which informed RRT* without an initial path runs RRT-Connect
 #: for a first one (without a time budget: this share of the samples, on top of the tree's).
 CONNECT_SHARE = 0.4
+#: Share of the time budget in which informed RRT* without an initial path runs the informed
+#: batch roadmap for a first one, shortening included (``first_path="roadmap"``).
+ROADMAP_SHARE = 0.7
 #: RRT-Connect runs at most in that share (each from scratch, the shortest path kept).
 CONNECT_RUNS = 3
 #: Samples of the first RRT-Connect run at most; each next run may take twice as many (a run
@@ -559,13 +592,25 @@ CONNECT_BATCH = 1
 CONNECT_SCAN = 256
 
 
+def _load_segment_kernel(obstacles: Obstacles) -> None:
+    """Load the compiled segment test (start-up, before a planner's clock) where the
+    roadmap's edges will go through it: many disks and numba installed."""
+    from . import geometry
+
+    if isinstance(obstacles, Disks) and len(obstacles) > 16:
+        kernel = geometry._segment_kernel(geometry.KERNEL_MIN_SEGMENTS)
+        if kernel is not None:
+            kernel.load()
+
+
 def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
              rng: np.random.Generator | None = None, sampling: str = "gaussian",
              informed: bool = False, steer: float | None = None, rewire_factor: float = 1.1,
              sigma: float | None = None, goal_bias: float = 0.05,
              time_limit: float | None = None, do_shortcut: bool = False, edge_cost=None,
              batch: int = 25, progress=None, shortcut_candidates: int = 4,
-             memory_limit: float | None = None, initial_path=None) -> PlanResult:
+             memory_limit: float | None = None, initial_path=None,
+             first_path: str = "roadmap") -> PlanResult:
     """RRT* (or informed RRT*) from ``start`` to ``goal`` among ``obstacles``.
 
     Parameters
@@ -584,11 +629,12 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         Sampling before a path exists (informed) or throughout (plain RRT*).
     informed : bool
         Sample only the improving ellipse once a path exists. Without an ``initial_path``
-        (and with obstacles), the first path comes from RRT-Connect (:func:`rrt_connect`, up
-        to :data:`CONNECT_RUNS` runs in :data:`CONNECT_SHARE` of the time and sample budgets,
-        the shortest kept), shortened (in at most :data:`FIRST_SHORTCUT_SHARE` of the time),
-        and used as an ``initial_path``; its samples come on top of ``samples`` (at most 40 %
-        more) and count in the result's.
+        (and with obstacles), the first path comes from the informed batch roadmap (see
+        ``first_path``) or from RRT-Connect (:func:`rrt_connect`, up to :data:`CONNECT_RUNS`
+        runs in :data:`CONNECT_SHARE` of the time and sample budgets, the shortest kept,
+        shortened in at most :data:`FIRST_SHORTCUT_SHARE` of the time), and used as an
+        ``initial_path``; its samples come on top of ``samples`` (at most 40 % more without
+        a time budget) and count in the result's.
     steer : float, optional
         Longest new edge [m]; by default a tenth of the area's diagonal or the mean free path
         among the obstacles (area over number times mean width) twice, whichever is shorter.
@@ -604,7 +650,10 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         stops at the sample or time budget, whichever is first. With ``do_shortcut`` the last
         15 % is kept for shortening the best paths, and shortening new best paths while
         sampling (informed) may take at most a fifth of the time so far. Informed, the
-        RRT-Connect first path takes at most 40 % of it and its shortening 20 %.
+        roadmap's first path takes at most 70 % of it, shortening included (RRT-Connect's
+        40 %, and its shortening 20 %). On a large city of disks the compiled segment test
+        is loaded before the clock starts (start-up: numba's import, about half a second in
+        a fresh process).
     do_shortcut : bool
         Shorten the final path (and, when informed, each new best path).
     edge_cost : callable, optional
@@ -620,13 +669,21 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         is refused (``success`` False, with the reason); with one the tree stops growing there.
     initial_path : array_like, shape (k, 2), optional
         A collision-free path to start from (the first incumbent: informed sampling starts in
-        its ellipse, and the result is never worse than it). It replaces the RRT-Connect
+        its ellipse, and the result is never worse than it). It replaces the first-path
         phase.
+    first_path : {"roadmap", "connect"}
+        Informed, without an ``initial_path``: where the first path comes from. "roadmap"
+        (for costs proportional to length; in wind RRT-Connect runs): the informed batch
+        roadmap (:func:`~docopt_cli.planning.roadmap.roadmap_path`) in
+        :data:`ROADMAP_SHARE` of the time budget (without one, :data:`CONNECT_SHARE` of the
+        samples), its paths shortened. "connect": RRT-Connect.
 
     Returns
     -------
     PlanResult
     """
+    if informed and initial_path is None and first_path == "roadmap":
+        _load_segment_kernel(obstacles)
     t0 = time.perf_counter()
     if samples < 1:
         raise ValueError("samples must be at least 1")
@@ -677,9 +734,27 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     if time_limit is not None:
         deadline = t0 + time_limit
         sampling_end = deadline - (SHORTCUT_SHARE * time_limit if do_shortcut else 0.0)
-    first_samples = 0  # samples of the RRT-Connect phase
+    first_samples = 0  # samples of the first-path phase
     first_note = ""
-    if informed and initial_path is None and len(obstacles):
+    if first_path not in ("roadmap", "connect"):
+        raise ValueError(f"unknown first_path {first_path!r}: 'roadmap' or 'connect'")
+    if informed and initial_path is None and len(obstacles) and first_path == "roadmap" \
+            and aware is None and per_metre is not None:
+        # The informed batch roadmap finds the first path (shortened) in a share of the budget.
+        phase_end = None if time_limit is None else t0 + ROADMAP_SHARE * time_limit
+        run = roadmap_path(s, g, obstacles, area, rng=rng, deadline=phase_end,
+                           samples=None if time_limit is not None else
+                           math.ceil(CONNECT_SHARE * samples),
+                           shorten=lambda w, until: shortcut(w, obstacles, deadline=until),
+                           memory_limit=memory_limit)
+        first_samples = run.samples
+        if run.success:
+            initial_path = run.waypoints
+            first_note = (f"; first path by the informed roadmap ({run.samples} samples in "
+                          f"{len(run.history)} batches)")
+        else:
+            first_note = f"; the informed roadmap found no first path in {run.samples} samples"
+    elif informed and initial_path is None and len(obstacles):
         # Informed RRT* needs a first path: RRT-Connect finds one in a share of the budget, and
         # it is shortened in another (the tree then samples its ellipse).
         share = math.ceil(CONNECT_SHARE * samples)

@@ -160,7 +160,8 @@ def test_the_phase_keeps_to_the_time_budget():
     d, s, g = walled_goal()
     t0 = time.perf_counter()
     r = rrt_star(s, g, d, (0.0, 0.0, 1000.0, 1000.0), samples=10 ** 8, time_limit=0.5,
-                 informed=True, do_shortcut=True, rng=np.random.default_rng(0))
+                 informed=True, do_shortcut=True, rng=np.random.default_rng(0),
+                 first_path="connect")
     elapsed = time.perf_counter() - t0
     assert not r.success and "RRT-Connect found no first path" in r.message
     assert elapsed < 0.5 + 0.5
@@ -198,7 +199,7 @@ def test_informed_rrt_star_is_never_worse_than_the_phase_path(seed, monkeypatch)
     for do_shortcut in (True, False):
         spy.runs.clear()
         r = rrt_star(START, GOAL, d, area, samples=300, informed=True, do_shortcut=do_shortcut,
-                     rng=np.random.default_rng(seed))
+                     rng=np.random.default_rng(seed), first_path="connect")
         assert r.success and "first path by RRT-Connect" in r.message
         assert len(spy.runs) >= 1
         bound = path_length(shortcut(spy.kept().waypoints, d))
@@ -232,7 +233,8 @@ def test_the_phase_path_is_shortened_for_the_cost(do_shortcut, monkeypatch):
     city, d = paper_city(2)
     cost = CrossCost()
     r = rrt_star(START, GOAL, d, planning_area(city, START, GOAL), samples=300, informed=True,
-                 do_shortcut=do_shortcut, edge_cost=cost, rng=np.random.default_rng(2))
+                 do_shortcut=do_shortcut, edge_cost=cost, rng=np.random.default_rng(2),
+                 first_path="connect")
     assert r.success and "first path by RRT-Connect" in r.message
     phase = shortcut(spy.kept().waypoints, d, edge_cost=cost)
     flown = float(np.sum(cost(r.waypoints[:-1], r.waypoints[1:])))
@@ -245,7 +247,7 @@ def test_the_phase_samples_are_counted_and_reproducible():
     city, d = paper_city(3)
     area = planning_area(city, START, GOAL)
     runs = [rrt_star(START, GOAL, d, area, samples=400, informed=True, do_shortcut=True,
-                     rng=np.random.default_rng(5)) for _ in range(2)]
+                     rng=np.random.default_rng(5), first_path="connect") for _ in range(2)]
     a, b = runs
     assert a.success and a.message == b.message
     np.testing.assert_array_equal(a.waypoints, b.waypoints)
@@ -258,7 +260,8 @@ def test_the_phase_samples_are_counted_and_reproducible():
                      rng=np.random.default_rng(5))
     assert plain.samples == 400 and "RRT-Connect" not in plain.message
     seeded = rrt_star(START, GOAL, d, area, samples=400, informed=True, do_shortcut=True,
-                      rng=np.random.default_rng(5), initial_path=a.waypoints)
+                      rng=np.random.default_rng(5), initial_path=a.waypoints,
+                      first_path="connect")
     assert seeded.samples == 400 and "RRT-Connect" not in seeded.message
     assert seeded.length <= a.length * (1 + 1e-12)
 

@@ -1,0 +1,226 @@
+"""The informed batch roadmap (planning/roadmap.py), informed RRT*'s first path: its samples
+(uniform in the ellipse, inside the area), its paths (collision-free by independent
+geometry, never shorter than the exact optimum and close to it), its any-angle rounds, the
+incumbent it never loses, the widening of the first ellipse, its budgets, and its use by
+informed RRT*."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from docopt_cli.planning import roadmap, rrt
+from docopt_cli.planning.city import planning_area
+from docopt_cli.planning.geometry import Disks, path_length
+from docopt_cli.planning.roadmap import _unique_edges, ellipse_points, roadmap_path
+from docopt_cli.planning.rrt import rrt_star, shortcut
+from docopt_cli.planning.visibility import visibility_path
+from tests.planning.common import GOAL, START, paper_city
+from tests.planning.test_rrt_connect import assert_flyable, walled_goal
+
+
+def shorten_for(obstacles):
+    return lambda w, until: shortcut(w, obstacles, deadline=until)
+
+
+# --- samples ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("c_over", [1.02, 1.5, 30.0])
+def test_ellipse_points_are_uniform_in_the_ellipse_within_the_area(c_over):
+    # A 5 km line at 0.6, 0.8; the ellipse |x - s| + |x - g| <= c: narrow (sampled directly),
+    # wide, and far larger than the area (the area sampled, the ellipse's points kept).
+    s, g = np.array([0.0, 0.0]), np.array([3000.0, 4000.0])
+    c = 5000.0 * c_over
+    area = (-1000.0, -1000.0, 4000.0, 5000.0)
+    p = ellipse_points(s, g, c, area, 20000, np.random.default_rng(0))
+    assert len(p) == 20000
+    assert (np.hypot(*(p - s).T) + np.hypot(*(p - g).T) <= c * (1 + 1e-12)).all()
+    assert ((p[:, 0] >= area[0]) & (p[:, 0] <= area[2]) & (p[:, 1] >= area[1])
+            & (p[:, 1] <= area[3])).all()
+    if c_over == 1.02:  # wholly inside the area: the moments of a uniform ellipse
+        u = np.array([0.6, 0.8])
+        along, across = (p - 0.5 * (s + g)) @ u, (p - 0.5 * (s + g)) @ np.array([-0.8, 0.6])
+        a, b = c / 2, math.sqrt(c * c - 5000.0 ** 2) / 2
+        assert abs(along.mean()) < 0.02 * a and abs(across.mean()) < 0.02 * b
+        assert along.std() == pytest.approx(a / 2, rel=0.02)
+        assert across.std() == pytest.approx(b / 2, rel=0.02)
+    else:  # uniform over the part of the area inside: equal counts in equal boxes
+        inside = np.hypot(*(p - s).T) + np.hypot(*(p - g).T) <= c
+        assert inside.all()
+        if c_over == 30.0:  # the ellipse holds the whole area
+            counts, _, _ = np.histogram2d(p[:, 0], p[:, 1], bins=4,
+                                          range=[[area[0], area[2]], [area[1], area[3]]])
+            assert counts.min() > 0.9 * 20000 / 16 and counts.max() < 1.1 * 20000 / 16
+
+
+def test_unique_edges_drop_repeats_and_loops_in_either_direction():
+    ea = np.array([0, 1, 2, 3, 3, 5])
+    eb = np.array([1, 0, 2, 4, 4, 1])
+    lo, hi = _unique_edges(ea, eb, 6)
+    assert sorted(zip(lo.tolist(), hi.tolist(), strict=True)) == [(0, 1), (1, 5), (3, 4)]
+
+
+# --- paths -----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_roadmap_paths_are_free_and_close_to_the_optimum(seed):
+    city, d = paper_city(seed)
+    area = planning_area(city, START, GOAL)
+    exact = visibility_path(START, GOAL, d).optimal_length
+    r = roadmap_path(START, GOAL, d, area, rng=np.random.default_rng(seed), samples=24000,
+                     shorten=shorten_for(d))
+    assert r.success and r.planner == "roadmap"
+    assert_flyable(r.waypoints, START, GOAL, d)
+    assert r.length == pytest.approx(path_length(r.waypoints), rel=1e-12)
+    assert exact * (1 - 1e-9) <= r.length <= exact * 1.005
+    assert r.samples == 24000
+    best = r.history[:, 1]
+    assert (np.diff(best) <= 0).all()  # the incumbent is never lost
+    assert best[-1] == pytest.approx(r.length, rel=1e-12)
+
+
+def test_any_angle_rounds_straighten_the_roadmap_path():
+    # Without shortening, the roadmap's own path: the rounds make it far shorter than the
+    # plain k-nearest path on the same samples (its zigzag: measured 1.2-1.7 % over the
+    # optimum with 16 neighbours, 4.2-4.7 % with 8; 0.01-0.2 % after three rounds, on seeds
+    # 1, 2 and 4), and it stays free.
+    city, d = paper_city(4)
+    area = planning_area(city, START, GOAL)
+    exact = visibility_path(START, GOAL, d).optimal_length
+    for neighbours in (8, 16):
+        runs = {k: roadmap_path(START, GOAL, d, area, rng=np.random.default_rng(0),
+                                samples=12000, rounds=k, neighbours=neighbours) for k in (0, 3)}
+        for r in runs.values():
+            assert r.success
+            assert_flyable(r.waypoints, START, GOAL, d)
+        plain, straight = runs[0].length / exact - 1, runs[3].length / exact - 1
+        assert plain > 0.01  # a k-nearest roadmap path zigzags
+        assert straight < 0.005 and straight < 0.2 * plain
+
+
+def test_the_incumbent_is_kept_in_the_next_batch(monkeypatch):
+    # Later batches of few samples cannot do better on their own; with the incumbent's
+    # vertices and edges in their roadmaps their paths are never longer (without rounds or
+    # shortening the incumbent is the roadmap's own path, one Dijkstra a batch).
+    city, d = paper_city(6)
+    area = planning_area(city, START, GOAL)
+    lengths = []
+    original = roadmap._dijkstra
+
+    def spy(points, ea, eb, m):
+        out = original(points, ea, eb, m)
+        lengths.append(out[0][1])
+        return out
+    monkeypatch.setattr(roadmap, "_dijkstra", spy)
+    r = roadmap_path(START, GOAL, d, area, rng=np.random.default_rng(1), samples=8000,
+                     batch=1000, rounds=0)
+    assert r.success and len(lengths) == 8
+    found = [x for x in lengths if math.isfinite(x)]
+    assert len(found) >= 4
+    assert all(b <= a * (1 + 1e-12) for a, b in zip(found, found[1:], strict=False))
+    assert found[-1] < found[0]  # and they do improve
+    assert r.length == pytest.approx(found[-1], rel=1e-12)
+
+
+def test_the_first_ellipse_widens_until_a_path_exists():
+    # A wall across the line with its only gap 2 km off it: the first ellipses (1 %, 4 %, 16 %
+    # over the straight 2 km) hold no path; a wider one does.
+    ys = np.arange(-3000.0, 1800.0, 20.0)
+    wall = np.column_stack([np.full(len(ys), 1000.0), ys])
+    d = Disks(wall, np.full(len(ys), 15.0), np.arange(len(ys)))
+    s, g = np.array([0.0, 0.0]), np.array([2000.0, 0.0])
+    area = (-500.0, -3500.0, 2500.0, 3500.0)
+    r = roadmap_path(s, g, d, area, rng=np.random.default_rng(0), samples=30000, batch=3000,
+                     shorten=shorten_for(d))
+    assert r.success
+    assert_flyable(r.waypoints, s, g, d)
+    # The way round the wall's end at y = 1800: at least 2 * hypot(1000, 1800).
+    assert r.length >= 2 * math.hypot(1000.0, 1800.0 - 15.0) * (1 - 1e-9)
+    failed = int(np.isinf(r.history[:, 1]).sum())
+    assert failed >= 3
+
+
+def test_no_path_is_reported_and_the_deadline_holds():
+    import time
+
+    d, s, g = walled_goal()
+    t0 = time.perf_counter()
+    r = roadmap_path(s, g, d, (0.0, 0.0, 1000.0, 1000.0), rng=np.random.default_rng(0),
+                     deadline=t0 + 0.3)
+    elapsed = time.perf_counter() - t0
+    assert not r.success and "no path" in r.message
+    assert r.samples > 0 and elapsed < 0.3 + 0.5  # a batch is not interrupted
+    with pytest.raises(ValueError, match="budget or a deadline"):
+        roadmap_path(s, g, d, (0.0, 0.0, 1000.0, 1000.0), rng=np.random.default_rng(0))
+
+
+def test_memory_limit_shrinks_the_roadmap():
+    city, d = paper_city(1)
+    area = planning_area(city, START, GOAL)
+    limit = 2000 * roadmap.NODE_BYTES
+    r = roadmap_path(START, GOAL, d, area, rng=np.random.default_rng(0), samples=20000,
+                     memory_limit=limit)
+    assert r.tree_size <= 2000 + 2
+    assert r.samples < 20000
+
+
+def test_roadmap_avoids_polygons():
+    shapely = pytest.importorskip("shapely")
+    from docopt_cli.planning.polygons import Polygons
+    from tests.brute_polygons import random_polygons
+
+    rng = np.random.default_rng(5)
+    shapes = random_polygons(rng, 60, extent=1000.0, size=(20.0, 90.0))
+    s, g = np.array([-40.0, 520.0]), np.array([1040.0, 480.0])
+    polys = Polygons.from_rings([np.asarray(p.exterior.coords) for p in shapes])
+    r = roadmap_path(s, g, polys, (-100.0, -100.0, 1100.0, 1100.0),
+                     rng=np.random.default_rng(1), samples=6000, batch=3000,
+                     shorten=shorten_for(polys))
+    assert r.success
+    np.testing.assert_array_equal(r.waypoints[0], s)
+    np.testing.assert_array_equal(r.waypoints[-1], g)
+    line = shapely.LineString(r.waypoints)
+    for p in shapes:  # the planner's polygons are open but for 1e-6 m
+        assert not line.relate_pattern(p.buffer(-1e-4, join_style="mitre"), "T********")
+
+
+# --- in informed RRT* ------------------------------------------------------------------------
+
+
+def test_informed_rrt_star_starts_from_the_roadmap_and_is_never_worse(monkeypatch):
+    city, d = paper_city(2)
+    area = planning_area(city, START, GOAL)
+    seen = []
+    original = rrt.roadmap_path
+
+    def spy(*args, **kwargs):
+        out = original(*args, **kwargs)
+        seen.append(out)
+        return out
+    monkeypatch.setattr(rrt, "roadmap_path", spy)
+    r = rrt_star(START, GOAL, d, area, samples=2000, informed=True, do_shortcut=True,
+                 rng=np.random.default_rng(3))
+    assert r.success and "first path by the informed roadmap" in r.message
+    assert len(seen) == 1 and seen[0].success
+    # Without a time budget the roadmap draws 40 % of the samples, on top of the tree's.
+    assert seen[0].samples == 800 and r.samples == 2000 + 800
+    assert r.length <= seen[0].length * (1 + 1e-12)
+    assert_flyable(r.waypoints, START, GOAL, d)
+
+
+def test_in_wind_and_on_request_rrt_connect_finds_the_first_path(monkeypatch):
+    from tests.planning.test_rrt_connect import CrossCost
+
+    city, d = paper_city(2)
+    area = planning_area(city, START, GOAL)
+    monkeypatch.setattr(rrt, "roadmap_path", None)  # must not be called
+    for kwargs in (dict(edge_cost=CrossCost()), dict(first_path="connect")):
+        r = rrt_star(START, GOAL, d, area, samples=300, informed=True, do_shortcut=True,
+                     rng=np.random.default_rng(2), **kwargs)
+        assert r.success and "first path by RRT-Connect" in r.message
+    with pytest.raises(ValueError, match="first_path"):
+        rrt_star(START, GOAL, d, area, samples=300, informed=True, first_path="prm")
