@@ -54,6 +54,8 @@ STRIDE = 2
 SLACK = 0.01
 #: Factor of the slack after a batch that found no path.
 WIDEN = 4.0
+#: Edges tested at once (the deadline is checked between chunks).
+EDGE_CHUNK = 16384
 #: Memory of a roadmap node with its edges, tested and untested [bytes].
 NODE_BYTES = 48 * NEIGHBOURS + 64
 
@@ -117,7 +119,20 @@ def _unique_edges(ea, eb, m):
     return key // m, key % m
 
 
-def _straighten(points, ea, eb, dist, pred, obstacles, levels):
+def _free(obstacles, a, b, late):
+    """Whether each segment ``a[k] -> b[k]`` misses the obstacles, tested
+    :data:`EDGE_CHUNK` at a time until ``late()``: the untested count as blocked (a sparser
+    roadmap, never a colliding edge)."""
+    out = np.zeros(len(a), dtype=bool)
+    for k in range(0, len(a), EDGE_CHUNK):
+        if k and late():
+            break
+        out[k:k + EDGE_CHUNK] = ~obstacles.segments_blocked(a[k:k + EDGE_CHUNK],
+                                                            b[k:k + EDGE_CHUNK])
+    return out
+
+
+def _straighten(points, ea, eb, dist, pred, obstacles, levels, late):
     """One any-angle round: the free segments from each reached node to its ancestors in the
     shortest-path tree, :data:`STRIDE` generations apart (a level tested only where the one
     before was free), as new edges."""
@@ -138,7 +153,9 @@ def _straighten(points, ea, eb, dist, pred, obstacles, levels):
         node, anc = node[keep], anc[keep]
         if not node.size:
             break
-        free = ~obstacles.segments_blocked(points[node], points[anc])
+        if late():
+            break
+        free = _free(obstacles, points[node], points[anc], late)
         new_a.append(node[free])
         new_b.append(anc[free])
         node, anc = node[free], anc[free]
@@ -238,7 +255,7 @@ def roadmap_path(start, goal, obstacles: Obstacles, area, *, rng: np.random.Gene
         m = len(points)
         size = m
         ea, eb = _knn_edges(points, neighbours)
-        free = ~obstacles.segments_blocked(points[ea], points[eb])
+        free = _free(obstacles, points[ea], points[eb], late)
         ea, eb = ea[free], eb[free]
         if best is not None:  # the incumbent's own edges (collision-free)
             ids = np.concatenate([[0], np.arange(m - len(chain), m), [1]])
@@ -253,7 +270,7 @@ def roadmap_path(start, goal, obstacles: Obstacles, area, *, rng: np.random.Gene
         for _ in range(rounds):
             if late():
                 break
-            ea, eb, added = _straighten(points, ea, eb, dist, pred, obstacles, levels)
+            ea, eb, added = _straighten(points, ea, eb, dist, pred, obstacles, levels, late)
             if not added:
                 break
             dist, pred = _dijkstra(points, ea, eb, m)

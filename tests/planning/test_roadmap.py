@@ -158,6 +158,38 @@ def test_no_path_is_reported_and_the_deadline_holds():
         roadmap_path(s, g, d, (0.0, 0.0, 1000.0, 1000.0), rng=np.random.default_rng(0))
 
 
+class SlowObstacles:
+    """Disks whose segment test takes (on a fake clock) 10 us a segment."""
+
+    def __init__(self, disks, clock):
+        self.disks, self.clock = disks, clock
+
+    def contains(self, points):
+        return self.disks.contains(points)
+
+    def segments_blocked(self, a, b):
+        self.clock.now += 1e-5 * len(a)
+        return self.disks.segments_blocked(a, b)
+
+
+def test_slow_edge_tests_keep_to_the_deadline(monkeypatch):
+    # A batch's 12,000 samples make about 100,000 edges: 1 s of testing on this clock. They
+    # are tested in chunks with the deadline checked between them: the roadmap stops within a
+    # chunk of its 0.3 s deadline (the untested edges count as blocked, so any path it
+    # returns is still free).
+    from tests.planning.test_scale import FakeClock
+
+    clock = FakeClock(1e-6)
+    monkeypatch.setattr(roadmap, "time", clock)
+    city, d = paper_city(1)
+    area = planning_area(city, START, GOAL)
+    r = roadmap_path(START, GOAL, SlowObstacles(d, clock), area, rng=np.random.default_rng(0),
+                     deadline=0.3)
+    assert clock.now <= 0.3 + 1e-5 * roadmap.EDGE_CHUNK + 0.01
+    if r.success:
+        assert_flyable(r.waypoints, START, GOAL, d)
+
+
 def test_memory_limit_shrinks_the_roadmap():
     city, d = paper_city(1)
     area = planning_area(city, START, GOAL)

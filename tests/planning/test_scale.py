@@ -118,10 +118,11 @@ def test_time_budget_holds_for_search_and_shortcut(informed, monkeypatch):
     # Issue 11: a time budget bounds sampling and shortcutting together. On a clock that
     # ticks 1 ms at each reading the planner must stop within the budget plus a few ticks,
     # having spent most of it sampling (informed RRT* spends its budget on samples first).
-    from docopt_cli.planning import rrt
+    from docopt_cli.planning import roadmap, rrt
 
     clock = FakeClock(1e-3)
     monkeypatch.setattr(rrt, "time", clock)
+    monkeypatch.setattr(roadmap, "time", clock)  # informed: its first path, on the same clock
     city = random_city(500, (10000, 5000), (20, 80), (200, 400), np.random.default_rng(3))
     d = blocking_disks(city, 300.0)
     budget = 1.0
