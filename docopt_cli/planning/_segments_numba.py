@@ -104,17 +104,24 @@ def segments_blocked(grid, a, b, centers, lim) -> np.ndarray:
     """Whether each segment ``a[k] -> b[k]`` enters a disk of ``grid`` (a
     :class:`.geometry._Grid` of ``centers``), ``lim`` the disks' limits (see
     :func:`.geometry._limit`)."""
-    a = np.ascontiguousarray(a, dtype=float).reshape(-1, 2)
-    b = np.ascontiguousarray(b, dtype=float).reshape(-1, 2)
+    a, b, centers = (_writable(x) for x in (a, b, centers))
+    a, b = a.reshape(-1, 2), b.reshape(-1, 2)
     out = np.zeros(len(a), dtype=np.bool_)
     if grid.n == 0 or len(a) == 0:
         return out
     lim_sq = np.maximum(np.asarray(lim, dtype=float), 0.0) ** 2
-    _blocked(a, b, np.ascontiguousarray(centers, dtype=float), lim_sq,
+    _blocked(a, b, centers, lim_sq,
              grid.keys.astype(np.int64, copy=False), grid.disk_of.astype(np.int64, copy=False),
              np.asarray(grid.origin, dtype=float), float(grid.h), int(grid.ncol),
              int(grid.nrow), np.asarray(grid.top, dtype=float), out)
     return out
+
+
+def _writable(x):
+    """A C-contiguous float array numba types as the loaded kernel's (a read-only one, such
+    as a view of ``np.broadcast_to``, would compile another version)."""
+    x = np.ascontiguousarray(x, dtype=float)
+    return x if x.flags.writeable else x.copy()
 
 
 def load() -> None:

@@ -9,8 +9,9 @@ its shortest path weighs every route the samples allow. Each batch:
    the planning area (Gammell et al. 2014), drop those inside obstacles, and keep the earlier
    batches' nodes that lie in it, the incumbent path's vertices, and its edges.
 2. Join every node to its ``neighbours`` nearest (PRM*'s k-nearest roadmap, Karaman &
-   Frazzoli 2011), test the new edges against the obstacles in one call, and find the
-   shortest path from the start with Dijkstra's algorithm.
+   Frazzoli 2011), test the edges against the obstacles in a few large calls (all of them
+   again each batch: the earlier batches' edges are not kept), and find the shortest path
+   from the start with Dijkstra's algorithm.
 3. Any-angle rounds: a roadmap path zigzags between its samples (several per cent longer
    than a taut line), and that noise hides which route is shorter. Each round tests, for
    every node, the segments to its 2nd, 4th, 6th ... ancestor in the shortest-path tree, one
@@ -56,8 +57,9 @@ SLACK = 0.01
 WIDEN = 4.0
 #: Edges tested at once (the deadline is checked between chunks).
 EDGE_CHUNK = 16384
-#: Memory of a roadmap node with its edges, tested and untested [bytes].
-NODE_BYTES = 48 * NEIGHBOURS + 64
+#: Memory of a roadmap node with its edges, tested and untested, a neighbour [bytes] (peak
+#: measured by tracemalloc: about 1,560 bytes a node with 16 neighbours).
+NODE_BYTES = 100
 
 
 def ellipse_points(start, goal, c, area, m, rng):
@@ -199,7 +201,8 @@ def roadmap_path(start, goal, obstacles: Obstacles, area, *, rng: np.random.Gene
         :data:`BATCH`, :data:`NEIGHBOURS`, :data:`ROUNDS`, :data:`LEVELS` and :data:`SLACK`
         by default.
     memory_limit : float, optional
-        Bytes the roadmap may take (:data:`NODE_BYTES` a node): batches shrink to fit.
+        Bytes the roadmap may take (:data:`NODE_BYTES` a node and neighbour): batches
+        shrink to fit.
 
     Returns
     -------
@@ -222,7 +225,8 @@ def roadmap_path(start, goal, obstacles: Obstacles, area, *, rng: np.random.Gene
     xmin, ymin, xmax, ymax = area
     c_area = max(math.hypot(*(s - corner)) + math.hypot(*(g - corner))
                  for corner in ((xmin, ymin), (xmin, ymax), (xmax, ymin), (xmax, ymax)))
-    max_nodes = math.inf if memory_limit is None else max(int(memory_limit // NODE_BYTES), 2)
+    max_nodes = math.inf if memory_limit is None else \
+        max(int(memory_limit // (NODE_BYTES * neighbours)), 2)
     best, best_len = None, math.inf
     kept = np.empty((0, 2))  # earlier batches' free samples
     drawn, batches, size = 0, 0, 0
@@ -242,10 +246,10 @@ def roadmap_path(start, goal, obstacles: Obstacles, area, *, rng: np.random.Gene
         if not len(new):  # the ellipse and the area (almost) miss each other
             break
         drawn += len(new)
-        batches += 1
         new = new[~obstacles.contains(new)] if len(new) else new
         if late():
             break
+        batches += 1
         if len(kept):
             inside = np.hypot(*(kept - s).T) + np.hypot(*(kept - g).T) <= c
             kept = kept[inside]
@@ -308,8 +312,8 @@ def _knn_edges(points, k):
 
 
 def _dedupe(way):
-    """The path without repeated consecutive vertices (a zero-length edge)."""
+    """The path without repeated consecutive vertices (a zero-length edge): of each run of
+    equal vertices the last is kept (the same coordinates, so the ends stay the ends)."""
     keep = np.ones(len(way), dtype=bool)
-    keep[1:] = (np.diff(way, axis=0) != 0).any(axis=1)
-    keep[-1] = True
+    keep[:-1] = (np.diff(way, axis=0) != 0).any(axis=1)
     return way[keep]

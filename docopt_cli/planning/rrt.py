@@ -388,12 +388,15 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
     """Shorten a collision-free polyline without making it collide with ``obstacles``.
 
     Repeats: a greedy line-of-sight pass (from each kept vertex, jump to the farthest visible
-    one), then (in the first ``subdivide_rounds`` rounds) a subdivision, and a "pull tight"
-    pass (each interior vertex moves as far as it stays free toward the segment joining its
-    neighbours), until the length improves by less than ``rtol``. It converges to a locally
-    shortest path in the same homotopy class; vertices settle where segments graze obstacles.
-    ``deadline`` (a ``time.perf_counter()`` value) is checked after every vertex: the path
-    returned when it passes is the last collision-free one.
+    one in a window ahead that doubles while its last vertex is visible; in wind, the
+    farthest that costs no more than the path it skips), then (in the first
+    ``subdivide_rounds`` rounds) a subdivision, and a "pull tight" pass (every other interior
+    vertex at once, then the others, each moved as far as it stays free toward the segment
+    joining its neighbours), until the length improves by less than ``rtol``. It converges to
+    a locally shortest path in the same homotopy class; vertices settle where segments graze
+    obstacles. ``deadline`` (a ``time.perf_counter()`` value) is checked after every greedy
+    jump and before each half of a pull pass (one segment test of up to 16 candidate points
+    a vertex): the path returned when it passes is the last collision-free one.
 
     With an ``edge_cost`` (``edge_cost(a, b)`` for arrays of points; in wind) it lowers that
     cost instead of the length: a jump is taken only where the straight segment costs no more
@@ -555,8 +558,9 @@ def shortcut(waypoints, obstacles: Obstacles, *, rounds: int = 30, subdivide_rou
 #: Relative improvement per round below which shortening in wind stops (the tabulated cost per
 #: metre is good to about 1e-5 of itself: finer rounds would polish its interpolation error).
 WIND_SHORTCUT_RTOL = 1e-5
-#: Farthest jump tried when shortening in wind [vertices ahead] (each costs a quadrature along
-#: it; later rounds go farther).
+#: Vertices ahead a greedy jump first looks at (for lengths the window doubles while its last
+#: vertex is visible; in wind it is the farthest jump tried, each costing a quadrature along
+#: it, and later rounds go farther).
 GREEDY_WINDOW = 24
 #: Jumps costed at once, farthest first, when shortening in wind.
 GREEDY_BATCH = 8
@@ -675,15 +679,16 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         Informed, without an ``initial_path``: where the first path comes from. "roadmap"
         (for costs proportional to length; in wind RRT-Connect runs): the informed batch
         roadmap (:func:`~docopt_cli.planning.roadmap.roadmap_path`) in
-        :data:`ROADMAP_SHARE` of the time budget (without one, :data:`CONNECT_SHARE` of the
-        samples), its paths shortened. "connect": RRT-Connect.
+        :data:`ROADMAP_SHARE` of the time budget and :data:`CONNECT_SHARE` of the samples,
+        whichever ends first, its paths shortened. "connect": RRT-Connect.
 
     Returns
     -------
     PlanResult
     """
-    if informed and initial_path is None and first_path == "roadmap":
-        _load_segment_kernel(obstacles)
+    if informed and initial_path is None and first_path == "roadmap" and (
+            edge_cost is None or isinstance(edge_cost, LengthCost)):
+        _load_segment_kernel(obstacles)  # start-up: before the clock
     t0 = time.perf_counter()
     if samples < 1:
         raise ValueError("samples must be at least 1")
@@ -743,8 +748,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         # The informed batch roadmap finds the first path (shortened) in a share of the budget.
         phase_end = None if time_limit is None else t0 + ROADMAP_SHARE * time_limit
         run = roadmap_path(s, g, obstacles, area, rng=rng, deadline=phase_end,
-                           samples=None if time_limit is not None else
-                           math.ceil(CONNECT_SHARE * samples),
+                           samples=math.ceil(CONNECT_SHARE * samples),
                            shorten=lambda w, until: shortcut(w, obstacles, deadline=until),
                            memory_limit=memory_limit)
         first_samples = run.samples

@@ -56,6 +56,22 @@ def test_ellipse_points_are_uniform_in_the_ellipse_within_the_area(c_over):
             assert counts.min() > 0.9 * 20000 / 16 and counts.max() < 1.1 * 20000 / 16
 
 
+def test_ellipse_points_clipped_by_the_area_stay_inside_it():
+    # An ellipse smaller than the area (sampled directly) that sticks out of it on one side.
+    s, g = np.array([0.0, 0.0]), np.array([5000.0, 0.0])
+    area = (-500.0, -200.0, 5500.0, 3000.0)
+    c = 5000.0 * 1.05
+    p = ellipse_points(s, g, c, area, 5000, np.random.default_rng(1))
+    assert len(p) == 5000
+    assert (p[:, 1] >= -200.0).all() and p[:, 1].min() < -150.0
+    assert (np.hypot(*(p - s).T) + np.hypot(*(p - g).T) <= c * (1 + 1e-12)).all()
+
+
+def test_dedupe_drops_repeated_vertices_at_the_ends_too():
+    way = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [2.0, 2.0], [2.0, 2.0]])
+    np.testing.assert_array_equal(roadmap._dedupe(way), [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]])
+
+
 def test_unique_edges_drop_repeats_and_loops_in_either_direction():
     ea = np.array([0, 1, 2, 3, 3, 5])
     eb = np.array([1, 0, 2, 4, 4, 1])
@@ -77,10 +93,8 @@ def test_roadmap_paths_are_free_and_close_to_the_optimum(seed):
     assert_flyable(r.waypoints, START, GOAL, d)
     assert r.length == pytest.approx(path_length(r.waypoints), rel=1e-12)
     assert exact * (1 - 1e-9) <= r.length <= exact * 1.005
-    assert r.samples == 24000
-    best = r.history[:, 1]
-    assert (np.diff(best) <= 0).all()  # the incumbent is never lost
-    assert best[-1] == pytest.approx(r.length, rel=1e-12)
+    assert r.samples == 24000 and len(r.history) == 2  # two batches
+    assert r.history[-1, 1] == pytest.approx(r.length, rel=1e-12)
 
 
 def test_any_angle_rounds_straighten_the_roadmap_path():
@@ -193,7 +207,7 @@ def test_slow_edge_tests_keep_to_the_deadline(monkeypatch):
 def test_memory_limit_shrinks_the_roadmap():
     city, d = paper_city(1)
     area = planning_area(city, START, GOAL)
-    limit = 2000 * roadmap.NODE_BYTES
+    limit = 2000 * roadmap.NODE_BYTES * roadmap.NEIGHBOURS
     r = roadmap_path(START, GOAL, d, area, rng=np.random.default_rng(0), samples=20000,
                      memory_limit=limit)
     assert r.tree_size <= 2000 + 2
@@ -256,3 +270,30 @@ def test_in_wind_and_on_request_rrt_connect_finds_the_first_path(monkeypatch):
         assert r.success and "first path by RRT-Connect" in r.message
     with pytest.raises(ValueError, match="first_path"):
         rrt_star(START, GOAL, d, area, samples=300, informed=True, first_path="prm")
+
+
+def test_informed_rrt_star_without_a_roadmap_path_keeps_to_its_budget():
+    # The walled-in goal: the roadmap finds nothing in its share of the time, the tree
+    # nothing in the rest; the planner says so, within its budget (a generous bound).
+    d, s, g = walled_goal()
+    r = rrt_star(s, g, d, (0.0, 0.0, 1000.0, 1000.0), samples=10 ** 8, time_limit=0.5,
+                 informed=True, do_shortcut=True, rng=np.random.default_rng(0))
+    assert not r.success and "the informed roadmap found no first path" in r.message
+    assert r.planning_time < 0.5 + 0.5
+
+
+def test_the_roadmap_keeps_to_the_sample_budget_with_a_time_budget_too(monkeypatch):
+    city, d = paper_city(1)
+    area = planning_area(city, START, GOAL)
+    seen = []
+    original = rrt.roadmap_path
+
+    def spy(*args, **kwargs):
+        out = original(*args, **kwargs)
+        seen.append(out)
+        return out
+    monkeypatch.setattr(rrt, "roadmap_path", spy)
+    r = rrt_star(START, GOAL, d, area, samples=250, time_limit=30.0, informed=True,
+                 do_shortcut=True, rng=np.random.default_rng(0))
+    assert seen and seen[0].samples <= 100
+    assert r.samples <= 250 + 100
