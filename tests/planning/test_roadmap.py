@@ -237,17 +237,23 @@ def test_roadmap_avoids_polygons():
 # --- in informed RRT* ------------------------------------------------------------------------
 
 
-def test_informed_rrt_star_starts_from_the_roadmap_and_is_never_worse(monkeypatch):
-    city, d = paper_city(2)
-    area = planning_area(city, START, GOAL)
-    seen = []
+@pytest.fixture
+def seen(monkeypatch):
+    """The roadmap runs of informed RRT*, recorded."""
+    runs = []
     original = rrt.roadmap_path
 
     def spy(*args, **kwargs):
         out = original(*args, **kwargs)
-        seen.append(out)
+        runs.append(out)
         return out
     monkeypatch.setattr(rrt, "roadmap_path", spy)
+    return runs
+
+
+def test_informed_rrt_star_starts_from_the_roadmap_and_is_never_worse(seen):
+    city, d = paper_city(2)
+    area = planning_area(city, START, GOAL)
     r = rrt_star(START, GOAL, d, area, samples=2000, informed=True, do_shortcut=True,
                  rng=np.random.default_rng(3))
     assert r.success and "first path by the informed roadmap" in r.message
@@ -282,17 +288,9 @@ def test_informed_rrt_star_without_a_roadmap_path_keeps_to_its_budget():
     assert r.planning_time < 0.5 + 0.5
 
 
-def test_the_roadmap_keeps_to_the_sample_budget_with_a_time_budget_too(monkeypatch):
+def test_the_roadmap_keeps_to_the_sample_budget_with_a_time_budget_too(seen):
     city, d = paper_city(1)
     area = planning_area(city, START, GOAL)
-    seen = []
-    original = rrt.roadmap_path
-
-    def spy(*args, **kwargs):
-        out = original(*args, **kwargs)
-        seen.append(out)
-        return out
-    monkeypatch.setattr(rrt, "roadmap_path", spy)
     r = rrt_star(START, GOAL, d, area, samples=250, time_limit=30.0, informed=True,
                  do_shortcut=True, rng=np.random.default_rng(0))
     assert seen and seen[0].samples <= 100
