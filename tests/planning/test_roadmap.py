@@ -92,7 +92,9 @@ def test_roadmap_paths_are_free_and_close_to_the_optimum(seed):
     assert r.success and r.planner == "roadmap"
     assert_flyable(r.waypoints, START, GOAL, d)
     assert r.length == pytest.approx(path_length(r.waypoints), rel=1e-12)
-    assert exact * (1 - 1e-9) <= r.length <= exact * 1.005
+    # Never below the exact optimum (tests/brute_planning.py checks that planner); measured
+    # 0.00003 %, 0.00017 % and 0.0018 % over it on seeds 1-3: bound at ten times the worst.
+    assert exact * (1 - 1e-9) <= r.length <= exact * 1.0002
     assert r.samples == 24000 and len(r.history) == 2  # two batches
     assert r.history[-1, 1] == pytest.approx(r.length, rel=1e-12)
 
@@ -138,6 +140,33 @@ def test_the_incumbent_is_kept_in_the_next_batch(monkeypatch):
     assert all(b <= a * (1 + 1e-12) for a, b in zip(found, found[1:], strict=False))
     assert found[-1] < found[0]  # and they do improve
     assert r.length == pytest.approx(found[-1], rel=1e-12)
+
+
+def test_each_batch_after_a_path_samples_the_incumbents_ellipse(monkeypatch):
+    # Informed sampling: once a path exists, the next batch's ellipse is that of the
+    # incumbent, |x - s| + |x - g| <= its length (no wider: that would waste samples; no
+    # narrower: that would exclude shorter paths).
+    city, d = paper_city(2)
+    area = planning_area(city, START, GOAL)
+    sizes = []
+    original = roadmap.ellipse_points
+
+    def spy(s, g, c, area, m, rng):
+        sizes.append(c)
+        return original(s, g, c, area, m, rng)
+    monkeypatch.setattr(roadmap, "ellipse_points", spy)
+    r = roadmap_path(START, GOAL, d, area, rng=np.random.default_rng(4), samples=4000,
+                     batch=1000, shorten=shorten_for(d))
+    assert r.success and len(sizes) == len(r.history) == 4
+    straight = math.hypot(*(GOAL - START))
+    assert sizes[0] == pytest.approx(straight * (1 + roadmap.SLACK), rel=1e-12)
+    for k in range(1, 4):
+        best = r.history[k - 1, 1]
+        if math.isfinite(best):
+            assert sizes[k] == pytest.approx(best, rel=1e-12)
+        else:  # still no path: the slack four times wider
+            assert sizes[k] - straight == pytest.approx(
+                roadmap.WIDEN * (sizes[k - 1] - straight), rel=1e-9)
 
 
 def test_the_first_ellipse_widens_until_a_path_exists():
