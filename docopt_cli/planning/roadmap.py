@@ -62,6 +62,14 @@ EDGE_CHUNK = 16384
 NODE_BYTES = 100
 
 
+def ellipse_axes(start, goal, c):
+    """The ellipse ``|x - start| + |x - goal| <= c``: its centre, the unit vector of its
+    major axis (start to goal) and its semi-axes ``a`` and ``b`` [m]."""
+    c_min = math.hypot(*(goal - start))
+    u = (goal - start) / c_min if c_min > 0 else np.array([1.0, 0.0])
+    return 0.5 * (start + goal), u, c / 2.0, math.sqrt(max(c * c - c_min * c_min, 0.0)) / 2.0
+
+
 def ellipse_points(start, goal, c, area, m, rng):
     """Up to ``m`` uniform samples of the ellipse ``|x - start| + |x - goal| <= c`` within
     the planning area ``(xmin, ymin, xmax, ymax)`` (fewer only where the two barely meet).
@@ -74,11 +82,7 @@ def ellipse_points(start, goal, c, area, m, rng):
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     xmin, ymin, xmax, ymax = area
-    c_min = math.hypot(*(g - s))
-    a = 0.5 * c
-    b = 0.5 * math.sqrt(max(c * c - c_min * c_min, 0.0))
-    centre = 0.5 * (s + g)
-    u = (g - s) / c_min if c_min > 0 else np.array([1.0, 0.0])
+    centre, u, a, b = ellipse_axes(s, g, c)
     v = np.array([-u[1], u[0]])
     direct = math.pi * a * b <= (xmax - xmin) * (ymax - ymin)
     out = []

@@ -38,7 +38,7 @@ import numpy as np
 
 from .geometry import Disks, Obstacles, path_length
 from .result import PlanResult
-from .roadmap import roadmap_path
+from .roadmap import ellipse_axes, roadmap_path
 
 
 class LengthCost:
@@ -111,12 +111,8 @@ def _batch_sampler(kind, start, goal, area, rng, sigma):
 
 def _ellipse_sample(start, goal, c_best, area, rng):
     """A uniform sample of the ellipse ``|x - s| + |x - g| <= c_best`` within the area."""
-    c_min = math.hypot(*(goal - start))
-    centre = 0.5 * (start + goal)
-    u = (goal - start) / c_min
+    centre, u, a, b = ellipse_axes(start, goal, c_best)
     rot = np.array([[u[0], -u[1]], [u[1], u[0]]])
-    a = c_best / 2.0
-    b = math.sqrt(max(c_best * c_best - c_min * c_min, 0.0)) / 2.0
     xmin, ymin, xmax, ymax = area
     for _ in range(100):
         r = math.sqrt(rng.uniform())
