@@ -8,7 +8,7 @@ import math
 from ..aerodynamics import stall_speed
 from ..atmosphere import speed_of_sound
 from ..model import CruiseProblem
-from .optimality import _Constants
+from .optimality import NoOptimum, _Constants, bounded_airspeed, optimal_airspeed
 
 #: Relative step at which the Newton iteration for the power-limit airspeeds stops.
 POWER_ROOT_RTOL = 1e-14
@@ -37,6 +37,9 @@ class FlightEnvelope:
         self.power = ac.max_power
         self.drag_area, self.induced = k.drag_area, k.induced
         self.active = self.stall is not None or cap < math.inf or self.power is not None
+        #: Whether a positive minimum airspeed exists at every weight (stall, or the power
+        #: limit's low root): then the weight costate may pass the fuel price.
+        self.bounded_below = self.stall is not None or self.power is not None
 
     def _power_roots(self, w):
         """Low and high airspeed at which ``D v`` equals the power limit, with their
@@ -112,3 +115,39 @@ def clip(limits: FlightEnvelope, w: float, v: float):
     if v > hi:
         return hi, dhi, hi_name
     return v, 0.0, None
+
+
+def constrained_optimum(limits: FlightEnvelope | None, k: _Constants, w: float, lam: float,
+                        guess: float, headwind: float = 0.0, crosswind: float = 0.0):
+    """The pointwise optimum within the envelope: ``(v, dv/dW of the active bound, name)``,
+    ``v`` None where no airspeed is admissible.
+
+    Below the fuel price (``J_W < c_w``) the cost per metre has one minimum, and the optimum
+    is it clipped to the envelope. Past the fuel price it has none unless the airspeed is
+    bounded below; then it is the least of the bound and the interior local minimum
+    (:func:`~docopt_cli.cruise.optimality.bounded_airspeed`).
+
+    Raises
+    ------
+    NoOptimum
+        Past the fuel price with nothing that bounds the airspeed from below.
+    """
+    try:
+        v = optimal_airspeed(k, w, lam, guess, headwind, crosswind)
+    except NoOptimum:
+        if limits is None:
+            raise
+        lo, dlo, lo_name, hi, dhi, hi_name = limits.bounds(w)
+        if lo > hi:
+            return None, 0.0, lo_name or hi_name
+        if not lo > 0.0:
+            raise
+        v = bounded_airspeed(k, w, lam, lo, hi, headwind, crosswind)
+        if v <= lo:
+            return lo, dlo, lo_name
+        if v >= hi:
+            return hi, dhi, hi_name
+        return v, 0.0, None
+    if limits is None:
+        return v, 0.0, None
+    return clip(limits, w, v)

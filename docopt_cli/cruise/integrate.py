@@ -10,8 +10,8 @@ import numpy as np
 from ..aerodynamics import drag
 from ..model import Wind
 from .costate import _costate_rate, _rates
-from .envelope import EnvelopeEmpty, FlightEnvelope, clip
-from .optimality import _Constants, cost_slope, min_airspeed_for_headway, optimal_airspeed
+from .envelope import EnvelopeEmpty, FlightEnvelope, constrained_optimum
+from .optimality import _Constants, cost_slope, min_airspeed_for_headway
 
 
 class WeightExhausted(Exception):
@@ -54,8 +54,9 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
                store: bool, limits: FlightEnvelope | None = None, wind: Wind | None = None):
     """RK4 in distance on (W, J_W); with ``store`` also the time, charge and DOC quadratures.
 
-    At every stage the airspeed is the pointwise optimum (:func:`optimal_airspeed`),
-    warm-started at the previous one and clipped to the flight envelope.
+    At every stage the airspeed is the pointwise optimum within the flight envelope
+    (:func:`~docopt_cli.cruise.envelope.constrained_optimum`), warm-started at the previous
+    one.
 
     Returns the final ``(W, J_W)``, and with ``store`` the node values and derivatives (in
     distance) of ``[W, J_W, t, Q, doc_t, doc_e, doc_f]`` and the airspeed at the nodes.
@@ -84,17 +85,13 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
 
     def stage(x, w, lam, v):
         hw, cw = at(0.5 * (lo + hi) if piecewise else x)
-        v = optimal_airspeed(k, w, lam, v, hw, cw)
         if w <= 0.0:
             raise WeightExhausted(x)
-        extra = 0.0
-        if limits is not None:
-            v, slope, _ = clip(limits, w, v)
-            if v is None:
-                raise EnvelopeEmpty(x, w)
-            if slope:
-                # The bound depends on W: dJ_W/dr gains -dg/dv dv_bound/dW.
-                extra = -cost_slope(k, w, lam, v, hw, cw) * slope
+        v, slope, _ = constrained_optimum(limits, k, w, lam, v, hw, cw)
+        if v is None:
+            raise EnvelopeEmpty(x, w)
+        # Where a bound that depends on W binds, dJ_W/dr gains -dg/dv dv_bound/dW.
+        extra = -cost_slope(k, w, lam, v, hw, cw) * slope if slope else 0.0
         if calm:
             vg = v
         else:

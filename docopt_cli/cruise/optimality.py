@@ -421,3 +421,153 @@ def optimal_airspeeds(k: _Constants, w, lam, guess, headwind=None, crosswind=Non
     if _closed_form(k):
         return _electric_root(k, np.asarray(w, dtype=float))
     return positive_root(_coefficient_array(k, w, lam), guess)
+
+
+# ------------------------------------------------ past the fuel price, with a lower bound
+
+
+def cost_per_metre(k: _Constants, w, lam, v, headwind=0.0, crosswind=0.0):
+    """The cost per ground metre ``g(v)`` [USD/m] that the pointwise optimum minimizes:
+    ``(C_t + a D v + (c_w - J_W) s D) / V`` with the ground speed ``V`` (the airspeed in still
+    air)."""
+    d = k.drag_area * v * v + k.induced * w * w / (v * v)
+    vg = v if not (headwind or crosswind) else math.sqrt(v * v - crosswind * crosswind) - headwind
+    return (k.time_cost + k.a * d * v + (k.c_w - lam) * k.s * d) / vg
+
+
+def _bracketed_root(f, df, lo, hi=math.inf, rtol=ROOT_RTOL, maxiter=4 * ROOT_MAXITER):
+    """The root of ``f`` above ``lo`` > 0 where ``f(lo) < 0`` and ``f`` changes sign once on
+    ``(lo, hi)`` (``hi`` inf: doubled from ``lo`` until ``f`` is positive): Newton's method with
+    derivative ``df``, kept inside the bracket (a geometric bisection when a step leaves it)."""
+    if math.isinf(hi):
+        hi = 2.0 * lo
+        for _ in range(2000):
+            if f(hi) > 0.0:
+                break
+            lo, hi = hi, 2.0 * hi
+        else:
+            raise ArithmeticError("no sign change found")
+    v = hi
+    for _ in range(maxiter):
+        fv = f(v)
+        if fv > 0.0:
+            hi = v
+        elif fv < 0.0:
+            lo = v
+        else:
+            return v
+        d = df(v)
+        vn = v - fv / d if d != 0.0 else math.nan
+        if abs(vn - v) <= rtol * vn:  # converged (before the bracket: vn may equal v)
+            return vn
+        if not lo < vn < hi:
+            vn = math.sqrt(lo * hi)
+        if hi - lo <= rtol * hi:
+            return vn
+        v = vn
+    return 0.5 * (lo + hi)
+
+
+def _interior_minimum(k: _Constants, w: float, lam: float, lo: float):
+    """Past the fuel price (``c_w - J_W < 0``) in still air: the airspeed of the local minimum
+    of the cost per metre above ``lo`` (> 0), or None when the cost per metre rises all the way
+    from ``lo`` (or, without a price of battery energy, falls without bound).
+
+    ``p(v) = v^4 dg/dv`` has the signs (+, -, 0, -, -, +): ``p'`` has exactly one positive root
+    ``v*`` (Descartes), so ``p`` falls, then rises, and has no positive root (``g`` increasing)
+    or two, ``v1 < v* < v2``, a local maximum of ``g`` and its one local minimum ``v2``."""
+    c5, c4, c2, c1, c0 = _coefficients(k, w, lam)
+    if c5 <= 0.0:
+        return None
+
+    def p(v):
+        return (((c5 * v + c4) * v * v + c2) * v + c1) * v + c0
+
+    def dp(v):
+        return ((5.0 * c5 * v + 4.0 * c4) * v * v + 2.0 * c2) * v + c1
+
+    def ddp(v):
+        return (20.0 * c5 * v + 12.0 * c4) * v * v + 2.0 * c2
+
+    start = lo
+    if p(lo) >= 0.0:
+        if dp(lo) >= 0.0:  # lo is past v*: p rises from a non-negative value
+            return None
+        start = _bracketed_root(dp, ddp, lo)  # v*, the minimum of p
+        if p(start) >= 0.0:
+            return None
+    return _bracketed_root(p, dp, start)
+
+
+#: Points of the scan for the local minima of the cost per ground metre in wind, past the fuel
+#: price.
+WIND_SCAN_POINTS = 96
+
+
+def bounded_airspeed(k: _Constants, w: float, lam: float, lo: float, hi: float,
+                     headwind: float = 0.0, crosswind: float = 0.0) -> float:
+    """The pointwise optimum past the fuel price (``J_W > c_w``), where the airspeed is bounded
+    below by ``lo`` > 0 (stall, or the power limit's low root) and above by ``hi`` (may be inf).
+
+    Past the fuel price, burning fuel to shed weight pays more than it costs, and the cost per
+    metre ``g`` falls without bound toward zero airspeed; a lower bound closes that escape, and
+    the optimum is the least of ``g`` at the bound, at its interior local minimum, and at the
+    upper bound. In still air the local minimum is the larger positive root of the quintic
+    (:func:`_interior_minimum`); in wind ``g`` is scanned on a geometric grid and the best
+    point refined by golden-section search.
+
+    Raises
+    ------
+    NoOptimum
+        When ``g`` still has no minimum: nothing bounds it above (no price of battery energy
+        and no upper bound), or in wind, the lower bound does not keep the ground speed
+        positive.
+    """
+    windy = bool(headwind or crosswind)
+    if windy and lo <= min_airspeed_for_headway(headwind, crosswind):
+        raise NoOptimum(lam)
+    candidates = [lo]
+    if math.isfinite(hi):
+        candidates.append(hi)
+    elif k.a <= 0.0:  # without a priced battery g falls without bound at high airspeed too
+        raise NoOptimum(lam)
+    if not windy:
+        v2 = _interior_minimum(k, w, lam, lo)
+        if v2 is not None and v2 < hi:
+            candidates.append(v2)
+    else:
+        candidates.append(_scan_minimum(k, w, lam, lo, hi, headwind, crosswind))
+    best = min(candidates, key=lambda v: cost_per_metre(k, w, lam, v, headwind, crosswind))
+    return min(max(best, lo), hi)
+
+
+def _scan_minimum(k, w, lam, lo, hi, headwind, crosswind):
+    """The lowest cost per ground metre on ``[lo, hi]`` in wind: a geometric scan, refined by
+    golden-section search between the best point's neighbours."""
+    top = hi
+    if not math.isfinite(top):  # g grows as a A v^2 / V at high airspeed: find where it rises
+        top = 4.0 * max(lo, abs(headwind) + abs(crosswind))
+        for _ in range(200):
+            if cost_per_metre(k, w, lam, 2.0 * top, headwind, crosswind) > \
+                    cost_per_metre(k, w, lam, top, headwind, crosswind):
+                break
+            top *= 2.0
+        top *= 2.0
+    grid = lo * (top / lo) ** np.linspace(0.0, 1.0, WIND_SCAN_POINTS)
+    values = [cost_per_metre(k, w, lam, float(v), headwind, crosswind) for v in grid]
+    i = int(np.argmin(values))
+    a, b = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
+    ratio = 0.5 * (math.sqrt(5.0) - 1.0)
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc = cost_per_metre(k, w, lam, c, headwind, crosswind)
+    fd = cost_per_metre(k, w, lam, d, headwind, crosswind)
+    while b - a > ROOT_RTOL * b * 1e3:
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - ratio * (b - a)
+            fc = cost_per_metre(k, w, lam, c, headwind, crosswind)
+        else:
+            a, c, fc = c, d, fd
+            d = a + ratio * (b - a)
+            fd = cost_per_metre(k, w, lam, d, headwind, crosswind)
+    return 0.5 * (a + b)

@@ -54,8 +54,10 @@ MESSAGES = {
                         "infinitely slow"),
     "weight_dearer_than_fuel": (Status.NO_OPTIMUM,
                                 "carrying weight costs more than the fuel that could be burnt "
-                                "to shed it (the weight costate reaches the fuel price): the "
-                                "DOC has no minimum on this route"),
+                                "to shed it (the weight costate reaches the fuel price) and "
+                                "nothing bounds the airspeed from below: the DOC has no minimum "
+                                "on this route (the stall speed, from aircraft.cl_max, bounds "
+                                "it)"),
     "shooting_failed": (Status.SHOOTING_FAILED,
                         "shooting did not converge in {maxiter} iterations (terminal costate "
                         "residual {residual:.2e} relative)"),
@@ -86,8 +88,9 @@ MESSAGES = {
                            "at the minimum-DOC airspeed {base}; flying the minimum-drag airspeed "
                            "would keep {frugal_ah:.1f} Ah, but no minimum-DOC profile keeps "
                            "{keep}: before the battery's shadow price is high enough, carrying "
-                           "weight costs more than the fuel that could be burnt to shed it (a "
-                           "max_airspeed or max_mach for the aircraft bounds the optimum)"),
+                           "weight costs more than the fuel that could be burnt to shed it, "
+                           "and nothing bounds the airspeed from below (the stall speed, from "
+                           "aircraft.cl_max, bounds the optimum)"),
     "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
                           "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
                           "profile would end at {end_kg:.0f} kg"),

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..model import CruiseProblem
 from .costate import _rates
-from .envelope import EnvelopeEmpty, FlightEnvelope, clip
+from .envelope import EnvelopeEmpty, FlightEnvelope, clip, constrained_optimum
 from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _integrate
 from .optimality import (
     NoOptimum,
@@ -148,7 +148,10 @@ def _solve_fixed(problem: CruiseProblem, steps, points, rtol, maxiter, shadow=0.
     # airspeeds an aircraft flies (it is 0 without induced drag, and near 0 with a tiny one).
     v_md = (k.induced * w0 * w0 / k.drag_area) ** 0.25
     v0 = min(max(v_md, COLD_START_RANGE[0]), COLD_START_RANGE[1])
-    lam_max = k.c_w if k.s > 0.0 else math.inf  # J_W(0) must stay below the fuel price
+    # J_W(0) must stay below the fuel price unless a minimum airspeed bounds the optimum past
+    # it (otherwise the cost per metre falls without bound toward zero airspeed there).
+    lam_max = k.c_w if k.s > 0.0 and not (limits is not None and limits.bounded_below) \
+        else math.inf
     scale = None
     iterations = 0
 
@@ -234,11 +237,26 @@ def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_en
     w[0], lam[0] = ys[0, 0], ys[0, 1]
     calm = m.wind is None or m.wind.is_calm
     head, cross = (np.zeros(points), np.zeros(points)) if calm else m.wind.at(r)
-    v = optimal_airspeeds(k, w, lam, np.interp(r, nodes, vs), None if calm else head,
-                          None if calm else cross)
+    guess = np.interp(r, nodes, vs)
+    # Past the fuel price (a lower bound holds the optimum there) the quintic's root is not the
+    # optimum: those points are solved one by one in the envelope.
+    past = (k.c_w - lam) * k.s < 0.0
+    v = guess.copy()
+    ok = ~past
+    if ok.any():
+        v[ok] = optimal_airspeeds(k, w[ok], lam[ok], guess[ok], None if calm else head[ok],
+                                  None if calm else cross[ok])
     active = np.full(points, "", dtype=object)
     if limits is not None:
         for i in range(points):
+            if past[i]:
+                vi, _, name = constrained_optimum(limits, k, w[i], lam[i], guess[i], head[i],
+                                                  cross[i])
+                if vi is None:
+                    return _empty_solution("envelope_empty", steps, iterations,
+                                           at_km=km(r[i]), weight=w[i])
+                v[i], active[i] = vi, name or ""
+                continue
             vi, _, name = clip(limits, w[i], v[i])
             if name is not None and vi is not None and vi != v[i]:
                 v[i], active[i] = vi, name
