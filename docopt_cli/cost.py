@@ -58,3 +58,33 @@ def fuel_weight_price(fuel_price, fuel_heating_value, gravity):
         [USD/N].
     """
     return fuel_price * fuel_heating_value / gravity
+
+
+def woehler_wear(depth, pack_price, cycle_life, at_depth, exponent):
+    """Battery wear of one flight by a Woehler curve: the pack price times the fraction of its
+    life that a discharge of ``depth`` uses, ``(depth / at_depth)^exponent / cycle_life``
+    [USD], and its derivative in the depth [USD per unit depth]. No wear for a depth <= 0.
+
+    Parameters
+    ----------
+    depth : float
+        Depth of discharge: the fraction of the charge capacity drawn [-].
+    pack_price : float
+        Price of a new pack [USD].
+    cycle_life : float
+        Cycles to end of life at ``at_depth`` [-].
+    at_depth : float
+        Depth of discharge of the rated cycle life [-].
+    exponent : float
+        Woehler exponent [-].
+
+    Returns
+    -------
+    tuple of float
+        ``(wear, d wear / d depth)``.
+    """
+    if depth <= 0.0:
+        return 0.0, 0.0
+    ratio = depth / at_depth
+    wear = pack_price * ratio ** exponent / cycle_life
+    return wear, exponent * wear / depth

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .battery import Battery
+
 
 @dataclass(frozen=True)
 class Aircraft:
@@ -57,6 +59,11 @@ class Aircraft:
         Largest propulsive power, drag times airspeed, electric and thermal together [W].
     zero_fuel_mass : float or None
         Mass without usable fuel [kg]; the weight may not fall below it.
+    battery : Battery or None
+        The pack's open-circuit voltage and resistance by state of charge and its limits; None
+        for the paper's constant ``battery_voltage`` without losses.
+    wave_drag : WaveDrag or None
+        Compressibility drag by the Korn equation; None for the paper's parabolic polar.
     """
 
     name: str
@@ -77,13 +84,67 @@ class Aircraft:
     max_airspeed: float | None = None
     max_power: float | None = None
     zero_fuel_mass: float | None = None
+    battery: Battery | None = None
+    wave_drag: WaveDrag | None = None
 
     @property
     def battery_charge_capacity(self) -> float:
-        """Battery capacity as charge, ``capacity / U`` [C]."""
+        """Battery capacity as charge [C]: ``capacity / U``, or the pack's charge from empty
+        to full."""
+        if self.battery is not None:
+            return self.battery.charge_capacity
         from .propulsion import charge_capacity
 
         return charge_capacity(self.battery_capacity, self.battery_voltage)
+
+    @property
+    def is_paper_model(self) -> bool:
+        """Whether the aircraft is the paper's: a constant-voltage battery without losses or
+        limits, and a parabolic polar."""
+        return (self.battery is None or self.battery.is_ideal) and self.wave_drag is None
+
+
+@dataclass(frozen=True)
+class WaveDrag:
+    """The wing's compressibility, for the Korn equation
+    (:func:`~docopt_cli.aerodynamics.critical_mach`).
+
+    Attributes
+    ----------
+    sweep : float
+        Wing sweep [rad].
+    thickness_ratio : float
+        Thickness-to-chord ratio [-].
+    airfoil_factor : float
+        Korn's technology factor ``k_A`` [-].
+    """
+
+    sweep: float
+    thickness_ratio: float
+    airfoil_factor: float = 0.87
+
+
+@dataclass(frozen=True)
+class Woehler:
+    """Battery wear by depth of discharge: one flight of depth ``d`` (the fraction of the
+    charge capacity drawn) uses ``(d / at_depth)^exponent / cycle_life`` of the pack.
+
+    Attributes
+    ----------
+    pack_price : float
+        Price of a new pack [USD].
+    cycle_life : float
+        Cycles to end of life at the depth ``at_depth`` [-].
+    at_depth : float
+        Depth of discharge of the rated cycle life [-].
+    exponent : float
+        Woehler exponent: how much faster deeper cycles wear the pack [-].
+    """
+
+    pack_price: float
+    cycle_life: float
+    at_depth: float = 0.8
+    exponent: float = 1.5
 
 
 @dataclass(frozen=True)
@@ -98,11 +159,23 @@ class Costs:
         Price of battery energy ``C_i kappa_i`` [USD/J].
     fuel : float
         Price of fuel energy ``C_f`` [USD/J].
+    battery_wear : float
+        Battery wear per joule of chemical energy drawn (pack price over lifetime throughput)
+        [USD/J].
+    woehler : Woehler or None
+        Battery wear by depth of discharge, a cost on the flight's final charge.
     """
 
     time: float
     electricity: float
     fuel: float
+    battery_wear: float = 0.0
+    woehler: Woehler | None = None
+
+    @property
+    def is_paper_model(self) -> bool:
+        """Whether the costs are the paper's three terms (no battery wear)."""
+        return self.battery_wear == 0.0 and self.woehler is None
 
 
 @dataclass(frozen=True)

@@ -91,6 +91,14 @@ MESSAGES = {
                            "weight costs more than the fuel that could be burnt to shed it, "
                            "and nothing bounds the airspeed from below (the stall speed, from "
                            "aircraft.cl_max, bounds the optimum)"),
+    "charge_pays_off": (Status.NO_OPTIMUM,
+                        "the charge is worth more kept than its energy and wear cost (the "
+                        "charge costate exceeds their price), and nothing bounds the airspeed "
+                        "from above: the DOC has no minimum on this route"),
+    "battery_short": (Status.ENVELOPE_EMPTY,
+                      "at {at_km:.1f} km (charge {charge_ah:.1f} Ah) the battery can deliver at "
+                      "most {limit_kw:.1f} kW at its terminals ({limit}), less than the "
+                      "{need_kw:.1f} kW of the least-power airspeed"),
     "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
                           "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
                           "profile would end at {end_kg:.0f} kg"),
@@ -168,6 +176,22 @@ class CruiseSolution:
     ground_speed, headwind, crosswind : ndarray
         Ground speed along the track and the wind components at each sample [m/s] (the
         airspeed and zeros in still air).
+    doc_battery_wear : ndarray
+        Cumulative battery wear [USD]: throughput wear plus the Woehler wear of the depth of
+        discharge so far (empty when wear is not priced).
+    battery_wear_cycle : float
+        The Woehler wear of the whole flight [USD] (in ``doc_battery_wear[-1]``).
+    current, terminal_voltage, state_of_charge, battery_loss : ndarray
+        Battery current [A], terminal voltage ``V_oc - I R`` [V], state of charge [-] and the
+        power lost in the pack's resistance [W] at each sample (empty where not computed).
+    battery_loss_energy : float
+        Energy lost in the pack's resistance over the flight [J].
+    wave_drag : ndarray
+        The Korn wave drag at each sample [N] (empty without wave drag).
+    charge_costate : ndarray
+        The charge costate ``J_Q`` [USD/C] (empty where the paper's model has none).
+    initial_charge_costate : float
+        ``J_Q(0) = dDOC/dQ0`` [USD/C].
     """
 
     status: Status
@@ -197,6 +221,16 @@ class CruiseSolution:
     ground_speed: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
     headwind: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
     crosswind: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    doc_battery_wear: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    battery_wear_cycle: float = 0.0
+    current: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    terminal_voltage: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    state_of_charge: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    battery_loss: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    battery_loss_energy: float = 0.0
+    wave_drag: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    charge_costate: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    initial_charge_costate: float = 0.0
 
     @property
     def success(self) -> bool:
@@ -211,7 +245,10 @@ class CruiseSolution:
     @property
     def doc(self) -> np.ndarray:
         """Cumulative DOC [USD]."""
-        return self.doc_time + self.doc_electricity + self.doc_fuel
+        doc = self.doc_time + self.doc_electricity + self.doc_fuel
+        if self.doc_battery_wear.size:
+            return doc + self.doc_battery_wear
+        return doc
 
     @property
     def doc_usd(self) -> float:

@@ -298,7 +298,10 @@ def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_en
                   quintic_residual=quintic_residual, hamiltonian_max=h_max,
                   hamiltonian_relative=h_max / mean_rate, iterations=iterations, steps=steps,
                   active_limit=active, battery_shadow_price=shadow, fuel_shadow_price=0.0 - target,
-                  gravity=m.gravity, ground_speed=vg, headwind=head, crosswind=cross)
+                  gravity=m.gravity, ground_speed=vg, headwind=head, crosswind=cross,
+                  current=current, terminal_voltage=np.full(points, k.voltage),
+                  state_of_charge=q / problem.aircraft.battery_charge_capacity,
+                  battery_loss=np.zeros(points), wave_drag=np.zeros(points))
 
     # Feasibility: the battery keeps its reserve, the weight stays above its floor.
     reserve = m.reserve_charge
@@ -521,6 +524,11 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
     m, ac = problem.mission, problem.aircraft
     if m.distance <= 0:
         raise ValueError("mission.distance must be positive")
+    if not (ac.is_paper_model and problem.costs.is_paper_model):
+        from .general import solve_general  # a battery model, wear or wave drag
+
+        return solve_general(problem, steps=steps, points=points, rtol=rtol, maxiter=maxiter,
+                             limits=limits)
 
     def run(shadow=0.0, target=0.0):
         return _solve_fixed(problem, steps, points, rtol, maxiter, shadow, target, limits)

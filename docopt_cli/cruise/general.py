@@ -1,0 +1,962 @@
+"""The minimum-DOC cruise of a truthful aircraft (issue 22): a battery whose open-circuit
+voltage and resistance depend on its charge, with current and voltage limits; battery wear
+(per kWh of throughput and by a Woehler curve on the depth of discharge); and the Korn wave
+drag. Pontryagin's principle as in the paper, with the charge as a second state.
+
+In the distance domain, with the weight costate ``J_W`` [USD/N] and the charge costate
+``J_Q`` [USD/C], the pointwise optimum minimizes the Hamiltonian per ground metre
+
+    G(v) = (C_t + mu I(v) + (c_w - J_W) s D(v)) / V(v),   mu = (C_e + C_wear) V_oc - J_Q
+
+where ``I`` is the smaller root of ``beta D v / eta = (V_oc - I R) I`` (the current that
+delivers the terminal power), ``V_oc I`` the chemical power that electricity and throughput
+wear are priced on, ``s = g S_fc (1 - beta)`` and ``V`` the ground speed. ``mu`` is the price
+of a coulomb drawn: its energy and wear, less the charge's value ``J_Q`` (negative where the
+charge is worth keeping: a Woehler cost on the final charge, or a reserve). The costates
+obey ``dJ_W/dr = -dG/dW`` and ``dJ_Q/dr = -dG/dQ`` (plus ``-G'(v_b) dv_b/dx`` where a bound
+``v_b`` that depends on the state binds) and end at ``J_W = -mu_fuel`` (0, or the fuel floor's
+shadow price) and ``J_Q = dPhi/dQ_f - nu`` (``Phi`` the Woehler cost, ``nu`` the reserve's
+shadow price). Shooting on ``J_W(0)`` (inner) and ``J_Q(0)`` (outer) meets both.
+
+With the paper's aircraft and costs this is the paper's problem (``V_oc`` constant, ``R = 0``:
+``J_Q`` is constant, zero without a reserve, and ``G`` is the quintic's cost per metre);
+:func:`~docopt_cli.cruise.solve_cruise` keeps the quintic for those and sends every other
+problem here. The pointwise optimum is found numerically (the cost per metre is unimodal in
+the airspeed: a posynomial in ``v`` plus the quartic wave-drag rise, below the fuel price and
+for a positive ``mu``); past those it is scanned, as
+:func:`~docopt_cli.cruise.optimality.bounded_airspeed` does in wind.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..aerodynamics import drag_partials, stall_speed
+from ..atmosphere import speed_of_sound
+from ..battery import Battery, Table, current_partials, discharge_current, power_limit
+from ..cost import fuel_weight_price, woehler_wear
+from ..model import CruiseProblem, WaveDrag
+from ..propulsion import fuel_weight_rate
+from .envelope import EnvelopeEmpty
+from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _nodes
+from .optimality import NoOptimum, min_airspeed_for_headway
+from .solution import CruiseSolution, _empty_solution, ah, km, status_message
+
+#: Relative tolerance of the pointwise optimum and of the power-limit airspeeds.
+POINT_RTOL = 1e-13
+#: Largest number of iterations of a pointwise root search.
+POINT_MAXITER = 200
+#: Points of the scan for the pointwise optimum where the cost per metre may have several
+#: local minima (past the fuel price, or a charge worth more than its energy).
+SCAN_POINTS = 48
+#: First and largest number of RK4 steps of the automatic step doubling.
+FIRST_STEPS, MAX_STEPS = 16, 1024
+#: The step doubling's error target is the solver's ``rtol`` but no tighter than this: where a
+#: battery limit starts to bind part-way the airspeed has a kink, RK4 falls to second order,
+#: and a 1e-12 target would take thousands of steps for digits far below the model's own
+#: (the DOC at 16 steps is within 6e-11 of its limit on the E430 with a current limit).
+STEP_RTOL_FLOOR = 1e-10
+
+
+class ChargePaysOff(Exception):
+    """The charge costate exceeds the price of a coulomb's energy and wear: drawing current
+    earns money, and without a maximum airspeed the cost per metre has no minimum."""
+
+
+class BatteryShort(Exception):
+    """The battery cannot deliver the power that the slowest admissible airspeed needs.
+
+    Attributes
+    ----------
+    distance, charge, limit_power, need_power : float
+        Where [m], the charge there [C], the terminal power the battery may deliver [W] and
+        the least terminal power the envelope's airspeeds need [W].
+    limit : str
+        The battery limit that binds.
+    """
+
+    def __init__(self, distance, charge, limit_power, need_power, limit):
+        super().__init__(f"battery short at {distance:g} m")
+        self.distance, self.charge = distance, charge
+        self.limit_power, self.need_power, self.limit = limit_power, need_power, limit
+
+
+@dataclass(frozen=True)
+class Model:
+    """The constants of the general problem, in SI and USD (built by :func:`model_of`)."""
+
+    rho: float
+    wing_area: float
+    cd0: float
+    cd2: float
+    drag_area: float  # A = C_D0 rho S / 2 [kg/m]
+    induced: float  # K = 2 C_D2 / (rho S) [m/kg]
+    sound: float  # speed of sound [m/s] (nan without wave drag or altitude)
+    wave: WaveDrag | None
+    beta: float
+    eta: float
+    s: float  # g S_fc (1 - beta) [1/s]
+    c_w: float  # C_f e / g [USD/N]
+    time_cost: float
+    electricity: float  # [USD/J of chemical energy]
+    wear: float  # [USD/J of chemical energy]
+    battery: Battery
+    stall: float | None  # v_min = stall * sqrt(W)
+    cap: float
+    cap_name: str | None
+    max_power: float | None  # propulsive, D v [W]
+
+    @property
+    def charge_price(self) -> float:
+        """Price of one joule of chemical energy, electricity and wear [USD/J]."""
+        return self.electricity + self.wear
+
+    def drag(self, v: float, w: float):
+        """``(D, dD/dv, dD/dW, wave drag)`` at airspeed ``v`` and weight ``w``."""
+        if self.wave is None:
+            par, ind = self.drag_area * v * v, self.induced * w * w / (v * v)
+            return par + ind, 2.0 * (par - ind) / v, 2.0 * ind / w, 0.0
+        wd = self.wave
+        return drag_partials(v, w, self.rho, self.wing_area, self.cd0, self.cd2, self.sound,
+                             wd.sweep, wd.thickness_ratio, wd.airfoil_factor)
+
+
+def ideal_battery(problem: CruiseProblem) -> Battery:
+    """The paper's battery as a :class:`~docopt_cli.battery.Battery`: constant voltage, no
+    resistance, no limits."""
+    ac = problem.aircraft
+    return Battery(Table.constant(ac.battery_voltage), Table.constant(0.0),
+                   ac.battery_charge_capacity)
+
+
+def model_of(problem: CruiseProblem, use_limits: bool = True) -> Model:
+    """The general model's constants for ``problem``."""
+    ac, c, m = problem.aircraft, problem.costs, problem.mission
+    rho, area = m.air_density, ac.wing_area
+    sound = speed_of_sound(m.altitude) if m.altitude is not None else math.nan
+    if ac.wave_drag is not None and not math.isfinite(sound):
+        raise ValueError("wave_drag needs the mission altitude (speed of sound)")
+    battery = ac.battery if ac.battery is not None else ideal_battery(problem)
+    stall, cap, cap_name, max_power = None, math.inf, None, None
+    if use_limits:
+        if ac.cl_max is not None:
+            stall = ac.stall_margin * stall_speed(1.0, rho, area, ac.cl_max)
+        if ac.max_airspeed is not None:
+            cap, cap_name = ac.max_airspeed, "max_airspeed"
+        if ac.max_mach is not None:
+            if not math.isfinite(sound):
+                raise ValueError("max_mach needs the mission altitude (speed of sound)")
+            if ac.max_mach * sound < cap:
+                cap, cap_name = ac.max_mach * sound, "max_mach"
+        max_power = ac.max_power
+    else:  # the paper's unconstrained optimum: no limits of the battery either
+        battery = dataclasses.replace(battery, max_current=None, min_voltage=None)
+    return Model(
+        rho=rho, wing_area=area, cd0=ac.cd0, cd2=ac.cd2,
+        drag_area=0.5 * ac.cd0 * rho * area, induced=2.0 * ac.cd2 / (rho * area),
+        sound=sound, wave=ac.wave_drag, beta=ac.hybridization, eta=ac.electrical_efficiency,
+        s=fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, m.gravity),
+        c_w=fuel_weight_price(c.fuel, ac.fuel_heating_value, m.gravity),
+        time_cost=c.time, electricity=c.electricity, wear=c.battery_wear, battery=battery,
+        stall=stall, cap=cap, cap_name=cap_name, max_power=max_power)
+
+
+# ------------------------------------------------------------------ the pointwise optimum
+
+
+class _Point:
+    """The battery and the bounds at one charge and weight, and the cost per ground metre as
+    a function of the airspeed."""
+
+    __slots__ = (
+        "calm",
+        "cw",
+        "dpb",
+        "dr",
+        "dvoc",
+        "hw",
+        "jbar_s",
+        "jq",
+        "jw",
+        "m",
+        "mu",
+        "pb",
+        "pb_name",
+        "r",
+        "voc",
+        "w",
+    )
+
+    def __init__(self, m: Model, w, q, jw, jq, hw, cw):
+        self.m, self.w, self.jw, self.jq, self.hw, self.cw = m, w, jw, jq, hw, cw
+        self.calm = not (hw or cw)
+        self.voc, self.dvoc, self.r, self.dr = m.battery.state(q)
+        self.mu = m.charge_price * self.voc - jq
+        self.jbar_s = (m.c_w - jw) * m.s
+        # The propulsive power bound D v <= pb: the aircraft's max_power and what the battery
+        # may deliver at this charge (terminal power eta / beta of the propulsive power).
+        pb, dpb, name = math.inf, 0.0, None
+        if m.beta > 0.0:
+            p_lim, dp_lim, lim_name = power_limit(m.battery, self.voc, self.r, self.dvoc,
+                                                  self.dr)
+            if math.isfinite(p_lim):
+                pb, dpb, name = m.eta * p_lim / m.beta, m.eta * dp_lim / m.beta, lim_name
+        if m.max_power is not None and m.max_power < pb:
+            pb, dpb, name = m.max_power, 0.0, "max_power"
+        self.pb, self.dpb, self.pb_name = pb, dpb, name
+
+    def ground(self, v):
+        """``(V, dV/dv)``."""
+        if self.calm:
+            return v, 1.0
+        r = math.sqrt(v * v - self.cw * self.cw)
+        return r - self.hw, v / r
+
+    def terms(self, v):
+        """``(N, dN/dv, D, dD/dv, dD/dW, I, dI/dP, wave)`` at airspeed ``v``: ``N`` the cost
+        rate [USD/s] whose ratio to the ground speed is ``G``."""
+        m = self.m
+        d, d_v, d_w, wave = m.drag(v, self.w)
+        p = m.beta * d * v / m.eta
+        i = discharge_current(p, self.voc, self.r) if p > 0.0 else 0.0
+        i_p = 1.0 / (self.voc - 2.0 * self.r * i)
+        n = m.time_cost + self.mu * i + self.jbar_s * d
+        n_v = self.mu * i_p * m.beta / m.eta * (d + v * d_v) + self.jbar_s * d_v
+        return n, n_v, d, d_v, d_w, i, i_p, wave
+
+    def cost(self, v):
+        """``G(v)`` [USD/m]."""
+        return self.terms(v)[0] / self.ground(v)[0]
+
+    def slope(self, v):
+        """``F(v) = N' V - N V'``, of the sign of ``dG/dv`` (``dG/dv = F / V^2``)."""
+        n, n_v = self.terms(v)[:2]
+        vg, vg_v = self.ground(v)
+        return n_v * vg - n * vg_v
+
+    def power_root(self, high: bool, guess: float) -> float:
+        """The airspeed where ``D v`` equals the bound ``pb``, above (``high``) or below the
+        minimum-power airspeed: Newton's method on ``D v - pb``, kept in a bracket."""
+        m, w, pb = self.m, self.w, self.pb
+
+        def f(v):
+            d, d_v = m.drag(v, w)[:2]
+            return d * v - pb, d + v * d_v
+
+        # Bracket: the minimum-power airspeed (where d(Dv)/dv = 0) splits the two roots.
+        lo, hi = _minimum_power_airspeed(m, w), math.inf
+        if not high:
+            lo, hi = 0.0, lo
+        v = min(max(guess, lo * (1 + 1e-9)), hi * (1 - 1e-9)) if math.isfinite(hi) else \
+            max(guess, 1.5 * lo)
+        for _ in range(POINT_MAXITER):
+            fv, dfv = f(v)
+            # f rises with v above the minimum-power airspeed, falls below it
+            if (fv > 0.0) == high:
+                hi = v
+            else:
+                lo = v
+            vn = v - fv / dfv if dfv != 0.0 else math.nan
+            if abs(vn - v) <= POINT_RTOL * v:
+                return vn
+            if not lo < vn < hi:
+                vn = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * v
+            v = vn
+        return v
+
+
+def _minimum_power_airspeed(m: Model, w: float) -> float:
+    """The airspeed of least propulsive power ``D v`` at weight ``w`` (``(K W^2 / 3A)^(1/4)``
+    for the parabolic polar; the root of ``D + v dD/dv`` with wave drag)."""
+    v = (m.induced * w * w / (3.0 * m.drag_area)) ** 0.25
+    if m.wave is None or m.drag(v, w)[3] == 0.0:  # below the critical Mach: the polar's
+        return v
+    lo, hi = 0.0, math.inf
+    for _ in range(POINT_MAXITER):
+        d, d_v = m.drag(v, w)[:2]
+        g = d + v * d_v
+        if g > 0.0:
+            hi = v
+        else:
+            lo = v
+        if math.isfinite(hi) and hi - lo <= POINT_RTOL * hi:
+            break
+        v = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * v
+    return v
+
+
+class Optimum:
+    """The pointwise optimum at one point: the airspeed, the bound that binds (if any) and its
+    derivatives in weight and charge, and what the rates need."""
+
+    __slots__ = ("db_q", "db_w", "name", "point", "terms", "v", "vg")
+
+    def __init__(self, v, name, db_w, db_q, point, terms, vg):
+        self.v, self.name, self.db_w, self.db_q = v, name, db_w, db_q
+        self.point, self.terms, self.vg = point, terms, vg
+
+
+def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optimum:
+    """The airspeed that minimizes ``G`` within the envelope at weight ``w``, charge ``q`` and
+    costates ``jw``, ``jq``, warm-started at ``guess`` [m/s], in the wind ``hw``, ``cw``.
+
+    Raises
+    ------
+    EnvelopeEmpty, BatteryShort
+        When no airspeed is admissible (``where`` is the distance, for the message).
+    NoOptimum, ChargePaysOff
+        When the cost per metre has no minimum.
+    """
+    pt = _Point(m, w, q, jw, jq, hw, cw)
+    lo_name: str | None
+    lo, lo_name, lo_dw, lo_dq = 0.0, None, 0.0, 0.0
+    if m.stall is not None:
+        lo, lo_name, lo_dw = m.stall * math.sqrt(w), "stall", 0.5 * m.stall / math.sqrt(w)
+    hi, hi_name, hi_dw, hi_dq = m.cap, m.cap_name, 0.0, 0.0
+    if math.isfinite(pt.pb):
+        v_mp = _minimum_power_airspeed(m, w)
+        p_mp = m.drag(v_mp, w)[0] * v_mp
+        if p_mp >= pt.pb:
+            if pt.pb_name == "max_power":
+                raise EnvelopeEmpty(where, w)
+            raise BatteryShort(where, q, pt.pb * m.beta / m.eta, p_mp * m.beta / m.eta,
+                               pt.pb_name)
+        # Each power root only where it may bind: beyond a cap or a stall speed that the power
+        # allows, D v (monotone on either side of v_mp) keeps below the bound.
+        if not (math.isfinite(hi) and m.drag(hi, w)[0] * hi <= pt.pb):
+            vh = pt.power_root(True, max(guess, v_mp))
+            if vh < hi:
+                d, d_v, d_w = m.drag(vh, w)[:3]
+                den = d + vh * d_v
+                hi, hi_name, hi_dw, hi_dq = vh, pt.pb_name, -vh * d_w / den, pt.dpb / den
+        if lo < v_mp and (lo <= 0.0 or m.drag(lo, w)[0] * lo > pt.pb):
+            vl = pt.power_root(False, min(guess, v_mp))
+            if vl > lo:
+                d, d_v, d_w = m.drag(vl, w)[:3]
+                den = d + vl * d_v
+                lo, lo_name, lo_dw, lo_dq = vl, pt.pb_name, -vl * d_w / den, pt.dpb / den
+    if not pt.calm:
+        headway = min_airspeed_for_headway(hw, cw)
+        if lo <= headway:
+            lo, lo_name, lo_dw, lo_dq = headway * (1.0 + 1e-12), None, 0.0, 0.0
+            if hi <= lo:
+                raise NoHeadway(where, hi, hw, cw)
+    if lo > hi:
+        raise EnvelopeEmpty(where, w)
+    if pt.jbar_s >= 0.0 and pt.mu >= 0.0:
+        v = _unimodal(pt, lo, hi, guess)
+    else:
+        v = _scanned(pt, lo, hi, lo_name is not None)
+    name: str | None
+    if v <= lo and lo_name is not None:
+        v, name, db_w, db_q = lo, lo_name, lo_dw, lo_dq
+    elif v >= hi:
+        v, name, db_w, db_q = hi, hi_name, hi_dw, hi_dq
+    else:
+        name, db_w, db_q = None, 0.0, 0.0
+    return Optimum(v, name, db_w, db_q, pt, pt.terms(v), pt.ground(v)[0])
+
+
+def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
+    """The root of ``F`` (the minimum of ``G``) in ``[lo, hi]``, or the end where ``G`` rises
+    (lo) or falls (hi) throughout: a bracket grown from ``guess``, then the Illinois method."""
+    v = min(max(guess, lo), hi) if math.isfinite(hi) else max(guess, lo)
+    if v <= 0.0:
+        v = 1.0
+    f = pt.slope(v)
+    if f == 0.0:
+        return v
+    step = 1.01
+    a, fa = v, f
+    for _ in range(POINT_MAXITER):
+        b = a / step if f > 0.0 else a * step
+        if f > 0.0 and b <= lo:
+            if lo <= 0.0:
+                b = 0.5 * a
+            else:
+                fb = pt.slope(lo)
+                if fb >= 0.0:
+                    return lo
+                b = lo
+                break
+        if f < 0.0 and b >= hi:
+            fb = pt.slope(hi)
+            if fb <= 0.0:
+                return hi
+            b = hi
+            break
+        fb = pt.slope(b)
+        if (fb > 0.0) != (f > 0.0):
+            break
+        a, fa = b, fb
+        step *= step
+    else:
+        raise ArithmeticError("the pointwise optimum has no bracket")
+    if fb == 0.0:
+        return b
+    # Illinois on [x0, x1] with f(x0) < 0 < f(x1)
+    (x0, f0), (x1, f1) = sorted(((a, fa), (b, fb)), key=lambda t: t[1])
+    side = 0
+    previous = math.inf
+    for _ in range(POINT_MAXITER):
+        x = x1 - f1 * (x1 - x0) / (f1 - f0)
+        if abs(x1 - x0) <= POINT_RTOL * abs(x) or abs(x - previous) <= POINT_RTOL * abs(x):
+            return x
+        previous = x
+        fx = pt.slope(x)
+        if fx == 0.0:
+            return x
+        if fx < 0.0:
+            x0, f0 = x, fx
+            if side == -1:
+                f1 *= 0.5
+            side = -1
+        else:
+            x1, f1 = x, fx
+            if side == 1:
+                f0 *= 0.5
+            side = 1
+    return 0.5 * (x0 + x1)
+
+
+def _scanned(pt: _Point, lo: float, hi: float, bounded_below: bool) -> float:
+    """The least ``G`` on ``[lo, hi]`` where it may have several local minima (past the fuel
+    price, or a charge worth more than its energy): a geometric scan for the best region, the
+    root of ``F`` there (Illinois) where it is interior, then the least of it and the ends."""
+    if not bounded_below and pt.jbar_s < 0.0:
+        raise NoOptimum(pt.jw)  # burning fuel at vanishing airspeed pays without bound
+    if not math.isfinite(hi):
+        if pt.mu < 0.0:
+            raise ChargePaysOff()
+        top = 4.0 * max(lo, 1.0)
+        for _ in range(200):
+            if pt.cost(2.0 * top) > pt.cost(top):
+                break
+            top *= 2.0
+        top *= 2.0
+    else:
+        top = hi
+    grid = lo * (top / lo) ** np.linspace(0.0, 1.0, SCAN_POINTS) if lo > 0.0 else \
+        np.linspace(top / SCAN_POINTS, top, SCAN_POINTS)
+    values = [pt.cost(float(v)) for v in grid]
+    i = int(np.argmin(values))
+    candidates = [float(grid[i])]
+    if lo > 0.0:
+        candidates.append(lo)
+    if math.isfinite(hi):
+        candidates.append(hi)
+    if 0 < i < len(grid) - 1:
+        a, b = float(grid[i - 1]), float(grid[i + 1])
+        if pt.slope(a) < 0.0 < pt.slope(b):
+            candidates.append(_unimodal(pt, a, b, float(grid[i])))
+    return min(candidates, key=pt.cost)
+
+
+def rates(opt: Optimum, store: bool):
+    """Distance derivatives at a pointwise optimum: ``(dW, dQ, dJ_W, dJ_Q)`` and, with
+    ``store``, ``(dt, d doc_time, d doc_electricity, d doc_wear, d doc_fuel, d loss)``."""
+    pt, m = opt.point, opt.point.m
+    n, n_v, d, _, d_w, i, i_p, _ = opt.terms
+    vg, v = opt.vg, opt.v
+    # dG/dW and dG/dQ at fixed airspeed (the ground speed depends on neither)
+    _, i_v, i_r = current_partials(i, pt.voc, pt.r)
+    p_w = m.beta * v * d_w / m.eta
+    n_w = pt.mu * i_p * p_w + pt.jbar_s * d_w
+    i_q = i_v * pt.dvoc + i_r * pt.dr
+    n_q = m.charge_price * (pt.dvoc * i + pt.voc * i_q) - pt.jq * i_q
+    djw, djq = -n_w / vg, -n_q / vg
+    if opt.name is not None:  # on a bound v_b(W, Q): the chain rule through it
+        vgv = pt.ground(v)[1]
+        g_v = (n_v * vg - n * vgv) / (vg * vg)
+        djw -= g_v * opt.db_w
+        djq -= g_v * opt.db_q
+    iv = 1.0 / vg
+    out = (-m.s * d * iv, -i * iv, djw, djq)
+    if not store:
+        return out
+    chem = pt.voc * i
+    return out + (iv, m.time_cost * iv, m.electricity * chem * iv, m.wear * chem * iv,
+                  m.c_w * m.s * d * iv, pt.r * i * i * iv)
+
+
+# --------------------------------------------------------------------------- integration
+
+
+def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, wind=None):
+    """RK4 in distance on ``(W, Q, J_W, J_Q)``, with the quadratures when ``store``.
+
+    Returns the final state and, with ``store``, ``(ys, dys, vs, nodes, dys_end)`` as
+    :func:`~docopt_cli.cruise.integrate._integrate` does (columns ``W, Q, J_W, J_Q, t,
+    doc_time, doc_electricity, doc_wear, doc_fuel, loss``)."""
+    calm = wind is None or wind.is_calm
+    if calm:
+        joints: tuple[float, ...] = ()
+    elif wind.breaks:
+        joints = wind.breaks
+    else:
+        joints = tuple(float(x) for x in wind.distance)
+    nodes = _nodes(length, steps, joints)
+    at = (lambda x: (0.0, 0.0)) if calm else wind.at
+    piecewise = wind is not None and bool(wind.breaks)
+    lo = hi = 0.0
+
+    def stage(x, y, v):
+        w, q, jw, jq = y[0], y[1], y[2], y[3]
+        if w <= 0.0:
+            raise WeightExhausted(x)
+        hw, cw = at(0.5 * (lo + hi) if piecewise else x)
+        opt = pointwise(m, w, q, jw, jq, v, hw, cw, x)
+        return opt.v, rates(opt, store)
+
+    n = 10 if store else 4
+    y = [*y0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0][:n]
+    count = len(nodes) - 1
+    if store:
+        ys, dys = np.empty((count + 1, n)), np.empty((count + 1, n))
+        dys_end, vs = np.empty((count, n)), np.empty(count + 1)
+    v = v0
+    for j in range(count):
+        x, h = nodes[j], nodes[j + 1] - nodes[j]
+        lo, hi = x, x + h
+        v, k1 = stage(x, y, v)
+        if store:
+            ys[j], dys[j], vs[j] = y, k1, v
+        v2, k2 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k1[i] for i in range(4)], v)
+        v3, k3 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k2[i] for i in range(4)], v2)
+        _, k4 = stage(x + h, [y[i] + h * k3[i] for i in range(4)], v3)
+        y = [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
+        if store:
+            _, dys_end[j] = stage(x + h, y, v)
+    if not store:
+        return y, None
+    v, kn = stage(length, y, v)
+    ys[count], dys[count], vs[count] = y, kn, v
+    return y, (ys, dys, vs, nodes, dys_end)
+
+
+# ------------------------------------------------------------------------------ shooting
+
+
+def _woehler(problem: CruiseProblem, final_charge: float):
+    """``(Phi, dPhi/dQ_f)``: the Woehler wear of the flight [USD] and its slope in the final
+    charge [USD/C] (0 without a Woehler cost)."""
+    wo = problem.costs.woehler
+    if wo is None:
+        return 0.0, 0.0
+    cap = problem.aircraft.battery_charge_capacity
+    depth = (problem.mission.initial_charge - final_charge) / cap
+    wear, slope = woehler_wear(depth, wo.pack_price, wo.cycle_life, wo.at_depth, wo.exponent)
+    return wear, -slope / cap
+
+
+class _Failed(Exception):
+    """A trial costate the route cannot be flown with; ``side`` says which way the root lies
+    (+1: larger, -1: smaller, 0: unknown)."""
+
+    def __init__(self, side: int, cause: Exception):
+        super().__init__(str(cause))
+        self.side, self.cause = side, cause
+
+
+def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int):
+    """The root of the increasing ``fn`` near ``x0``: a bracket grown by doubling steps of
+    ``scale`` (failures, :class:`_Failed`, count as the side they name), then the Illinois
+    method, bisecting toward failed ends. Returns ``(x, value)`` or raises the last failure
+    when no root is bracketed."""
+    evaluations = 0
+
+    def ev(x):
+        nonlocal evaluations
+        evaluations += 1
+        try:
+            return fn(x), None
+        except _Failed as exc:
+            return None, exc
+
+    # (x, f) with f < 0 at lo, f > 0 at hi; f None for a failure
+    lo: tuple[float, float | None] | None = None
+    hi: tuple[float, float | None] | None = None
+    f, err = ev(x0)
+    if f is not None and abs(f) <= tol:
+        return x0, f
+    if f is not None:
+        lo, hi = ((x0, f), None) if f < 0 else (None, (x0, f))
+    elif err.side > 0:
+        lo = (x0, None)
+    elif err.side < 0:
+        hi = (x0, None)
+    else:
+        raise err.cause
+    step = scale
+    last_err = err
+    while (lo is None or hi is None) and evaluations < maxiter:
+        x = (hi[0] - step) if lo is None and hi is not None else \
+            (lo[0] + step if lo is not None else x0)
+        step *= 2.0
+        f, err = ev(x)
+        if f is not None and abs(f) <= tol:
+            return x, f
+        if f is None:
+            last_err = err
+            if err.side > 0:
+                lo = (x, None)
+            elif err.side < 0:
+                hi = (x, None)
+            else:
+                raise err.cause
+        elif f < 0:
+            lo = (x, f)
+        else:
+            hi = (x, f)
+    if lo is None or hi is None:
+        raise (last_err.cause if last_err is not None else ArithmeticError("no bracket"))
+    side = 0
+    while evaluations < maxiter:
+        assert lo is not None and hi is not None
+        (a, fa), (b, fb) = lo, hi
+        if fa is not None and fb is not None and fb != fa:
+            x = b - fb * (b - a) / (fb - fa)
+            if not a < x < b:
+                x = 0.5 * (a + b)
+        else:
+            x = 0.5 * (a + b)
+        if abs(b - a) <= 1e-15 * max(abs(a), abs(b), scale):
+            if fa is None or fb is None:
+                raise last_err.cause if last_err is not None else ArithmeticError("no root")
+            return x, min(fa, fb, key=abs)
+        f, err = ev(x)
+        if f is not None and abs(f) <= tol:
+            return x, f
+        if f is None:
+            last_err = err
+            if err.side > 0:
+                lo, side = (x, None), 0
+            elif err.side < 0:
+                hi, side = (x, None), 0
+            else:
+                raise err.cause
+            continue
+        if f < 0:
+            lo = (x, f)
+            if side == -1 and hi[1] is not None:
+                hi = (hi[0], 0.5 * hi[1])
+            side = -1
+        else:
+            hi = (x, f)
+            if side == 1 and lo[1] is not None:
+                lo = (lo[0], 0.5 * lo[1])
+            side = 1
+    raise ArithmeticError("the shooting did not converge")
+
+
+@dataclass
+class _Shot:
+    """A converged shooting: the initial costates, the final state and the iterations."""
+
+    jw0: float
+    jq0: float
+    end: list
+    iterations: int
+
+
+def _shoot_both(problem: CruiseProblem, m: Model, steps: int, v0: float, target_w: float,
+                nu: float, rtol: float, maxiter: int, guess: _Shot | None) -> _Shot:
+    """``J_W(0)`` and ``J_Q(0)`` such that ``J_W(r_f) = target_w`` and ``J_Q(r_f) =
+    dPhi/dQ_f - nu``: the weight costate by an inner search for each trial charge costate."""
+    mission = problem.mission
+    y_w, y_q = mission.initial_weight, mission.initial_charge
+    scale_w = m.c_w if m.c_w > 0 else 1.0
+    scale_q = max(m.charge_price * m.battery.state(y_q)[0], 1e-12)
+    count = [0]
+
+    def run(jw0, jq0):
+        count[0] += 1
+        try:
+            return integrate(m, (y_w, y_q, jw0, jq0), mission.distance, steps, v0, False,
+                             mission.wind)[0]
+        except ChargePaysOff as exc:
+            raise _Failed(-1, exc) from None
+        except NoOptimum as exc:  # J_W past the fuel price, nothing bounds the airspeed below
+            raise _Failed(-1, exc) from None
+
+    def inner(jq0, jw_guess):
+        """The J_W(0) that ends J_W at its target, for this J_Q(0)."""
+        if m.s == 0.0:  # no fuel: J_W does not act on the optimum and shifts as a constant
+            end = run(0.0, jq0)
+            return target_w - end[2], run_shift(end, target_w - end[2])
+
+        def terminal(jw0):
+            try:
+                return run(jw0, jq0)[2] - target_w
+            except _Failed as exc:  # J_W(0) too large, or (side 0) the charge pays off
+                raise _Failed(-1 if isinstance(exc.cause, NoOptimum) else 0,
+                              exc.cause) from None
+
+        jw0, _ = _bracket(terminal, jw_guess, 0.5 * scale_w, rtol * scale_w, maxiter)
+        return jw0, run(jw0, jq0)
+
+    def run_shift(end, shift):
+        out = list(end)
+        out[2] += shift
+        return out
+
+    state: dict = {}
+
+    def outer(jq0):
+        jw_guess = state.get("jw0", guess.jw0 if guess is not None else 0.0)
+        try:
+            jw0, end = inner(jq0, jw_guess)
+        except NoOptimum as exc:  # J_W reached the fuel price: the charge is too dear, and
+            raise _Failed(1, exc) from None  # the root lies at a larger J_Q(0)
+        except (ChargePaysOff, BatteryShort) as exc:  # the charge too cheap: a smaller one
+            raise _Failed(-1, exc) from None
+        except _Failed as exc:
+            raise _Failed(-1 if isinstance(exc.cause, ChargePaysOff) else 1, exc.cause) \
+                from None
+        state.update(jq0=jq0, jw0=jw0, end=end)
+        return end[3] - (_woehler(problem, end[1])[1] - nu)
+
+    jq_guess = guess.jq0 if guess is not None else -nu
+    jq0, _ = _bracket(outer, jq_guess, 0.25 * scale_q, rtol * scale_q, 4 * maxiter)
+    if state.get("jq0") == jq0:
+        jw0, end = state["jw0"], state["end"]
+    else:
+        jw0, end = inner(jq0, state.get("jw0", 0.0))
+    return _Shot(jw0, jq0, end, count[0])
+
+
+def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: int = 301,
+                  rtol: float = 1e-12, maxiter: int = 50, limits: bool = True
+                  ) -> CruiseSolution:
+    """The minimum-DOC cruise with the general model (the arguments of
+    :func:`~docopt_cli.cruise.solve_cruise`): the battery's shadow price for a reserve and
+    the fuel's for a floor are searched as there, each a terminal costate here."""
+    from .solve import _root_increasing, _weight_floor
+
+    m = model_of(problem, limits)
+    mission, ac = problem.mission, problem.aircraft
+    if m.charge_price == 0.0 and m.beta > 0.0 and (m.s == 0.0 or m.c_w == 0.0):
+        return _empty_solution("free_energy", steps or 0)
+    if m.s > 0.0 and m.c_w == 0.0:
+        return _empty_solution("free_fuel", steps or 0)
+    if m.time_cost == 0.0 and m.cd2 == 0.0:
+        return _empty_solution("infinitely_slow", steps or 0)
+    w0 = mission.initial_weight
+    v0 = min(max((m.induced * w0 * w0 / m.drag_area) ** 0.25, 1.0), 1000.0)
+    floor, floor_text = _weight_floor(problem)
+    cap_q = ac.battery_charge_capacity
+    charge_tol = 1e-10 * cap_q
+    weight_tol = 1e-10 * w0
+    failures: dict = {}
+
+    def fixed(nu, target_w):
+        """One solve at a reserve price ``nu`` and terminal weight costate ``target_w``; the
+        solution, or None (the reason kept in ``failures``)."""
+        try:
+            return _solve_fixed(problem, m, steps, points, rtol, maxiter, v0, target_w, nu)
+        except _Infeasible as exc:
+            failures["last"] = exc.solution
+            return None
+
+    def with_floor(nu):
+        sol = fixed(nu, 0.0)
+        if sol is None or floor is None or m.s == 0.0 or sol.weight[-1] >= floor - weight_tol:
+            return sol
+        cache = {}
+
+        def excess(mu):
+            r = fixed(nu, -mu)
+            cache[mu] = r
+            return None if r is None else r.weight[-1] - floor
+
+        mu = _root_increasing(excess, max(m.c_w, 1e-12), weight_tol)
+        if mu is None:
+            failures["floor"] = sol
+            return None
+        return cache.get(mu) or fixed(nu, -mu)
+
+    base = with_floor(0.0)
+    if base is None:
+        if "floor" in failures:
+            sol = failures["floor"]
+            status, msg = status_message("floor_unreachable", floor=floor_text,
+                                         end_kg=sol.weight[-1] / mission.gravity)
+            return dataclasses.replace(sol, status=status, message=msg)
+        return failures["last"]
+    sol = base
+    if sol.charge[-1] < mission.reserve_charge - charge_tol and m.beta > 0.0:
+        cache = {}
+
+        def spare(nu):
+            r = with_floor(nu)
+            cache[nu] = r
+            return None if r is None else r.charge[-1] - mission.reserve_charge
+
+        price = max(m.charge_price, problem.costs.fuel, 1e-12) * m.battery.state(
+            mission.initial_charge)[0]
+        nu = _root_increasing(spare, price, charge_tol)
+        if nu is None:
+            keep = "the battery reserve" if mission.reserve_charge > 0 else "any charge"
+            status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
+                                         frugal="")
+            return dataclasses.replace(base, status=status, message=msg)
+        sol = cache.get(nu) or with_floor(nu)
+        if sol is None:
+            return failures.get("last", base)
+    return sol
+
+
+class _Infeasible(Exception):
+    def __init__(self, solution: CruiseSolution):
+        super().__init__(solution.message)
+        self.solution = solution
+
+
+def _solve_fixed(problem, m: Model, steps, points, rtol, maxiter, v0, target_w, nu):
+    """Shooting with step doubling for one reserve price and terminal weight costate."""
+    mission = problem.mission
+    auto = steps is None
+    n = FIRST_STEPS if auto else steps
+    guess = None
+    iterations = 0
+    scale_w = m.c_w if m.c_w > 0 else 1.0
+    scale_q = max(m.charge_price * m.battery.state(mission.initial_charge)[0], 1e-12)
+    y0 = (mission.initial_weight, mission.initial_charge)
+    try:
+        while True:
+            shot = _shoot_both(problem, m, n, v0, target_w, nu, rtol, maxiter, guess)
+            iterations += shot.iterations
+            if not auto or n >= MAX_STEPS:
+                break
+            half, _ = integrate(m, (*y0, shot.jw0, shot.jq0), mission.distance, n // 2, v0,
+                                False, mission.wind)
+            end = shot.end
+            error = max(abs(end[0] - half[0]) / y0[0],
+                        abs(end[1] - half[1]) / problem.aircraft.battery_charge_capacity,
+                        abs(end[2] - half[2]) / scale_w, abs(end[3] - half[3]) / scale_q) / 15
+            target = max(rtol, STEP_RTOL_FLOOR)
+            if error <= target:
+                break
+            factor = max(2.0, 1.5 * (error / target) ** 0.25)
+            n = min(MAX_STEPS, 2 ** math.ceil(math.log2(n * factor)))
+            guess = shot
+        _, stored = integrate(m, (*y0, shot.jw0, shot.jq0), mission.distance, n, v0, True,
+                              mission.wind)
+    except _Failed as exc:
+        raise _Infeasible(_failure(exc.cause, n, iterations, mission.distance)) from None
+    except (NoOptimum, ChargePaysOff, EnvelopeEmpty, BatteryShort, WeightExhausted,
+            NoHeadway, ArithmeticError, ValueError) as exc:
+        raise _Infeasible(_failure(exc, n, iterations, mission.distance)) from None
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _profile(problem, m, stored, n, points, iterations, shot, target_w, nu,
+                        scale_w, scale_q)
+
+
+def _failure(exc: Exception, steps: int, iterations: int, length: float) -> CruiseSolution:
+    """The solution without a profile that ``exc`` means."""
+    if isinstance(exc, NoOptimum):
+        return _empty_solution("weight_dearer_than_fuel", steps, iterations)
+    if isinstance(exc, ChargePaysOff):
+        return _empty_solution("charge_pays_off", steps, iterations)
+    if isinstance(exc, BatteryShort):
+        return _empty_solution("battery_short", steps, iterations, at_km=km(exc.distance),
+                               charge_ah=ah(exc.charge), limit=exc.limit,
+                               limit_kw=exc.limit_power / 1e3, need_kw=exc.need_power / 1e3)
+    if isinstance(exc, EnvelopeEmpty):
+        return _empty_solution("envelope_empty", steps, iterations, at_km=km(exc.distance),
+                               weight=exc.weight)
+    if isinstance(exc, WeightExhausted):
+        return _empty_solution("weight_exhausted", steps, iterations, at_km=km(exc.distance),
+                               length_km=km(length))
+    if isinstance(exc, NoHeadway):
+        return _empty_solution("no_headway", steps, iterations, at_km=km(exc.distance),
+                               airspeed=exc.airspeed, headwind=exc.headwind,
+                               crosswind=exc.crosswind)
+    return _empty_solution("numerical_failure", steps, iterations, detail=type(exc).__name__)
+
+
+def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, target_w,
+             nu, scale_w, scale_q) -> CruiseSolution:
+    """The dense profile of a converged shooting, with the battery's and the drag's detail."""
+    from .solve import _weight_floor, reserve_tolerance
+
+    mission = problem.mission
+    ys, dys, vs, nodes, dys_end = stored
+    r = np.linspace(0.0, mission.distance, points)
+    cols = _hermite(nodes, ys, dys, r, dys_end).T
+    w, q, jw, jq, t, ct_, ce_, cwear_, cf_, loss_ = cols
+    w[0], q[0], jw[0], jq[0] = ys[0, 0], ys[0, 1], ys[0, 2], ys[0, 3]
+    calm = mission.wind is None or mission.wind.is_calm
+    head, cross = (np.zeros(points), np.zeros(points)) if calm else mission.wind.at(r)
+    guess = np.interp(r, nodes, vs)
+    v, vg = np.empty(points), np.empty(points)
+    current, terminal, wave, loss_rate = (np.empty(points) for _ in range(4))
+    active = np.full(points, "", dtype=object)
+    residual = 0.0
+    h_dist = np.empty(points)
+    for i in range(points):
+        try:
+            opt = pointwise(m, w[i], q[i], jw[i], jq[i], guess[i], head[i], cross[i], r[i])
+        except (EnvelopeEmpty, BatteryShort, NoOptimum, ChargePaysOff, NoHeadway,
+                ArithmeticError, ValueError) as exc:
+            return _failure(exc, steps, iterations, mission.distance)
+        pt = opt.point
+        n_, n_v, _, _, _, cur, _, wv = opt.terms
+        v[i], vg[i], active[i] = opt.v, opt.vg, opt.name or ""
+        current[i], wave[i] = cur, wv
+        terminal[i] = pt.voc - pt.r * cur
+        loss_rate[i] = pt.r * cur * cur
+        # The distance-domain Hamiltonian: constant along a still-air optimum.
+        h_dist[i] = n_ / opt.vg
+        if opt.name is None:
+            vgv = pt.ground(opt.v)[1]
+            f = n_v * opt.vg - n_ * vgv
+            residual = max(residual, abs(f) / (abs(n_v * opt.vg) + abs(n_ * vgv)))
+    woehler_cost, _ = _woehler(problem, q[-1])
+    cap_q = problem.aircraft.battery_charge_capacity
+    depth = (mission.initial_charge - q) / cap_q
+    wo = problem.costs.woehler
+    cycle = np.zeros(points) if wo is None else np.array(
+        [woehler_wear(d, wo.pack_price, wo.cycle_life, wo.at_depth, wo.exponent)[0]
+         for d in depth])
+    if not all(np.isfinite(x).all() for x in (v, w, q, jw, jq, t, ct_, ce_, cf_, cwear_)):
+        return _empty_solution("numerical_failure", steps, iterations, detail="overflow")
+    varying = not calm and mission.wind is not None and len(mission.wind.distance) > 1
+    h_time = vg * (h_dist - h_dist[-1])
+    h_max = math.nan if varying else float(np.max(np.abs(h_time)))
+    mean_rate = float((ct_[-1] + ce_[-1] + cf_[-1] + cwear_[-1]) / t[-1])
+    end_w, end_q = shot.end[2], shot.end[3]
+    common = dict(
+        distance=r, time=t, airspeed=v, weight=w, charge=q, costate=jw, doc_time=ct_,
+        doc_electricity=ce_, doc_fuel=cf_, initial_costate=shot.jw0,
+        costate_residual=max(abs(end_w - target_w) / scale_w,
+                             abs(end_q - (_woehler(problem, shot.end[1])[1] - nu)) / scale_q),
+        quintic_residual=residual, hamiltonian_max=h_max,
+        hamiltonian_relative=h_max / mean_rate, iterations=iterations, steps=steps,
+        active_limit=active, battery_shadow_price=nu / m.battery.state(mission.initial_charge)[0],
+        fuel_shadow_price=0.0 - target_w, gravity=mission.gravity, ground_speed=vg,
+        headwind=head, crosswind=cross, doc_battery_wear=cwear_ + cycle,
+        battery_wear_cycle=woehler_cost, current=current, terminal_voltage=terminal,
+        state_of_charge=q / cap_q, battery_loss=loss_rate, battery_loss_energy=float(loss_[-1]),
+        wave_drag=wave, charge_costate=jq, initial_charge_costate=shot.jq0)
+    depleted = _first_crossing(r, q, mission.reserve_charge - reserve_tolerance(problem))
+    if depleted is not None:
+        reserve = mission.reserve_charge
+        what = "runs flat" if reserve == 0 else \
+            f"falls below its reserve of {ah(reserve):.1f} Ah"
+        status, message = status_message(
+            "battery_depleted", what=what, at_km=km(depleted), length_km=km(mission.distance),
+            need_ah=ah(mission.initial_charge - q[-1]), have_ah=ah(mission.initial_charge))
+        return CruiseSolution(status, message, infeasible_at=depleted, **common)
+    floor, floor_text = _weight_floor(problem)
+    if floor is not None and m.s > 0:
+        empty = _first_crossing(r, w, floor - 1e-10 * mission.initial_weight)
+        if empty is not None:
+            status, message = status_message("fuel_exhausted", at_km=km(empty),
+                                             length_km=km(mission.distance), floor=floor_text)
+            return CruiseSolution(status, message, infeasible_at=empty, **common)
+    return CruiseSolution(*status_message("optimal"), **common)
