@@ -44,18 +44,19 @@ class Table:
         return len(set(self.values)) == 1
 
     def at(self, soc: float) -> tuple[float, float]:
-        """The value at ``soc`` and its slope ``d value / d soc`` (held beyond [0, 1], with a
-        zero slope there)."""
+        """The value at ``soc`` and its slope ``d value / d soc``; beyond [0, 1] the end
+        pieces go on (so that a trial of the solver that overdraws the battery stays smooth;
+        such a flight is infeasible anyway), but never below a tenth of the end value."""
         x, y = self.soc, self.values
         if len(x) == 1:
             return y[0], 0.0
-        if soc <= x[0]:
-            return y[0], 0.0
-        if soc >= x[-1]:
-            return y[-1], 0.0
-        i = min(bisect.bisect_right(x, soc) - 1, len(x) - 2)
+        i = min(max(bisect.bisect_right(x, soc) - 1, 0), len(x) - 2)
         slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i])
-        return y[i] + slope * (soc - x[i]), slope
+        value = y[i] + slope * (soc - x[i])
+        end = y[0] if soc < x[0] else y[-1] if soc > x[-1] else None
+        if end is not None and value < 0.1 * end:
+            return 0.1 * end, 0.0
+        return value, slope
 
     def mean(self) -> float:
         """The mean over [0, 1] (trapezoid rule: exact for the linear pieces)."""
@@ -128,7 +129,9 @@ def discharge_current(power: float, voltage: float, resistance: float) -> float:
     """
     disc = voltage * voltage - 4.0 * resistance * power
     if disc < 0.0:
-        raise ValueError("power beyond the battery's maximum V^2 / 4R")
+        if disc < -1e-9 * voltage * voltage:
+            raise ValueError("power beyond the battery's maximum V^2 / 4R")
+        disc = 0.0  # at the maximum, to rounding
     return 2.0 * power / (voltage + math.sqrt(disc))
 
 

@@ -233,7 +233,13 @@ class _Point:
         return self.terms(v)[0] / self.ground(v)[0]
 
     def slope(self, v):
-        """``F(v) = N' V - N V'``, of the sign of ``dG/dv`` (``dG/dv = F / V^2``)."""
+        """``F(v) = N' V - N V'``, of the sign of ``dG/dv`` (``dG/dv = F / V^2``); +inf past
+        the battery's maximum power (beyond the optimum, which the bound then holds)."""
+        m = self.m
+        if self.r > 0.0 and m.beta > 0.0:
+            d = m.drag(v, self.w)[0]
+            if 4.0 * self.r * m.beta * d * v / m.eta > self.voc * self.voc:
+                return math.inf
         n, n_v = self.terms(v)[:2]
         vg, vg_v = self.ground(v)
         return n_v * vg - n * vg_v
@@ -326,13 +332,9 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
             raise BatteryShort(where, q, pt.pb * m.beta / m.eta, p_mp * m.beta / m.eta,
                                pt.pb_name)
         # Each power root only where it may bind: beyond a cap or a stall speed that the power
-        # allows, D v (monotone on either side of v_mp) keeps below the bound.
-        if not (math.isfinite(hi) and m.drag(hi, w)[0] * hi <= pt.pb):
-            vh = pt.power_root(True, max(guess, v_mp))
-            if vh < hi:
-                d, d_v, d_w = m.drag(vh, w)[:3]
-                den = d + vh * d_v
-                hi, hi_name, hi_dw, hi_dq = vh, pt.pb_name, -vh * d_w / den, pt.dpb / den
+        # allows, D v (monotone on either side of v_mp) keeps below the bound. The high root
+        # is found only if the optimum without it lies beyond it (G is unimodal).
+        high_bound = not (math.isfinite(hi) and m.drag(hi, w)[0] * hi <= pt.pb)
         if lo < v_mp and (lo <= 0.0 or m.drag(lo, w)[0] * lo > pt.pb):
             vl = pt.power_root(False, min(guess, v_mp))
             if vl > lo:
@@ -347,8 +349,14 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
                 raise NoHeadway(where, hi, hw, cw)
     if lo > hi:
         raise EnvelopeEmpty(where, w)
+    if math.isfinite(pt.pb) and high_bound and not (pt.jbar_s >= 0.0 and pt.mu >= 0.0):
+        hi, hi_name, hi_dw, hi_dq = _high_power_bound(pt, w, guess, v_mp, hi, hi_name)
+        high_bound = False
     if pt.jbar_s >= 0.0 and pt.mu >= 0.0:
         v = _unimodal(pt, lo, hi, guess)
+        if math.isfinite(pt.pb) and high_bound and m.drag(v, w)[0] * v > pt.pb:
+            hi, hi_name, hi_dw, hi_dq = _high_power_bound(pt, w, v, v_mp, hi, hi_name)
+            v = hi
     else:
         v = _scanned(pt, lo, hi, lo_name is not None)
     name: str | None
@@ -359,6 +367,18 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
     else:
         name, db_w, db_q = None, 0.0, 0.0
     return Optimum(v, name, db_w, db_q, pt, pt.terms(v), pt.ground(v)[0])
+
+
+def _high_power_bound(pt: _Point, w: float, guess: float, v_mp: float, hi: float,
+                      hi_name: str | None):
+    """The upper bound ``(v, name, dv/dW, dv/dQ)`` with the power limit's high root."""
+    m = pt.m
+    vh = pt.power_root(True, max(guess, v_mp))
+    if vh >= hi:
+        return hi, hi_name, 0.0, 0.0
+    d, d_v, d_w = m.drag(vh, w)[:3]
+    den = d + vh * d_v
+    return vh, pt.pb_name, -vh * d_w / den, pt.dpb / den
 
 
 def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
@@ -403,7 +423,7 @@ def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
     side = 0
     previous = math.inf
     for _ in range(POINT_MAXITER):
-        x = x1 - f1 * (x1 - x0) / (f1 - f0)
+        x = x1 - f1 * (x1 - x0) / (f1 - f0) if math.isfinite(f1) else 0.5 * (x0 + x1)
         if abs(x1 - x0) <= POINT_RTOL * abs(x) or abs(x - previous) <= POINT_RTOL * abs(x):
             return x
         previous = x
@@ -449,10 +469,13 @@ def _scanned(pt: _Point, lo: float, hi: float, bounded_below: bool) -> float:
         candidates.append(lo)
     if math.isfinite(hi):
         candidates.append(hi)
-    if 0 < i < len(grid) - 1:
-        a, b = float(grid[i - 1]), float(grid[i + 1])
-        if pt.slope(a) < 0.0 < pt.slope(b):
-            candidates.append(_unimodal(pt, a, b, float(grid[i])))
+    # The local minimum near the best grid point lies in the interval on either side of it
+    # (the best point may be an end of the grid, with the minimum just inside).
+    for a, b in ((i - 1, i), (i, i + 1)):
+        if a >= 0 and b < len(grid):
+            x0, x1 = float(grid[a]), float(grid[b])
+            if pt.slope(x0) < 0.0 < pt.slope(x1):
+                candidates.append(_unimodal(pt, x0, x1, 0.5 * (x0 + x1)))
     return min(candidates, key=pt.cost)
 
 
@@ -562,19 +585,36 @@ class _Failed(Exception):
         self.side, self.cause = side, cause
 
 
-def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int):
+def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int, limit=None):
     """The root of the increasing ``fn`` near ``x0``: a bracket grown by doubling steps of
     ``scale`` (failures, :class:`_Failed`, count as the side they name), then the Illinois
     method, bisecting toward failed ends. Returns ``(x, value)`` or raises the last failure
-    when no root is bracketed."""
+    when no root is bracketed.
+
+    ``limit``: where failures "too large" begin, if known (the fuel price for the weight
+    costate). The first such failure tries just below it: a value still negative there puts
+    the root beyond it (the failure is raised at once, instead of after the ~50 halvings that
+    bisection toward the limit needs)."""
     evaluations = 0
+    probed = limit is None
 
     def ev(x):
-        nonlocal evaluations
+        nonlocal evaluations, probed
         evaluations += 1
         try:
             return fn(x), None
         except _Failed as exc:
+            if exc.side < 0 and not probed:
+                probed = True
+                x_limit = limit * (1.0 - 1e-9) if limit > 0 else limit - 1e-9 * abs(limit)
+                if x_limit < x:
+                    try:
+                        f_limit = fn(x_limit)
+                    except _Failed:
+                        return None, exc
+                    evaluations += 1
+                    if f_limit < 0:
+                        raise exc.cause from None  # short even at the limit: no root
             return None, exc
 
     # (x, f) with f < 0 at lo, f > 0 at hi; f None for a failure
@@ -664,13 +704,20 @@ class _Shot:
 
 
 def _shoot_both(problem: CruiseProblem, m: Model, steps: int, v0: float, target_w: float,
-                nu: float, rtol: float, maxiter: int, guess: _Shot | None) -> _Shot:
-    """``J_W(0)`` and ``J_Q(0)`` such that ``J_W(r_f) = target_w`` and ``J_Q(r_f) =
-    dPhi/dQ_f - nu``: the weight costate by an inner search for each trial charge costate."""
+                reserve: float | None, rtol: float, maxiter: int,
+                guess: _Shot | None) -> _Shot:
+    """``J_W(0)`` and ``J_Q(0)`` such that ``J_W(r_f) = target_w`` and either ``J_Q(r_f) =
+    dPhi/dQ_f`` (``reserve`` None: the final charge is free) or ``Q(r_f) = reserve`` (a
+    binding reserve, whose shadow price is then ``dPhi/dQ_f - J_Q(r_f)``).
+
+    From a converged ``guess`` (the previous step count's), Newton's method on both at once;
+    otherwise, or when Newton stalls, the weight costate by an inner search for each trial
+    charge costate (robust: each search is a bracketed root of an increasing function)."""
     mission = problem.mission
     y_w, y_q = mission.initial_weight, mission.initial_charge
     scale_w = m.c_w if m.c_w > 0 else 1.0
     scale_q = max(m.charge_price * m.battery.state(y_q)[0], 1e-12)
+    cap_q = problem.aircraft.battery_charge_capacity
     count = [0]
 
     def run(jw0, jq0):
@@ -682,6 +729,22 @@ def _shoot_both(problem: CruiseProblem, m: Model, steps: int, v0: float, target_
             raise _Failed(-1, exc) from None
         except NoOptimum as exc:  # J_W past the fuel price, nothing bounds the airspeed below
             raise _Failed(-1, exc) from None
+
+    def charge_residual(end):
+        """Increasing in J_Q(0), scaled like J_Q."""
+        if reserve is None:
+            return end[3] - _woehler(problem, end[1])[1]
+        return (reserve - end[1]) / cap_q * scale_q
+
+    if guess is not None:
+        shot = _newton(run, charge_residual, guess, target_w, scale_w, scale_q, rtol, m.s)
+        if shot is not None:
+            return _Shot(shot[0], shot[1], shot[2], count[0])
+
+    def run_shift(end, shift):
+        out = list(end)
+        out[2] += shift
+        return out
 
     def inner(jq0, jw_guess):
         """The J_W(0) that ends J_W at its target, for this J_Q(0)."""
@@ -696,13 +759,9 @@ def _shoot_both(problem: CruiseProblem, m: Model, steps: int, v0: float, target_
                 raise _Failed(-1 if isinstance(exc.cause, NoOptimum) else 0,
                               exc.cause) from None
 
-        jw0, _ = _bracket(terminal, jw_guess, 0.5 * scale_w, rtol * scale_w, maxiter)
+        jw0, _ = _bracket(terminal, jw_guess, 0.5 * scale_w, rtol * scale_w, maxiter,
+                          limit=m.c_w)
         return jw0, run(jw0, jq0)
-
-    def run_shift(end, shift):
-        out = list(end)
-        out[2] += shift
-        return out
 
     state: dict = {}
 
@@ -718,15 +777,81 @@ def _shoot_both(problem: CruiseProblem, m: Model, steps: int, v0: float, target_
             raise _Failed(-1 if isinstance(exc.cause, ChargePaysOff) else 1, exc.cause) \
                 from None
         state.update(jq0=jq0, jw0=jw0, end=end)
-        return end[3] - (_woehler(problem, end[1])[1] - nu)
+        return charge_residual(end)
 
-    jq_guess = guess.jq0 if guess is not None else -nu
+    jq_guess = guess.jq0 if guess is not None else 0.0
     jq0, _ = _bracket(outer, jq_guess, 0.25 * scale_q, rtol * scale_q, 4 * maxiter)
     if state.get("jq0") == jq0:
         jw0, end = state["jw0"], state["end"]
     else:
         jw0, end = inner(jq0, state.get("jw0", 0.0))
     return _Shot(jw0, jq0, end, count[0])
+
+
+#: Newton iterations of the two-costate shooting from a converged guess before it gives way to
+#: the nested searches.
+NEWTON_MAXITER = 8
+
+
+def _newton(run, charge_residual, guess: _Shot, target_w, scale_w, scale_q, rtol, s):
+    """Newton's method on ``(J_W(0), J_Q(0))`` from ``guess``, with a forward-difference
+    Jacobian and halving steps; ``(jw0, jq0, end)`` or None when it does not converge. Without
+    fuel (``s`` 0) J_W does not act on the optimum: a secant on J_Q(0) alone, J_W shifted."""
+    scales = np.array([scale_w, scale_q])
+
+    def residual(x):
+        try:
+            end = run(float(x[0]), float(x[1]))
+        except (_Failed, EnvelopeEmpty, BatteryShort, WeightExhausted, NoHeadway,
+                ArithmeticError, ValueError):
+            return None, None
+        if s == 0.0:
+            end = list(end)
+            end[2] = target_w  # shifted: J_W(0) becomes target_w - (J_W(r_f) - J_W(0))
+        return np.array([end[2] - target_w, charge_residual(end)]) / scales, end
+
+    x = np.array([guess.jw0, guess.jq0])
+    r, end = residual(x)
+    if r is None:
+        return None
+    for _ in range(NEWTON_MAXITER):
+        if np.all(np.abs(r) <= rtol):
+            break
+        jac = np.empty((2, 2))
+        for k in range(2):
+            h = 1e-7 * scales[k] if s > 0.0 or k == 1 else 0.0
+            if h == 0.0:
+                jac[:, k] = (1.0, 0.0)
+                continue
+            xk = x.copy()
+            xk[k] += h
+            rk, _ = residual(xk)
+            if rk is None:
+                return None
+            jac[:, k] = (rk - r) / h
+        try:
+            dx = np.linalg.solve(jac, -r)
+        except np.linalg.LinAlgError:
+            return None
+        t = 1.0
+        for _ in range(6):
+            rn, end_n = residual(x + t * dx)
+            if rn is not None and np.linalg.norm(rn) < np.linalg.norm(r):
+                break
+            t *= 0.5
+        else:
+            return None
+        x, r, end = x + t * dx, rn, end_n
+    else:
+        if not np.all(np.abs(r) <= rtol):
+            return None
+    jw0 = float(x[0])
+    if s == 0.0:  # the J_W that ends at its target: shift by the run's own J_W(r_f)
+        raw = run(jw0, float(x[1]))
+        jw0 += target_w - raw[2]
+        end = list(raw)
+        end[2] = target_w
+    return jw0, float(x[1]), end
 
 
 def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: int = 301,
@@ -753,23 +878,25 @@ def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: i
     weight_tol = 1e-10 * w0
     failures: dict = {}
 
-    def fixed(nu, target_w):
-        """One solve at a reserve price ``nu`` and terminal weight costate ``target_w``; the
-        solution, or None (the reason kept in ``failures``)."""
+    def fixed(reserve, target_w):
+        """One solve with the final charge free (``reserve`` None) or held at ``reserve``, and
+        the terminal weight costate ``target_w``; the solution, or None (the reason kept in
+        ``failures``)."""
         try:
-            return _solve_fixed(problem, m, steps, points, rtol, maxiter, v0, target_w, nu)
+            return _solve_fixed(problem, m, steps, points, rtol, maxiter, v0, target_w,
+                                reserve)
         except _Infeasible as exc:
             failures["last"] = exc.solution
             return None
 
-    def with_floor(nu):
-        sol = fixed(nu, 0.0)
+    def with_floor(reserve):
+        sol = fixed(reserve, 0.0)
         if sol is None or floor is None or m.s == 0.0 or sol.weight[-1] >= floor - weight_tol:
             return sol
         cache = {}
 
         def excess(mu):
-            r = fixed(nu, -mu)
+            r = sol if mu == 0.0 else fixed(reserve, -mu)
             cache[mu] = r
             return None if r is None else r.weight[-1] - floor
 
@@ -777,9 +904,9 @@ def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: i
         if mu is None:
             failures["floor"] = sol
             return None
-        return cache.get(mu) or fixed(nu, -mu)
+        return cache.get(mu) or fixed(reserve, -mu)
 
-    base = with_floor(0.0)
+    base = with_floor(None)
     if base is None:
         if "floor" in failures:
             sol = failures["floor"]
@@ -787,26 +914,18 @@ def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: i
                                          end_kg=sol.weight[-1] / mission.gravity)
             return dataclasses.replace(sol, status=status, message=msg)
         return failures["last"]
-    sol = base
-    if sol.charge[-1] < mission.reserve_charge - charge_tol and m.beta > 0.0:
-        cache = {}
-
-        def spare(nu):
-            r = with_floor(nu)
-            cache[nu] = r
-            return None if r is None else r.charge[-1] - mission.reserve_charge
-
-        price = max(m.charge_price, problem.costs.fuel, 1e-12) * m.battery.state(
-            mission.initial_charge)[0]
-        nu = _root_increasing(spare, price, charge_tol)
-        if nu is None:
-            keep = "the battery reserve" if mission.reserve_charge > 0 else "any charge"
-            status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
-                                         frugal="")
-            return dataclasses.replace(base, status=status, message=msg)
-        sol = cache.get(nu) or with_floor(nu)
-        if sol is None:
-            return failures.get("last", base)
+    if base.charge[-1] >= mission.reserve_charge - charge_tol or m.beta == 0.0:
+        return base
+    # The reserve binds: its shadow price is the gap it leaves in the charge costate's end.
+    failures.pop("last", None)
+    sol = with_floor(mission.reserve_charge)
+    if sol is None or sol.battery_shadow_price < 0.0:
+        keep = "the battery reserve" if mission.reserve_charge > 0 else "any charge"
+        cause = failures.get("last")
+        detail = "" if cause is None else f" ({cause.message})"
+        status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
+                                     frugal=detail)
+        return dataclasses.replace(base, status=status, message=msg)
     return sol
 
 
@@ -816,8 +935,9 @@ class _Infeasible(Exception):
         self.solution = solution
 
 
-def _solve_fixed(problem, m: Model, steps, points, rtol, maxiter, v0, target_w, nu):
-    """Shooting with step doubling for one reserve price and terminal weight costate."""
+def _solve_fixed(problem, m: Model, steps, points, rtol, maxiter, v0, target_w, reserve):
+    """Shooting with step doubling for one terminal weight costate, the final charge free
+    (``reserve`` None) or held at ``reserve``."""
     mission = problem.mission
     auto = steps is None
     n = FIRST_STEPS if auto else steps
@@ -828,7 +948,7 @@ def _solve_fixed(problem, m: Model, steps, points, rtol, maxiter, v0, target_w, 
     y0 = (mission.initial_weight, mission.initial_charge)
     try:
         while True:
-            shot = _shoot_both(problem, m, n, v0, target_w, nu, rtol, maxiter, guess)
+            shot = _shoot_both(problem, m, n, v0, target_w, reserve, rtol, maxiter, guess)
             iterations += shot.iterations
             if not auto or n >= MAX_STEPS:
                 break
@@ -852,7 +972,7 @@ def _solve_fixed(problem, m: Model, steps, points, rtol, maxiter, v0, target_w, 
             NoHeadway, ArithmeticError, ValueError) as exc:
         raise _Infeasible(_failure(exc, n, iterations, mission.distance)) from None
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _profile(problem, m, stored, n, points, iterations, shot, target_w, nu,
+        return _profile(problem, m, stored, n, points, iterations, shot, target_w, reserve,
                         scale_w, scale_q)
 
 
@@ -880,7 +1000,7 @@ def _failure(exc: Exception, steps: int, iterations: int, length: float) -> Crui
 
 
 def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, target_w,
-             nu, scale_w, scale_q) -> CruiseSolution:
+             reserve, scale_w, scale_q) -> CruiseSolution:
     """The dense profile of a converged shooting, with the battery's and the drag's detail."""
     from .solve import _weight_floor, reserve_tolerance
 
@@ -930,11 +1050,16 @@ def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, 
     h_max = math.nan if varying else float(np.max(np.abs(h_time)))
     mean_rate = float((ct_[-1] + ce_[-1] + cf_[-1] + cwear_[-1]) / t[-1])
     end_w, end_q = shot.end[2], shot.end[3]
+    slope_q = _woehler(problem, shot.end[1])[1]
+    # The reserve's shadow price [USD/C]: what the charge costate's end falls short of the
+    # Woehler slope by (0 with the final charge free).
+    nu = 0.0 if reserve is None else slope_q - end_q
+    charge_residual = abs(end_q - slope_q) / scale_q if reserve is None else \
+        abs(shot.end[1] - reserve) / problem.aircraft.battery_charge_capacity
     common = dict(
         distance=r, time=t, airspeed=v, weight=w, charge=q, costate=jw, doc_time=ct_,
         doc_electricity=ce_, doc_fuel=cf_, initial_costate=shot.jw0,
-        costate_residual=max(abs(end_w - target_w) / scale_w,
-                             abs(end_q - (_woehler(problem, shot.end[1])[1] - nu)) / scale_q),
+        costate_residual=max(abs(end_w - target_w) / scale_w, charge_residual),
         quintic_residual=residual, hamiltonian_max=h_max,
         hamiltonian_relative=h_max / mean_rate, iterations=iterations, steps=steps,
         active_limit=active, battery_shadow_price=nu / m.battery.state(mission.initial_charge)[0],
