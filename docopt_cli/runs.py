@@ -35,6 +35,9 @@ class SolveRun:
         profile cannot be flown in this wind.
     wind_unaware_note : str or None
         Why ``wind_unaware_doc`` is None in wind.
+    wear_unaware_doc : float or None
+        With battery wear priced, the DOC [USD] of flying the optimum that ignores wear, costed
+        with it: what ignoring wear costs. None without wear.
     """
 
     problem: CruiseProblem
@@ -43,6 +46,7 @@ class SolveRun:
     still_air: CruiseSolution | None = None
     wind_unaware_doc: float | None = None
     wind_unaware_note: str | None = None
+    wear_unaware_doc: float | None = None
 
     @property
     def success(self) -> bool:
@@ -108,7 +112,18 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
                 note = "it would burn more than the aircraft weighs"
             else:
                 unaware = flown["doc_usd"]
-    return SolveRun(problem, solution, unconstrained, still_air, unaware, note)
+    wear_unaware = None
+    if not problem.costs.is_paper_model and solution.has_profile:
+        # The optimum that ignores battery wear, flown and costed with it.
+        from .cruise.integrate import fly_profile
+
+        blind = dataclasses.replace(problem, costs=dataclasses.replace(
+            problem.costs, battery_wear=0.0, woehler=None))
+        ignored = solve_cruise(blind, **options)
+        if ignored.has_profile:
+            flown = fly_profile(problem, ignored.distance, ignored.airspeed)
+            wear_unaware = None if flown is None else flown["doc_usd"]
+    return SolveRun(problem, solution, unconstrained, still_air, unaware, note, wear_unaware)
 
 
 def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:

@@ -171,7 +171,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
         summary = solve_summary(solution, problem, config_path=config, run_id=run_id,
                                 still_air=run.still_air, wind_unaware_doc=run.wind_unaware_doc,
                                 wind_unaware_note=run.wind_unaware_note,
-                                unconstrained=unconstrained)
+                                unconstrained=unconstrained,
+                                wear_unaware_doc=run.wear_unaware_doc)
         if not solution.success:
             if json_out:
                 emit(summary_json(summary))

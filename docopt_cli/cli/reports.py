@@ -16,11 +16,14 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from ..aerodynamics import KORN_OFFSET
 from ..units import AMPERE_HOUR, HOUR, KILOMETRE, KILOWATT_HOUR
 
 PROFILE_COLUMNS = ("distance_m", "time_s", "airspeed_mps", "weight_n", "charge_c",
                    "costate_jw", "doc_usd", "doc_time_usd", "doc_electricity_usd",
-                   "doc_fuel_usd", "ground_speed_mps", "headwind_mps", "crosswind_mps")
+                   "doc_fuel_usd", "ground_speed_mps", "headwind_mps", "crosswind_mps",
+                   "voltage_v", "current_a", "state_of_charge", "battery_loss_w",
+                   "wave_drag_n", "doc_battery_wear_usd")
 
 
 class ReportError(Exception):
@@ -75,7 +78,13 @@ def warnings_for(solution, problem) -> list[str]:
     if not solution.has_profile:
         return out
     mach = mach_numbers(solution.airspeed, problem.mission.altitude)
-    if mach is not None and mach.max() > 0.8 and problem.aircraft.max_mach is None:
+    rise = max_mach_drag_rise(solution, problem)
+    if rise is not None and rise > KORN_OFFSET:
+        out.append(f"the optimum flies {rise:.3f} past the critical Mach number: beyond drag "
+                   f"divergence (Mcrit + {KORN_OFFSET:.3f}), where the Korn equation's "
+                   "quartic drag rise is an extrapolation")
+    if problem.aircraft.wave_drag is None and mach is not None and mach.max() > 0.8 and \
+            problem.aircraft.max_mach is None:
         out.append(f"the optimum reaches Mach {mach.max():.2f} at {problem.mission.altitude:.0f} "
                    "m: past the drag-divergence Mach of most airframes, where the paper's "
                    "parabolic drag polar no longer holds")
@@ -102,6 +111,35 @@ def warnings_for(solution, problem) -> list[str]:
     return out
 
 
+def battery_summary(solution, problem) -> dict:
+    """The battery's and the wave drag's totals of ``summary.json`` (issue 22)."""
+    soc = solution.state_of_charge
+    current, volts = solution.current, solution.terminal_voltage
+    return {
+        "battery_loss_kwh": solution.battery_loss_energy / KILOWATT_HOUR,
+        "final_state_of_charge": float(soc[-1]) if soc.size else
+        float(solution.charge[-1]) / problem.aircraft.battery_charge_capacity,
+        "min_voltage_v": float(volts.min()) if volts.size else None,
+        "max_current_a": float(current.max()) if current.size else None,
+        "max_mach_drag_rise": max_mach_drag_rise(solution, problem),
+    }
+
+
+def max_mach_drag_rise(solution, problem) -> float | None:
+    """How far past its critical Mach number the optimum flies at most, ``max(M - Mcrit)``
+    (negative below it), with wave drag; None without."""
+    wd, m = problem.aircraft.wave_drag, problem.mission
+    mach = mach_numbers(solution.airspeed, m.altitude)
+    if wd is None or mach is None:
+        return None
+    from ..aerodynamics import critical_mach, lift_coefficient
+
+    cl = lift_coefficient(solution.airspeed, solution.weight, m.air_density,
+                          problem.aircraft.wing_area)
+    return float(np.max(mach - critical_mach(cl, wd.sweep, wd.thickness_ratio,
+                                             wd.airfoil_factor)))
+
+
 def limits_active(solution) -> list[dict]:
     """Where each limit binds: ``[{"limit", "from_m", "to_m"}]`` over runs of samples."""
     out: list[dict] = []
@@ -122,7 +160,8 @@ def limits_active(solution) -> list[dict]:
 def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
                   run_id: str | None = None, still_air=None,
                   wind_unaware_doc: float | None = None,
-                  wind_unaware_note: str | None = None, wind_comparison: bool = True) -> dict:
+                  wind_unaware_note: str | None = None, wind_comparison: bool = True,
+                  wear_unaware_doc: float | None = None) -> dict:
     """The ``summary.json`` of a solve: totals, DOC breakdown, airspeed range, diagnostics;
     with ``unconstrained`` (the paper's optimum without limits and reserves), what they
     cost."""
@@ -152,6 +191,8 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
             "doc_time_usd": float(solution.doc_time[-1]),
             "doc_electricity_usd": float(solution.doc_electricity[-1]),
             "doc_fuel_usd": float(solution.doc_fuel[-1]),
+            "doc_battery_wear_usd": float(solution.doc_battery_wear[-1])
+            if solution.doc_battery_wear.size else 0.0,
             "doc_per_hour_usd": doc / flight_time * HOUR,
             "initial_airspeed_mps": float(solution.airspeed[0]),
             "final_airspeed_mps": float(solution.airspeed[-1]),
@@ -161,6 +202,9 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
             "air_density_kg_m3": m.air_density,
             "altitude_m": m.altitude,
         })
+        summary.update(battery_summary(solution, problem))
+        if not problem.costs.is_paper_model:
+            summary["wear_unaware_doc_usd"] = wear_unaware_doc
         summary["limits_active"] = limits_active(solution)
         summary["battery_shadow_price_usd_per_kwh"] = solution.battery_shadow_price * KILOWATT_HOUR
         summary["fuel_shadow_price_usd_per_kg"] = solution.fuel_shadow_price * m.gravity
@@ -194,10 +238,19 @@ def _with_run_id(text: str, run_id: str | None) -> str:
 def profile_csv(solution, extra_columns=None, run_id: str | None = None) -> str:
     """The profile as CSV text, one row per sample along the route (with ``run_id``, a last
     column naming the run)."""
+    n = solution.distance.size
+
+    def column(values):  # the battery's columns are empty for a solution made elsewhere
+        return values if values.size == n else np.full(n, np.nan)
+
+    wear = solution.doc_battery_wear if solution.doc_battery_wear.size else np.zeros(n)
     columns = dict(zip(PROFILE_COLUMNS, (
         solution.distance, solution.time, solution.airspeed, solution.weight, solution.charge,
         solution.costate, solution.doc, solution.doc_time, solution.doc_electricity,
-        solution.doc_fuel, solution.ground_speed, solution.headwind, solution.crosswind)))
+        solution.doc_fuel, solution.ground_speed, solution.headwind, solution.crosswind,
+        column(solution.terminal_voltage), column(solution.current),
+        column(solution.state_of_charge), column(solution.battery_loss),
+        column(solution.wave_drag), wear)))
     if extra_columns:
         columns.update(extra_columns)
     data = np.column_stack(list(columns.values()))

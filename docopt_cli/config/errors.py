@@ -39,7 +39,8 @@ def format_errors(exc: ValidationError, model, sources) -> list[str]:
     """One line per problem: ``dotted.path: message`` (with the source file of the section)."""
     lines = []
     for err in exc.errors(include_url=False):
-        loc = tuple(err["loc"])
+        # Drop the tags of discriminated unions ("{full, empty}"): the path names fields only.
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("{")))
         path = ".".join(str(p) for p in loc)
         msg = err["msg"]
         for prefix in ("Value error, ", "Assertion failed, "):

@@ -40,6 +40,10 @@ SI_UNITS = {
     "velocity": "m/s",
     "power": "W",
     "angle": "rad",
+    "resistance": "ohm",
+    "current": "A",
+    "rate": "1/s",
+    "money": "USD",
 }
 
 #: Base dimensions, in the order of the exponent tuples below.
@@ -77,6 +81,7 @@ UNITS: dict[str, tuple[float, tuple[int, ...]]] = {
     "A": (1.0, _d(current=1)), "ampere": (1.0, _d(current=1)),
     "C": (1.0, _d(time=1, current=1)), "coulomb": (1.0, _d(time=1, current=1)),
     "Ah": (3600.0, _d(time=1, current=1)),
+    "ohm": (1.0, _d(2, 1, -3, -2)), "Ohm": (1.0, _d(2, 1, -3, -2)),
     "Pa": (1.0, _d(-1, 1, -2)), "pascal": (1.0, _d(-1, 1, -2)),
     "kn": (1852.0 / 3600.0, _d(1, 0, -1)), "kt": (1852.0 / 3600.0, _d(1, 0, -1)),
     "knot": (1852.0 / 3600.0, _d(1, 0, -1)), "mph": (0.44704, _d(1, 0, -1)),
@@ -90,7 +95,7 @@ UNITS: dict[str, tuple[float, tuple[int, ...]]] = {
 #: SI prefixes, allowed on the units in :data:`_PREFIXABLE`.
 PREFIXES = {"G": 1e9, "M": 1e6, "k": 1e3, "h": 1e2, "c": 1e-2, "m": 1e-3, "u": 1e-6,
             "\u00b5": 1e-6, "\u03bc": 1e-6}
-_PREFIXABLE = {"m", "g", "s", "N", "J", "Wh", "W", "V", "A", "C", "Ah", "Pa"}
+_PREFIXABLE = {"m", "g", "s", "N", "J", "Wh", "W", "V", "A", "C", "Ah", "Pa", "ohm", "Ohm"}
 
 #: Dimensions of each kind of quantity.
 KIND_DIMENSIONS = {
@@ -99,7 +104,8 @@ KIND_DIMENSIONS = {
     "charge": _d(time=1, current=1), "energy": _ENERGY, "specific_energy": _d(2, 0, -2),
     "tsfc": _d(-1, 0, 1), "time_cost": _d(time=-1, currency=1),
     "energy_price": _d(-2, -1, 2, 0, 1), "dimensionless": _d(), "velocity": _d(1, 0, -1),
-    "power": _POWER, "angle": _d(),
+    "power": _POWER, "angle": _d(), "resistance": _d(2, 1, -3, -2), "current": _d(current=1),
+    "rate": _d(time=-1), "money": _d(currency=1),
 }
 
 #: Longest quantity string read [characters].
@@ -263,8 +269,18 @@ def _parse(text: str, kind: str) -> float:
         if not math.isfinite(number):
             raise UnitError(f"{text!r} is not a finite number")
         return number
+    unit = rest.strip()
+    if unit.startswith("/"):  # "3 /h": a reciprocal unit
+        unit = unit[1:]
+        inverse = True
+        if "/" in unit:
+            raise UnitError(f"cannot read {text!r}: write a reciprocal unit as /h or 1/(h s)")
+    else:
+        inverse = False
     try:
-        factor, dims = _parse_unit(rest.strip())
+        factor, dims = _parse_unit(unit)
+        if inverse:
+            factor, dims = 1.0 / factor, tuple(-d for d in dims)
     except UnitError as exc:
         raise UnitError(f"cannot read {text!r} as a quantity ({exc})") from None
     want = KIND_DIMENSIONS[kind]
@@ -359,6 +375,10 @@ EnergyPrice = Annotated[float, _to_si("energy_price"), _schema("energy_price")]
 Fraction = Annotated[float, _to_si("dimensionless"), _schema("dimensionless")]
 Velocity = Annotated[float, _to_si("velocity"), _schema("velocity")]
 Power = Annotated[float, _to_si("power"), _schema("power")]
+Resistance = Annotated[float, _to_si("resistance"), _schema("resistance")]
+Current = Annotated[float, _to_si("current"), _schema("current")]
+Rate = Annotated[float, _to_si("rate"), _schema("rate")]
+Money = Annotated[float, _to_si("money"), _schema("money")]
 
 
 def to_angle(value) -> float:

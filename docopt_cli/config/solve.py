@@ -11,22 +11,25 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
+from ..battery import Battery, Table, charge_capacity_from_energy
 from ..model import Aircraft, Costs, CruiseMission, Wind
-from ..propulsion import KEROSENE_HEATING_VALUE, charge_capacity
+from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
+from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
 from .quantities import (
     Acceleration,
     Angle,
     Area,
     Charge,
+    Current,
     Density,
-    Energy,
     EnergyPrice,
     Force,
     Fraction,
     Length,
     Mass,
     Power,
+    Rate,
     SpecificEnergy,
     TimeCost,
     Tsfc,
@@ -52,9 +55,26 @@ class AircraftConfig(_Model):
     cd0: Fraction = Field(gt=0, description="Zero-lift drag coefficient C_D0 [-].")
     cd2: Fraction = Field(ge=0, description="Induced drag coefficient C_D2 [-].")
     tsfc: Tsfc = Field(0.0, ge=0, description="Thrust-specific fuel consumption [kg/(N s)].")
-    battery_voltage: Voltage = Field(ge=1, le=1e5, description="Battery supply voltage U [V], "
-                                     "1 V to 100 kV.")
-    battery_capacity: Energy = Field(gt=0, description="Usable battery energy [J].")
+    battery_voltage: VoltageField = Field(description=(
+        "Battery voltage [V]: a number (constant, the paper's model, 1 V to 100 kV), "
+        "{full, empty} (open-circuit voltage affine in the state of charge) or "
+        "{state_of_charge: [...], volts: [...]} (a table, linear between points)."))
+    battery_capacity: CapacityField = Field(description=(
+        "Usable battery energy from empty to full [J] (the integral of the open-circuit "
+        "voltage over the charge), or its charge (e.g. 100 Ah)."))
+    battery_resistance: ResistanceField | None = Field(None, description=(
+        "Pack internal resistance [ohm]: a number or {state_of_charge, ohms}; none for the "
+        "paper's lossless battery."))
+    max_battery_current: Current | None = Field(None, gt=0, le=1e6, description=(
+        "Largest discharge current [A]."))
+    max_c_rate: Rate | None = Field(None, gt=0, description=(
+        "Largest discharge current as a C-rate, e.g. 3 /h (instead of max_battery_current)."))
+    min_battery_voltage: Voltage | None = Field(None, gt=0, le=1e5, description=(
+        "Lowest terminal voltage V_oc - I R [V] (cells in series times the minimum cell "
+        "voltage)."))
+    wave_drag: WaveDragConfig | None = Field(None, description=(
+        "Compressibility drag by the Korn equation: {sweep, thickness_ratio, "
+        "airfoil_factor}."))
     electrical_efficiency: Fraction = Field(
         gt=0, le=1, description="Battery-to-thrust-power efficiency eta, in (0, 1] [-].")
     hybridization: Fraction = Field(
@@ -83,19 +103,60 @@ class AircraftConfig(_Model):
             raise ValueError("empty_mass must be below max_takeoff_mass")
         if self.hybridization < 1 and self.tsfc == 0:
             raise ValueError("tsfc: must be > 0 when hybridization < 1 (the engines burn fuel)")
+        if self.max_battery_current is not None and self.max_c_rate is not None:
+            raise ValueError("give at most one of max_battery_current and max_c_rate")
+        if self.min_battery_voltage is not None and \
+                self.min_battery_voltage >= self.open_circuit_voltage().values[-1]:
+            raise ValueError("min_battery_voltage: must be below the full battery's voltage")
         return self
+
+    def open_circuit_voltage(self) -> Table:
+        """The open-circuit voltage by state of charge."""
+        v = self.battery_voltage
+        return Table.constant(v) if isinstance(v, float) else v.table()
+
+    def charge_capacity(self) -> float:
+        """The charge from empty to full [C]."""
+        cap = self.battery_capacity
+        if cap.charge is not None:
+            return cap.charge
+        assert cap.energy is not None
+        return charge_capacity_from_energy(cap.energy, self.open_circuit_voltage())
 
     def to_core(self) -> Aircraft:
         """The core's aircraft, in SI."""
-        return Aircraft(**self.model_dump())
+        fields = self.model_dump(exclude={"battery_voltage", "battery_capacity",
+                                          "battery_resistance", "max_battery_current",
+                                          "max_c_rate", "min_battery_voltage", "wave_drag"})
+        ocv = self.open_circuit_voltage()
+        q_cap = self.charge_capacity()
+        energy = q_cap * ocv.mean()
+        if self.battery_capacity.energy is not None:
+            energy = self.battery_capacity.energy
+        r = self.battery_resistance
+        resistance = Table.constant(0.0) if r is None else \
+            Table.constant(r) if isinstance(r, float) else r.table()
+        max_current = self.max_battery_current
+        if self.max_c_rate is not None:
+            max_current = self.max_c_rate * q_cap
+        battery = Battery(ocv, resistance, q_cap, max_current=max_current,
+                          min_voltage=self.min_battery_voltage)
+        return Aircraft(**fields, battery_voltage=ocv.mean(), battery_capacity=energy,
+                        battery=None if battery.is_ideal else battery,
+                        wave_drag=None if self.wave_drag is None else self.wave_drag.to_core())
 
 
 class CostsConfig(_Model):
     """Direct-operating-cost coefficients (paper eq. 9)."""
 
     time: TimeCost = Field(ge=0, description="Time-related cost C_t [USD/s].")
-    electricity: EnergyPrice = Field(ge=0, description="Electricity price C_i [USD/J].")
+    electricity: EnergyPrice = Field(ge=0, description="Electricity price C_i [USD/J], on the "
+                                     "chemical energy drawn from the cells (losses are paid).")
     fuel: EnergyPrice = Field(ge=0, description="Fuel energy price C_f [USD/J].")
+    battery_wear: WearField | None = Field(None, description=(
+        "Battery wear: a price per kWh of chemical energy drawn (e.g. 0.96 USD/kWh, pack "
+        "price over lifetime throughput), or a Woehler curve {pack_price, cycle_life, "
+        "at_depth, exponent}."))
 
     @model_validator(mode="after")
     def _some_energy_price(self):
@@ -109,6 +170,10 @@ class CostsConfig(_Model):
         if self.time > MAX_TIME_COST:
             raise ValueError(f"time: {self.time * HOUR:.3g} USD/h is above the "
                              f"{MAX_TIME_COST * HOUR:g} USD/h that doc-aero solves")
+        wear = self.battery_wear
+        if isinstance(wear, float) and not 0 <= wear <= hi:
+            raise ValueError(f"battery_wear: {wear * KILOWATT_HOUR:.3g} USD/kWh is outside the "
+                             f"range doc-aero solves: 0 to {hi * KILOWATT_HOUR:g} USD/kWh")
         if self.electricity == 0 and self.fuel == 0:
             raise ValueError("electricity and fuel prices are both zero: the cheapest flight "
                              "would be infinitely fast; give at least one energy price")
@@ -116,7 +181,10 @@ class CostsConfig(_Model):
 
     def to_core(self) -> Costs:
         """The core's costs, in SI and USD."""
-        return Costs(time=self.time, electricity=self.electricity, fuel=self.fuel)
+        wear = self.battery_wear
+        return Costs(time=self.time, electricity=self.electricity, fuel=self.fuel,
+                     battery_wear=wear if isinstance(wear, float) else 0.0,
+                     woehler=None if wear is None or isinstance(wear, float) else wear.to_core())
 
 
 class MissionBase(_Model):
@@ -373,9 +441,12 @@ class _MissionConfig(_Model):
 
     def _charges(self, mission: MissionBase):
         """Initial and reserve charge [C], from charges or states of charge."""
-        capacity = charge_capacity(self.aircraft.battery_capacity, self.aircraft.battery_voltage)
-        q0 = mission.initial_charge if mission.initial_charge is not None else \
-            mission.initial_soc * capacity
+        capacity = self.aircraft.charge_capacity()
+        if mission.initial_charge is not None:
+            q0 = mission.initial_charge
+        else:
+            assert mission.initial_soc is not None  # one of the two, by _one_weight
+            q0 = mission.initial_soc * capacity
         reserve = mission.reserve_charge if mission.reserve_charge is not None else \
             (mission.reserve_soc or 0.0) * capacity
         return q0, reserve
@@ -388,7 +459,7 @@ class _MissionConfig(_Model):
     def _check_mission(self, mission: MissionBase):
         problems = []
         ac = self.aircraft
-        capacity = charge_capacity(ac.battery_capacity, ac.battery_voltage)
+        capacity = ac.charge_capacity()
         q0, reserve = self._charges(mission)
         if reserve > q0:
             problems.append(f"mission: the battery reserve ({readable(reserve / AMPERE_HOUR)} "
@@ -407,7 +478,7 @@ class _MissionConfig(_Model):
                 f"mission.initial_charge: {q0:.6g} C "
                 f"({readable(q0 / AMPERE_HOUR)} Ah) exceeds the battery capacity of "
                 f"{capacity:.6g} C ({readable(capacity / AMPERE_HOUR)} Ah at "
-                f"{ac.battery_voltage:g} V)")
+                f"{ac.open_circuit_voltage().mean():g} V)")
         mass = mission.weight / mission.gravity
         if ac.max_takeoff_mass is not None and mass > ac.max_takeoff_mass * (1 + 1e-9):
             problems.append(f"mission: initial mass {readable(mass)} kg exceeds the maximum "

@@ -68,12 +68,14 @@ DENSE_CHUNK = 32
 
 def batchable(problem: CruiseProblem) -> bool:
     """Whether the batched solver handles ``problem`` itself (a plain cruise: no limits, no
-    reserves, no zero-fuel mass, still air); other problems go to :func:`solve_cruise`."""
+    reserves, no zero-fuel mass, still air, the paper's battery, polar and costs); other
+    problems go to :func:`solve_cruise`."""
     ac, m = problem.aircraft, problem.mission
     wind = getattr(m, "wind", None)
     return ((wind is None or wind.is_calm) and ac.cl_max is None and ac.max_mach is None
             and ac.max_airspeed is None and ac.max_power is None and ac.zero_fuel_mass is None
-            and m.reserve_charge == 0 and m.fuel_reserve == 0)
+            and m.reserve_charge == 0 and m.fuel_reserve == 0 and ac.is_paper_model
+            and problem.costs.is_paper_model)
 
 
 def solve_batch(problems: Sequence[CruiseProblem], *, steps: int | None = None,
@@ -553,6 +555,11 @@ class _Batch:
             if _STILL_AIR_FIELDS:  # in still air the ground speed is the airspeed
                 common.update(ground_speed=v[j], headwind=np.zeros(points),
                               crosswind=np.zeros(points))
+            # The paper's battery, as solve_cruise reports it.
+            volts = float(np.ravel(k.voltage)[j])
+            common.update(current=current[j], terminal_voltage=np.full(points, volts),
+                          state_of_charge=q[j] / p.aircraft.battery_charge_capacity,
+                          battery_loss=np.zeros(points), wave_drag=np.zeros(points))
             reserve = m.reserve_charge
             depleted = _first_crossing(rj, q[j], reserve - reserve_tolerance(p))
             if depleted is not None:

@@ -223,7 +223,8 @@ class _Point:
         d, d_v, d_w, wave = m.drag(v, self.w)
         p = m.beta * d * v / m.eta
         i = discharge_current(p, self.voc, self.r) if p > 0.0 else 0.0
-        i_p = 1.0 / (self.voc - 2.0 * self.r * i)
+        den = self.voc - 2.0 * self.r * i
+        i_p = 1.0 / den if den > 0.0 else math.inf  # at the matched load dI/dP is unbounded
         n = m.time_cost + self.mu * i + self.jbar_s * d
         n_v = self.mu * i_p * m.beta / m.eta * (d + v * d_v) + self.jbar_s * d_v
         return n, n_v, d, d_v, d_w, i, i_p, wave
@@ -1085,3 +1086,45 @@ def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, 
                                              length_km=km(mission.distance), floor=floor_text)
             return CruiseSolution(status, message, infeasible_at=empty, **common)
     return CruiseSolution(*status_message("optimal"), **common)
+
+
+def fly_general(problem: CruiseProblem, distance, airspeed, steps: int = 1024):
+    """:func:`~docopt_cli.cruise.integrate.fly_profile` with the general model: a prescribed
+    airspeed schedule flown over the route (in its wind) with the battery's voltage and
+    losses, wear and wave drag; the DOC includes the wear (the Woehler cost of the depth
+    reached). None where the schedule gives no ground speed or the battery cannot deliver
+    its power."""
+    m = model_of(problem, use_limits=False)
+    mission = problem.mission
+    wind = mission.wind
+    calm = wind is None or wind.is_calm
+    dist = np.asarray(distance, dtype=float)
+    speed = np.asarray(airspeed, dtype=float)
+
+    def rates(x, y):
+        v = float(np.interp(x, dist, speed))
+        hw, cw = (0.0, 0.0) if calm or wind is None else wind.at(x)
+        if v <= min_airspeed_for_headway(hw, cw):
+            return None
+        pt = _Point(m, y[0], y[1], m.c_w, 0.0, hw, cw)
+        try:
+            _, _, d, _, _, i, _, _ = pt.terms(v)
+        except ValueError:  # past the battery's maximum power
+            return None
+        vg = pt.ground(v)[0]
+        cost = m.time_cost + m.charge_price * pt.voc * i + m.c_w * m.s * d
+        return np.array([-m.s * d, -i, 1.0, cost]) / vg
+
+    h = mission.distance / steps
+    y = np.array([mission.initial_weight, mission.initial_charge, 0.0, 0.0])
+    for j in range(steps):
+        x = j * h
+        k1 = rates(x, y)
+        k2 = None if k1 is None else rates(x + 0.5 * h, y + 0.5 * h * k1)
+        k3 = None if k2 is None else rates(x + 0.5 * h, y + 0.5 * h * k2)
+        k4 = None if k3 is None else rates(x + h, y + h * k3)
+        if k1 is None or k2 is None or k3 is None or k4 is None:
+            return None
+        y = y + h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+    return {"doc_usd": float(y[3] + _woehler(problem, y[1])[0]), "flight_time": float(y[2]),
+            "final_weight": float(y[0]), "final_charge": float(y[1])}

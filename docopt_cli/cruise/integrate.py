@@ -198,6 +198,10 @@ def fly_profile(problem, distance, airspeed, steps: int = 1024):
     """
     from .optimality import _constants
 
+    if not (problem.aircraft.is_paper_model and problem.costs.is_paper_model):
+        from .general import fly_general  # a battery model, wear or wave drag
+
+        return fly_general(problem, distance, airspeed, steps)
     k = _constants(problem)
     m = problem.mission
     wind = m.wind

@@ -209,5 +209,6 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
 def _extras(run) -> dict[str, Any]:
     """The keyword arguments of ``solve_summary`` that ``doc-aero solve`` takes from the run
     besides the solution (the unconstrained optimum; in wind, the still-air comparisons)."""
-    names = ("unconstrained", "still_air", "wind_unaware_doc", "wind_unaware_note")
+    names = ("unconstrained", "still_air", "wind_unaware_doc", "wind_unaware_note",
+             "wear_unaware_doc")
     return {n: getattr(run, n) for n in names if hasattr(run, n)}

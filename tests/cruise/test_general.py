@@ -151,7 +151,7 @@ def test_pmp_equals_the_direct_transcription(name):
 def test_the_current_limit_binds_part_way_where_the_transcription_says():
     # The current rises as the voltage sags: 113 A binds from about 3.7 km (the reference's
     # estimate from its 32, 64 and 128 segments: 4.02, 3.86, 3.77 km) to the end.
-    p, s = solved("electric, current limit part-way")
+    _, s = solved("electric, current limit part-way")
     bound = s.active_limit == "max_battery_current"
     assert not bound[0] and bound[-1]
     start = s.distance[np.argmax(bound)]
@@ -164,7 +164,7 @@ def test_the_current_limit_binds_part_way_where_the_transcription_says():
 
 
 def test_max_mach_binds_with_wave_drag():
-    p, s = solved("hybrid, wave drag and max_mach")
+    _, s = solved("hybrid, wave drag and max_mach")
     assert set(s.active_limit) == {"max_mach"}
     np.testing.assert_allclose(s.airspeed, 0.65 * speed_of_sound(10000.0), rtol=1e-12)
     free = solved("hybrid, wave drag")[1]
