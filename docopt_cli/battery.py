@@ -98,6 +98,12 @@ class Battery:
                 * len(self.resistance.values) and self.max_current is None
                 and self.min_voltage is None)
 
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """The charges [C] where the voltage or resistance table has a corner (inside it)."""
+        inner = set(self.open_circuit_voltage.soc[1:-1]) | set(self.resistance.soc[1:-1])
+        return tuple(sorted(s * self.charge_capacity for s in inner))
+
     def state(self, charge: float):
         """``(V_oc, dV_oc/dQ, R, dR/dQ)`` at ``charge`` [C]: volts and ohms, and their slopes
         per coulomb."""

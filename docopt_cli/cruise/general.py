@@ -510,6 +510,17 @@ def rates(opt: Optimum, store: bool):
 # --------------------------------------------------------------------------- integration
 
 
+def _crossed(breaks, q0: float, q1: float):
+    """The breakpoint charge [C] between ``q0`` and ``q1`` (the first from ``q0``), or None."""
+    if not breaks or q0 == q1:
+        return None
+    lo, hi = min(q0, q1), max(q0, q1)
+    inside = [b for b in breaks if lo < b < hi]
+    if not inside:
+        return None
+    return max(inside) if q1 < q0 else min(inside)
+
+
 def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, wind=None):
     """RK4 in distance on ``(W, Q, J_W, J_Q)``, with the quadratures when ``store``.
 
@@ -527,39 +538,82 @@ def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, w
     at = (lambda x: (0.0, 0.0)) if calm else wind.at
     piecewise = wind is not None and bool(wind.breaks)
     lo = hi = 0.0
+    breaks = m.battery.breakpoints
 
-    def stage(x, y, v):
+    nudge = 1e-9 * m.battery.charge_capacity
+
+    def stage(x, y, v, side=0):
+        """The optimum and the rates at ``x``; at a breakpoint crossing, ``side`` (+1 above,
+        -1 below) says which piece of the tables the charge is on."""
         w, q, jw, jq = y[0], y[1], y[2], y[3]
         if w <= 0.0:
             raise WeightExhausted(x)
         hw, cw = at(0.5 * (lo + hi) if piecewise else x)
-        opt = pointwise(m, w, q, jw, jq, v, hw, cw, x)
+        opt = pointwise(m, w, q + side * nudge, jw, jq, v, hw, cw, x)
         return opt.v, rates(opt, store)
 
     n = 10 if store else 4
     y = [*y0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0][:n]
     count = len(nodes) - 1
-    if store:
-        ys, dys = np.empty((count + 1, n)), np.empty((count + 1, n))
-        dys_end, vs = np.empty((count, n)), np.empty(count + 1)
+    # Stored node values, slopes at the start and at the end of each interval, airspeeds, and
+    # the nodes themselves (a breakpoint crossing adds one).
+    ys: list = []
+    dys: list = []
+    dys_end: list = []
+    vs: list = []
+    xs: list = []
     v = v0
+
+    def rk4(x, h, y, v, k1=None, first=0, last=0):
+        if k1 is None:
+            v, k1 = stage(x, y, v, first)
+        v2, k2 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k1[i] for i in range(4)], v)
+        v3, k3 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k2[i] for i in range(4)], v2)
+        _, k4 = stage(x + h, [y[i] + h * k3[i] for i in range(4)], v3, last)
+        return [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
+
     for j in range(count):
         x, h = nodes[j], nodes[j + 1] - nodes[j]
         lo, hi = x, x + h
         v, k1 = stage(x, y, v)
         if store:
-            ys[j], dys[j], vs[j] = y, k1, v
-        v2, k2 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k1[i] for i in range(4)], v)
-        v3, k3 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k2[i] for i in range(4)], v2)
-        _, k4 = stage(x + h, [y[i] + h * k3[i] for i in range(4)], v3)
-        y = [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
+            ys.append(y)
+            dys.append(k1)
+            vs.append(v)
+            xs.append(x)
+        y_new = rk4(x, h, y, v, k1)
+        crossed = _crossed(breaks, y[1], y_new[1])
+        if crossed is not None:
+            # A breakpoint of the battery's tables: the rates have a kink there, which a step
+            # across it integrates to second order only. Step to the crossing (placed by the
+            # secant on the charge, twice) and on from it.
+            theta = (y[1] - crossed) / (y[1] - y_new[1])
+            for _ in range(2):
+                q_theta = rk4(x, theta * h, y, v, k1, last=1)[1]
+                slope = (q_theta - y[1]) / theta
+                if slope >= 0.0:
+                    break
+                theta = min(max((crossed - y[1]) / slope, 1e-9), 1.0 - 1e-9)
+            y_mid = rk4(x, theta * h, y, v, k1, last=1)
+            if store:  # the crossing as a node of the dense output: slopes on either side
+                dys_end.append(stage(x + theta * h, y_mid, v, 1)[1])
+                v_mid, k_mid = stage(x + theta * h, y_mid, v, -1)
+                ys.append(y_mid)
+                dys.append(k_mid)
+                vs.append(v_mid)
+                xs.append(x + theta * h)
+            y_new = rk4(x + theta * h, (1.0 - theta) * h, y_mid, v, first=-1)
+        y = y_new
         if store:
-            _, dys_end[j] = stage(x + h, y, v)
+            dys_end.append(stage(x + h, y, v)[1])
     if not store:
         return y, None
     v, kn = stage(length, y, v)
-    ys[count], dys[count], vs[count] = y, kn, v
-    return y, (ys, dys, vs, nodes, dys_end)
+    ys.append(y)
+    dys.append(kn)
+    vs.append(v)
+    xs.append(length)
+    return y, (np.array(ys), np.array(dys), np.array(vs), np.array(xs), np.array(dys_end))
 
 
 # ------------------------------------------------------------------------------ shooting
