@@ -184,7 +184,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             from .plots import profile_png
 
             files["profile.png"] = profile_png(solution, f"{problem.aircraft.name}: "
-                                               "minimum-DOC cruise")
+                                               "minimum-DOC cruise",
+                                               battery=problem.aircraft.battery)
         _finish(folder, files, summary, json_out, quiet, "print_solve_summary")
 
     run_guarded(body, debug)
@@ -323,7 +324,8 @@ def _plan_figures(route) -> dict:
     name = route.problem.aircraft.name
     figures = {
         "profile.png": profile_png(route.cruise, f"{name}: minimum-DOC cruise along the path",
-                                   cum if len(wp) <= 60 else None),
+                                   cum if len(wp) <= 60 else None,
+                                   battery=route.problem.aircraft.battery),
         "path.png": path_png(route.city, route.problem.mission.altitude, route.clearance, wp,
                              wp[0], wp[-1], route.path.tree, optimal,
                              f"{route.path.planner}: {route.path.length / KILOMETRE:.3f} km",

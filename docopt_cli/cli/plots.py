@@ -29,6 +29,32 @@ def _pyplot():
     return plt
 
 
+def _battery_panel(ax, r, solution, battery) -> None:
+    """Terminal voltage (left axis) and current (right axis), the limits as dashed lines, and
+    the stretches where a battery limit binds shaded."""
+    ax.plot(r, solution.terminal_voltage, color="tab:blue", lw=1.8, label="terminal voltage")
+    ax.set_ylabel("terminal voltage [V]", color="tab:blue")
+    ax.grid(alpha=0.3)
+    lines = [ax.lines[-1]]
+    if battery.min_voltage is not None:
+        lines.append(ax.axhline(battery.min_voltage, color="tab:blue", ls="--", lw=1,
+                                label="min_battery_voltage"))
+    right = ax.twinx()
+    lines.append(right.plot(r, solution.current, color="tab:purple", lw=1.8,
+                            label="current")[0])
+    right.set_ylabel("current [A]", color="tab:purple")
+    if battery.max_current is not None:
+        lines.append(right.axhline(battery.max_current, color="tab:purple", ls="--", lw=1,
+                                   label="max_battery_current"))
+    binding = np.isin(solution.active_limit, ("max_battery_current", "min_battery_voltage",
+                                              "battery_max_power"))
+    if binding.any():
+        ax.fill_between(r, 0, 1, where=binding, transform=ax.get_xaxis_transform(),
+                        color="tab:orange", alpha=0.15, label="a battery limit binds")
+        lines.append(ax.collections[-1])
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="best", fontsize=8)
+
+
 def _png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
@@ -39,10 +65,13 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def profile_png(solution, title, waypoint_distances=None) -> bytes:
-    """Airspeed [km/h], weight [N] and battery charge [Ah] against distance [km]."""
+def profile_png(solution, title, waypoint_distances=None, battery=None) -> bytes:
+    """Airspeed [km/h], weight [N] and battery charge [Ah] against distance [km]; with a
+    ``battery`` model (:class:`~docopt_cli.battery.Battery`), a fourth panel of its terminal
+    voltage and current, with its limits and where they bind."""
     plt = _pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    panels = 3 if battery is None else 4
+    fig, axes = plt.subplots(panels, 1, figsize=(7, 2.5 * panels), sharex=True)
     r = solution.distance / KILOMETRE
     series = [(solution.airspeed / KILOMETRE_PER_HOUR, "airspeed [km/h]"),
               (solution.weight, "weight [N]"),
@@ -60,6 +89,8 @@ def profile_png(solution, title, waypoint_distances=None) -> bytes:
                     label="waypoints")
     if waypoint_distances is not None:
         axes[0].legend(loc="best", fontsize=8)
+    if battery is not None and solution.current.size == r.size:
+        _battery_panel(axes[3], r, solution, battery)
     axes[-1].set_xlabel("distance travelled [km]")
     axes[0].set_title(title)
     return _png(fig)

@@ -212,13 +212,13 @@ VoltageField = Annotated[Union[
 
 #: ``battery_resistance``: a number or ``{state_of_charge, ohms}``.
 ResistanceField = Annotated[Union[
-    Annotated[Resistance, Tag("{number}")],
+    Annotated[Resistance, Field(ge=0, le=1e3), Tag("{number}")],
     Annotated[ResistanceTable, Tag("{state_of_charge, ohms}")],
 ], _by_keys(("state_of_charge", "{state_of_charge, ohms}"), ("ohms", "{state_of_charge, ohms}"))]
 
 #: ``costs.battery_wear``: a price per kWh of throughput, or a Woehler curve.
 WearField = Annotated[Union[
-    Annotated[EnergyPrice, Tag("{number}")],
+    Annotated[EnergyPrice, Field(ge=0), Tag("{number}")],
     Annotated[WoehlerConfig, Tag("{pack_price, cycle_life}")],
 ], _by_keys(("pack_price", "{pack_price, cycle_life}"), ("cycle_life", "{pack_price, cycle_life}"),
             ("at_depth", "{pack_price, cycle_life}"), ("exponent", "{pack_price, cycle_life}"))]
