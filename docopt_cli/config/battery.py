@@ -191,6 +191,8 @@ def _by_keys(*forms: tuple[str, str]):
     """A discriminator: the tag of the first form whose key the mapping has, ``number`` for
     anything that is not a mapping."""
     def pick(value: Any) -> str:
+        if isinstance(value, BaseModel):  # when serializing: the model's own fields
+            value = dict.fromkeys(type(value).model_fields)
         if not isinstance(value, dict):
             return "{number}"
         for key, tag in forms:
