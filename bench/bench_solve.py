@@ -6,6 +6,11 @@ README. Compared side by side in the same run:
 - the shipped solver (safeguarded Newton on the quintic, warm-started along the route);
 - the same shooting and integration with ``numpy.roots`` (a general polynomial solver) at
   every stage, the approach the issue asks to beat.
+
+A second table times the general model (issue 22: a battery with voltage and resistance by
+state of charge, current limits, wear, wave drag), one solve of each shipped config that uses
+it and of the E-Fan X with a resistive pack, against the paper's solver on the same aircraft
+where they coincide.
 """
 
 from __future__ import annotations
@@ -65,6 +70,28 @@ def main():
                      abs(sol.total_doc / ref.total_doc - 1),
                      abs(slow_sol.total_doc / sol.total_doc - 1), sol.steps, sol.iterations))
 
+    general = []
+    for name, label in (("efanx-wave-drag", "E-Fan X, Korn wave drag"),
+                        ("e430-battery", "E430, voltage table, 0.08 ohm, 3C, cut-off, Woehler"),
+                        ("efanx-resistive", "E-Fan X, 2700-3300 V, 0.1 ohm (hybrid, J_Q)")):
+        if name == "efanx-resistive":
+            import dataclasses
+
+            from docopt_cli.battery import Battery, Table, charge_capacity_from_energy
+
+            base = load_config(ROOT / "configs" / "efanx.yaml", SolveConfig).problem()
+            ocv = Table((0.0, 1.0), (2700.0, 3300.0))
+            pack = Battery(ocv, Table.constant(0.1), charge_capacity_from_energy(
+                base.aircraft.battery_capacity, ocv))
+            problem = dataclasses.replace(base, aircraft=dataclasses.replace(
+                base.aircraft, battery=pack))
+        else:
+            problem = load_config(ROOT / "configs" / f"{name}.yaml", SolveConfig).problem()
+        sol = cruise.solve_cruise(problem)
+        t = timed(lambda: cruise.solve_cruise(problem), max(5, repeat // 5))
+        general.append((label, t[0] * 1e3, t[1] * 1e3, sol.steps, sol.iterations,
+                        sol.status.value))
+
     cli = []
     env = dict(os.environ)
     exe = [sys.executable, "-m", "docopt_cli"]
@@ -89,6 +116,11 @@ def main():
     for r in rows:
         print(f"| {r[0]} | {r[1]:.2f} | {r[2]:.1f} | {r[3]:.0f}x | {r[4]:.1e} | {r[5]:.1e} | "
               f"{r[6]} | {r[7]} |")
+    print()
+    print("| general model | solve [ms] median | min | RK4 steps | integrations | status |")
+    print("|---|---|---|---|---|---|")
+    for g in general:
+        print(f"| {g[0]} | {g[1]:.1f} | {g[2]:.1f} | {g[3]} | {g[4]} | {g[5]} |")
     print()
     print(f"CLI `doc-aero solve configs/efanx.yaml` wall time: median "
           f"{statistics.median(cli):.2f} s, min {min(cli):.2f} s (10 runs)")

@@ -6,6 +6,7 @@ import re
 
 import pytest
 
+from docopt_cli.config import battery as cb
 from docopt_cli.config import plan as cp
 from docopt_cli.config import solve as cs
 from tests.problems import ROOT
@@ -22,7 +23,9 @@ def test_every_field_is_documented(model):
     assert not missing, f"{model.__name__}: README config reference lacks {missing}"
 
 
-@pytest.mark.parametrize("model", [cp.RandomCityConfig, cp.ObstacleConfig])
+@pytest.mark.parametrize("model", [cp.RandomCityConfig, cp.ObstacleConfig, cb.VoltageRange,
+                                   cb.VoltageTable, cb.ResistanceTable, cb.WaveDragConfig,
+                                   cb.WoehlerConfig, cb.Capacity])
 def test_nested_fields_are_documented(model):
     missing = [f for f in model.model_fields if not re.search(rf"\b{f}\b", REFERENCE)]
     assert not missing, f"{model.__name__}: README config reference lacks {missing}"
