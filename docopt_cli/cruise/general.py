@@ -53,6 +53,9 @@ POINT_MAXITER = 200
 #: Points of the scan for the pointwise optimum where the cost per metre may have several
 #: local minima (past the fuel price, or a charge worth more than its energy).
 SCAN_POINTS = 48
+#: Relative first step of the bracket search around the warm start of the pointwise optimum
+#: (squared at each further step): the optimum moves by about 1e-4 between RK4 stages.
+UNIMODAL_FIRST_STEP = 5e-4
 #: First and largest number of RK4 steps of the automatic step doubling.
 FIRST_STEPS, MAX_STEPS = 16, 1024
 #: The step doubling's error target is the solver's ``rtol`` but no tighter than this: where a
@@ -391,7 +394,7 @@ def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
     f = pt.slope(v)
     if f == 0.0:
         return v
-    step = 1.01
+    step = 1.0 + UNIMODAL_FIRST_STEP
     a, fa = v, f
     for _ in range(POINT_MAXITER):
         b = a / step if f > 0.0 else a * step
