@@ -42,7 +42,7 @@ from ..cost import fuel_weight_price, woehler_wear
 from ..model import CruiseProblem, WaveDrag
 from ..propulsion import fuel_weight_rate
 from .envelope import EnvelopeEmpty
-from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _nodes
+from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _nodes, rk4_route
 from .optimality import NoOptimum, min_airspeed_for_headway
 from .solution import CruiseSolution, _empty_solution, ah, km, status_message
 
@@ -1172,16 +1172,9 @@ def fly_general(problem: CruiseProblem, distance, airspeed, steps: int = 1024):
         cost = m.time_cost + m.charge_price * pt.voc * i + m.c_w * m.s * d
         return np.array([-m.s * d, -i, 1.0, cost]) / vg
 
-    h = mission.distance / steps
-    y = np.array([mission.initial_weight, mission.initial_charge, 0.0, 0.0])
-    for j in range(steps):
-        x = j * h
-        k1 = rates(x, y)
-        k2 = None if k1 is None else rates(x + 0.5 * h, y + 0.5 * h * k1)
-        k3 = None if k2 is None else rates(x + 0.5 * h, y + 0.5 * h * k2)
-        k4 = None if k3 is None else rates(x + h, y + h * k3)
-        if k1 is None or k2 is None or k3 is None or k4 is None:
-            return None
-        y = y + h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+    y = rk4_route(rates, [mission.initial_weight, mission.initial_charge, 0.0, 0.0],
+                  mission.distance, steps)
+    if y is None:
+        return None
     return {"doc_usd": float(y[3] + _woehler(problem, y[1])[0]), "flight_time": float(y[2]),
             "final_weight": float(y[0]), "final_charge": float(y[1])}

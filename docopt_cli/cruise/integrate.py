@@ -209,25 +209,35 @@ def fly_profile(problem, distance, airspeed, steps: int = 1024):
     dist = np.asarray(distance, dtype=float)
     speed = np.asarray(airspeed, dtype=float)
 
-    def rates(x, w):
+    def rates(x, y):
         v = float(np.interp(x, dist, speed))
         hw, cw = (0.0, 0.0) if calm else wind.at(x)
         if v <= min_airspeed_for_headway(hw, cw):
             return None
         vg = math.sqrt(v * v - cw * cw) - hw
-        _, current, f, _, rt, re, rf = _rates(k, v, w, 0.0)
+        _, current, f, _, rt, re, rf = _rates(k, v, y[0], 0.0)
         return np.array([-f, 1.0, -current, rt + re + rf]) / vg
 
-    h = m.distance / steps
-    y = np.array([m.initial_weight, 0.0, m.initial_charge, 0.0])
+    y = rk4_route(rates, [m.initial_weight, 0.0, m.initial_charge, 0.0], m.distance, steps)
+    if y is None:
+        return None
+    return {"doc_usd": float(y[3]), "flight_time": float(y[1]), "final_weight": float(y[0]),
+            "final_charge": float(y[2])}
+
+
+def rk4_route(rates, y0, length: float, steps: int):
+    """Classical RK4 in distance of ``dy/dr = rates(r, y)`` over ``steps`` equal steps from
+    ``y0``: the final ``y`` (an array), or None as soon as ``rates`` returns None (a state it
+    cannot fly)."""
+    h = length / steps
+    y = np.array(y0, dtype=float)
     for j in range(steps):
         x = j * h
-        k1 = rates(x, y[0])
-        k2 = None if k1 is None else rates(x + 0.5 * h, y[0] + 0.5 * h * k1[0])
-        k3 = None if k2 is None else rates(x + 0.5 * h, y[0] + 0.5 * h * k2[0])
-        k4 = None if k3 is None else rates(x + h, y[0] + h * k3[0])
+        k1 = rates(x, y)
+        k2 = None if k1 is None else rates(x + 0.5 * h, y + 0.5 * h * k1)
+        k3 = None if k2 is None else rates(x + 0.5 * h, y + 0.5 * h * k2)
+        k4 = None if k3 is None else rates(x + h, y + h * k3)
         if k1 is None or k2 is None or k3 is None or k4 is None:
             return None
         y = y + h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
-    return {"doc_usd": float(y[3]), "flight_time": float(y[1]), "final_weight": float(y[0]),
-            "final_charge": float(y[2])}
+    return y
