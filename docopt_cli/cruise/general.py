@@ -678,17 +678,22 @@ def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int, limit=None):
     # (x, f) with f < 0 at lo, f > 0 at hi; f None for a failure
     lo: tuple[float, float | None] | None = None
     hi: tuple[float, float | None] | None = None
+    def placed(x, f, err):
+        """Which end ``x`` replaces: -1 the lower (f < 0, or a failure below the root), +1
+        the upper; a failure that names no side is raised."""
+        if f is not None:
+            return -1 if f < 0 else 1
+        if err.side == 0:
+            raise err.cause
+        return -1 if err.side > 0 else 1
+
     f, err = ev(x0)
     if f is not None and abs(f) <= tol:
         return x0, f
-    if f is not None:
-        lo, hi = ((x0, f), None) if f < 0 else (None, (x0, f))
-    elif err.side > 0:
-        lo = (x0, None)
-    elif err.side < 0:
-        hi = (x0, None)
+    if placed(x0, f, err) < 0:
+        lo = (x0, f)
     else:
-        raise err.cause
+        hi = (x0, f)
     step = scale
     last_err = err
     while (lo is None or hi is None) and evaluations < maxiter:
@@ -698,15 +703,8 @@ def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int, limit=None):
         f, err = ev(x)
         if f is not None and abs(f) <= tol:
             return x, f
-        if f is None:
-            last_err = err
-            if err.side > 0:
-                lo = (x, None)
-            elif err.side < 0:
-                hi = (x, None)
-            else:
-                raise err.cause
-        elif f < 0:
+        last_err = err if f is None else last_err
+        if placed(x, f, err) < 0:
             lo = (x, f)
         else:
             hi = (x, f)
@@ -731,12 +729,11 @@ def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int, limit=None):
             return x, f
         if f is None:
             last_err = err
-            if err.side > 0:
-                lo, side = (x, None), 0
-            elif err.side < 0:
-                hi, side = (x, None), 0
+            if placed(x, f, err) < 0:
+                lo = (x, None)
             else:
-                raise err.cause
+                hi = (x, None)
+            side = 0
             continue
         if f < 0:
             lo = (x, f)
