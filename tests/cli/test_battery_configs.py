@@ -190,3 +190,14 @@ def test_a_battery_that_cannot_deliver_exits_3_naming_its_limit(edit, limit, tmp
     result, _ = solve(write(tmp_path, strip_none), tmp_path)
     assert result.exit_code == 3, (result.stdout, result.stderr)
     assert limit in result.stderr and "kW" in result.stderr
+
+
+def test_an_optimum_past_drag_divergence_is_warned_about(tmp_path):
+    # A block-hour cost of 20,000 USD/h pushes the wave-drag optimum to Mach 0.75, 0.16 past
+    # the critical Mach (drag divergence is 0.108 past it): the Korn rise is extrapolated.
+    result, out = solve(write(tmp_path, lambda c: c["costs"].update(time="20000 USD/h"),
+                              "efanx-wave-drag.yaml"), tmp_path)
+    assert result.exit_code == 0, result.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["max_mach_drag_rise"] > 0.108
+    assert any("beyond drag divergence" in w for w in summary["warnings"])
