@@ -44,7 +44,7 @@ from ..propulsion import fuel_weight_rate
 from .envelope import EnvelopeEmpty
 from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _nodes, rk4_route
 from .optimality import NoOptimum, min_airspeed_for_headway
-from .solution import CruiseSolution, _empty_solution, ah, km, status_message
+from .solution import CruiseSolution, Status, _empty_solution, ah, km, status_message
 
 #: Relative tolerance of the pointwise optimum and of the power-limit airspeeds.
 POINT_RTOL = 1e-13
@@ -56,6 +56,11 @@ SCAN_POINTS = 48
 #: Relative first step of the bracket search around the warm start of the pointwise optimum
 #: (squared at each further step): the optimum moves by about 1e-4 between RK4 stages.
 UNIMODAL_FIRST_STEP = 5e-4
+#: A free-charge optimum that ends this fraction of the capacity below the reserve (or empty)
+#: is not refined by step doubling: the mission will need the reserve's search or is
+#: infeasible, and the profile only says where the battery runs out (trials that overdraw the
+#: battery are slow to converge past empty, where the voltage table is extrapolated).
+CLEARLY_SHORT = 0.02
 #: First and largest number of RK4 steps of the automatic step doubling.
 FIRST_STEPS, MAX_STEPS = 16, 1024
 #: The step doubling's error target is the solver's ``rtol`` but no tighter than this: where a
@@ -345,6 +350,13 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
                 d, d_v, d_w = m.drag(vl, w)[:3]
                 den = d + vl * d_v
                 lo, lo_name, lo_dw, lo_dq = vl, pt.pb_name, -vl * d_w / den, pt.dpb / den
+        elif lo >= v_mp and m.drag(lo, w)[0] * lo > pt.pb:
+            # The minimum airspeed (stall) lies past the power the bound allows: D v only
+            # rises from there, so no admissible airspeed has the power.
+            if pt.pb_name == "max_power":
+                raise EnvelopeEmpty(where, w)
+            raise BatteryShort(where, q, pt.pb * m.beta / m.eta,
+                               m.drag(lo, w)[0] * lo * m.beta / m.eta, pt.pb_name)
     if not pt.calm:
         headway = min_airspeed_for_headway(hw, cw)
         if lo <= headway:
@@ -368,6 +380,10 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
         v, name, db_w, db_q = lo, lo_name, lo_dw, lo_dq
     elif v >= hi:
         v, name, db_w, db_q = hi, hi_name, hi_dw, hi_dq
+        if name == "battery_max_power":
+            # At the matched load dI/dP is unbounded: an optimum there draws current for its
+            # own sake (a charge worth less than nothing), a trial the shooting must leave.
+            raise ChargePaysOff()
     else:
         name, db_w, db_q = None, 0.0, 0.0
     return Optimum(v, name, db_w, db_q, pt, pt.terms(v), pt.ground(v)[0])
@@ -680,11 +696,15 @@ def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int, limit=None):
     hi: tuple[float, float | None] | None = None
     def placed(x, f, err):
         """Which end ``x`` replaces: -1 the lower (f < 0, or a failure below the root), +1
-        the upper; a failure that names no side is raised."""
+        the upper. A failure that names no side, with one end known, is taken to lie beyond
+        the root from it (the region that cannot be flown starts past the root); with no end
+        known it is raised."""
         if f is not None:
             return -1 if f < 0 else 1
         if err.side == 0:
-            raise err.cause
+            if (lo is None) == (hi is None):
+                raise err.cause
+            return 1 if lo is not None else -1
         return -1 if err.side > 0 else 1
 
     f, err = ev(x0)
@@ -913,8 +933,16 @@ def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: i
                   rtol: float = 1e-12, maxiter: int = 50, limits: bool = True
                   ) -> CruiseSolution:
     """The minimum-DOC cruise with the general model (the arguments of
-    :func:`~docopt_cli.cruise.solve_cruise`): the battery's shadow price for a reserve and
-    the fuel's for a floor are searched as there, each a terminal costate here."""
+    :func:`~docopt_cli.cruise.solve_cruise`): the fuel floor's shadow price is searched as
+    there; a binding reserve holds the final charge (its shadow price read off the charge
+    costate). Floating-point overflow in a trial (absurd inputs) is a failed trial, not a
+    warning: the results are checked for finite values."""
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _solve_general(problem, steps, points, rtol, maxiter, limits)
+
+
+def _solve_general(problem: CruiseProblem, steps, points, rtol, maxiter, limits
+                   ) -> CruiseSolution:
     from .solve import _root_increasing, _weight_floor
 
     m = model_of(problem, limits)
@@ -962,6 +990,20 @@ def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: i
         return cache.get(mu) or fixed(reserve, -mu)
 
     base = with_floor(None)
+    if base is None and m.beta > 0.0 and "floor" not in failures and \
+            failures["last"].status in (Status.NO_OPTIMUM, Status.SHOOTING_FAILED):
+        # No optimum with the final charge free: if even the most frugal flight cannot keep
+        # the reserve (or any charge), that is the verdict (the search failed in trials that
+        # overdraw the battery far past empty).
+        frugal = frugal_final_charge(problem, m, v0)
+        if frugal < mission.reserve_charge - charge_tol:
+            keep = "the battery reserve" if mission.reserve_charge > 0 else "any charge"
+            left = "" if not math.isfinite(frugal) else \
+                f" (even at the airspeed of least current per metre it would end with " \
+                f"{ah(frugal):.1f} Ah)"
+            status, msg = status_message("reserve_unreachable", base="the battery does not "
+                                         "last", keep=keep, frugal=left)
+            return dataclasses.replace(failures["last"], status=status, message=msg)
     if base is None:
         if "floor" in failures:
             sol = failures["floor"]
@@ -972,16 +1014,59 @@ def solve_general(problem: CruiseProblem, *, steps: int | None = None, points: i
     if base.charge[-1] >= mission.reserve_charge - charge_tol or m.beta == 0.0:
         return base
     # The reserve binds: its shadow price is the gap it leaves in the charge costate's end.
+    keep = "the battery reserve" if mission.reserve_charge > 0 else "any charge"
+    frugal = frugal_final_charge(problem, m, v0)
+    drawn = mission.initial_charge - frugal
+    margin = 0.0 if m.s == 0.0 else FRUGAL_MARGIN * max(drawn, 0.0)
+    if frugal < mission.reserve_charge - margin - charge_tol:
+        # Even the airspeed that draws the least charge per ground metre at each point misses
+        # it (exactly the least charge for an all-electric aircraft, whose weight is constant).
+        left = "" if not math.isfinite(frugal) else \
+            f" (even at the airspeed of least current per metre it would end with " \
+            f"{ah(frugal):.1f} Ah)"
+        status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
+                                     frugal=left)
+        return dataclasses.replace(base, status=status, message=msg)
     failures.pop("last", None)
     sol = with_floor(mission.reserve_charge)
     if sol is None or sol.battery_shadow_price < 0.0:
-        keep = "the battery reserve" if mission.reserve_charge > 0 else "any charge"
         cause = failures.get("last")
         detail = "" if cause is None else f" ({cause.message})"
         status, msg = status_message("reserve_unreachable", base=base.message, keep=keep,
                                      frugal=detail)
         return dataclasses.replace(base, status=status, message=msg)
     return sol
+
+
+#: A hybrid's most frugal profile (the least current per metre at each point) is not the least
+#: charge a profile can keep (a faster one sheds weight sooner); a reserve that it misses by
+#: less than this fraction of the charge it draws is left to the search.
+FRUGAL_MARGIN = 0.02
+
+
+def frugal_final_charge(problem: CruiseProblem, m: Model, v0: float, steps: int = 64) -> float:
+    """The charge left [C] after flying, at each point, the admissible airspeed of least
+    current per ground metre (the pointwise optimum of a model whose only price is the
+    current); -inf where that profile cannot be flown."""
+    thrifty = dataclasses.replace(m, time_cost=0.0, electricity=0.0, wear=0.0, c_w=0.0)
+    mission = problem.mission
+    guess = [v0]
+
+    def rates(x, y):
+        hw, cw = (0.0, 0.0) if mission.wind is None or mission.wind.is_calm else \
+            mission.wind.at(x)
+        try:  # mu = 0 V - J_Q = 1: the cost rate is the current
+            opt = pointwise(thrifty, y[0], y[1], 0.0, -1.0, guess[0], hw, cw, x)
+        except (EnvelopeEmpty, BatteryShort, NoOptimum, ChargePaysOff, NoHeadway,
+                ArithmeticError, ValueError):
+            return None
+        guess[0] = opt.v
+        d, i = opt.terms[2], opt.terms[5]
+        return np.array([-m.s * d, -i]) / opt.vg
+
+    y = rk4_route(rates, [mission.initial_weight, mission.initial_charge], mission.distance,
+                  steps)
+    return -math.inf if y is None else float(y[1])
 
 
 class _Infeasible(Exception):
@@ -1007,6 +1092,9 @@ def _solve_fixed(problem, m: Model, steps, points, rtol, maxiter, v0, target_w, 
             iterations += shot.iterations
             if not auto or n >= MAX_STEPS:
                 break
+            if reserve is None and shot.end[1] < mission.reserve_charge - \
+                    CLEARLY_SHORT * problem.aircraft.battery_charge_capacity:
+                break  # far short of the reserve: this profile only tells where it runs out
             half, _ = integrate(m, (*y0, shot.jw0, shot.jq0), mission.distance, n // 2, v0,
                                 False, mission.wind)
             end = shot.end

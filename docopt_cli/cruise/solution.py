@@ -98,7 +98,7 @@ MESSAGES = {
     "battery_short": (Status.ENVELOPE_EMPTY,
                       "at {at_km:.1f} km (charge {charge_ah:.1f} Ah) the battery can deliver at "
                       "most {limit_kw:.1f} kW at its terminals ({limit}), less than the "
-                      "{need_kw:.1f} kW of the least-power airspeed"),
+                      "{need_kw:.1f} kW of the least-power admissible airspeed"),
     "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
                           "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
                           "profile would end at {end_kg:.0f} kg"),

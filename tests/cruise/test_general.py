@@ -249,3 +249,31 @@ def test_without_a_lower_bound_past_the_fuel_price_there_is_no_minimum():
     for bound in (dict(cl_max=1.6), dict(battery=hybrid_battery())):
         bounded = solve_cruise(with_aircraft(p, **bound))
         assert bounded.success, bounded.message
+
+
+def test_an_overdrawn_hybrid_is_a_flat_battery_not_a_missing_optimum():
+    # Found by a fuzzer: a small, sagging pack with dear wear on a long route. Every trial
+    # overdraws it far past empty, where no optimum exists; the verdict is the battery's (even
+    # the flight of least current per metre ends 655 Ah short), not "no minimum".
+    ocv = Table((0.0, 0.021852664380261455, 0.09467787873588906, 0.21447855773402769, 1.0),
+                (1907.3857030851125, 2374.01555160513, 2708.324636991638, 3221.004758822575,
+                 3753.67725843905))
+    pack = Battery(ocv, Table.constant(0.0012124400600941928), 708881.5015145441)
+    p = with_costs(efanx(battery=pack, cl_max=1.294983002011684),
+                   battery_wear=5.900996462289e-07)
+    p = with_mission(p, distance=372757.2593371714, initial_charge=589365.0095086892)
+    s = solve_cruise(p)
+    assert s.status == Status.BATTERY_DEPLETED, s.message
+    assert "no airspeed profile keeps any charge" in s.message
+
+
+def test_a_stall_speed_past_the_packs_power_is_reported():
+    # Found by a fuzzer: the pack's maximum power (V^2 / 4R) lies below the power of the
+    # slowest admissible airspeed (the stall bound, above the minimum-power airspeed), so no
+    # airspeed can be flown: one line naming the limit, not a numerical failure.
+    # (2.3 ohm: the pack gives at most 1.1 MW at its terminals, 4.0 MW of propulsion, between
+    # the least power, 3.3 MW at 122 m/s, and the stall bound's 4.95 MW at 197 m/s.)
+    p = efanx(battery=hybrid_battery(resistance=2.3), cl_max=1.0)
+    s = solve_cruise(p)
+    assert s.status == Status.ENVELOPE_EMPTY, s.message
+    assert "battery_max_power" in s.message
