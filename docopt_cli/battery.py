@@ -43,14 +43,18 @@ class Table:
         """Whether the function does not depend on the state of charge."""
         return len(set(self.values)) == 1
 
-    def at(self, soc: float) -> tuple[float, float]:
+    def at(self, soc: float, piece: float | None = None) -> tuple[float, float]:
         """The value at ``soc`` and its slope ``d value / d soc``; beyond [0, 1] the end
         pieces go on (so that a trial of the solver that overdraws the battery stays smooth;
-        such a flight is infeasible anyway), but never below a tenth of the end value."""
+        such a flight is infeasible anyway), but never below a tenth of the end value.
+
+        ``piece``: a state of charge whose linear piece is used (extended past its ends), for
+        the rates on one side of a corner at a state of charge near it."""
         x, y = self.soc, self.values
         if len(x) == 1:
             return y[0], 0.0
-        i = min(max(bisect.bisect_right(x, soc) - 1, 0), len(x) - 2)
+        key = soc if piece is None else piece
+        i = min(max(bisect.bisect_right(x, key) - 1, 0), len(x) - 2)
         slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i])
         value = y[i] + slope * (soc - x[i])
         end = y[0] if soc < x[0] else y[-1] if soc > x[-1] else None
@@ -104,12 +108,14 @@ class Battery:
         inner = set(self.open_circuit_voltage.soc[1:-1]) | set(self.resistance.soc[1:-1])
         return tuple(sorted(s * self.charge_capacity for s in inner))
 
-    def state(self, charge: float):
+    def state(self, charge: float, piece: float | None = None):
         """``(V_oc, dV_oc/dQ, R, dR/dQ)`` at ``charge`` [C]: volts and ohms, and their slopes
-        per coulomb."""
+        per coulomb; ``piece`` [C], if given, picks the tables' linear pieces (see
+        :meth:`Table.at`)."""
         soc = charge / self.charge_capacity
-        v, dv = self.open_circuit_voltage.at(soc)
-        r, dr = self.resistance.at(soc)
+        at = None if piece is None else piece / self.charge_capacity
+        v, dv = self.open_circuit_voltage.at(soc, at)
+        r, dr = self.resistance.at(soc, at)
         return v, dv / self.charge_capacity, r, dr / self.charge_capacity
 
 

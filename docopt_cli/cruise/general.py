@@ -61,6 +61,9 @@ UNIMODAL_FIRST_STEP = 5e-4
 #: infeasible, and the profile only says where the battery runs out (trials that overdraw the
 #: battery are slow to converge past empty, where the voltage table is extrapolated).
 CLEARLY_SHORT = 0.02
+#: The first step of the bracket search at the profile's samples, warm-started at the nodes'
+#: airspeeds interpolated linearly (within about 1e-5 of the optimum).
+PROFILE_FIRST_STEP = 2e-5
 #: First and largest number of RK4 steps of the automatic step doubling.
 FIRST_STEPS, MAX_STEPS = 16, 1024
 #: The step doubling's error target is the solver's ``rtol`` but no tighter than this: where a
@@ -199,10 +202,10 @@ class _Point:
         "w",
     )
 
-    def __init__(self, m: Model, w, q, jw, jq, hw, cw):
+    def __init__(self, m: Model, w, q, jw, jq, hw, cw, piece=None):
         self.m, self.w, self.jw, self.jq, self.hw, self.cw = m, w, jw, jq, hw, cw
         self.calm = not (hw or cw)
-        self.voc, self.dvoc, self.r, self.dr = m.battery.state(q)
+        self.voc, self.dvoc, self.r, self.dr = m.battery.state(q, piece)
         self.mu = m.charge_price * self.voc - jq
         self.jbar_s = (m.c_w - jw) * m.s
         # The propulsive power bound D v <= pb: the aircraft's max_power and what the battery
@@ -315,9 +318,14 @@ class Optimum:
         self.point, self.terms, self.vg = point, terms, vg
 
 
-def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optimum:
+def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0,
+              first_step=None, piece=None) -> Optimum:
     """The airspeed that minimizes ``G`` within the envelope at weight ``w``, charge ``q`` and
     costates ``jw``, ``jq``, warm-started at ``guess`` [m/s], in the wind ``hw``, ``cw``.
+
+    ``first_step``: the relative first step of the bracket search (a close ``guess`` needs
+    less than the default); ``piece`` [C]: a charge whose pieces of the battery's tables are
+    used (the rates on one side of a corner; :meth:`~docopt_cli.battery.Battery.state`).
 
     Raises
     ------
@@ -326,7 +334,7 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
     NoOptimum, ChargePaysOff
         When the cost per metre has no minimum.
     """
-    pt = _Point(m, w, q, jw, jq, hw, cw)
+    pt = _Point(m, w, q, jw, jq, hw, cw, piece)
     lo_name: str | None
     lo, lo_name, lo_dw, lo_dq = 0.0, None, 0.0, 0.0
     if m.stall is not None:
@@ -369,7 +377,7 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0) -> Optim
         hi, hi_name, hi_dw, hi_dq = _high_power_bound(pt, w, guess, v_mp, hi, hi_name)
         high_bound = False
     if pt.jbar_s >= 0.0 and pt.mu >= 0.0:
-        v = _unimodal(pt, lo, hi, guess)
+        v = _unimodal(pt, lo, hi, guess, first_step)
         if math.isfinite(pt.pb) and high_bound and m.drag(v, w)[0] * v > pt.pb:
             hi, hi_name, hi_dw, hi_dq = _high_power_bound(pt, w, v, v_mp, hi, hi_name)
             v = hi
@@ -401,7 +409,7 @@ def _high_power_bound(pt: _Point, w: float, guess: float, v_mp: float, hi: float
     return vh, pt.pb_name, -vh * d_w / den, pt.dpb / den
 
 
-def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
+def _unimodal(pt: _Point, lo: float, hi: float, guess: float, first_step=None) -> float:
     """The root of ``F`` (the minimum of ``G``) in ``[lo, hi]``, or the end where ``G`` rises
     (lo) or falls (hi) throughout: a bracket grown from ``guess``, then the Illinois method."""
     v = min(max(guess, lo), hi) if math.isfinite(hi) else max(guess, lo)
@@ -410,7 +418,7 @@ def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
     f = pt.slope(v)
     if f == 0.0:
         return v
-    step = 1.0 + UNIMODAL_FIRST_STEP
+    step = 1.0 + (UNIMODAL_FIRST_STEP if first_step is None else first_step)
     a, fa = v, f
     for _ in range(POINT_MAXITER):
         b = a / step if f > 0.0 else a * step
@@ -560,15 +568,20 @@ def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, w
     breaks = m.battery.breakpoints
 
     nudge = 1e-9 * m.battery.charge_capacity
+    corner = 0.0  # the breakpoint being crossed
 
     def stage(x, y, v, side=0):
         """The optimum and the rates at ``x``; at a breakpoint crossing, ``side`` (+1 above,
-        -1 below) says which piece of the tables the charge is on."""
+        -1 below) says which piece of the tables to use. The piece is named, not found from
+        the charge: a stage's predicted charge at the end of the step to the corner may lie
+        a little past it (by much more than a rounding nudge), and the other piece's slope
+        there makes the step first order."""
         w, q, jw, jq = y[0], y[1], y[2], y[3]
         if w <= 0.0:
             raise WeightExhausted(x)
         hw, cw = at(0.5 * (lo + hi) if piecewise else x)
-        opt = pointwise(m, w, q + side * nudge, jw, jq, v, hw, cw, x)
+        piece = corner + side * nudge if side else None
+        opt = pointwise(m, w, q, jw, jq, v, hw, cw, x, piece=piece)
         return opt.v, rates(opt, store)
 
     n = 10 if store else 4
@@ -603,6 +616,7 @@ def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, w
         y_new = rk4(x, h, y, v, k1)
         crossed = _crossed(breaks, y[1], y_new[1])
         if crossed is not None:
+            corner = crossed
             # A breakpoint of the battery's tables: the rates have a kink there, which a step
             # across it integrates to second order only. Step to the crossing (placed by the
             # secant on the charge, twice) and on from it.
@@ -714,7 +728,10 @@ def _bracket(fn, x0: float, scale: float, tol: float, maxiter: int, limit=None):
         lo = (x0, f)
     else:
         hi = (x0, f)
-    step = scale
+    # A terminal costate moves about one for one with its initial value (its equation is
+    # nearly a shift): the first step is the residual itself, a little more so that it
+    # brackets; the doubling steps of ``scale`` after it.
+    step = 1.05 * abs(f) if f is not None and f != 0.0 else scale
     last_err = err
     while (lo is None or hi is None) and evaluations < maxiter:
         x = (hi[0] - step) if lo is None and hi is not None else \
@@ -1163,7 +1180,9 @@ def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, 
     h_dist = np.empty(points)
     for i in range(points):
         try:
-            opt = pointwise(m, w[i], q[i], jw[i], jq[i], guess[i], head[i], cross[i], r[i])
+            # Warm-started at the nodes' airspeeds interpolated: close, so a small first step.
+            opt = pointwise(m, w[i], q[i], jw[i], jq[i], guess[i], head[i], cross[i], r[i],
+                            PROFILE_FIRST_STEP)
         except (EnvelopeEmpty, BatteryShort, NoOptimum, ChargePaysOff, NoHeadway,
                 ArithmeticError, ValueError) as exc:
             return _failure(exc, steps, iterations, mission.distance)

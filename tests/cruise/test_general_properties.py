@@ -90,3 +90,25 @@ def test_general_optimum_invariants(p):
         assert math.isclose(s.charge_costate[-1], slope, rel_tol=1e-7, abs_tol=1e-15)
     else:
         assert s.charge_costate[-1] < slope
+
+
+def test_hamiltonian_constant_across_a_corner_of_the_voltage_table():
+    """A case the search above found: a step that ends at the corner of the voltage table (SOC
+    0.47) once took its last stage's slope from the piece below it (the stage's predicted
+    charge lies past the corner by more than the rounding nudge), a first-order error that
+    put H off by 1.2e-6 after the corner. The piece is now named, and H is constant."""
+    p = efanx_problem()
+    pack = Battery(Table((0.0, 0.4708384282287546, 1.0),
+                         (2787.6886149011243, 2893.844307450562, 3000.0)),
+                   Table.constant(0.05859375), 1938597.2957072896)
+    costs = dataclasses.replace(p.costs, woehler=Woehler(1e5, 2000.0, 0.8, 1.0))
+    mission = dataclasses.replace(p.mission, initial_charge=1469093.2631531805,
+                                  distance=393750.0)
+    p = dataclasses.replace(p, aircraft=dataclasses.replace(p.aircraft, battery=pack),
+                            costs=costs, mission=mission)
+    s = solve_cruise(p)
+    assert s.status.value == "optimal"
+    soc = s.charge / pack.charge_capacity
+    assert soc[0] > 0.4708 > soc[-1]  # the flight crosses the corner
+    h, _ = recomputed(p, s)
+    assert np.ptp(h) <= 1e-10 * abs(h.mean())
