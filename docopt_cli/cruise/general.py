@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -120,11 +120,30 @@ class Model:
     cap: float
     cap_name: str | None
     max_power: float | None  # propulsive, D v [W]
+    #: The last weight's :meth:`powers` (an all-electric aircraft keeps its weight).
+    _powers: list = field(default_factory=lambda: [None], init=False, compare=False,
+                          repr=False)
 
     @property
     def charge_price(self) -> float:
         """Price of one joule of chemical energy, electricity and wear [USD/J]."""
         return self.electricity + self.wear
+
+    def powers(self, w: float):
+        """``(v_mp, D v at v_mp, at the cap, at the stall speed)`` at weight ``w``: the
+        minimum-power airspeed and the propulsive powers [W] the power bounds are compared
+        with (inf without a cap, 0 without a stall speed)."""
+        last = self._powers[0]
+        if last is not None and last[0] == w:
+            return last[1]
+        v_mp = _minimum_power_airspeed(self, w)
+        p_mp = self.drag(v_mp, w)[0] * v_mp
+        p_cap = self.drag(self.cap, w)[0] * self.cap if math.isfinite(self.cap) else math.inf
+        lo = self.stall * math.sqrt(w) if self.stall is not None else 0.0
+        p_lo = self.drag(lo, w)[0] * lo if lo > 0.0 else 0.0
+        out = (v_mp, p_mp, p_cap, p_lo)
+        self._powers[0] = (w, out)
+        return out
 
     def drag(self, v: float, w: float):
         """``(D, dD/dv, dD/dW, wave drag)`` at airspeed ``v`` and weight ``w``."""
@@ -227,11 +246,12 @@ class _Point:
         r = math.sqrt(v * v - self.cw * self.cw)
         return r - self.hw, v / r
 
-    def terms(self, v):
+    def terms(self, v, drag=None):
         """``(N, dN/dv, D, dD/dv, dD/dW, I, dI/dP, wave)`` at airspeed ``v``: ``N`` the cost
-        rate [USD/s] whose ratio to the ground speed is ``G``."""
+        rate [USD/s] whose ratio to the ground speed is ``G`` (``drag``: ``m.drag(v, w)`` if
+        known)."""
         m = self.m
-        d, d_v, d_w, wave = m.drag(v, self.w)
+        d, d_v, d_w, wave = m.drag(v, self.w) if drag is None else drag
         p = m.beta * d * v / m.eta
         i = discharge_current(p, self.voc, self.r) if p > 0.0 else 0.0
         den = self.voc - 2.0 * self.r * i
@@ -248,11 +268,11 @@ class _Point:
         """``F(v) = N' V - N V'``, of the sign of ``dG/dv`` (``dG/dv = F / V^2``); +inf past
         the battery's maximum power (beyond the optimum, which the bound then holds)."""
         m = self.m
+        drag = m.drag(v, self.w)
         if self.r > 0.0 and m.beta > 0.0:
-            d = m.drag(v, self.w)[0]
-            if 4.0 * self.r * m.beta * d * v / m.eta > self.voc * self.voc:
+            if 4.0 * self.r * m.beta * drag[0] * v / m.eta > self.voc * self.voc:
                 return math.inf
-        n, n_v = self.terms(v)[:2]
+        n, n_v = self.terms(v, drag)[:2]
         vg, vg_v = self.ground(v)
         return n_v * vg - n * vg_v
 
@@ -341,8 +361,7 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0,
         lo, lo_name, lo_dw = m.stall * math.sqrt(w), "stall", 0.5 * m.stall / math.sqrt(w)
     hi, hi_name, hi_dw, hi_dq = m.cap, m.cap_name, 0.0, 0.0
     if math.isfinite(pt.pb):
-        v_mp = _minimum_power_airspeed(m, w)
-        p_mp = m.drag(v_mp, w)[0] * v_mp
+        v_mp, p_mp, p_cap, p_lo = m.powers(w)
         if p_mp >= pt.pb:
             if pt.pb_name == "max_power":
                 raise EnvelopeEmpty(where, w)
@@ -351,20 +370,20 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0,
         # Each power root only where it may bind: beyond a cap or a stall speed that the power
         # allows, D v (monotone on either side of v_mp) keeps below the bound. The high root
         # is found only if the optimum without it lies beyond it (G is unimodal).
-        high_bound = not (math.isfinite(hi) and m.drag(hi, w)[0] * hi <= pt.pb)
-        if lo < v_mp and (lo <= 0.0 or m.drag(lo, w)[0] * lo > pt.pb):
+        high_bound = not (math.isfinite(hi) and p_cap <= pt.pb)
+        if lo < v_mp and (lo <= 0.0 or p_lo > pt.pb):
             vl = pt.power_root(False, min(guess, v_mp))
             if vl > lo:
                 d, d_v, d_w = m.drag(vl, w)[:3]
                 den = d + vl * d_v
                 lo, lo_name, lo_dw, lo_dq = vl, pt.pb_name, -vl * d_w / den, pt.dpb / den
-        elif lo >= v_mp and m.drag(lo, w)[0] * lo > pt.pb:
+        elif lo >= v_mp and p_lo > pt.pb:
             # The minimum airspeed (stall) lies past the power the bound allows: D v only
             # rises from there, so no admissible airspeed has the power.
             if pt.pb_name == "max_power":
                 raise EnvelopeEmpty(where, w)
-            raise BatteryShort(where, q, pt.pb * m.beta / m.eta,
-                               m.drag(lo, w)[0] * lo * m.beta / m.eta, pt.pb_name)
+            raise BatteryShort(where, q, pt.pb * m.beta / m.eta, p_lo * m.beta / m.eta,
+                               pt.pb_name)
     if not pt.calm:
         headway = min_airspeed_for_headway(hw, cw)
         if lo <= headway:
