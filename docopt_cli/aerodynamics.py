@@ -189,11 +189,27 @@ def drag_partials(airspeed: float, weight: float, air_density: float, wing_area:
     tuple of float
         ``(D, dD/dv, dD/dW, wave drag)`` [N], [N s/m], [-], [N].
     """
+    return korn_drag_partials(airspeed, weight, air_density, wing_area, cd0, cd2,
+                              speed_of_sound, *korn_constants(sweep, thickness_ratio,
+                                                              airfoil_factor))
+
+
+def korn_constants(sweep: float, thickness_ratio: float, airfoil_factor: float):
+    """``(Mcrit at C_L = 0, 10 cos^3 L)``: the wing's constants of the Korn equation, for
+    :func:`korn_drag_partials` (``Mcrit = Mcrit0 - C_L / (10 cos^3 L)``)."""
+    return (critical_mach(0.0, sweep, thickness_ratio, airfoil_factor),
+            10.0 * math.cos(sweep) ** 3)
+
+
+def korn_drag_partials(airspeed: float, weight: float, air_density: float, wing_area: float,
+                       cd0: float, cd2: float, speed_of_sound: float, mcrit0: float,
+                       c3: float):
+    """:func:`drag_partials` with the wing's constants :func:`korn_constants` worked out
+    once (the solver's inner loop)."""
     qs = 0.5 * air_density * wing_area * airspeed * airspeed
     cl = weight / qs
     induced = cd2 * cl * cl * qs
-    x = airspeed / speed_of_sound - critical_mach(cl, sweep, thickness_ratio, airfoil_factor)
-    c3 = 10.0 * math.cos(sweep) ** 3
+    x = airspeed / speed_of_sound - mcrit0 + cl / c3
     if x > 0.0:
         dcd = 20.0 * x ** 4
         slope = 80.0 * x ** 3

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..aerodynamics import drag_partials, stall_speed
+from ..aerodynamics import korn_constants, korn_drag_partials, stall_speed
 from ..atmosphere import speed_of_sound
 from ..battery import Battery, Table, current_partials, discharge_current, power_limit
 from ..cost import fuel_weight_price, woehler_wear
@@ -54,16 +54,16 @@ POINT_MAXITER = 200
 #: local minima (past the fuel price, or a charge worth more than its energy).
 SCAN_POINTS = 48
 #: Relative first step of the bracket search around the warm start of the pointwise optimum
-#: (squared at each further step): the optimum moves by about 1e-4 between RK4 stages.
-UNIMODAL_FIRST_STEP = 5e-4
+#: (squared at each further step, or the secant's if nearer): the warm starts of the RK4
+#: stages and the profile's samples are within about 1e-5 of the optimum.
+UNIMODAL_FIRST_STEP = 2e-5
+#: Secant steps of the pointwise search before it keeps to the bracket (Illinois).
+SECANT_TRIES = 8
 #: A free-charge optimum that ends this fraction of the capacity below the reserve (or empty)
 #: is not refined by step doubling: the mission will need the reserve's search or is
 #: infeasible, and the profile only says where the battery runs out (trials that overdraw the
 #: battery are slow to converge past empty, where the voltage table is extrapolated).
 CLEARLY_SHORT = 0.02
-#: The first step of the bracket search at the profile's samples, warm-started at the nodes'
-#: airspeeds interpolated linearly (within about 1e-5 of the optimum).
-PROFILE_FIRST_STEP = 2e-5
 #: First and largest number of RK4 steps of the automatic step doubling.
 FIRST_STEPS, MAX_STEPS = 16, 1024
 #: The step doubling's error target is the solver's ``rtol`` but no tighter than this: where a
@@ -120,6 +120,7 @@ class Model:
     cap: float
     cap_name: str | None
     max_power: float | None  # propulsive, D v [W]
+    korn: tuple[float, float] | None = None  # korn_constants of the wave drag
     #: The last weight's :meth:`powers` (an all-electric aircraft keeps its weight).
     _powers: list = field(default_factory=lambda: [None], init=False, compare=False,
                           repr=False)
@@ -150,9 +151,10 @@ class Model:
         if self.wave is None:
             par, ind = self.drag_area * v * v, self.induced * w * w / (v * v)
             return par + ind, 2.0 * (par - ind) / v, 2.0 * ind / w, 0.0
-        wd = self.wave
-        return drag_partials(v, w, self.rho, self.wing_area, self.cd0, self.cd2, self.sound,
-                             wd.sweep, wd.thickness_ratio, wd.airfoil_factor)
+        mcrit0, c3 = self.korn if self.korn is not None else korn_constants(
+            self.wave.sweep, self.wave.thickness_ratio, self.wave.airfoil_factor)
+        return korn_drag_partials(v, w, self.rho, self.wing_area, self.cd0, self.cd2,
+                                  self.sound, mcrit0, c3)
 
 
 def ideal_battery(problem: CruiseProblem) -> Battery:
@@ -188,7 +190,10 @@ def model_of(problem: CruiseProblem, use_limits: bool = True) -> Model:
     return Model(
         rho=rho, wing_area=area, cd0=ac.cd0, cd2=ac.cd2,
         drag_area=0.5 * ac.cd0 * rho * area, induced=2.0 * ac.cd2 / (rho * area),
-        sound=sound, wave=ac.wave_drag, beta=ac.hybridization, eta=ac.electrical_efficiency,
+        sound=sound, wave=ac.wave_drag,
+        korn=None if ac.wave_drag is None else korn_constants(
+            ac.wave_drag.sweep, ac.wave_drag.thickness_ratio, ac.wave_drag.airfoil_factor),
+        beta=ac.hybridization, eta=ac.electrical_efficiency,
         s=fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, m.gravity),
         c_w=fuel_weight_price(c.fuel, ac.fuel_heating_value, m.gravity),
         time_cost=c.time, electricity=c.electricity, wear=c.battery_wear, battery=battery,
@@ -339,13 +344,12 @@ class Optimum:
 
 
 def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0,
-              first_step=None, piece=None) -> Optimum:
+              piece=None) -> Optimum:
     """The airspeed that minimizes ``G`` within the envelope at weight ``w``, charge ``q`` and
     costates ``jw``, ``jq``, warm-started at ``guess`` [m/s], in the wind ``hw``, ``cw``.
 
-    ``first_step``: the relative first step of the bracket search (a close ``guess`` needs
-    less than the default); ``piece`` [C]: a charge whose pieces of the battery's tables are
-    used (the rates on one side of a corner; :meth:`~docopt_cli.battery.Battery.state`).
+    ``piece`` [C]: a charge whose pieces of the battery's tables are used (the rates on one
+    side of a corner; :meth:`~docopt_cli.battery.Battery.state`).
 
     Raises
     ------
@@ -396,7 +400,7 @@ def pointwise(m: Model, w, q, jw, jq, guess, hw=0.0, cw=0.0, where=0.0,
         hi, hi_name, hi_dw, hi_dq = _high_power_bound(pt, w, guess, v_mp, hi, hi_name)
         high_bound = False
     if pt.jbar_s >= 0.0 and pt.mu >= 0.0:
-        v = _unimodal(pt, lo, hi, guess, first_step)
+        v = _unimodal(pt, lo, hi, guess)
         if math.isfinite(pt.pb) and high_bound and m.drag(v, w)[0] * v > pt.pb:
             hi, hi_name, hi_dw, hi_dq = _high_power_bound(pt, w, v, v_mp, hi, hi_name)
             v = hi
@@ -428,7 +432,7 @@ def _high_power_bound(pt: _Point, w: float, guess: float, v_mp: float, hi: float
     return vh, pt.pb_name, -vh * d_w / den, pt.dpb / den
 
 
-def _unimodal(pt: _Point, lo: float, hi: float, guess: float, first_step=None) -> float:
+def _unimodal(pt: _Point, lo: float, hi: float, guess: float) -> float:
     """The root of ``F`` (the minimum of ``G``) in ``[lo, hi]``, or the end where ``G`` rises
     (lo) or falls (hi) throughout: a bracket grown from ``guess``, then the Illinois method."""
     v = min(max(guess, lo), hi) if math.isfinite(hi) else max(guess, lo)
@@ -437,10 +441,17 @@ def _unimodal(pt: _Point, lo: float, hi: float, guess: float, first_step=None) -
     f = pt.slope(v)
     if f == 0.0:
         return v
-    step = 1.0 + (UNIMODAL_FIRST_STEP if first_step is None else first_step)
+    step = 1.0 + UNIMODAL_FIRST_STEP
     a, fa = v, f
+    prev: tuple[float, float] | None = None
     for _ in range(POINT_MAXITER):
         b = a / step if f > 0.0 else a * step
+        if prev is not None and fa != prev[1]:
+            # The secant through the last two points, a fifth past its root, if that is
+            # nearer than the geometric step (and on the way to the root).
+            x = a + 1.2 * fa * (prev[0] - a) / (fa - prev[1])
+            if (x - a) * (b - a) > 0.0 and abs(x - a) < abs(b - a):
+                b = x
         if f > 0.0 and b <= lo:
             if lo <= 0.0:
                 b = 0.5 * a
@@ -459,24 +470,33 @@ def _unimodal(pt: _Point, lo: float, hi: float, guess: float, first_step=None) -
         fb = pt.slope(b)
         if (fb > 0.0) != (f > 0.0):
             break
+        prev = (a, fa)
         a, fa = b, fb
         step *= step
     else:
         raise ArithmeticError("the pointwise optimum has no bracket")
     if fb == 0.0:
         return b
-    # Illinois on [x0, x1] with f(x0) < 0 < f(x1)
+    # On [x0, x1] with f(x0) < 0 < f(x1): the secant through the two points of least |f| so
+    # far while it falls inside the bracket (superlinear even when one end of the bracket
+    # stays far from the root), else the Illinois step on the bracket's ends.
     (x0, f0), (x1, f1) = sorted(((a, fa), (b, fb)), key=lambda t: t[1])
+    near = sorted(((a, fa), (b, fb)), key=lambda t: abs(t[1]))
     side = 0
     previous = math.inf
-    for _ in range(POINT_MAXITER):
-        x = x1 - f1 * (x1 - x0) / (f1 - f0) if math.isfinite(f1) else 0.5 * (x0 + x1)
+    for k in range(POINT_MAXITER):
+        (p, fp), (r, fr) = near
+        x = p - fp * (p - r) / (fp - fr) if k < SECANT_TRIES and math.isfinite(fr) and \
+            fp != fr else math.nan
+        if not x0 < x < x1:
+            x = x1 - f1 * (x1 - x0) / (f1 - f0) if math.isfinite(f1) else 0.5 * (x0 + x1)
         if abs(x1 - x0) <= POINT_RTOL * abs(x) or abs(x - previous) <= POINT_RTOL * abs(x):
             return x
         previous = x
         fx = pt.slope(x)
         if fx == 0.0:
             return x
+        near = sorted((*near, (x, fx)), key=lambda t: abs(t[1]))[:2]
         if fx < 0.0:
             x0, f0 = x, fx
             if side == -1:
@@ -1199,9 +1219,7 @@ def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, 
     h_dist = np.empty(points)
     for i in range(points):
         try:
-            # Warm-started at the nodes' airspeeds interpolated: close, so a small first step.
-            opt = pointwise(m, w[i], q[i], jw[i], jq[i], guess[i], head[i], cross[i], r[i],
-                            PROFILE_FIRST_STEP)
+            opt = pointwise(m, w[i], q[i], jw[i], jq[i], guess[i], head[i], cross[i], r[i])
         except (EnvelopeEmpty, BatteryShort, NoOptimum, ChargePaysOff, NoHeadway,
                 ArithmeticError, ValueError) as exc:
             return _failure(exc, steps, iterations, mission.distance)
