@@ -88,7 +88,7 @@ def main():
         else:
             problem = load_config(ROOT / "configs" / f"{name}.yaml", SolveConfig).problem()
         sol = cruise.solve_cruise(problem)
-        t = timed(lambda: cruise.solve_cruise(problem), max(5, repeat // 5))
+        t = timed(lambda: cruise.solve_cruise(problem), max(5, repeat // 2))
         general.append((label, t[0] * 1e3, t[1] * 1e3, sol.steps, sol.iterations,
                         sol.status.value))
 
