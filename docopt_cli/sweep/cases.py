@@ -12,16 +12,8 @@ from pydantic import ValidationError
 
 from ..config import resolved
 from ..config.errors import ConfigError, format_errors
-from .spec import Case, model_for
+from .spec import EITHER_OR, Case, model_for
 
-#: Fields of which a config gives exactly one (or at most one): setting one in a case drops
-#: the others from the base.
-EITHER_OR = (
-    ("mission.initial_weight", "mission.initial_mass"),
-    ("mission.initial_charge", "mission.initial_soc"),
-    ("mission.reserve_soc", "mission.reserve_charge"),
-    ("city.obstacles", "city.obstacles_file", "city.random"),
-)
 _PARTNERS = {p: [q for q in group if q != p] for group in EITHER_OR for p in group}
 
 

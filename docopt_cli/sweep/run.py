@@ -12,7 +12,7 @@ from typing import Any
 
 from ..config.errors import ConfigError
 from .cases import si_base
-from .checkpoint import CHECKPOINT_NAME, Checkpoint, decode_rows, encode_rows
+from .checkpoint import CHECKPOINT_NAME, Checkpoint, FolderLock, decode_rows, encode_rows
 from .execute import MAX_ATTEMPTS, Pool, run_tasks
 from .spec import Sweep
 from .table import columns, to_csv, to_parquet
@@ -135,13 +135,24 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
     folder = Path(out) if out is not None else default_folder(sweep)
     inputs_hash = sweep.inputs_hash
     ctx = Context(kind=sweep.kind, base=si_base(sweep.kind, sweep.base_data, sweep.base_dirs),
-                  base_dirs=sweep.base_dirs,
-                  extra_hash=str(sweep.digests["base_files"].get("city.obstacles_file", "")),
-                  routes=sweep.spec.routes is not None)
+                  base_dirs=sweep.base_dirs, files=dict(sweep.digests.get("files", {})),
+                  routes=sweep.spec.routes is not None, inputs_hash=inputs_hash)
     done: dict[int, dict[str, Any]] = {}
     checkpoint = None
+    # The folder's lock from before the checkpoint is read or started (a fresh sweep
+    # validates its cases first, and creates nothing when one is invalid).
+    lock: FolderLock | None = None
+    dropped = 0
     if resume:
-        checkpoint, done = Checkpoint.resume(folder, inputs_hash)
+        if folder.is_dir():
+            lock = FolderLock(folder, str(sweep.path))
+        try:
+            checkpoint, done, dropped = Checkpoint.resume(folder, inputs_hash,
+                                                          len(sweep.cases))
+        except BaseException:
+            if lock is not None:
+                lock.release()
+            raise
     from_checkpoint = len(done)
     remaining = [c for c in sweep.cases if c.index not in done]
     stats: dict[str, int] = {}
@@ -163,12 +174,14 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
                              f"of {len(sweep.cases)} (--skip-invalid records them as rows)")
             raise ConfigError(lines)
         if checkpoint is None:
+            lock = FolderLock(folder, str(sweep.path))
             checkpoint = Checkpoint.start(folder, inputs_hash, len(sweep.cases))
         cp = checkpoint
-        skipped = decode_rows(encode_rows([invalid_row(ctx, c, problems[c.index])
-                                           for c in remaining if c.index in problems]))
-        cp.append(skipped)
-        done.update((row["case"], row) for row in skipped)
+        skipped = encode_rows([invalid_row(ctx, c, problems[c.index])
+                               for c in remaining if c.index in problems], inputs_hash)
+        cp.append_lines(skipped)
+        skipped_rows = decode_rows(skipped)
+        done.update((row["case"], row) for row in skipped_rows)
         todo = [c for c in remaining if c.index not in problems]
         total = len(sweep.cases)
         if progress is not None:
@@ -191,7 +204,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
             why = RuntimeError(f"the worker running this case failed {MAX_ATTEMPTS} times: "
                                f"{type(exc).__name__}: {exc}")
             on_done(task, (encode_rows([error_row(ctx, case, None, {}, why)
-                                        for case in task]), {}))
+                                        for case in task], inputs_hash), {}))
 
         if todo:
             assert pool is not None
@@ -205,13 +218,27 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
             pool.close(cancel=failed)
         if checkpoint is not None:
             checkpoint.close()
+        if failed and lock is not None:
+            lock.release()
+    try:
+        return _finish(sweep, folder, done, inputs_hash, start, cpu_start, from_checkpoint,
+                       dropped, pool, stats, remaining, size, plot)
+    finally:
+        if lock is not None:
+            lock.release()
+
+
+def _finish(sweep, folder, done, inputs_hash, start, cpu_start, from_checkpoint, dropped,
+            pool, stats, remaining, size, plot) -> SweepResult:
+    """The table and ``sweep.json`` of a sweep whose every case has a row."""
     rows = [done[c.index] for c in sweep.cases]
     wall = time.perf_counter() - start
     cpu_end = _cpu_times()
-    ran = len(rows) - from_checkpoint
+    ran = len(remaining)
     summary = _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats,
                        task_size(max(len(remaining), 1), pool.slots if pool else 1, sweep.kind,
                                  size))
+    summary["checkpoint_rows_dropped"] = dropped
     local = pool is None or pool.client is None
     summary["cpu_time_s"] = {"sweep": cpu_end[0] - cpu_start[0],
                              "workers": cpu_end[1] - cpu_start[1] if local else None}

@@ -39,6 +39,21 @@ MAX_CASES = 10_000_000
 #: Largest ``num`` of a range.
 MAX_RANGE = 1_000_000
 
+#: Fields of which a config gives exactly one (or at most one): setting one in a case drops
+#: the others from the base.
+EITHER_OR = (
+    ("mission.initial_weight", "mission.initial_mass"),
+    ("mission.initial_charge", "mission.initial_soc"),
+    ("mission.reserve_soc", "mission.reserve_charge"),
+    ("city.obstacles", "city.obstacles_file", "city.random"),
+)
+#: Fields that name a file a case reads: a path, or a mapping whose ``file`` is one
+#: (footprints). Their contents are part of a sweep's inputs hash and of each case's id.
+FILE_FIELDS = ("city.obstacles_file", "city.buildings", "city.osm", "city.no_fly_zones",
+               "mission.wind_file", "mission.wind_field")
+#: Largest file a sweep hashes [bytes] (the readers' own limits are lower).
+MAX_HASHED_BYTES = 4_000_000_000
+
 _PATH = re.compile(r"^[a-z_][a-z0-9_]*(\.[a-z_][a-z0-9_]*)+$")
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
@@ -176,8 +191,10 @@ class Sweep:
 
     @property
     def inputs_hash(self) -> str:
-        """SHA-256 of everything the results depend on: the base and every case."""
+        """SHA-256 of everything the results depend on: the base, every case and the content
+        of every file a case reads."""
         h = hashlib.sha256(self.base_hash.encode())
+        h.update(json.dumps(self.digests.get("files", {}), sort_keys=True).encode())
         for case in self.cases:
             h.update(json.dumps([case.values, case.origin, case.destination],
                                 sort_keys=True, default=str).encode())
@@ -225,10 +242,48 @@ def _cell(text: str):
 
 
 def _digest(path: Path) -> str:
+    """SHA-256 of a file's content, read in blocks ("unreadable" for a file that is missing,
+    not a regular file or too large: such a case is invalid and reports it)."""
+    h = hashlib.sha256()
     try:
-        return hashlib.sha256(read_limited(path, 400_000_000, "files")).hexdigest()
-    except FileProblem:
+        if not path.is_file() or path.stat().st_size > MAX_HASHED_BYTES:
+            return "unreadable"
+        with open(path, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+    except OSError:
         return "unreadable"
+    return h.hexdigest()
+
+
+def files_of(base: dict, base_dirs: dict, values: dict[str, Any]) -> list[tuple[str, str]]:
+    """``(field, path)`` of each file a case reads (:data:`FILE_FIELDS`, in that order): the
+    case's own value, else the base's unless the case sets a field that excludes it."""
+    out = []
+    for name in FILE_FIELDS:
+        section, key = name.split(".")
+        if f"{name}.file" in values:
+            value: Any = values[f"{name}.file"]
+        elif name in values:
+            value = values[name]
+        elif any(other in values for group in EITHER_OR if name in group for other in group):
+            value = None
+        else:
+            node = base.get(section)
+            value = node.get(key) if isinstance(node, dict) else None
+        if isinstance(value, dict):
+            value = value.get("file")
+        if isinstance(value, str):
+            out.append((name, str(Path(base_dirs.get(section, ".")) / value)))
+    return out
+
+
+def _varies_files(varied: list[str]) -> bool:
+    """Whether a case may read other files than the base (it sets a file field or one that
+    excludes it)."""
+    touched = set(FILE_FIELDS) | {p for group in EITHER_OR for p in group
+                                  if set(group) & set(FILE_FIELDS)}
+    return any(p in touched or p.rsplit(".", 1)[0] in FILE_FIELDS for p in varied)
 
 
 def load_sweep(path) -> Sweep:
@@ -258,12 +313,10 @@ def load_sweep(path) -> Sweep:
         raise ConfigError(f"{path}: base: the sweep file cannot be its own base")
     data, sources = load_document(base_path, PLAN_SECTIONS)
     kind: Literal["solve", "plan"] = "plan" if "city" in data else "solve"
-    digests: dict[str, Any] = {"base_files": {}}
-    base_files: dict[str, str] = digests["base_files"]
-    city = data.get("city")
-    if isinstance(city, dict) and isinstance(city.get("obstacles_file"), str):
-        city_dir = Path(sources.get("city", base_path)).parent
-        base_files["city.obstacles_file"] = _digest(city_dir / city["obstacles_file"])
+    dirs = {name: str(Path(sources.get(name, base_path)).parent) for name in data}
+    digests: dict[str, Any] = {"base_files": {}, "files": {}}
+    for name, file in files_of(data, dirs, {}):
+        digests["base_files"][name] = digests["files"][file] = _digest(Path(file))
 
     axes: list[list[dict]] = []
     varied: list[str] = []
@@ -331,6 +384,11 @@ def load_sweep(path) -> Sweep:
         for part in parts:
             fields.update(part)
         cases.append(Case(index, fields, origin, destination))
+    if _varies_files(varied):
+        for case in cases:
+            for _, file in files_of(data, dirs, case.values):
+                if file not in digests["files"]:
+                    digests["files"][file] = _digest(Path(file))
     return Sweep(path=path, name=spec.name or path.stem, spec=spec, base_path=base_path,
                  base_data=data, base_sources=sources, kind=kind, cases=cases, varied=varied,
                  digests=digests)

@@ -5,12 +5,12 @@ reference, for a local process pool and a Dask cluster alike."""
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .cases import CaseInvalid, case_id, case_inputs, validate_case
-from .spec import Case
+from .spec import Case, files_of
 
 #: Summary fields that describe a run, not a case: they are not columns of the table.
 RUN_FIELDS = ("tool", "run_id", "config")
@@ -21,13 +21,20 @@ OK, INFEASIBLE, INVALID, ERROR = "ok", "infeasible", "invalid", "error"
 @dataclass(frozen=True)
 class Context:
     """What every task of a sweep shares: the kind of config, the base's data and the folders
-    its files are relative to."""
+    its files are relative to, the digests of the files the cases read (by path), and the
+    sweep's inputs hash (the key of the checkpoint rows' hashes)."""
 
     kind: str
     base: dict
     base_dirs: dict
-    extra_hash: str = ""
+    files: dict = field(default_factory=dict)
     routes: bool = False
+    inputs_hash: str = ""
+
+    def file_hash(self, case: Case) -> str:
+        """The digests of the files ``case`` reads, joined (part of its id)."""
+        return "".join(self.files.get(path, "") for _, path in
+                       files_of(self.base, self.base_dirs, case.values))
 
     def __post_init__(self):
         # Paths once, not per case.
@@ -102,7 +109,7 @@ def run_task(ctx: Context, cases: list[Case]) -> tuple[bytes, dict]:
     from .checkpoint import encode_rows
 
     rows, stats = run_cases(ctx, cases)
-    return encode_rows(rows), stats
+    return encode_rows(rows, ctx.inputs_hash), stats
 
 
 def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], dict]:
@@ -119,7 +126,8 @@ def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], di
             rows[case.index] = invalid_row(ctx, case, exc.problems)
             continue
         try:
-            ready.append((case, cfg, case_id(cfg, ctx.extra_hash), case_inputs(cfg, case)))
+            ready.append((case, cfg, case_id(cfg, ctx.file_hash(case)),
+                          case_inputs(cfg, case)))
         except Exception as exc:  # a bug: a row, not a crash of the task
             rows[case.index] = error_row(ctx, case, None, {}, exc)
     if ctx.kind == "plan":

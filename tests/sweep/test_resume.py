@@ -63,7 +63,7 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path):
     summary = json.loads(result.stdout)
     assert summary["from_checkpoint"] == len(before)
     assert summary["ran"] == 120 - len(before)
-    cases = [json.loads(line)["case"] for line in checkpoint_lines(out)]
+    cases = [json.loads(line)["r"]["case"] for line in checkpoint_lines(out)]
     assert sorted(cases) == list(range(120))  # each case once: none run twice
 
     whole = run_sweep(load_sweep(path), tmp_path / "whole", workers=0)
@@ -81,7 +81,8 @@ def test_resume_refuses_changed_inputs(tmp_path):
                           "  mission.distance: [100000, 300000]\n")
     result = CliRunner().invoke(app, ["sweep", str(path), "--out", str(out), "--resume"])
     assert result.exit_code == 2
-    assert "inputs (the sweep file, its base config or their files) changed" in result.stderr
+    assert "inputs (the sweep file, its base config or the files they name) changed" \
+        in result.stderr
 
 
 def test_resume_without_checkpoint_is_an_error(tmp_path):
