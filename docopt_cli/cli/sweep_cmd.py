@@ -60,9 +60,14 @@ def sweep(config: Path = SweepArg, out: Optional[Path] = SweepOutOpt,
                 result = _with_progress(run_sweep, spec, folder, kwargs)
             else:
                 result = run_sweep(spec, folder, **kwargs)
-        except (KeyboardInterrupt, Terminated):
-            typer.echo(f"doc-aero: the finished cases are in the checkpoint in {folder}: rerun "
-                       "with --resume to run only the others", err=True)
+        except (KeyboardInterrupt, Terminated) as exc:
+            kept, total, where = getattr(exc, "sweep_kept", (0, len(spec.cases), folder))
+            if kept:
+                typer.echo(f"doc-aero: {kept} of {total} cases are in the checkpoint in {where}: "
+                           "rerun with --resume to run only the others", err=True)
+            else:
+                typer.echo("doc-aero: stopped before any case finished: nothing to resume",
+                           err=True)
             raise
         if json_out:
             from .reports import summary_json

@@ -13,7 +13,7 @@ from typing import Any
 from ..config.errors import ConfigError
 from .cases import si_base
 from .checkpoint import CHECKPOINT_NAME, Checkpoint, FolderLock, decode_rows, encode_rows
-from .execute import MAX_ATTEMPTS, Pool, run_tasks
+from .execute import MAX_ATTEMPTS, Pool, check_workers, run_tasks, scheduler_address
 from .spec import Sweep
 from .table import columns, to_csv, to_parquet
 from .worker import (
@@ -130,6 +130,9 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         For an invalid case (without ``skip_invalid``), a checkpoint of other inputs, an
         unreachable scheduler; nothing is run or written then.
     """
+    check_workers(workers)
+    if scheduler is not None:
+        scheduler_address(scheduler)
     start = time.perf_counter()
     cpu_start = _cpu_times()
     folder = Path(out) if out is not None else default_folder(sweep)
@@ -159,6 +162,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
     pool: Pool | None = None
     size = cases_per_task or sweep.spec.cases_per_task
     failed = True
+    finished = [from_checkpoint]  # rows in the checkpoint
     try:
         if remaining:
             pool = _InlinePool() if workers == 0 and scheduler is None else \
@@ -187,7 +191,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         if progress is not None:
             progress(len(done), total)
 
-        finished = [len(done)]
+        finished[0] = len(done)
         chunks: list[bytes] = []
 
         def on_done(task, result):
@@ -213,6 +217,10 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         for row in decode_rows(b"".join(chunks)):
             done[row["case"]] = row
         failed = False
+    except BaseException as exc:  # for the message of Ctrl-C or SIGTERM: what was kept
+        exc.sweep_kept = (finished[0] if checkpoint is not None else 0,  # type: ignore
+                          len(sweep.cases), folder)
+        raise
     finally:
         if pool is not None:
             pool.close(cancel=failed)

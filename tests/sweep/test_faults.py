@@ -3,15 +3,26 @@ same file contents; one sweep at a time in a folder."""
 
 from __future__ import annotations
 
+import csv
 import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
 
+import psutil
+import pytest
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
-from docopt_cli.sweep import load_sweep, run_sweep
+from docopt_cli.config import ConfigError
+from docopt_cli.sweep import execute, load_sweep, run_sweep
 from docopt_cli.sweep.checkpoint import CHECKPOINT_NAME, FolderLock
 
-from .common import CONFIGS, write_sweep
+from .common import CONFIGS, ROOT, write_sweep
 
 WIND = "distance_km,headwind\n0,{a}\n500,{b}\n"
 
@@ -109,3 +120,172 @@ def test_a_second_sweep_in_a_busy_folder_exits_2_naming_the_first(tmp_path):
         holder.release()
     result = CliRunner().invoke(app, ["sweep", str(path), "--out", str(out), "-w", "0"])
     assert result.exit_code == 0, result.output
+
+
+# ----------------------------------------------------------------- schedulers and workers
+
+
+def _listener(reply: bytes | None):
+    """A TCP listener on 127.0.0.1 that accepts and then says nothing (``reply`` None) or
+    sends ``reply``; returns ``(address, close)``."""
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(8)
+    held = []
+
+    def serve():
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            held.append(conn)
+            if reply is not None:
+                try:
+                    conn.sendall(reply)
+                except OSError:
+                    pass
+
+    threading.Thread(target=serve, daemon=True).start()
+
+    def close():
+        server.close()
+        for conn in held:
+            conn.close()
+
+    return f"tcp://127.0.0.1:{server.getsockname()[1]}", close
+
+
+def test_bad_scheduler_values_exit_2_in_bounded_time(tmp_path, monkeypatch):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(execute, "SCHEDULER_TIMEOUT", 1.0)
+    path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                 "  mission.distance: [100000]\n")
+    (tmp_path / "noaddr.json").write_text('{"id": "Scheduler-1"}')
+    (tmp_path / "notjson.json").write_text("tcp://127.0.0.1:8786")
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    silent, close_silent = _listener(None)
+    garbage, close_garbage = _listener(b"HTTP/1.1 200 OK\r\n\r\n" + bytes(range(256)) * 64)
+    cases = {
+        "tcp://127.0.0.1:abc": "the port 'abc' is not a number",
+        "tcp://127.0.0.1:99999": "the port '99999' is not a number",
+        "http://": "unknown protocol 'http'",
+        "tcp://": "names no host",
+        "tcp://:8786": "names no host",
+        str(tmp_path / "noaddr.json"): "it has no address",
+        str(tmp_path / "notjson.json"): "not JSON",
+        "/dev/zero": "not a regular file",
+        str(fifo): "not a regular file",
+        str(tmp_path / "missing.json"): "neither an address",
+        silent: "did not answer within 1 s",
+        garbage: "as a Dask scheduler",
+    }
+    try:
+        for value, expected in cases.items():
+            started = time.monotonic()
+            result = CliRunner().invoke(app, ["sweep", str(path), "--out",
+                                              str(tmp_path / "out"), "--scheduler", value])
+            assert result.exit_code == 2, (value, result.output)
+            lines = result.stderr.strip().splitlines()
+            assert len(lines) == 1 and expected in lines[0], (value, lines)
+            assert time.monotonic() - started < 10, value
+    finally:
+        close_silent()
+        close_garbage()
+
+
+def test_workers_are_capped(tmp_path):
+    path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                 "  mission.distance: [100000]\n")
+    result = CliRunner().invoke(app, ["sweep", str(path), "--out", str(tmp_path / "out"),
+                                      "-w", str(execute.max_workers() + 1)])
+    assert result.exit_code == 2
+    assert f"more than the {execute.max_workers()} this machine runs usefully" in \
+        result.stderr
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(ConfigError, match="--workers"):
+        run_sweep(load_sweep(path), tmp_path / "api", workers=-1)
+
+
+SLOW = f"""
+base: {CONFIGS / 'efanx-limits.yaml'}
+vary:
+  mission.distance: {{start: "200 km", stop: "500 km", num: 60}}
+  costs.time: ["1200 USD/h", "1800 USD/h"]
+"""
+
+
+def _start(tmp_path, workers=2):
+    path = write_sweep(tmp_path, SLOW)
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out", str(out), "-q",
+         "--workers", str(workers), "--cases-per-task", "2"],
+        cwd=ROOT, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+        text=True)
+    deadline = time.monotonic() + 120
+    while True:
+        assert proc.poll() is None, "the sweep finished too soon"
+        assert time.monotonic() < deadline
+        kids = psutil.Process(proc.pid).children(recursive=True)
+        if len(kids) >= workers and (out / CHECKPOINT_NAME).exists() and \
+                len(lines(out)) > 3:
+            return proc, kids, out
+        time.sleep(0.05)
+
+
+def _kill_group(proc):
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:  # all gone already
+        pass
+
+
+def test_a_worker_killed_mid_sweep_is_replaced_and_the_sweep_ends(tmp_path):
+    proc, kids, out = _start(tmp_path)
+    try:
+        kids[0].kill()  # as the OOM killer does
+        _, stderr = proc.communicate(timeout=120)
+    finally:
+        _kill_group(proc)
+    assert proc.returncode == 0, stderr
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert len(rows) == 120 and all(r["exit_class"] == "ok" for r in rows)
+
+
+def test_workers_die_with_a_killed_parent(tmp_path):
+    proc, kids, _ = _start(tmp_path)
+    try:
+        os.kill(proc.pid, signal.SIGKILL)  # the parent only
+        proc.wait(timeout=10)
+        _, alive = psutil.wait_procs(kids, timeout=10)
+        assert not alive, [p.pid for p in alive]
+    finally:
+        _kill_group(proc)
+
+
+def test_ctrl_c_stops_within_seconds_and_says_what_was_kept(tmp_path):
+    proc, _, out = _start(tmp_path)
+    started = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, stderr = proc.communicate(timeout=20)
+    finally:
+        _kill_group(proc)
+    assert time.monotonic() - started < 10
+    assert proc.returncode == 130
+    kept = len(lines(out)) - 1
+    assert f"{kept} of 120 cases are in the checkpoint" in stderr
+
+
+def test_an_interrupt_before_any_case_finished_keeps_nothing(tmp_path):
+    path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                 "  mission.distance: [100000, 200000]\n")
+
+    def progress(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt) as info:
+        run_sweep(load_sweep(path), tmp_path / "out", workers=0, progress=progress)
+    assert info.value.sweep_kept[0] == 0
