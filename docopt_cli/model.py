@@ -270,6 +270,12 @@ class UniformWind:
     east: float
     north: float
 
+    def __post_init__(self):
+        from .checks import number
+
+        number(self.east, "wind.east")
+        number(self.north, "wind.north")
+
     @classmethod
     def from_speed_direction(cls, speed: float, direction: float) -> UniformWind:
         """A wind of ``speed`` [m/s] blowing from ``direction`` [rad, clockwise from north]."""

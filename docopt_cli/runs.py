@@ -85,8 +85,11 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
     SolveRun
         Infeasible missions are results too (``success`` False), not exceptions.
     """
+    from .checks import instance
+    from .config import SolveConfig
     from .cruise import solve_cruise
 
+    instance(cfg, "cfg", SolveConfig)
     problem = cfg.problem()
     options = solver_options(cfg)
     solution = solve_cruise(problem, **options)
@@ -147,6 +150,10 @@ def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:
     PlanningError
         When no route exists or none was found within the budget.
     """
+    from .checks import instance
+    from .config import PlanConfig
+
+    instance(cfg, "cfg", PlanConfig)
     from .planning.plan import plan_route
 
     m = cfg.mission

@@ -7,6 +7,7 @@ Exit codes: 0 success; 2 invalid config or usage; 3 infeasible mission or no pat
 from __future__ import annotations
 
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Optional
 
@@ -58,6 +59,28 @@ def _on_sigterm(signum, frame):
     raise Terminated()
 
 
+#: The innermost step a MemoryError left, ``(what, hint)``, for its message.
+_OOM_STEP: list[tuple[str, str]] = []
+
+
+@contextmanager
+def step(what: str, hint: str = ""):
+    """Name what the block does (``reading configs/x.yaml``), for an out-of-memory message."""
+    try:
+        yield
+    except MemoryError:
+        if not _OOM_STEP:  # the innermost step names it
+            _OOM_STEP.append((what, hint))
+        raise
+
+
+def _out_of_memory() -> str:
+    what, hint = _OOM_STEP.pop() if _OOM_STEP else ("running", "")
+    _OOM_STEP.clear()
+    return (f"out of memory while {what}: the problem is too large for this machine"
+            + (f" ({hint})" if hint else ""))
+
+
 def emit(text: str) -> None:
     """Write ``text`` to standard output, turning a closed or full stdout into OutputError."""
     try:
@@ -105,8 +128,7 @@ def run_guarded(body, debug: bool):
     except Terminated:
         _fail("terminated", EXIT_TERMINATED)
     except MemoryError:
-        _fail("out of memory: the problem is too large for this machine (see "
-              "planner.memory_limit)", EXIT_INFEASIBLE)
+        _fail(_out_of_memory(), EXIT_INFEASIBLE)
     except Exception as exc:  # a bug: say so, briefly
         if debug:
             raise
@@ -114,6 +136,18 @@ def run_guarded(body, debug: bool):
               "rerun with --debug for the traceback", EXIT_BUG)
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+def _plan(cfg, show: bool, run_plan):
+    """``run_plan(cfg)``, with a progress bar of the sampling planners on a terminal."""
+    if show and cfg.planner.algorithm != "visibility":
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task("planning", total=cfg.planner.samples)
+            return run_plan(cfg, progress=lambda done, total: bar.update(task,
+                                                                         completed=done))
+    return run_plan(cfg)
 
 
 def _finish(folder, files, summary, json_out, quiet, printer):
@@ -165,7 +199,10 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             from .plots import _pyplot
 
             _pyplot()  # fail early, before any work, when matplotlib is missing
-        run = run_solve(load_config(config, SolveConfig))
+        with step(f"reading {config}"):
+            cfg = load_config(config, SolveConfig)
+        with step("solving the cruise"):
+            run = run_solve(cfg)
         solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
         run_id = new_run_id()
         summary = solve_summary(solution, problem, config_path=config, run_id=run_id,
@@ -201,8 +238,9 @@ def validate(config: Path = ConfigArg, json_out: bool = JsonOpt, quiet: bool = Q
 
         from ..config import config_model_for, load_config, resolved
 
-        model = config_model_for(config)
-        data = resolved(load_config(config, model))
+        with step(f"reading {config}"):
+            model = config_model_for(config)
+            data = resolved(load_config(config, model))
         if json_out:
             emit(json.dumps(data, indent=2, allow_nan=False) + "\n")
         elif not quiet:
@@ -265,18 +303,12 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
             from .plots import _pyplot
 
             _pyplot()
-        cfg = load_config(config, PlanConfig)
+        with step(f"reading {config}"):
+            cfg = load_config(config, PlanConfig)
         show = not (json_out or quiet) and sys.stdout.isatty()
         try:
-            if show and cfg.planner.algorithm != "visibility":
-                from rich.progress import Progress
-
-                with Progress(transient=True) as bar:
-                    task = bar.add_task("planning", total=cfg.planner.samples)
-                    route = run_plan(cfg, progress=lambda done, total: bar.update(
-                        task, completed=done))
-            else:
-                route = run_plan(cfg)
+            with step("planning the route", "see planner.memory_limit"):
+                route = _plan(cfg, show, run_plan)
         except PlanningError as exc:
             if json_out:
                 emit(summary_json({"success": False, "status": exc.status,

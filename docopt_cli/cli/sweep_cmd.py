@@ -11,7 +11,7 @@ from typing import Any, Optional
 
 import typer
 
-from .app import EXIT_BUG, Terminated, _fail, emit, run_guarded
+from .app import EXIT_BUG, Terminated, _fail, emit, run_guarded, step
 
 SweepArg = typer.Argument(..., help="Sweep file (YAML): base, vary, zip, cases, routes.",
                           show_default=False)
@@ -50,16 +50,19 @@ def sweep(config: Path = SweepArg, out: Optional[Path] = SweepOutOpt,
             from .plots import _pyplot
 
             _pyplot()  # fail early when matplotlib is missing
-        spec = load_sweep(config)
+        with step(f"reading {config}"):
+            spec = load_sweep(config)
         folder = out if out is not None else default_folder(spec)
         kwargs: dict[str, Any] = dict(workers=workers, scheduler=scheduler, resume=resume,
                                       skip_invalid=skip_invalid,
                                       cases_per_task=cases_per_task, plot=plot)
         try:
-            if not (json_out or quiet) and sys.stdout.isatty():
-                result = _with_progress(run_sweep, spec, folder, kwargs)
-            else:
-                result = run_sweep(spec, folder, **kwargs)
+            with step("running the sweep", "fewer --workers or --cases-per-task, or see "
+                      "planner.memory_limit for plan cases"):
+                if not (json_out or quiet) and sys.stdout.isatty():
+                    result = _with_progress(run_sweep, spec, folder, kwargs)
+                else:
+                    result = run_sweep(spec, folder, **kwargs)
         except (KeyboardInterrupt, Terminated) as exc:
             kept, total, where = getattr(exc, "sweep_kept", (0, len(spec.cases), folder))
             if kept:

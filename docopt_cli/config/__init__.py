@@ -7,6 +7,7 @@ models of the two commands. :func:`load_config` ties them together.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from pydantic import ValidationError
@@ -17,6 +18,11 @@ from .solve import SECTIONS, SolveConfig
 
 __all__ = ["ConfigError", "PlanConfig", "SolveConfig", "config_model_for", "load_config",
            "load_problem", "resolved"]
+
+
+def _check_path(path) -> None:
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a str or os.PathLike, not {type(path).__name__}")
 
 
 def load_config(path, model=None):
@@ -41,6 +47,7 @@ def load_config(path, model=None):
     ConfigError
         With one line per problem.
     """
+    _check_path(path)
     path = Path(path)
     model = model or config_model_for(path)
     data, sources = load_document(path, SECTIONS + getattr(model, "EXTRA_SECTIONS", ()))
@@ -100,6 +107,7 @@ def load_problem(path):
     ConfigError
         When the config is invalid, or is a plan config (use :func:`docopt_cli.run_plan`).
     """
+    _check_path(path)
     if config_model_for(path) is not SolveConfig:
         raise ConfigError(f"{path}: a plan config (it has a city) has no single cruise problem; "
                           "use load_config and run_plan")

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from ..checks import boolean, check_problem, integer, number
 from ..model import CruiseProblem
 from .costate import _rates
 from .envelope import EnvelopeEmpty, FlightEnvelope, clip, constrained_optimum
@@ -514,16 +515,21 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
     -------
     CruiseSolution
         Profile, totals, diagnostics; ``success`` is False for an infeasible mission.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For an argument of the wrong type or out of bounds (naming it, e.g.
+        ``problem.aircraft.wing_area``): :mod:`docopt_cli.checks`.
     """
-    if steps is not None and steps < 2:
-        raise ValueError("steps must be at least 2")
-    if points < 2:
-        raise ValueError("points must be at least 2")
-    if not rtol > 0:
-        raise ValueError("rtol must be positive")
+    check_problem(problem)
+    if steps is not None:
+        integer(steps, "steps", ge=2)
+    integer(points, "points", ge=2)
+    number(rtol, "rtol", gt=0, lt=1)
+    integer(maxiter, "maxiter", ge=1)
+    boolean(limits, "limits")
     m, ac = problem.mission, problem.aircraft
-    if m.distance <= 0:
-        raise ValueError("mission.distance must be positive")
     if not (ac.is_paper_model and problem.costs.is_paper_model):
         from .general import solve_general  # a battery model, wear or wave drag
 

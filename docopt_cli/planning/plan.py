@@ -47,6 +47,22 @@ class PlannerSettings:
     rewire_factor: float = 1.1
     memory_limit: float | None = None  # [bytes]; None: default_memory_limit()
 
+    def __post_init__(self):
+        from ..checks import boolean, choice, integer, optional_number
+
+        choice(self.algorithm, "settings.algorithm", ALGORITHMS)
+        integer(self.samples, "settings.samples", ge=1)
+        optional_number(self.time_limit, "settings.time_limit", gt=0)
+        choice(self.sampling, "settings.sampling", ("gaussian", "uniform"))
+        if self.seed is not None:
+            integer(self.seed, "settings.seed", ge=0)
+        boolean(self.shortcut, "settings.shortcut")
+        boolean(self.reference, "settings.reference")
+        optional_number(self.steer, "settings.steer", gt=0)
+        optional_number(self.sigma, "settings.sigma", gt=0)
+        optional_number(self.rewire_factor, "settings.rewire_factor", gt=0)
+        optional_number(self.memory_limit, "settings.memory_limit", gt=0)
+
 
 #: Share of the machine's available memory that the planners may use by default.
 MEMORY_SHARE = 0.5
@@ -215,10 +231,31 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     ------
     PlanningError
         Start or goal inside restricted airspace, goal walled in, or no path found.
+    TypeError, ValueError
+        For an argument of the wrong type or out of bounds, naming it
+        (:mod:`docopt_cli.checks`).
     """
+    from ..checks import (
+        check_aircraft,
+        check_city,
+        check_costs,
+        check_mission,
+        instance,
+        number,
+    )
+    from ..checks import point as checked_point
+
+    check_aircraft(aircraft)
+    check_costs(costs)
+    check_mission(mission, distance=False)
+    s, g = checked_point(start, "start"), checked_point(goal, "goal")
+    check_city(city)
+    instance(settings, "settings", PlannerSettings)
+    number(clearance, "clearance", ge=0)
+    if wind is not None:
+        instance(wind, "wind", (UniformWind, WindField))
+    instance(solver_options or {}, "solver_options", dict)
     solver_options = solver_options or {}
-    s = np.asarray(start, dtype=float)
-    g = np.asarray(goal, dtype=float)
     altitude = mission.altitude if mission.altitude is not None else 0.0
     if settings.memory_limit is None:
         settings = dataclasses.replace(settings, memory_limit=default_memory_limit())

@@ -130,9 +130,16 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         For an invalid case (without ``skip_invalid``), a checkpoint of other inputs, an
         unreachable scheduler; nothing is run or written then.
     """
+    from ..checks import boolean, instance, integer
+
+    instance(sweep, "sweep", Sweep)
     check_workers(workers)
     if scheduler is not None:
         scheduler_address(scheduler)
+    for flag in ("resume", "skip_invalid", "plot"):
+        boolean(locals()[flag], flag)
+    if cases_per_task is not None:
+        integer(cases_per_task, "cases_per_task", ge=1, le=100_000)
     start = time.perf_counter()
     cpu_start = _cpu_times()
     folder = Path(out) if out is not None else default_folder(sweep)

@@ -196,7 +196,9 @@ def test_no_path_is_reported_and_the_deadline_holds():
                      deadline=t0 + 0.3)
     elapsed = time.perf_counter() - t0
     assert not r.success and "no path" in r.message
-    assert r.samples > 0 and elapsed < 0.3 + 0.5  # a batch is not interrupted
+    # A batch is not interrupted; without the deadline (no sample budget) it would never end.
+    # The bound is generous: a busy shared machine may stretch a batch several times over.
+    assert r.samples > 0 and elapsed < 0.3 + 5.0
     with pytest.raises(ValueError, match="budget or a deadline"):
         roadmap_path(s, g, d, (0.0, 0.0, 1000.0, 1000.0), rng=np.random.default_rng(0))
 

@@ -289,3 +289,30 @@ def test_an_interrupt_before_any_case_finished_keeps_nothing(tmp_path):
     with pytest.raises(KeyboardInterrupt) as info:
         run_sweep(load_sweep(path), tmp_path / "out", workers=0, progress=progress)
     assert info.value.sweep_kept[0] == 0
+
+
+def test_out_of_memory_names_the_step(tmp_path, monkeypatch):
+    import docopt_cli.config as config
+    import docopt_cli.runs as runs
+
+    def boom(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(config, "load_config", boom)
+    result = CliRunner().invoke(app, ["validate", str(CONFIGS / "city.yaml")])
+    assert result.exit_code == 3
+    line = result.stderr.strip()
+    assert line.startswith(f"doc-aero: error: out of memory while reading {CONFIGS}")
+    assert "memory_limit" not in line
+    monkeypatch.undo()
+    monkeypatch.setattr(runs, "run_plan", boom)
+    result = CliRunner().invoke(app, ["plan", str(CONFIGS / "city.yaml"), "--out",
+                                      str(tmp_path / "o")])
+    assert result.exit_code == 3
+    assert "out of memory while planning the route" in result.stderr
+    assert "see planner.memory_limit" in result.stderr
+    monkeypatch.setattr(runs, "run_solve", boom)
+    result = CliRunner().invoke(app, ["solve", str(CONFIGS / "efanx.yaml"), "--out",
+                                      str(tmp_path / "s")])
+    assert "out of memory while solving the cruise" in result.stderr
+    assert "memory_limit" not in result.stderr
