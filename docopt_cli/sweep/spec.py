@@ -118,6 +118,16 @@ class SweepFile(_Model):
     cases_per_task: int | None = Field(None, ge=1, le=100_000, description="Cases per task "
                                        "(default: chosen from the number of cases).")
 
+    @field_validator("name")
+    @classmethod
+    def _plain_name(cls, value: str | None):
+        # The folder outputs/<name>/: one plain component, never a path out of outputs/.
+        if value is not None and (value in ("", ".", "..") or any(
+                c in value for c in "/\\\0") or not value.isprintable()):
+            raise ValueError(f"{value[:60]!r} is not a plain folder name (no / or \\, not . "
+                             "or ..; give --out to write elsewhere)")
+        return value
+
     @field_validator("vary", "zip_")
     @classmethod
     def _paths(cls, value: dict):
@@ -235,10 +245,29 @@ def _cell(text: str):
         return None
     if text.startswith("["):
         try:
-            return json.loads(text)
+            value = json.loads(text)
         except ValueError:
             return text
+        if _depth(value) > MAX_CELL_DEPTH:
+            raise RecursionError("nested too deeply")
+        return value
     return text
+
+
+#: Deepest nesting of lists in a cases cell (a config value nests two or three deep).
+MAX_CELL_DEPTH = 16
+
+
+def _depth(value) -> int:
+    """How deeply lists (and mappings) nest in ``value``, without recursion."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, (list, dict)):
+            deepest = max(deepest, depth)
+            stack.extend((v, depth + 1) for v in (item.values() if isinstance(item, dict)
+                                                  else item))
+    return deepest
 
 
 def _digest(path: Path) -> str:
@@ -342,8 +371,19 @@ def load_sweep(path) -> Sweep:
             except ValueError as exc:
                 raise ConfigError(f"{path}: cases: column {exc}") from None
         claim(header, "cases")
-        axes.append([{h: _cell(c) for h, c in zip(header, row) if _cell(c) is not None}
-                     for row in body])
+        axis = []
+        for line, row in enumerate(body, start=2):
+            values = {}
+            for h, c in zip(header, row):
+                try:
+                    value = _cell(c)
+                except RecursionError:
+                    raise ConfigError(f"cases: {spec.cases} line {line}, column {h}: lists "
+                                      "nested too deeply") from None
+                if value is not None:
+                    values[h] = value
+            axis.append(values)
+        axes.append(axis)
     for key, given in spec.vary.items():
         try:
             values = given.values() if isinstance(given, Range) else given

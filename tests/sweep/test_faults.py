@@ -316,3 +316,26 @@ def test_out_of_memory_names_the_step(tmp_path, monkeypatch):
                                       str(tmp_path / "s")])
     assert "out of memory while solving the cruise" in result.stderr
     assert "memory_limit" not in result.stderr
+
+
+def test_a_sweep_name_is_a_plain_folder_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for name in ("../../../somewhere", "a/b", "..", "/tmp/x", "a\\\\b"):
+        path = write_sweep(tmp_path, f"name: '{name}'\nbase: {CONFIGS / 'efanx.yaml'}\n"
+                                     "vary:\n  mission.distance: [100000]\n")
+        result = CliRunner().invoke(app, ["sweep", str(path), "-w", "0"])
+        assert result.exit_code == 2, (name, result.output)
+        assert "is not a plain folder name" in result.stderr
+    assert not (tmp_path / "outputs").exists() and not (tmp_path.parent / "somewhere").exists()
+
+
+def test_deeply_nested_cells_are_one_line(tmp_path):
+    for depth in (50_000, 100):
+        (tmp_path / "cases.csv").write_text("mission.distance\n" + "[" * depth + "]" * depth
+                                            + "\n")
+        path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\ncases: cases.csv\n")
+        result = CliRunner().invoke(app, ["sweep", str(path), "-w", "0", "--out",
+                                          str(tmp_path / "out")])
+        assert result.exit_code == 2, result.output
+        assert result.stderr.strip() == ("doc-aero: error: cases: cases.csv line 2, column "
+                                         "mission.distance: lists nested too deeply")
