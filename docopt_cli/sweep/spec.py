@@ -373,7 +373,7 @@ def load_sweep(path) -> Sweep:
         claim(header, "cases")
         axis = []
         for line, row in enumerate(body, start=2):
-            values = {}
+            cells: dict[str, Any] = {}
             for h, c in zip(header, row):
                 try:
                     value = _cell(c)
@@ -381,8 +381,8 @@ def load_sweep(path) -> Sweep:
                     raise ConfigError(f"cases: {spec.cases} line {line}, column {h}: lists "
                                       "nested too deeply") from None
                 if value is not None:
-                    values[h] = value
-            axis.append(values)
+                    cells[h] = value
+            axis.append(cells)
         axes.append(axis)
     for key, given in spec.vary.items():
         try:
