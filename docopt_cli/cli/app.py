@@ -253,20 +253,21 @@ def validate(config: Path = ConfigArg, json_out: bool = JsonOpt, quiet: bool = Q
 
 
 @app.command()
-def schema(kind: str = typer.Argument("solve", help="solve or plan."), debug: bool = DebugOpt):
-    """Print the JSON Schema of solve or plan configs (for editor completion)."""
+def schema(kind: str = typer.Argument("solve", help="solve, plan or sweep."),
+           debug: bool = DebugOpt):
+    """Print the JSON Schema (draft 2020-12) of solve, plan or sweep files (for editors)."""
 
     def body():
         import json
 
-        from ..config import PlanConfig, SolveConfig
         from ..config.errors import ConfigError
+        from ..config.schema import json_schema
 
-        models: dict[str, type[SolveConfig] | type[PlanConfig]] = {"solve": SolveConfig,
-                                                                   "plan": PlanConfig}
-        if kind not in models:
-            raise ConfigError(f"schema: unknown kind {kind!r}; use solve or plan")
-        emit(json.dumps(models[kind].model_json_schema(), indent=2) + "\n")
+        try:
+            out = json_schema(kind)
+        except ValueError as exc:
+            raise ConfigError(f"schema: {exc}") from None
+        emit(json.dumps(out, indent=2) + "\n")
 
     run_guarded(body, debug)
 

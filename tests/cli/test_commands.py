@@ -13,7 +13,6 @@ import yaml
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
-from docopt_cli.config import PlanConfig, SolveConfig
 from tests.problems import CONFIGS, ROOT
 
 runner = CliRunner()
@@ -45,13 +44,41 @@ def test_validate_invalid_exits_2():
     assert result.exit_code == 2 and "aircraft.wing_area" in result.stderr
 
 
-@pytest.mark.parametrize("kind, model", [("solve", SolveConfig), ("plan", PlanConfig)])
-def test_schema_is_the_models(kind, model):
+@pytest.mark.parametrize("kind", ["solve", "plan", "sweep"])
+def test_schema_is_valid_and_accepts_every_shipped_config(kind):
+    """The schema is valid draft 2020-12 (checked by the jsonschema package), accepts every
+    shipped config of its kind (sections as file references too) and refuses what
+    doc-aero refuses: unknown keys, values out of a field's bounds, a wrong type."""
+    jsonschema = pytest.importorskip("jsonschema")
     result = runner.invoke(app, ["schema", kind])
     assert result.exit_code == 0
     schema = json.loads(result.stdout)
-    assert schema == model.model_json_schema()
-    assert "wing_area" in schema["$defs"]["AircraftConfig"]["properties"]
+    assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    jsonschema.Draft202012Validator.check_schema(schema)
+    text = json.dumps(schema)
+    assert '"gt"' not in text and '"le"' not in text  # pydantic's keys, not JSON Schema's
+    validator = jsonschema.Draft202012Validator(schema)
+    shipped = 0
+    for path in sorted(CONFIGS.glob("*.yaml")):
+        data = yaml.safe_load(path.read_text())
+        is_kind = ("base" in data) if kind == "sweep" else \
+            ("base" not in data and ("city" in data) == (kind == "plan"))
+        if is_kind:
+            shipped += 1
+            assert not list(validator.iter_errors(data)), path
+    assert shipped >= 2
+    if kind == "sweep":
+        assert list(validator.iter_errors({"base": "x.yaml", "vary": {}, "typo": 1}))
+        return
+    data = yaml.safe_load((CONFIGS / ("city.yaml" if kind == "plan" else "efanx.yaml"))
+                          .read_text())
+    aircraft = yaml.safe_load((CONFIGS / "aircraft" / ("e430.yaml" if kind == "plan"
+                                                       else "efanx.yaml")).read_text())
+    inline = {**data, "aircraft": aircraft}
+    assert not list(validator.iter_errors(inline))
+    for bad in ({**aircraft, "wing_area": -1.0}, {**aircraft, "hybridization": 2},
+                {**aircraft, "wing_aera": 77.3}, {**aircraft, "cd0": [0.02]}):
+        assert list(validator.iter_errors({**data, "aircraft": bad})), bad
 
 
 def test_plot_files_are_pngs(tmp_path):
