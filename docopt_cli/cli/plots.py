@@ -146,12 +146,16 @@ def _draw_wind(ax, wind) -> None:
                   label=f"wind (up to {top:.1f} m/s here)", zorder=3)
         return
     if wind.speed > 0:
-        ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(0.08 + 0.05 * wind.east / wind.speed,
-                                                      0.88 + 0.05 * wind.north / wind.speed),
-                    xytext=(0.08 - 0.05 * wind.east / wind.speed,
-                            0.88 - 0.05 * wind.north / wind.speed),
-                    xycoords="axes fraction", textcoords="axes fraction",
-                    arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2), color="tab:blue")
+        # In data coordinates (the axes are to scale): an arrow in axes fractions would turn
+        # with the plot's width over height.
+        (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+        half = 0.05 * min(x1 - x0, y1 - y0)
+        cx, cy = x0 + 0.12 * (x1 - x0), y1 - 0.12 * (y1 - y0)
+        ux, uy = wind.east / wind.speed, wind.north / wind.speed
+        ax.annotate(f"wind {wind.speed:.1f} m/s", xy=(cx + half * ux, cy + half * uy),
+                    xytext=(cx - half * ux, cy - half * uy), xycoords="data",
+                    textcoords="data", arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2),
+                    color="tab:blue", zorder=4)
 
 
 def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optimal=None,
