@@ -17,7 +17,7 @@ from pydantic import (
 from ..model import UniformWind, WindField
 from .files import FileProblem, read_limited
 from .quantities import Length, UnitError, to_si
-from .solve import MissionBase, WindConfig, _MissionConfig, _Model
+from .solve import MAX_WIND_ROWS, MissionBase, WindConfig, _MissionConfig, _Model
 
 Point = Annotated[list[Length], Field(min_length=2, max_length=2)]
 Box = Annotated[list[Point], Field(min_length=2, max_length=2)]
@@ -101,8 +101,8 @@ class PlanMission(MissionBase):
         return UniformWind.from_speed_direction(self.wind.speed, self.wind.direction)
 
 
-#: Most points of a wind field's grid.
-MAX_FIELD_POINTS = 4_000_000
+#: Most points of a wind field's grid (rows of its CSV form).
+MAX_FIELD_POINTS = MAX_WIND_ROWS
 #: Closest grid lines of a wind field [m].
 MIN_FIELD_SPACING = 1.0
 
@@ -136,6 +136,9 @@ def read_wind_field(path: Path, limit: int = 200_000_000) -> WindField:
     ys, iy = np.unique(data["y"], return_inverse=True)
     if len(xs) < 2 or len(ys) < 2:
         raise problem("needs at least two distinct x and two distinct y values (a grid)")
+    if len(xs) * len(ys) > max(len(data["x"]), MAX_FIELD_POINTS):  # before it is allocated
+        raise problem(f"is not a regular grid: {len(xs):,} x values times {len(ys):,} y values "
+                      f"need {len(xs) * len(ys):,} rows, it has {len(data['x']):,}")
     seen = np.zeros((len(ys), len(xs)), dtype=np.int64)
     np.add.at(seen, (iy, ix), 1)
     if seen.max() > 1:
@@ -184,15 +187,21 @@ NETCDF_LENGTHS = {"m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres":
 NETCDF_SPEEDS = {"m s-1": 1.0, "m/s": 1.0, "m s**-1": 1.0, "meter second-1": 1.0,
                  "km/h": 1.0 / 3.6, "km h-1": 1.0 / 3.6, "knots": 1852.0 / 3600.0,
                  "knot": 1852.0 / 3600.0, "kt": 1852.0 / 3600.0, "kn": 1852.0 / 3600.0}
-#: Largest NetCDF wind field read [bytes].
+#: Largest NetCDF wind field read [bytes] (the file, and the data its header declares for the
+#: variables read).
 MAX_NETCDF_BYTES = 200_000_000
 
 
 def read_wind_field_netcdf(path: Path) -> WindField:
     """A wind field from a NetCDF file (through xarray, the ``netcdf`` extra): variables ``u``
-    and ``v`` (or ``eastward_wind`` and ``northward_wind``) on the coordinates ``x`` and ``y``
-    of the city frame, in either order; other dimensions of length 1 (a time, a level) are
-    dropped. ``units`` attributes are honoured (m or km; m s-1, km/h or knots).
+    and ``v`` (or ``eastward_wind`` and ``northward_wind``) on the coordinate variables ``x``
+    and ``y`` of the city frame (numeric, at least two values each, strictly increasing or
+    decreasing), in either order; other dimensions of length 1 (a time, a level) are dropped.
+    ``units`` attributes are honoured (m or km; m s-1, km/h or knots).
+
+    The header is read first (:mod:`~docopt_cli.config.netcdf`): the variables' types and
+    dimensions are checked and the grid's size (the product of the dimensions' lengths times
+    the item size) is limited before xarray reads any data.
 
     Raises
     ------
@@ -201,63 +210,119 @@ def read_wind_field_netcdf(path: Path) -> WindField:
     """
     import numpy as np
 
+    from .netcdf import HeaderError, read_header
+
     def problem(text):
         return ValueError(f"wind_field: {path} {text}")
 
     try:
-        size = path.stat().st_size
-    except OSError:
-        raise problem("not found") from None
-    if not path.is_file():
-        raise problem("is not a regular file")
-    if size > MAX_NETCDF_BYTES:
-        raise problem(f"is {size / 1e6:.0f} MB, more than {MAX_NETCDF_BYTES / 1e6:.0f} MB")
+        raw = read_limited(path, MAX_NETCDF_BYTES, "NetCDF wind fields")
+    except FileProblem as exc:
+        text = str(exc)
+        if text == "no such file":
+            raise problem("not found") from None
+        if text.startswith("file is too large"):
+            raise problem(f"is over {MAX_NETCDF_BYTES / 1e6:g} MB, more than a NetCDF wind "
+                          "field may hold") from None
+        if "folder" in text or "regular" in text:
+            raise problem("is not a regular file (a folder, device, FIFO or socket)") from None
+        raise problem(text) from None
+    try:
+        header = read_header(path, raw)
+    except HeaderError as exc:
+        raise problem(str(exc)) from None
+    del raw
+    names = [n for n in (("u", "v"), ("eastward_wind", "northward_wind"))
+             if n[0] in header.variables and n[1] in header.variables]
+    if not names:
+        found = ", ".join(list(header.variables)[:10]) or "none"
+        raise problem(f"needs the variables u and v (or eastward_wind and northward_wind); it "
+                      f"has {found}")
+    u_name, v_name = names[0]
+    for name in ("x", "y"):
+        var = header.variables.get(name)
+        if var is None:
+            raise problem(f"has no coordinate variable {name}: the grid's {name} values (metres "
+                          "in the city frame) must be given, not taken as 0, 1, 2, ...")
+        if not var.numeric:
+            raise problem(f"coordinate {name} holds {var.kind} values (text), not numbers")
+        if var.dims != (name,):
+            raise problem(f"coordinate {name} has dimensions {var.dims}: expected ({name!r},)")
+        if header.dims[name] < 2:
+            raise problem(f"needs at least two {name} values (a grid); it has "
+                          f"{header.dims[name]}")
+    for name in (u_name, v_name):
+        var = header.variables[name]
+        if not var.numeric:
+            raise problem(f"{name} holds {var.kind} values (text), not numbers")
+        if not {"x", "y"} <= set(var.dims) or len(set(var.dims)) != len(var.dims) or any(
+                header.dims[d] != 1 for d in var.dims if d not in ("x", "y")):
+            raise problem(f"{name} has dimensions {var.dims}: expected x and y (select one "
+                          "time and level first)")
+    points = header.dims["x"] * header.dims["y"]
+    declared = sum(header.items(n) * header.variables[n].itemsize
+                   for n in (u_name, v_name, "x", "y"))
+    if points > MAX_FIELD_POINTS or declared > MAX_NETCDF_BYTES:
+        raise problem(f"declares a grid of {header.dims['x']:,} x {header.dims['y']:,} = "
+                      f"{points:,} points ({declared / 1e6:,.0f} MB of data): at most "
+                      f"{MAX_FIELD_POINTS:,} points and {MAX_NETCDF_BYTES / 1e6:.0f} MB")
     try:
         import xarray
     except ImportError:
         raise problem("is NetCDF, which needs xarray: pip install 'doc-aero[netcdf]'") from None
+    keep = {u_name, v_name, "x", "y"}
     try:
-        ds = xarray.open_dataset(path)
-    except Exception as exc:  # xarray raises many kinds for unreadable files
-        raise problem(f"cannot be read as NetCDF ({type(exc).__name__})") from None
+        ds = xarray.open_dataset(path, engine="scipy" if header.format == "classic" else
+                                 "netcdf4", decode_times=False, decode_timedelta=False,
+                                 drop_variables=[n for n in header.variables if n not in keep])
+    except Exception as exc:  # xarray and its backends raise many kinds for damaged files
+        raise problem(f"cannot be read as NetCDF ({_reason(exc)})") from None
+
+    def scaled(attrs, table, name, what):
+        unit = str(attrs.get("units", "")).strip()
+        if unit and unit not in table:
+            raise problem(f"{name}: unknown {what} unit {unit[:40]!r}")
+        return table.get(unit, 1.0) if unit else 1.0
+
+    def numbers(var, name):
+        try:
+            values = np.asarray(var.values)
+        except Exception as exc:  # decoding or reading the data failed
+            raise problem(f"{name}: cannot be read ({_reason(exc)})") from None
+        if values.dtype.kind not in "iuf":
+            raise problem(f"{name} holds {values.dtype.kind!r}-type values, not numbers")
+        return values.astype(float)
+
     with ds:
-        names = [n for n in (("u", "v"), ("eastward_wind", "northward_wind"))
-                 if n[0] in ds and n[1] in ds]
-        if not names:
-            raise problem(f"needs the variables u and v (or eastward_wind and northward_wind); "
-                          f"it has {', '.join(map(str, ds.data_vars)) or 'none'}")
-        u_name, v_name = names[0]
-
-        def scaled(var, table, what):
-            unit = str(var.attrs.get("units", "")).strip()
-            if unit and unit not in table:
-                raise problem(f"{var.name}: unknown {what} unit {unit!r}")
-            return table.get(unit, 1.0) if unit else 1.0
-
         fields = []
         for name in (u_name, v_name):
-            var = ds[name].squeeze(drop=True)
-            if set(var.dims) != {"x", "y"}:
-                raise problem(f"{name} has dimensions {tuple(var.dims)}: expected x and y "
-                              "(select one time and level first)")
-            fields.append(var.transpose("y", "x").values * scaled(var, NETCDF_SPEEDS,
-                                                                  "speed"))
+            wind = ds[name]
+            wind = wind.squeeze([str(d) for d in wind.dims if d not in ("x", "y")], drop=True)
+            values = numbers(wind.transpose("y", "x"), name)
+            fields.append(values * scaled(wind.attrs, NETCDF_SPEEDS, name, "speed"))
         coords = []
         for name in ("x", "y"):
             c = ds[name]
-            values = np.asarray(c.values, dtype=float) * scaled(c, NETCDF_LENGTHS, "length")
-            coords.append(values)
+            coords.append(numbers(c, name) * scaled(c.attrs, NETCDF_LENGTHS, name, "length"))
     xs, ys = coords
     east, north = fields
+    for name, c in (("x", xs), ("y", ys)):
+        if not np.isfinite(c).all():
+            raise problem(f"coordinate {name} has values that are not finite numbers")
     # Decreasing coordinates are reversed (with the winds), so that the grid increases.
-    if len(xs) > 1 and xs[1] < xs[0]:
+    if xs[1] < xs[0]:
         xs, east, north = xs[::-1], east[:, ::-1], north[:, ::-1]
-    if len(ys) > 1 and ys[1] < ys[0]:
+    if ys[1] < ys[0]:
         ys, east, north = ys[::-1], east[::-1], north[::-1]
-    if not (np.isfinite(xs).all() and np.isfinite(ys).all()) or np.any(np.diff(xs) <= 0) \
-            or np.any(np.diff(ys) <= 0):
+    if np.any(np.diff(xs) <= 0) or np.any(np.diff(ys) <= 0):
         raise problem("needs x and y coordinates that are finite and strictly monotonic")
     return _checked_field(xs, ys, east, north, problem)
+
+
+def _reason(exc: Exception) -> str:
+    """The first line of an exception's message (at most 100 characters), or its type."""
+    text = str(exc).strip()
+    return text.splitlines()[0][:100] if text else type(exc).__name__
 
 
 class ObstacleConfig(_Model):
@@ -376,6 +441,8 @@ class CityConfig(_Model):
         return City(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3], extent)
 
 
+#: Most rows of an obstacles file (counted before parsing; 400 MB holds about this many).
+MAX_OBSTACLE_ROWS = 10_000_000
 #: Columns of an obstacles file, in metres.
 OBSTACLE_COLUMNS = ("x", "y", "radius", "height")
 
@@ -396,8 +463,11 @@ def read_obstacles_csv(path: Path, limit: int = MAX_TABLE_BYTES):
     """
     import csv
     import io
+    from array import array
 
     import numpy as np
+
+    from .solve import count_rows
 
     def problem(text):
         return ValueError(f"obstacles_file: {path} {text}")
@@ -412,20 +482,25 @@ def read_obstacles_csv(path: Path, limit: int = MAX_TABLE_BYTES):
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise problem("is not UTF-8 text") from None
+    if count_rows(text) > MAX_OBSTACLE_ROWS + 2:  # counted before a row is parsed
+        raise problem(f"has more than {MAX_OBSTACLE_ROWS:,} rows")
+    if "\x00" in text:
+        raise problem("is not a text file (it holds NUL characters)")
     reader = csv.reader(io.StringIO(text, newline=""))
+    rows = array("d")
     try:
         header = [h.strip().lower() for h in next(reader, [])]
         missing = [c for c in OBSTACLE_COLUMNS if c not in header]
         if missing:
             raise problem(f"lacks the column(s) {', '.join(missing)} (the header must name "
                           f"{', '.join(OBSTACLE_COLUMNS)})")
-        extra = [h for h in header if h not in OBSTACLE_COLUMNS]
+        extra = [h[:40] for h in header if h not in OBSTACLE_COLUMNS]
         if extra:
             raise problem(f"has column(s) doc-aero does not use: {', '.join(extra[:5])} "
                           f"(expected {', '.join(OBSTACLE_COLUMNS)})")
         where = [header.index(c) for c in OBSTACLE_COLUMNS]
-        rows = []
-        for line, row in enumerate(reader, start=2):
+        for row in reader:
+            line = reader.line_num
             if not row or all(not cell.strip() for cell in row):
                 continue
             if len(row) != len(header):
@@ -440,10 +515,10 @@ def read_obstacles_csv(path: Path, limit: int = MAX_TABLE_BYTES):
                 raise problem(f"line {line}: radius: must be > 0, not {values[2]:g}")
             if values[3] < 0:
                 raise problem(f"line {line}: height: must be >= 0, not {values[3]:g}")
-            rows.append(values)
+            rows.extend(values)
     except csv.Error as exc:
         raise problem(f"is not a valid CSV file ({exc})") from None
-    return np.array(rows, dtype=float).reshape(-1, 4)
+    return np.frombuffer(rows, dtype=float).copy().reshape(-1, 4)
 
 
 #: Units of a memory size [bytes].

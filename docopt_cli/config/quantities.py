@@ -250,20 +250,69 @@ def _dimension_text(dims: tuple[int, ...]) -> str:
     return " * ".join(num or ["1"]) + "".join(f" / {d}" for d in den)
 
 
+def _check_number_end(text: str, rest: str, what: str) -> None:
+    """Refuse what follows a number when it continues the number in another syntax: a decimal
+    comma or a thousands separator (``0,06``, ``1,800``, ``1_800``, ``1'800``), a space inside it
+    (``1 800``), a second point."""
+    if rest[:1] in (",", "_", "'") and rest[1:2].isdigit():
+        raise UnitError(f"cannot read {text!r}: write numbers with a decimal point and without "
+                        "thousands separators (e.g. 0.06, 1800)")
+    if rest[:1].isspace() and rest.lstrip()[:1].isdigit():
+        raise UnitError(f"cannot read {text!r}: one number{what} (no spaces inside "
+                        "the number: write 1800, not 1 800)")
+    if rest[:1] == "." or rest[:1].isdigit():
+        raise UnitError(f"cannot read {text!r} as a {'quantity' if what else 'number'}")
+
+
+def parse_number(value) -> float:
+    """One finite number in the syntax of quantity strings: a point for decimals, no thousands
+    separators, no spaces inside, an optional exponent (``-1.5e3``); or an int or float (a JSON
+    or YAML number). This is how every number in a data file (a CSV cell, a GeoJSON coordinate,
+    a NetCDF attribute) is read, so that one cell means the same everywhere.
+
+    Raises
+    ------
+    UnitError
+        For anything else, including ``inf``, ``nan``, booleans and numbers too large for a
+        float.
+    """
+    if isinstance(value, bool):
+        raise UnitError("expected a number, not a boolean")
+    if isinstance(value, (int, float)):
+        try:
+            number = float(value)
+        except OverflowError:
+            raise UnitError(f"the number {str(value)[:20]}... is too large") from None
+        if not math.isfinite(number):
+            raise UnitError("must be a finite number")
+        return number
+    if not isinstance(value, str):
+        raise UnitError(f"expected a number, got {type(value).__name__}")
+    text = value.strip()
+    if len(text) > MAX_QUANTITY_LENGTH:
+        raise UnitError(f"number is too long (over {MAX_QUANTITY_LENGTH} characters)")
+    if text.lower().lstrip("+-") in ("inf", "infinity", "nan", ".inf", ".nan"):
+        raise UnitError(f"must be a finite number, not {text!r}")
+    m = _NUMBER.match(text)
+    if m is None:
+        raise UnitError(f"cannot read {text[:40]!r} as a number")
+    rest = text[m.end():]
+    if rest:
+        _check_number_end(text, rest, "")
+        raise UnitError(f"cannot read {text[:40]!r} as a number")
+    number = float(m.group(0))
+    if not math.isfinite(number):
+        raise UnitError(f"{text!r} is not a finite number")
+    return number
+
+
 @lru_cache(maxsize=512)
 def _parse(text: str, kind: str) -> float:
     m = _NUMBER.match(text)
     if m is None:
         raise UnitError(f"cannot read {text!r} as a quantity: it must start with a number")
     rest = text[m.end():]
-    if rest[:1] == "," and rest[1:2].isdigit():
-        raise UnitError(f"cannot read {text!r}: write numbers with a decimal point and without "
-                        "thousands separators (e.g. 0.06, 1800)")
-    if rest[:1].isspace() and rest.lstrip()[:1].isdigit():
-        raise UnitError(f"cannot read {text!r}: one number, then its unit (no spaces inside "
-                        "the number: write 1800, not 1 800)")
-    if rest[:1] == "." or rest[:1].isdigit():
-        raise UnitError(f"cannot read {text!r} as a quantity")
+    _check_number_end(text, rest, ", then its unit")
     number = float(m.group(0))
     if not rest.strip():  # a plain number in a string: already SI, like a YAML number
         if not math.isfinite(number):

@@ -33,6 +33,7 @@ from .quantities import (
     SpecificEnergy,
     TimeCost,
     Tsfc,
+    UnitError,
     Velocity,
     Voltage,
 )
@@ -274,13 +275,27 @@ _WIND_COLUMNS = {"distance": "length", "headwind": "velocity", "crosswind": "vel
                  "speed": "velocity", "direction": "angle"}
 
 
+def count_rows(text: str) -> int:
+    """An upper bound on the number of CSV rows in ``text`` (lines ended by a line feed, a
+    carriage return and line feed, or a lone carriage return, which the csv module also takes
+    for a line end), counted without parsing."""
+    return max(text.count("\n"), text.count("\r")) + 1
+
+
+#: Most rows of a wind file along the route, or of a wind field's grid (counted before parsing).
+MAX_WIND_ROWS = 4_000_000
+
+
 def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
-                  limit: int = 100_000_000, max_rows: int | None = None
+                  limit: int = 100_000_000, max_rows: int | None = MAX_WIND_ROWS
                   ) -> dict[str, np.ndarray]:
     """A CSV file of numbers whose header names columns of ``kinds`` (name -> ``"length"``,
     ``"velocity"`` or ``"angle"``), each with an optional unit suffix of
     :data:`WIND_FILE_SUFFIXES` (``distance_km``, ``u_kn``; without one: m, m/s, and degrees for
-    angles). Every row must give every column a finite number. Returns SI arrays by column.
+    angles). Every row must give every column a finite number, written as quantity strings
+    write it (:func:`~docopt_cli.config.quantities.parse_number`), that stays finite in SI.
+    At most ``max_rows`` rows, counted (with any line ending) before a row is parsed; the rows
+    are parsed one at a time into compact arrays. Returns SI arrays by column.
 
     Raises
     ------
@@ -289,8 +304,10 @@ def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
     """
     import csv
     import io
+    from array import array
 
     from .files import FileProblem, read_limited
+    from .quantities import parse_number
 
     def problem(text):
         return ValueError(f"{label}: {path}{'' if text.startswith(':') else ' '}{text}")
@@ -301,47 +318,54 @@ def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
         raise problem("not found" if str(exc) == "no such file" else f": {exc}") from None
     except UnicodeDecodeError:
         raise problem("is not UTF-8 text") from None
-    if max_rows is not None and text.count("\n") > max_rows + 1:  # before parsing them all
+    if max_rows is not None and count_rows(text) > max_rows + 2:  # before parsing them all
         raise problem(f"has more than {max_rows:,} rows")
+    if "\x00" in text:
+        raise problem("is not a text file (it holds NUL characters)")
+    reader = csv.reader(io.StringIO(text, newline=""))
     try:
-        rows = list(csv.reader(io.StringIO(text, newline="")))
+        header = next((r for r in reader if r and any(c.strip() for c in r)), None)
+        if header is None:
+            raise problem("needs a header and at least one row")
+        columns: dict[str, tuple[int, float]] = {}
+        for i, raw in enumerate(header):
+            name = raw.strip().lower()
+            base, _, suffix = name.partition("_") if name not in kinds else (name, "", "")
+            if base not in kinds:
+                raise problem(f"has a column doc-aero does not use: {raw.strip()[:40]!r} "
+                              f"(expected {expected})")
+            if base in columns:
+                raise problem(f"has the column {base} twice")
+            kind = kinds[base]
+            if suffix:
+                if suffix not in WIND_FILE_SUFFIXES or WIND_FILE_SUFFIXES[suffix][0] != kind:
+                    raise problem(f"column {raw.strip()[:40]!r}: unknown unit suffix "
+                                  f"{suffix[:20]!r} for a {kind}")
+                factor = WIND_FILE_SUFFIXES[suffix][1]
+            else:
+                factor = math.pi / 180.0 if kind == "angle" else 1.0
+            columns[base] = (i, factor)
+        values = {name: array("d") for name in columns}
+        for row in reader:
+            if not row or not any(c.strip() for c in row):
+                continue
+            line = reader.line_num
+            if len(row) != len(header):
+                raise problem(f"line {line} has {len(row)} values, expected {len(header)}")
+            for name, (i, factor) in columns.items():
+                try:
+                    value = parse_number(row[i]) * factor
+                except UnitError as exc:
+                    raise problem(f"line {line}: {name}: {exc}") from None
+                if not math.isfinite(value):
+                    raise problem(f"line {line}: {name}: {row[i].strip()[:30]!r} is too large "
+                                  "(not a finite number in SI units)")
+                values[name].append(value)
     except csv.Error as exc:
         raise problem(f"is not a valid CSV file ({exc})") from None
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
-    if len(rows) < 2:
+    if not values or not len(next(iter(values.values()))):
         raise problem("needs a header and at least one row")
-    columns: dict[str, tuple[int, float]] = {}
-    for i, raw in enumerate(rows[0]):
-        name = raw.strip().lower()
-        base, _, suffix = name.partition("_") if name not in kinds else (name, "", "")
-        if base not in kinds:
-            raise problem(f"has a column doc-aero does not use: {raw.strip()!r} (expected "
-                          f"{expected})")
-        if base in columns:
-            raise problem(f"has the column {base} twice")
-        kind = kinds[base]
-        if suffix:
-            if suffix not in WIND_FILE_SUFFIXES or WIND_FILE_SUFFIXES[suffix][0] != kind:
-                raise problem(f"column {raw.strip()!r}: unknown unit suffix {suffix!r} for a "
-                              f"{kind}")
-            factor = WIND_FILE_SUFFIXES[suffix][1]
-        else:
-            factor = math.pi / 180.0 if kind == "angle" else 1.0
-        columns[base] = (i, factor)
-    data = {name: np.empty(len(rows) - 1) for name in columns}
-    for line, row in enumerate(rows[1:], start=2):
-        if len(row) != len(rows[0]):
-            raise problem(f"line {line} has {len(row)} values, expected {len(rows[0])}")
-        for name, (i, factor) in columns.items():
-            try:
-                value = float(row[i])
-            except ValueError:
-                raise problem(f"line {line}: {name}: cannot read {row[i][:30]!r} as a "
-                              "number") from None
-            if not math.isfinite(value):
-                raise problem(f"line {line}: {name}: must be a finite number")
-            data[name][line - 2] = value * factor
-    return data
+    return {name: np.frombuffer(arr, dtype=float).copy() for name, arr in values.items()}
 
 
 def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray]:
@@ -359,7 +383,7 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
         return ValueError(f"wind_file: {path} {text}")
 
     data = read_unit_csv(path, "wind_file", _WIND_COLUMNS, "distance and headwind[, "
-                         "crosswind] or speed and direction", limit)
+                         "crosswind] or speed and direction", limit, max_rows=MAX_WIND_ROWS)
     names = set(data)
     if "distance" not in names or not ({"headwind"} <= names or {"speed", "direction"} <= names):
         raise problem("needs the columns distance and headwind (crosswind optional), or "
