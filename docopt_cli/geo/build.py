@@ -115,6 +115,7 @@ def build_city(cfg, base: Path) -> GeoSetup:
             opts = {} if isinstance(spec, str) else dict(
                 height_property=spec.height_property, level_height=spec.level_height,
                 default_height=spec.default_height)
+            notes += [f"{field}: {note}" for note in feats.notes]
             polys, heights, labels, more = footprints(feats, frame, what=field, **opts)
             shapes += polys
             floor += [0.0] * len(polys)

@@ -10,10 +10,14 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config.quantities import UnitError, parse_number
 from .projection import GeoError, check_lonlat, parse_crs
 
 #: Largest GeoJSON file read [bytes].
 MAX_GEOJSON_BYTES = 500_000_000
+#: Most positions of a GeoJSON file (an upper bound, its ``[`` characters, counted before it
+#: is parsed: each position takes a few hundred bytes once parsed).
+MAX_GEOJSON_POSITIONS = 10_000_000
 
 
 @dataclass
@@ -36,6 +40,8 @@ class Features:
         The source CRS.
     attribution : str or None
         Attribution or licence text the file carries (shown on figures and maps).
+    notes : list of str
+        Warnings of the reading (features it could not assemble).
     """
 
     rings: list = field(default_factory=list)
@@ -44,6 +50,7 @@ class Features:
     properties: list = field(default_factory=list)
     crs: object = None
     attribution: str | None = None
+    notes: list = field(default_factory=list)
 
 
 def _crs_of(doc: dict, default):
@@ -64,14 +71,26 @@ def _crs_of(doc: dict, default):
 
 
 def _ring(coords, where: str) -> np.ndarray:
+    """A linear ring's positions as an array: each position a list of two (or three) JSON
+    numbers, finite (read by :func:`~docopt_cli.config.quantities.parse_number`; strings,
+    booleans and integers too large for a float are refused)."""
     if not isinstance(coords, list) or len(coords) < 4:
         raise GeoError(f"{where}: a linear ring needs at least 4 positions (first = last)")
-    try:
-        arr = np.array([[float(c[0]), float(c[1])] for c in coords], dtype=float)
-    except (TypeError, ValueError, IndexError, KeyError):
-        raise GeoError(f"{where}: positions must be [x, y] numbers") from None
-    if not np.isfinite(arr).all():
-        raise GeoError(f"{where}: positions must be finite numbers")
+    arr = np.empty((len(coords), 2))
+    for i, c in enumerate(coords):
+        if not isinstance(c, list) or not 2 <= len(c) <= 3:
+            raise GeoError(f"{where}: position {i} must be [x, y] (or [x, y, z]), not "
+                           f"{str(c)[:40]}")
+        for j, value in enumerate(c):
+            if isinstance(value, str):
+                raise GeoError(f"{where}: position {i}: {value[:30]!r} is a string; "
+                               "coordinates must be JSON numbers")
+            try:
+                number = parse_number(value)
+            except UnitError as exc:
+                raise GeoError(f"{where}: position {i}: {exc}") from None
+            if j < 2:
+                arr[i, j] = number
     return arr
 
 
@@ -140,6 +159,9 @@ def read_geojson(path: Path, *, default_crs="EPSG:4326", limit: int = MAX_GEOJSO
         data = read_limited(path, limit, "GeoJSON files")
     except FileProblem as exc:
         raise GeoError(f"{path}: {'not found' if str(exc) == 'no such file' else exc}") from None
+    if data.count(b"[") > MAX_GEOJSON_POSITIONS:  # before the JSON is expanded
+        raise GeoError(f"{path}: holds more than {MAX_GEOJSON_POSITIONS:,} positions (counted "
+                       "before parsing): split the file or cut it to the planning area")
     try:
         doc = json.loads(data.decode("utf-8-sig"), parse_constant=_no_constant)
     except UnicodeDecodeError:

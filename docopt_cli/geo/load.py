@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .features import Features
-from .heights import parse_height, parse_levels
+from .heights import Unreadable, parse_height, parse_levels
 from .projection import GeoError, LocalFrame
 
 
@@ -91,10 +91,20 @@ def footprints(features: Features, frame: LocalFrame, *, what: str, height_prope
     n = len(features.ids)
     height = np.full(n, np.nan)
     source = np.zeros(n, dtype=int)  # 0 property, 1 levels, 2 default
+    unreadable = []  # (feature, what, value, reason): given but not a height
     for k, props in enumerate(features.properties):
-        h = parse_height(props.get(height_property))
+        h = None
+        try:
+            h = parse_height(props.get(height_property))
+        except Unreadable as exc:
+            unreadable.append((k, height_property, props.get(height_property), str(exc)))
         if h is None:
-            levels = parse_levels(props.get("building:levels"))
+            levels = None
+            try:
+                levels = parse_levels(props.get("building:levels"))
+            except Unreadable as exc:
+                unreadable.append((k, "building:levels", props.get("building:levels"),
+                                   str(exc)))
             if levels is not None:
                 h, source[k] = levels * level_height, 1
         if h is None:
@@ -103,13 +113,26 @@ def footprints(features: Features, frame: LocalFrame, *, what: str, height_prope
                 h = default_height
         if h is not None:
             height[k] = h
+    bad = sorted({k for k, *_ in unreadable if np.isnan(height[k])})
+    if bad:
+        k, key, value, reason = next(u for u in unreadable if u[0] == bad[0])
+        raise GeoError(f"{what}: {len(bad)} of {n} footprints have a height that cannot be "
+                       f"read and no default (e.g. {features.ids[k]}: {key} "
+                       f"{str(value)[:30]!r}: {reason}): correct them, or set default_height")
     missing = np.nonzero(np.isnan(height))[0]
     if missing.size:
         raise GeoError(f"{what}: {missing.size} of {n} footprints have neither "
                        f"{height_property!r} nor 'building:levels' (e.g. "
                        f"{_some([features.ids[i] for i in missing], 3)}): set default_height")
+    warned = sorted({k for k, *_ in unreadable})
     polys, feature, notes = project(features, frame, what)
-    used = int((source == 2).sum())
+    if warned:
+        k, key, value, reason = unreadable[0]
+        notes.append(f"{what}: {len(warned)} of {n} buildings have a height or level count "
+                     f"that cannot be read ({_some([features.ids[i] for i in warned])}; e.g. "
+                     f"{key} {str(value)[:30]!r}: {reason}): building:levels or default_height "
+                     "used for them")
+    used = int((source == 2).sum()) - sum(1 for k in warned if source[k] == 2)
     if used:
         notes.append(f"{what}: {used} of {n} buildings have neither {height_property!r} nor "
                      f"'building:levels': default_height {default_height:g} m used for them")
@@ -132,11 +155,13 @@ def zones(features: Features, frame: LocalFrame, *, what: str):
     labels = []
     for k, props in enumerate(features.properties):
         for key, arr in (("floor", floor), ("ceiling", ceiling)):
-            if props.get(key) is not None:
-                v = parse_height(props[key])
-                if v is None:
-                    raise GeoError(f"{what}: {features.ids[k]}: {key} {str(props[key])[:30]!r} "
-                                   "is not a height (metres, or a string with m or ft)")
+            try:
+                v = parse_height(props.get(key))
+            except Unreadable as exc:
+                raise GeoError(f"{what}: {features.ids[k]}: {key} {str(props[key])[:30]!r} "
+                               f"is not a height (metres, or a string with m or ft): "
+                               f"{exc}") from None
+            if v is not None:
                 arr[k] = v
         if floor[k] > ceiling[k]:
             raise GeoError(f"{what}: {features.ids[k]}: floor {floor[k]:g} m is above the "

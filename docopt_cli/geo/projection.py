@@ -38,14 +38,34 @@ def parse_crs(name: str):
     GeoError
         For a name pyproj does not know.
     """
-    from pyproj import CRS
-    from pyproj.exceptions import CRSError
+    from pyproj import CRS, Transformer
+    from pyproj.exceptions import CRSError, ProjError
 
     try:
-        return CRS.from_user_input(str(name))
-    except CRSError:
+        crs = CRS.from_user_input(str(name))
+    except (CRSError, ProjError, ValueError, TypeError):
         raise GeoError(f"unknown CRS {str(name)[:80]!r} (give an EPSG code such as "
                        "'EPSG:4326' or 'EPSG:3067')") from None
+    if not (crs.is_geographic or crs.is_projected):
+        kind = str(getattr(crs, "type_name", "") or "other").split(" CRS")[0][:40].lower()
+        article = "an" if kind[:1] in "aeiou" else "a"
+        raise GeoError(f"CRS {str(name)[:80]!r} is {article} {kind} CRS: doc-aero reads geographic "
+                       "(longitude/latitude) or projected coordinates on the Earth")
+    try:  # a CRS of another celestial body, or one PROJ has no operation for
+        Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
+    except (CRSError, ProjError) as exc:
+        raise GeoError(f"CRS {str(name)[:80]!r} cannot be transformed to longitude/latitude "
+                       f"on the Earth ({_proj_reason(exc)})") from None
+    return crs
+
+
+def _proj_reason(exc: Exception) -> str:
+    """The useful part of a PROJ error message (after its "Internal Proj Error: ...")."""
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    text = text.split("proj_create_operations: ")[-1].split("You may override")[0].strip(" .")
+    while text.count(")") > text.count("(") and text.endswith(")"):
+        text = text[:-1].rstrip(" .")
+    return text.split("(Internal Proj Error: ")[-1][:120]
 
 
 class LocalFrame:
@@ -83,11 +103,21 @@ class LocalFrame:
         """A function ``(x, y) -> (x_local, y_local)`` from coordinates in ``crs`` (a
         :class:`pyproj.CRS`; for geographic CRSs, longitude first)."""
         from pyproj import Transformer
+        from pyproj.exceptions import CRSError, ProjError
 
-        t = Transformer.from_crs(crs, self.crs, always_xy=True)
+        try:
+            t = Transformer.from_crs(crs, self.crs, always_xy=True)
+        except (CRSError, ProjError) as exc:
+            raise GeoError(f"coordinates in {getattr(crs, 'name', crs)!s:.80} cannot be "
+                           f"transformed to the local frame ({_proj_reason(exc)})") from None
 
         def transform(x, y):
-            u, v = t.transform(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+            try:
+                u, v = t.transform(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
+                                   errcheck=False)
+            except (CRSError, ProjError) as exc:
+                raise GeoError(f"coordinates that cannot be projected ({_proj_reason(exc)})"
+                               ) from None
             u, v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
             if not (np.isfinite(u).all() and np.isfinite(v).all()):
                 raise GeoError("coordinates that cannot be projected (outside the CRS's area "

@@ -10,7 +10,7 @@ import pytest
 pytest.importorskip("shapely")
 
 from docopt_cli.geo.features import parse_feature_collection, read_geojson
-from docopt_cli.geo.heights import parse_height, parse_levels
+from docopt_cli.geo.heights import Unreadable, parse_height, parse_levels
 from docopt_cli.geo.load import footprints
 from docopt_cli.geo.projection import GeoError, LocalFrame
 
@@ -36,9 +36,17 @@ def test_heights_parse_osm_conventions():
     assert parse_height("18") == 18.0
     assert parse_height(12) == 12.0
     assert parse_height("60 ft") == pytest.approx(18.288)
-    assert parse_height("tall") is None and parse_height(-3) is None
-    assert parse_height(True) is None and parse_height("1e400") is None
-    assert parse_levels("4") == 4.0 and parse_levels("four") is None
+    assert parse_height("60'") == pytest.approx(18.288)
+    assert parse_height(None) is None and parse_height(" ") is None and parse_levels(None) is None
+    # A height that is given but cannot be read is not a missing one (issue 25): "30,5 m" fell
+    # back to the default height.
+    for bad in ("tall", -3, True, "1e400", "30,5 m", "1_000", "inf", "18 kg"):
+        with pytest.raises(Unreadable):
+            parse_height(bad)
+    assert parse_levels("4") == 4.0
+    for bad in ("four", "4,5", -1, 501, "nan"):
+        with pytest.raises(Unreadable):
+            parse_levels(bad)
 
 
 def test_heights_from_property_levels_and_default():
