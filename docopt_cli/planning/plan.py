@@ -136,7 +136,8 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
     if directed is None:  # the shortest path: Polyanya on a mesh of the route's ellipse
         from .route_mesh import route_mesh_path
 
-        result = route_mesh_path(start, goal, obstacles, time_limit=time_limit)
+        result = route_mesh_path(start, goal, obstacles, time_limit=time_limit,
+                                 memory_limit=memory_limit)
     else:  # a directed cost: the visibility graph, relaxed round by round
         from .polygon_visibility import polygon_visibility_path
 

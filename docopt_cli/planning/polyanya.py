@@ -204,6 +204,44 @@ def default_box(polygons: Polygons, *points, margin: float | None = None) -> np.
     return np.concatenate([lo - margin, hi + margin])
 
 
+#: Memory a navigation mesh takes while it is built, per polygon vertex in its box [bytes]:
+#: the free space (shapely), the triangulation (CDT or GEOS) and the mesh's tables. Measured
+#: 1,380-1,510 bytes with CDT and 1,590-1,700 with GEOS (peak resident memory, 160,000 and
+#: 640,000 vertices of octagons, 2026-12-25), with room to spare.
+MESH_BYTES_PER_VERTEX = 2000
+#: Fixed part of a mesh build [bytes].
+MESH_BASE_BYTES = 20e6
+
+
+def mesh_bytes(polygons: Polygons, box) -> tuple[float, int]:
+    """``(bytes, vertices)``: an upper estimate of the memory building a :class:`NavMesh` of
+    ``box`` takes, from the vertices of the polygons whose bounding boxes meet the box (all of
+    a polygon's vertices when the box cuts it), before anything is built."""
+    b = np.asarray(box, dtype=float).reshape(4)
+    if len(polygons) == 0:
+        return MESH_BASE_BYTES, 4
+    pb = polygons.bounds()
+    meet = (pb[:, 2] >= b[0]) & (pb[:, 0] <= b[2]) & (pb[:, 3] >= b[1]) & (pb[:, 1] <= b[3])
+    counts = np.diff(polygons.offsets)
+    n = int(counts[meet].sum()) + 4
+    return MESH_BASE_BYTES + MESH_BYTES_PER_VERTEX * n, n
+
+
+def mesh_too_big(polygons: Polygons, box, memory_limit: float | None) -> str | None:
+    """Why a mesh of ``box`` may not be built under ``memory_limit`` [bytes], or None."""
+    if memory_limit is None:
+        return None
+    need, n = mesh_bytes(polygons, box)
+    if need <= memory_limit:
+        return None
+
+    def gb(x):
+        return f"{x / 1e9:.2f} GB" if x >= 1e8 else f"{x / 1e6:.3g} MB"
+    return (f"the exact planner would need about {gb(need)} for its navigation mesh ({n:,} "
+            f"polygon vertices in the mesh's box, of the city's {len(polygons.vertices):,}), "
+            f"more than planner.memory_limit ({gb(memory_limit)})")
+
+
 def ellipse_box(start, goal, length: float) -> np.ndarray:
     """Bounding box ``(xmin, ymin, xmax, ymax)`` [m] of the ellipse with foci ``start``,
     ``goal`` and major axis ``length`` [m]: every path that long or shorter lies in it."""
@@ -1387,7 +1425,8 @@ class _Search:
 
 
 def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: float | None = None,
-                  mesh: NavMesh | None = None) -> PlanResult:
+                  mesh: NavMesh | None = None, memory_limit: float | None = None
+                  ) -> PlanResult:
     """Exact shortest path from ``start`` to ``goal`` among disjoint simple polygons, on a
     navigation mesh (Polyanya): the same contract as
     :func:`~.polygon_visibility.polygon_visibility_path`.
@@ -1407,6 +1446,10 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         A mesh built before from the same polygons (building it is the expensive part: a
         few seconds for a city; a query is then fast). By default the last mesh built for
         these polygons (kept as ``polygons.navigation_mesh``), if any.
+    memory_limit : float, optional
+        Memory a mesh build may take [bytes]: each build is estimated first
+        (:func:`mesh_bytes`) and not started when it would need more (``success`` False, the
+        message says how much).
 
     Returns
     -------
@@ -1469,6 +1512,10 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         target = default_box(polygons, s, g) if box is None else _union_box(box, ends)
         if mesh is not None:
             target = _union_box(target, mesh.box)
+        too_big = mesh_too_big(polygons, target, memory_limit)
+        if too_big:
+            return PlanResult(False, too_big, "visibility", np.empty((0, 2)),
+                              planning_time=time.perf_counter() - t0)
         mesh = NavMesh(polygons, target)
         polygons.navigation_mesh = mesh
         built += 1
@@ -1491,6 +1538,10 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
             e = ellipse_box(s, g, found.length)
             pad = 0.05 * float(np.max(e[2:] - e[:2])) + 100.0
             wider = _union_box(mesh.box, e + np.array([-pad, -pad, pad, pad]))
+        too_big = mesh_too_big(polygons, wider, memory_limit)
+        if too_big:
+            return PlanResult(False, too_big, "visibility", np.empty((0, 2)),
+                              planning_time=time.perf_counter() - t0)
         mesh = NavMesh(polygons, wider)
         polygons.navigation_mesh = mesh
         built += 1

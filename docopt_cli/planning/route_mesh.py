@@ -105,16 +105,26 @@ def route_box(length: float, slack: float = ROUTE_SLACK) -> np.ndarray:
 
 
 def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None = None,
-                    slack: float = ROUTE_SLACK) -> PlanResult:
+                    slack: float = ROUTE_SLACK, memory_limit: float | None = None
+                    ) -> PlanResult:
     """Exact shortest path from ``start`` to ``goal`` among disjoint simple polygons, by
     Polyanya on a mesh of the route's ellipse (see the module's notes); the contract of
     :func:`~.polyanya.polyanya_path`.
 
     A mesh of the whole city already kept with the polygons (``polygons.navigation_mesh``,
     for instance built once for many queries) is used as it is when it holds the first box;
-    the :data:`WHOLE_CITY_AFTER`-th different route among the same polygons builds one.
+    the :data:`WHOLE_CITY_AFTER`-th different route among the same polygons builds one (when
+    it fits ``memory_limit`` [bytes]; every mesh build is estimated first, and one that would
+    need more is not started: ``success`` False, with the estimate in the message).
     """
-    from .polyanya import NavMesh, default_box, ellipse_box, polyanya_path, preload_kernel
+    from .polyanya import (
+        NavMesh,
+        default_box,
+        ellipse_box,
+        mesh_too_big,
+        polyanya_path,
+        preload_kernel,
+    )
 
     s = np.asarray(start, dtype=float).reshape(2)
     g = np.asarray(goal, dtype=float).reshape(2)
@@ -123,14 +133,15 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
     seen = _ROUTES.setdefault(polygons, set())
     seen.add(s.tobytes() + g.tobytes())
     built = 0.0
-    if polygons.navigation_mesh is None and len(seen) >= WHOLE_CITY_AFTER and len(polygons):
+    if polygons.navigation_mesh is None and len(seen) >= WHOLE_CITY_AFTER and len(polygons) \
+            and not mesh_too_big(polygons, default_box(polygons, s, g), memory_limit):
         t0 = time.perf_counter()
         polygons.navigation_mesh = NavMesh(polygons, default_box(polygons, s, g))
         built = time.perf_counter() - t0
     whole = polygons.navigation_mesh
     if length == 0 or len(polygons) == 0 or (
             whole is not None and whole.contains_box(ellipse_box(s, g, length * (1 + slack)))):
-        found = polyanya_path(s, g, polygons, time_limit=time_limit)
+        found = polyanya_path(s, g, polygons, time_limit=time_limit, memory_limit=memory_limit)
         if built:  # this route's planning built the whole city's mesh: its time counts
             found = dataclasses.replace(found, planning_time=found.planning_time + built,
                                         message=found.message + "; the whole city's mesh "
@@ -138,7 +149,8 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
         return found
     frame = _frame(polygons, s, g)
     found = polyanya_path(np.zeros(2), np.array([length, 0.0]), frame.turned,
-                          box=route_box(length, slack), time_limit=time_limit)
+                          box=route_box(length, slack), time_limit=time_limit,
+                          memory_limit=memory_limit)
     if not found.success or len(found.waypoints) == 0:
         return found
     wp = found.waypoints @ frame.rotation + frame.origin

@@ -300,4 +300,205 @@ def test_a_time_or_level_longer_than_one_is_named_with_its_length(tmp_path):
              "u has dimensions ('time', 'y', 'x'): expected x and y (select one time")
 
 
-_ = json  # the GeoJSON tests below use it
+# ------------------------------------------------------------------- geographic input
+
+D = 0.0005  # degrees: a square about 55 m north-south, 28 m east-west at 60 N
+
+
+def _square(lon, lat, d=D):
+    return [[lon, lat], [lon + d, lat], [lon + d, lat + d], [lon, lat + d], [lon, lat]]
+
+
+def _buildings(tmp_path, features, name="b.geojson", **extra):
+    doc = {"type": "FeatureCollection", **extra, "features": [
+        {"type": "Feature", "id": fid, "properties": props,
+         "geometry": {"type": "Polygon", "coordinates": [ring]}}
+        for fid, ring, props in features]}
+    path = tmp_path / name
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def _geo_plan(tmp_path, city, planner=None):
+    data = {
+        "aircraft": str(CONFIGS / "aircraft" / "drone.yaml"),
+        "costs": {"time": "5 USD/h", "electricity": "0.2 USD/kWh", "fuel": 0},
+        "mission": {"start": {"lon": 24.9380, "lat": 60.1700},
+                    "goal": {"lon": 24.9460, "lat": 60.1703}, "altitude": "25 m",
+                    "initial_mass": "25 kg", "initial_soc": 1.0},
+        "city": city,
+        "planner": planner or {"algorithm": "visibility"},
+    }
+    path = tmp_path / "geo.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+# A tower of 70 m across the straight line, at 25 m flight altitude.
+TOWER = ("way/1", _square(24.9415, 60.1698), {"height": "70 m", "name": "Tower"})
+
+
+@pytest.mark.parametrize("crs, where, says", [
+    # Another celestial body: PROJ's ProjError (exit 1).
+    ("IAU_2015:30100", "input_crs", "cannot be transformed to longitude/latitude on the Earth"),
+    # An engineering CRS in the GeoJSON's crs member: ProjError (exit 1).
+    ('ENGCRS["site",EDATUM["P1"],CS[Cartesian,2],AXIS["x",east,ORDER[1],LENGTHUNIT["metre",1]],'
+     'AXIS["y",north,ORDER[2],LENGTHUNIT["metre",1]]]', "member", "is an engineering CRS"),
+    ("EPSG:5703", "input_crs", "is a vertical CRS"),
+])
+def test_a_crs_pyproj_cannot_transform_is_refused(tmp_path, crs, where, says):
+    pytest.importorskip("pyproj")
+    pytest.importorskip("shapely")
+    if where == "member":
+        path = _buildings(tmp_path, [TOWER], crs={"type": "name", "properties": {"name": crs}})
+        city = {"buildings": str(path)}
+        field = "city.buildings:"
+    else:
+        city = {"buildings": str(_buildings(tmp_path, [TOWER])), "input_crs": crs}
+        field = "city.input_crs:"
+    _refused(_run("plan", _geo_plan(tmp_path, city), tmp_path), field, says)
+
+
+@pytest.mark.parametrize("position, says", [
+    (["24.94", 60.17], "'24.94' is a string; coordinates must be JSON numbers"),
+    ([True, 60.17], "expected a number, not a boolean"),
+    ([int("1" + "0" * 400), 60.17], "is too large"),  # OverflowError (exit 1)
+    ([24.94], "must be [x, y]"),
+    ([24.94, 60.17, 0, 0], "must be [x, y]"),
+])
+def test_geojson_coordinates_are_numbers(tmp_path, position, says):
+    pytest.importorskip("shapely")
+    ring = _square(24.9415, 60.1698)
+    ring[1] = position
+    path = _buildings(tmp_path, [("way/1", ring, {"height": 70})])
+    _refused(_run("plan", _geo_plan(tmp_path, {"buildings": str(path)}), tmp_path),
+             "city.buildings:", str(path), "way/1: position 1")
+
+
+def test_geojson_positions_are_counted_before_parsing(tmp_path, monkeypatch):
+    from docopt_cli.geo import features
+
+    monkeypatch.setattr(features, "MAX_GEOJSON_POSITIONS", 10)
+    monkeypatch.setattr(json, "loads", lambda *a, **k: pytest.fail("parsed"))
+    path = _buildings(tmp_path, [TOWER, ("way/2", _square(24.95, 60.17), {"height": 9})])
+    _refused(_run("plan", _geo_plan(tmp_path, {"buildings": str(path)}), tmp_path),
+             "city.buildings:", "holds more than 10 positions")
+
+
+@pytest.mark.parametrize("height", ["70,5 m", "70 5", "1_000", "seventy", "-70", "inf", "70 kg"])
+def test_an_unreadable_height_is_named_never_silently_defaulted(tmp_path, height):
+    # "30,5 m" fell back to the default height (18 m) and the route flew through the tower.
+    pytest.importorskip("shapely")
+    tower = (TOWER[0], TOWER[1], {"height": height, "name": "Tower"})
+    path = _buildings(tmp_path, [tower, ("way/2", _square(24.95, 60.175), {"height": 9})])
+    _refused(_run("plan", _geo_plan(tmp_path, {"buildings": str(path)}), tmp_path),
+             "city.buildings:", "1 of 2 footprints have a height that cannot be read",
+             "way/1: height", "set default_height")
+    # With a default (documented) it is used, and a warning names how many and which.
+    cfg = _geo_plan(tmp_path, {"buildings": {"file": str(path), "default_height": "18 m"}})
+    result = runner.invoke(app, ["plan", str(cfg), "--out", str(tmp_path / "o"), "--json"])
+    assert result.exit_code == 0, result.stderr
+    warnings = json.loads(result.stdout)["warnings"]
+    said = [w for w in warnings if "cannot be read" in w]
+    assert len(said) == 1 and "1 of 2 buildings" in said[0] and "way/1" in said[0], warnings
+
+
+@pytest.mark.parametrize("key, value", [("floor", "10,5 m"), ("ceiling", "1_000 ft"),
+                                        ("ceiling", True), ("floor", "nan")])
+def test_an_unreadable_floor_or_ceiling_names_the_zone(tmp_path, key, value):
+    pytest.importorskip("shapely")
+    path = _buildings(tmp_path, [("zone-7", _square(24.9415, 60.1698), {key: value})],
+                      name="z.geojson")
+    _refused(_run("plan", _geo_plan(tmp_path, {"no_fly_zones": str(path)}), tmp_path),
+             "city.no_fly_zones:", f"zone-7: {key}", "is not a height")
+
+
+def _osm_file(tmp_path):
+    """Way 100 a whole building; way 101 misses node 14 (an extract cut at its edge); way 102
+    does not close; relation 300 misses its outer way."""
+    nodes = {1: (24.9415, 60.1698), 2: (24.9420, 60.1698), 3: (24.9420, 60.1703),
+             4: (24.9415, 60.1703), 11: (24.9500, 60.1750), 12: (24.9505, 60.1750),
+             13: (24.9505, 60.1755)}
+    text = ['<?xml version="1.0" encoding="UTF-8"?>', '<osm version="0.6" generator="t">']
+    text += [f'  <node id="{i}" version="1" lat="{lat}" lon="{lon}"/>'
+             for i, (lon, lat) in nodes.items()]
+
+    def way(wid, refs):
+        nd = "".join(f'<nd ref="{r}"/>' for r in refs)
+        return f'  <way id="{wid}" version="1">{nd}<tag k="building" v="yes"/>' \
+               '<tag k="height" v="70"/></way>'
+
+    text += [way(100, [1, 2, 3, 4, 1]), way(101, [11, 12, 13, 14, 11]), way(102, [11, 12, 13])]
+    text += ['  <relation id="300" version="1"><member type="way" ref="999" role="outer"/>'
+             '<tag k="type" v="multipolygon"/><tag k="building" v="yes"/></relation>', "</osm>"]
+    path = tmp_path / "cut.osm"
+    path.write_text("\n".join(text) + "\n")
+    return path
+
+
+def test_osm_buildings_that_cannot_be_assembled_are_counted_and_named(tmp_path):
+    pytest.importorskip("osmium")
+    pytest.importorskip("shapely")
+    cfg = _geo_plan(tmp_path, {"osm": str(_osm_file(tmp_path))})
+    result = runner.invoke(app, ["plan", str(cfg), "--out", str(tmp_path / "o"), "--json"])
+    assert result.exit_code == 0, result.stderr
+    summary = json.loads(result.stdout)
+    said = [w for w in summary["warnings"] if "could not be assembled" in w]
+    assert len(said) == 1, summary["warnings"]
+    assert said[0].startswith("city.osm: 3 building(s)")
+    for fid in ("way/101", "way/102", "relation/300"):
+        assert fid in said[0]
+    assert "way/100" not in said[0]
+    assert summary["blocking_obstacles"] == 1  # the whole building is still planned round
+
+
+@pytest.mark.parametrize("content", [b"\x00" * 100, b"<osm><node id='x'/></osm>",
+                                     b"\xff\xfe garbage"])
+def test_an_unreadable_osm_file_is_translated(tmp_path, content):
+    pytest.importorskip("osmium")
+    pytest.importorskip("shapely")
+    path = tmp_path / ("x.osm.pbf" if content[:1] == b"\x00" else "x.osm")
+    path.write_bytes(content)
+    _refused(_run("plan", _geo_plan(tmp_path, {"osm": str(path)}), tmp_path), "city.osm:",
+             str(path))
+
+
+# ------------------------------------------------------------------ the planner's memory
+
+
+def test_memory_limit_bounds_the_navigation_mesh_before_it_is_built(tmp_path, monkeypatch):
+    # planner.memory_limit: 1 GB let the polygon planner's mesh take 3.5 GB: the mesh is now
+    # estimated (from the polygon vertices in its box) and not started when it would not fit.
+    pytest.importorskip("shapely")
+    from docopt_cli.planning import polyanya
+
+    built = []
+    real = polyanya.NavMesh
+    monkeypatch.setattr(polyanya, "NavMesh", lambda *a, **k: built.append(1) or real(*a, **k))
+    path = _buildings(tmp_path, [TOWER], name="limited.geojson")
+    result = _run("plan", _geo_plan(tmp_path, {"buildings": str(path)},
+                                    {"algorithm": "visibility", "memory_limit": "15 MB"}),
+                  tmp_path)
+    assert result.exit_code == 3, result.stderr
+    assert "the exact planner would need about" in result.stderr
+    assert "for its navigation mesh" in result.stderr
+    assert "more than planner.memory_limit (15 MB)" in result.stderr
+    assert not built
+    # The same city with room for the mesh (a city read anew: meshes are kept with a city).
+    path = _buildings(tmp_path, [TOWER], name="roomy.geojson")
+    ok = _run("plan", _geo_plan(tmp_path, {"buildings": str(path)},
+                                {"algorithm": "visibility", "memory_limit": "100 MB"}), tmp_path)
+    assert ok.exit_code == 0 and built, ok.stderr
+
+
+def test_the_mesh_estimate_grows_with_the_vertices_in_its_box():
+    from docopt_cli.planning.polyanya import MESH_BYTES_PER_VERTEX, mesh_bytes
+    from docopt_cli.planning.polygons import Polygons
+
+    rings = [np.array([[x, 0.0], [x + 10, 0.0], [x + 10, 10.0], [x, 10.0]])
+             for x in range(0, 1000, 20)]
+    polygons = Polygons.from_rings(rings)
+    whole, n = mesh_bytes(polygons, [-10, -10, 1010, 20])
+    half, m = mesh_bytes(polygons, [-10, -10, 495, 20])
+    assert n == 4 * 50 + 4 and m == 4 * 25 + 4  # the box's corners and each square's
+    assert whole - half == MESH_BYTES_PER_VERTEX * 100
