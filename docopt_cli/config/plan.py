@@ -170,8 +170,11 @@ def _checked_field(xs, ys, east, north, problem) -> WindField:
                           f"{c[k + 1]:g} m): grid lines must be at least "
                           f"{MIN_FIELD_SPACING:g} m apart (a unit suffix missing, such as "
                           f"{name}_km?)")
-    if not (np.isfinite(east).all() and np.isfinite(north).all()):
-        raise problem("has winds that are not finite numbers")
+    bad = ~(np.isfinite(east) & np.isfinite(north))
+    if bad.any():
+        j, i = np.argwhere(bad)[0]
+        raise problem(f"has winds that are not finite numbers ({int(bad.sum()):,} points, "
+                      f"e.g. x={xs[i]:g} m, y={ys[j]:g} m: a missing value?)")
     speed = np.hypot(east, north)
     if speed.max() > 200:
         j, i = np.unravel_index(int(np.argmax(speed)), speed.shape)
