@@ -264,6 +264,17 @@ def _check_number_end(text: str, rest: str, what: str) -> None:
         raise UnitError(f"cannot read {text!r} as a {'quantity' if what else 'number'}")
 
 
+def _finite(value: int | float) -> float:
+    """A YAML or JSON number as a finite float."""
+    try:
+        number = float(value)
+    except OverflowError:
+        raise UnitError(f"the number {str(value)[:20]}... is too large") from None
+    if not math.isfinite(number):
+        raise UnitError("must be a finite number")
+    return number
+
+
 def parse_number(value) -> float:
     """One finite number in the syntax of quantity strings: a point for decimals, no thousands
     separators, no spaces inside, an optional exponent (``-1.5e3``); or an int or float (a JSON
@@ -279,13 +290,7 @@ def parse_number(value) -> float:
     if isinstance(value, bool):
         raise UnitError("expected a number, not a boolean")
     if isinstance(value, (int, float)):
-        try:
-            number = float(value)
-        except OverflowError:
-            raise UnitError(f"the number {str(value)[:20]}... is too large") from None
-        if not math.isfinite(number):
-            raise UnitError("must be a finite number")
-        return number
+        return _finite(value)
     if not isinstance(value, str):
         raise UnitError(f"expected a number, got {type(value).__name__}")
     text = value.strip()
@@ -372,13 +377,7 @@ def to_si(value, kind: str) -> float:
     if isinstance(value, bool):
         raise UnitError("expected a number or a string with units, not a boolean")
     if isinstance(value, (int, float)):
-        try:
-            number = float(value)
-        except OverflowError:
-            raise UnitError(f"the number {str(value)[:20]}... is too large") from None
-        if not math.isfinite(number):
-            raise UnitError("must be a finite number")
-        return number
+        return _finite(value)
     if isinstance(value, str):
         text = value.strip()
         if not text:
