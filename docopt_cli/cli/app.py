@@ -50,8 +50,12 @@ class OutputError(Exception):
     """Standard output could not be written (closed pipe, full disk)."""
 
 
-def _fail(message: str, code: int):
+def _fail(message: str, code: int, warnings=()):
+    """The error line (always the first on standard error), then ``warnings`` about the
+    config that may explain it, then exit with ``code``."""
     typer.echo(f"doc-aero: error: {message}", err=True)
+    for line in warnings:
+        typer.echo(f"doc-aero: warning: {line}", err=True)
     raise typer.Exit(code)
 
 
@@ -138,6 +142,13 @@ def run_guarded(body, debug: bool):
         signal.signal(signal.SIGTERM, previous)
 
 
+def _echo_warnings(warnings) -> None:
+    """Warnings about the config on standard error (where the summary table will not show
+    them: a failed run, validate)."""
+    for line in warnings:
+        typer.echo(f"doc-aero: warning: {line}", err=True)
+
+
 def _plan(cfg, show: bool, run_plan):
     """``run_plan(cfg)``, with a progress bar of the sampling planners on a terminal."""
     if show and cfg.planner.algorithm != "visibility":
@@ -210,10 +221,11 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
                                 wind_unaware_note=run.wind_unaware_note,
                                 unconstrained=unconstrained,
                                 wear_unaware_doc=run.wear_unaware_doc)
+        summary["warnings"] = cfg.warnings + summary.get("warnings", [])
         if not solution.success:
             if json_out:
                 emit(summary_json(summary))
-            _fail(f"infeasible mission: {solution.message}", EXIT_INFEASIBLE)
+            _fail(f"infeasible mission: {solution.message}", EXIT_INFEASIBLE, cfg.warnings)
         folder = out if out is not None else _default_out(config)
         files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, run_id=run_id),
                                          "summary.json": summary_json(summary)}
@@ -240,7 +252,10 @@ def validate(config: Path = ConfigArg, json_out: bool = JsonOpt, quiet: bool = Q
 
         with step(f"reading {config}"):
             model = config_model_for(config)
-            data = resolved(load_config(config, model))
+            cfg = load_config(config, model)
+            data = resolved(cfg)
+        if not quiet:
+            _echo_warnings(cfg.warnings)
         if json_out:
             emit(json.dumps(data, indent=2, allow_nan=False) + "\n")
         elif not quiet:
@@ -315,13 +330,14 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
                 emit(summary_json({"success": False, "status": exc.status,
                                    "message": str(exc)}))
             what = "no route" if exc.status == "no_path" else "infeasible mission"
-            _fail(f"{what}: {exc}", EXIT_INFEASIBLE)
+            _fail(f"{what}: {exc}", EXIT_INFEASIBLE, cfg.warnings)
         run_id = new_run_id()
         summary = plan_summary(route, config_path=config, run_id=run_id)
+        summary["warnings"] = cfg.warnings + summary.get("warnings", [])
         if not route.cruise.success:
             if json_out:
                 emit(summary_json(summary))
-            _fail(f"infeasible mission: {route.cruise.message}", EXIT_INFEASIBLE)
+            _fail(f"infeasible mission: {route.cruise.message}", EXIT_INFEASIBLE, cfg.warnings)
         folder = out if out is not None else _default_out(config)
         xy = route.xy
         frame = route_frame(route)

@@ -61,7 +61,11 @@ def load_config(path, model=None):
                           "doc-aero solve, or add a city and mission.start / mission.goal")
     base_dirs = {name: Path(sources.get(name, path)).parent for name in data}
     try:
-        return model.model_validate(data, context={"base_dirs": base_dirs})
+        warnings: list[str] = []
+        cfg = model.model_validate(data, context={"base_dirs": base_dirs,
+                                                  "warnings": warnings})
+        cfg._warnings = warnings
+        return cfg
     except ValidationError as exc:
         raise ConfigError(format_errors(exc, model, sources)) from None
 

@@ -40,7 +40,11 @@ def format_errors(exc: ValidationError, model, sources) -> list[str]:
     lines = []
     for err in exc.errors(include_url=False):
         # Drop the tags of discriminated unions ("{full, empty}"): the path names fields only.
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("{")))
+        # The key an unknown-key error names is the user's, whatever it looks like ("{").
+        raw = tuple(err["loc"])
+        keep = raw[-1:] if err["type"] == "extra_forbidden" else ()
+        loc = tuple(p for p in raw[:len(raw) - len(keep)] if not (
+            isinstance(p, str) and p.startswith("{") and p.endswith("}"))) + keep
         path = ".".join(str(p) for p in loc)
         msg = err["msg"]
         for prefix in ("Value error, ", "Assertion failed, "):

@@ -159,6 +159,26 @@ class CostsConfig(_Model):
         "price over lifetime throughput), or a Woehler curve {pack_price, cycle_life, "
         "at_depth, exponent}."))
 
+    @model_validator(mode="before")
+    @classmethod
+    def _bare_numbers(cls, data, info):
+        """A bare number is read in SI (USD/s, USD/J), which is seldom what was meant: warn,
+        naming the unit assumed and what it comes to per hour or per kWh."""
+        warnings = (info.context or {}).get("warnings")
+        if not isinstance(data, dict) or warnings is None:
+            return data
+        per = {"time": (HOUR, "USD/s", "USD/h"), "electricity": (KILOWATT_HOUR, "USD/J",
+               "USD/kWh"), "fuel": (KILOWATT_HOUR, "USD/J", "USD/kWh"),
+               "battery_wear": (KILOWATT_HOUR, "USD/J", "USD/kWh")}
+        for name, (factor, si, usual) in per.items():
+            value = data.get(name)
+            if isinstance(value, (int, float)) and not isinstance(value, bool) and value and \
+                    math.isfinite(value):
+                warnings.append(f"costs.{name}: the bare number {value:g} is read in SI units, "
+                                f"{value:g} {si} ({_amount(value * factor)} {usual}); write the "
+                                f"unit to mean otherwise (e.g. '{value:g} {usual}')")
+        return data
+
     @model_validator(mode="after")
     def _some_energy_price(self):
         lo, hi = ENERGY_PRICE_RANGE
@@ -186,6 +206,11 @@ class CostsConfig(_Model):
         return Costs(time=self.time, electricity=self.electricity, fuel=self.fuel,
                      battery_wear=wear if isinstance(wear, float) else 0.0,
                      woehler=None if wear is None or isinstance(wear, float) else wear.to_core())
+
+
+def _amount(x: float) -> str:
+    """Money for a message: cents, or three digits when smaller."""
+    return f"{x:,.2f}" if abs(x) >= 0.01 else f"{x:.3g}"
 
 
 class MissionBase(_Model):
@@ -462,6 +487,14 @@ class _MissionConfig(_Model):
     mission: MissionBase
     costs: CostsConfig
     solver: SolverConfig = SolverConfig()
+    #: Warnings of the file as read (likely mistakes that are valid input), set by load_config.
+    _warnings: list = PrivateAttr(default_factory=list)
+
+    @property
+    def warnings(self) -> list[str]:
+        """Likely mistakes in the file that are valid input (a bare number read in SI where
+        another unit is usual)."""
+        return list(self._warnings)
 
     def _charges(self, mission: MissionBase):
         """Initial and reserve charge [C], from charges or states of charge."""

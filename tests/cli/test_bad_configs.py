@@ -96,3 +96,15 @@ def test_loader_fuzz_text(tmp_path, text):
         load_config(path)
     except ConfigError as exc:
         assert exc.problems
+
+
+def test_an_unknown_key_that_looks_like_a_union_tag_is_named(tmp_path):
+    """A key such as "{" (the fuzzer found it) is the user's, not a tag of a discriminated
+    union to drop from the path: it is named like any unknown key (was an IndexError)."""
+    from docopt_cli.config import ConfigError, SolveConfig, load_config
+
+    path = tmp_path / "c.yaml"
+    path.write_text("'{': null\n")
+    with pytest.raises(ConfigError) as info:
+        load_config(path, SolveConfig)
+    assert "{: unknown key; valid keys: aircraft, mission, costs, solver" in info.value.problems

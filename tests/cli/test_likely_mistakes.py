@@ -1,0 +1,62 @@
+"""Likely mistakes that are valid input say so: a bare number for a price, read in SI units
+(USD/s, USD/J) where USD/h or USD/kWh is usual, is a warning naming the unit assumed."""
+
+from __future__ import annotations
+
+import json
+
+from typer.testing import CliRunner
+
+from docopt_cli.cli import app
+from tests.problems import CONFIGS
+
+runner = CliRunner()
+
+
+def config(tmp_path, time="1800 USD/h", electricity="0.06 USD/kWh"):
+    path = tmp_path / "c.yaml"
+    path.write_text(f"""aircraft: {CONFIGS / 'aircraft' / 'efanx.yaml'}
+costs:
+  time: {time}
+  electricity: {electricity}
+  fuel: 0.115 USD/kWh
+mission:
+  distance: 450 km
+  altitude: 10 km
+  initial_weight: 430000 N
+  initial_charge: 1516000 C
+""")
+    return path
+
+
+def test_a_bare_time_cost_warns_naming_the_unit_assumed(tmp_path):
+    path = config(tmp_path, time="1800")
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 0
+    assert ("doc-aero: warning: costs.time: the bare number 1800 is read in SI units, 1800 "
+            "USD/s (6,480,000.00 USD/h); write the unit to mean otherwise (e.g. '1800 "
+            "USD/h')") in result.stderr
+    # The run that follows fails on the battery: the error line first, then the warning
+    # that explains it.
+    result = runner.invoke(app, ["solve", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 3
+    lines = result.stderr.strip().splitlines()
+    assert lines[0].startswith("doc-aero: error: infeasible mission")
+    assert lines[1].startswith("doc-aero: warning: costs.time: the bare number 1800")
+
+
+def test_a_bare_price_that_runs_is_in_the_summary(tmp_path):
+    path = config(tmp_path, electricity="1.6666666666666667e-08")  # 0.06 USD/kWh, in SI
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["solve", str(path), "--out", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    warnings = json.loads((out / "summary.json").read_text())["warnings"]
+    assert any(w.startswith("costs.electricity: the bare number 1.66667e-08 is read in SI "
+                            "units, 1.66667e-08 USD/J (0.06 USD/kWh)") for w in warnings)
+
+
+def test_units_written_out_give_no_warning(tmp_path):
+    result = runner.invoke(app, ["validate", str(config(tmp_path))])
+    assert result.exit_code == 0 and "warning" not in result.stderr
+    result = runner.invoke(app, ["validate", str(CONFIGS / "efanx.yaml")])
+    assert "warning" not in result.stderr
