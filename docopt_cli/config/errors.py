@@ -18,7 +18,7 @@ class ConfigError(Exception):
         super().__init__("; ".join(self.problems))
 
 
-def _field_names(model, loc):
+def field_names(model, loc):
     """Field names of the model reached by following ``loc`` from ``model``, if any."""
     import typing
 
@@ -52,7 +52,7 @@ def format_errors(exc: ValidationError, model, sources) -> list[str]:
                 msg = msg[len(prefix):]
         kind = err["type"]
         if kind == "extra_forbidden":
-            names = _field_names(model, loc[:-1])
+            names = field_names(model, loc[:-1])
             close = difflib.get_close_matches(str(loc[-1]), names, n=1)
             msg = "unknown key" + (f"; did you mean {close[0]!r}?" if close else
                                    (f"; valid keys: {', '.join(names)}" if names else ""))
@@ -61,7 +61,7 @@ def format_errors(exc: ValidationError, model, sources) -> list[str]:
         elif kind == "model_type" or kind == "dict_type":
             msg = f"must be a mapping of fields, not {type(err.get('input')).__name__}"
         sub = re.match(r"^([a-z_][a-z0-9_]*): ", msg)
-        if sub and sub.group(1) in _field_names(model, loc):
+        if sub and sub.group(1) in field_names(model, loc):
             path = f"{path}.{sub.group(1)}" if path else sub.group(1)
             msg = msg[sub.end():]
         src = sources.get(str(loc[0])) if loc else None

@@ -404,6 +404,7 @@ def load_sweep(path) -> Sweep:
     for p in varied:
         if p.split(".")[0] in ("city", "planner") and kind != "plan":
             raise ConfigError(f"{path}: {p}: the base {spec.base} is a solve config (no city)")
+        _check_field(path, p, kind)
 
     count = len(route_axis) if route_axis is not None else 1
     for axis in axes:
@@ -432,6 +433,25 @@ def load_sweep(path) -> Sweep:
     return Sweep(path=path, name=spec.name or path.stem, spec=spec, base_path=base_path,
                  base_data=data, base_sources=sources, kind=kind, cases=cases, varied=varied,
                  digests=digests)
+
+
+def _check_field(path: Path, field: str, kind: str) -> None:
+    """A varied field path names fields of the config's models (else every case would be
+    invalid with the same message: said once, here)."""
+    import difflib
+
+    from ..config.errors import field_names
+
+    parts = field.split(".")
+    for depth in range(1, len(parts)):
+        names = field_names(model_for(kind), parts[:depth])
+        if not names:  # a value with no fields to check (a list, a mapping of its own)
+            return
+        if parts[depth] not in names:
+            close = difflib.get_close_matches(parts[depth], names, n=1)
+            raise ConfigError(f"{path}: {field}: {'.'.join(parts[:depth])} has no field "
+                              f"{parts[depth]!r}" + (f"; did you mean {close[0]!r}?" if close
+                                                     else f" (its fields: {', '.join(names)})"))
 
 
 def _routes(path: Path, routes: Routes):

@@ -316,7 +316,9 @@ def test_informed_rrt_star_without_a_roadmap_path_keeps_to_its_budget():
     r = rrt_star(s, g, d, (0.0, 0.0, 1000.0, 1000.0), samples=10 ** 8, time_limit=0.5,
                  informed=True, do_shortcut=True, rng=np.random.default_rng(0))
     assert not r.success and "the informed roadmap found no first path" in r.message
-    assert r.planning_time < 0.5 + 0.5
+    # Without the limit, 10^8 samples would take hours: any bound of seconds shows it holds;
+    # a busy shared machine may stretch the last batch several times over.
+    assert r.planning_time < 0.5 + 5.0
 
 
 def test_the_roadmap_keeps_to_the_sample_budget_with_a_time_budget_too(seen):

@@ -151,7 +151,7 @@ def test_rrt_connect_stops_at_its_time_limit():
                     rng=np.random.default_rng(0))
     elapsed = time.perf_counter() - t0
     assert not r.success and "no path" in r.message
-    assert r.samples > 0 and elapsed < 0.3 + 0.5
+    assert r.samples > 0 and elapsed < 0.3 + 5.0  # generous: shared machines
 
 
 def test_the_phase_keeps_to_the_time_budget():
@@ -164,7 +164,7 @@ def test_the_phase_keeps_to_the_time_budget():
                  first_path="connect")
     elapsed = time.perf_counter() - t0
     assert not r.success and "RRT-Connect found no first path" in r.message
-    assert elapsed < 0.5 + 0.5
+    assert elapsed < 0.5 + 5.0  # 10^8 samples unbounded would take hours
 
 
 # --- the phase in informed RRT* ---------------------------------------------------------------

@@ -339,3 +339,23 @@ def test_deeply_nested_cells_are_one_line(tmp_path):
         assert result.exit_code == 2, result.output
         assert result.stderr.strip() == ("doc-aero: error: cases: cases.csv line 2, column "
                                          "mission.distance: lists nested too deeply")
+
+
+def test_a_misspelt_varied_field_is_said_once(tmp_path):
+    path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                 "  aircraft.wing_aera: [70, 80, 90]\n"
+                                 "  mission.distance: [100000, 200000]\n")
+    result = CliRunner().invoke(app, ["sweep", str(path), "-w", "0", "--out",
+                                      str(tmp_path / "out")])
+    assert result.exit_code == 2
+    assert result.stderr.strip().splitlines() == [
+        f"doc-aero: error: {path}: aircraft.wing_aera: aircraft has no field 'wing_aera'; "
+        "did you mean 'wing_area'?"]
+    # Nested fields are checked as deep as the models go; a nested model's own fields pass.
+    ok = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                               "  mission.wind.headwind: [0, 10]\n", name="ok.yaml")
+    assert len(load_sweep(ok).cases) == 2
+    bad = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                "  mission.wind.hedwind: [0, 10]\n", name="bad.yaml")
+    with pytest.raises(ConfigError, match="mission.wind has no field 'hedwind'"):
+        load_sweep(bad)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from docopt_cli.config import ConfigError
@@ -80,9 +82,14 @@ def test_invalid_case_names_the_case_and_the_field(tmp_path):
 
 
 def test_unknown_field_suggests_the_right_one(tmp_path):
-    sweep = load_sweep(write_sweep(tmp_path, BASE + "vary:\n  aircraft.hybridisation: [0.5]\n"))
+    # Said once, when the sweep is read (not once per case).
+    with pytest.raises(ConfigError, match="did you mean 'hybridization'"):
+        load_sweep(write_sweep(tmp_path, BASE + "vary:\n  aircraft.hybridisation: [0.5]\n"))
+    # A case set up by hand is still checked by the models.
+    sweep = load_sweep(write_sweep(tmp_path, BASE + "vary:\n  aircraft.hybridization: [0.5]\n"))
+    case = dataclasses.replace(sweep.cases[0], values={"aircraft.hybridisation": 0.5})
     with pytest.raises(CaseInvalid, match="did you mean 'hybridization'"):
-        validate_case("solve", sweep.base_data, sweep.base_dirs, sweep.cases[0])
+        validate_case("solve", sweep.base_data, sweep.base_dirs, case)
 
 
 @pytest.mark.parametrize("name, cases", [("sweep-hybridization", 102),
