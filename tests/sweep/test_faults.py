@@ -357,5 +357,5 @@ def test_a_misspelt_varied_field_is_said_once(tmp_path):
     assert len(load_sweep(ok).cases) == 2
     bad = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
                                 "  mission.wind.hedwind: [0, 10]\n", name="bad.yaml")
-    with pytest.raises(ConfigError, match="mission.wind has no field 'hedwind'"):
+    with pytest.raises(ConfigError, match=r"mission\.wind has no field 'hedwind'"):
         load_sweep(bad)
