@@ -319,6 +319,8 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
             from .plots import _pyplot
 
             _pyplot()
+        if tiles is not None and not map_out and not quiet:
+            _echo_warnings(["--tiles does nothing without --map (no map is written)"])
         with step(f"reading {config}"):
             cfg = load_config(config, PlanConfig)
         show = not (json_out or quiet) and sys.stdout.isatty()
@@ -354,7 +356,13 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
         if map_out:
             from .map import map_html
 
-            files["map.html"] = map_html(route, summary, tiles=tiles)
+            map_tiles = tiles
+            if tiles is not None and frame is None:
+                if not quiet:
+                    _echo_warnings(["--tiles: this city is in local metres, not longitude "
+                                    "and latitude, so the map is drawn without tiles"])
+                map_tiles = None
+            files["map.html"] = map_html(route, summary, tiles=map_tiles)
         _finish(folder, files, summary, json_out, quiet, "print_plan_summary")
 
     run_guarded(body, debug)

@@ -60,3 +60,17 @@ def test_units_written_out_give_no_warning(tmp_path):
     assert result.exit_code == 0 and "warning" not in result.stderr
     result = runner.invoke(app, ["validate", str(CONFIGS / "efanx.yaml")])
     assert "warning" not in result.stderr
+
+
+def test_tiles_that_do_nothing_say_so(tmp_path):
+    tiles = "https://tile.example/{z}/{x}/{y}.png"
+    result = runner.invoke(app, ["plan", str(CONFIGS / "city.yaml"), "--tiles", tiles,
+                                 "--out", str(tmp_path / "a")])
+    assert result.exit_code == 0, result.output
+    assert "doc-aero: warning: --tiles does nothing without --map" in result.stderr
+    assert not (tmp_path / "a" / "map.html").exists()
+    result = runner.invoke(app, ["plan", str(CONFIGS / "city.yaml"), "--map", "--tiles", tiles,
+                                 "--out", str(tmp_path / "b")])
+    assert result.exit_code == 0, result.output
+    assert "the map is drawn without tiles" in result.stderr
+    assert "tile.example" not in (tmp_path / "b" / "map.html").read_text()
