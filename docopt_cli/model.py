@@ -39,7 +39,7 @@ class Aircraft:
     electrical_efficiency : float
         Battery-to-thrust-power efficiency ``eta`` [-].
     hybridization : float
-        Fraction of thrust produced electrically, ``beta`` in [0, 1] [-].
+        Fraction of thrust produced electrically, ``beta`` in ``[0, 1]`` [-].
     fuel_heating_value : float
         Lower heating value of the fuel ``e`` [J/kg].
     empty_mass : float or None
