@@ -3,6 +3,7 @@ site_description: Minimum direct-operating-cost cruise airspeeds and routes for 
 repo_name: doc-aero
 docs_dir: docs
 site_dir: site
+use_directory_urls: false   # the built site opens from the file system too
 strict: true
 exclude_docs: |
   gen/
