@@ -4,7 +4,7 @@ runs on the same cities with the same time budgets, in the same process, when in
 (``pip install '.[bench]'``).
 
 Run by hand: ``python bench/bench_plan.py [--seeds 5] [--budgets 0.25,0.5,1]``. Prints
-Markdown tables for the README.
+Markdown tables for docs/performance.md.
 """
 
 from __future__ import annotations

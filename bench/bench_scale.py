@@ -14,7 +14,7 @@ InformedRRT* and BIT* on the same city and budget, each as the excess of its pat
 exact one and its wall time.
 
 Run by hand: ``python bench/bench_scale.py [--seeds 1] [--budget 1] [--cities 0,1,2]
-[--no-ompl]``. Prints Markdown tables for the README.
+[--no-ompl]``. Prints Markdown tables for docs/performance.md.
 """
 
 from __future__ import annotations

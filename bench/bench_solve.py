@@ -1,7 +1,7 @@
 """Benchmark of `doc-aero solve`: compute time of one solve, and the whole CLI call.
 
-Run by hand (never in CI): ``python bench/bench_solve.py``. It prints a Markdown table for the
-README. Compared side by side in the same run:
+Run by hand (never in CI): ``python bench/bench_solve.py``. It prints a Markdown table for
+docs/performance.md. Compared side by side in the same run:
 
 - the shipped solver (safeguarded Newton on the quintic, warm-started along the route);
 - the same shooting and integration with ``numpy.roots`` (a general polynomial solver) at

@@ -2,7 +2,7 @@
 infeasible E-Fan X cases, and against one `doc-aero solve` process per case.
 
 Run by hand (never in CI): ``python bench/bench_sweep.py`` (``BENCH_CASES`` scales the sweeps,
-default 20000). It prints a Markdown table for the README. Every sweep runs as its own
+default 20000). It prints a Markdown table for docs/performance.md. Every sweep runs as its own
 ``python -m docopt_cli sweep`` process; the table gives its wall-clock throughput as
 ``sweep.json`` reports it (validation, workers, checkpoint and results included; process start
 excluded) and its CPU time per case (the sweep and its workers together), which does not

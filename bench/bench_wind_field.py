@@ -3,8 +3,8 @@ planned in still air, in the field by informed RRT* and by RRT*, and the still-a
 in the field, each with its route length, DOC and planning time (wall time of the planner,
 the exact still-air run included where it is used).
 
-Run by hand: ``python bench/bench_wind_field.py [--runs 3]``. Prints a Markdown table for the
-README (median planning time of the runs; the routes are seeded, so the same every run).
+Run by hand: ``python bench/bench_wind_field.py [--runs 3]``. Prints a Markdown table for
+docs/wind.md (median planning time of the runs; the routes are seeded, so the same every run).
 """
 
 from __future__ import annotations

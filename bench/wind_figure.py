@@ -1,4 +1,4 @@
-"""The figure of the README's wind section: the minimum-DOC airspeed against a constant
+"""The figure of the wind page (docs/wind.md): the minimum-DOC airspeed against a constant
 headwind for the E-Fan X (configs/efanx.yaml) and the E430 (configs/e430.yaml), each solved
 with solve_cruise at every headwind (negative: tailwind). Writes docs/wind-airspeed.png and
 prints the table. Run by hand: python bench/wind_figure.py"""

@@ -168,7 +168,7 @@ def wave_drag_coefficient(mach, lift_coefficient, sweep, thickness_ratio, airfoi
     rise, with Korn's ``Mcrit``), 0 below it [-].
 
     The quartic rise is fitted up to about the drag-divergence Mach ``Mcrit + 0.108``; well
-    beyond it (``M - Mcrit`` over about 0.2) it is an extrapolation (see the README).
+    beyond it (``M - Mcrit`` over about 0.2) it is an extrapolation (see docs/physics.md).
     """
     x = mach - critical_mach(lift_coefficient, sweep, thickness_ratio, airfoil_factor)
     return 20.0 * np.maximum(x, 0.0) ** 4

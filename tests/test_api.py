@@ -15,7 +15,7 @@ from tests.problems import CONFIGS, ROOT
 
 HEAVY = ("numpy", "scipy", "pydantic", "typer", "rich", "pint")
 
-# The README's example, run from the repository root as a user would, after checking what a
+# The example of docs/api.md, run from the repository root as a user would, after checking what a
 # bare ``import docopt_cli`` loaded.
 SCRIPT = f"""
 import json, sys
@@ -38,7 +38,7 @@ def readme_example():
 def test_readme_example_from_the_repository_root(readme_example):
     status, doc = readme_example[0].split()
     assert status == "optimal"
-    # README, Reproducing the paper: 2,509.27 USD with the printed density (checked against
+    # docs/paper.md, Reproducing the paper: 2,509.27 USD with the printed density (checked against
     # the direct transcription in tests/cruise).
     assert float(doc) == pytest.approx(2509.27, abs=0.005)
 

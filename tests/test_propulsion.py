@@ -49,7 +49,7 @@ def test_fuel_weight_rate_has_g():
 
 
 def test_charge_capacity_by_hand():
-    # E-Fan X (paper Table I): 1,560 kWh at 3,000 V is 1,872,000 C, i.e. 520 Ah (the README's
+    # E-Fan X (paper Table I): 1,560 kWh at 3,000 V is 1,872,000 C, i.e. 520 Ah (docs/errors.md's
     # "520.0 Ah at 3000 V"); E430 (Table III): 13.32 kWh at 133.2 V is 360,000 C = 100 Ah.
     assert charge_capacity(1560 * KWH, 3000.0) == pytest.approx(1.872e6, rel=1e-14)
     assert charge_capacity(1560 * KWH, 3000.0) / 3600.0 == pytest.approx(520.0, rel=1e-14)

@@ -10,7 +10,7 @@ the cost per metre depends on the heading; where it is a convex function of the 
 costs its length times the cost per metre of its heading, each arc the integral of the cost
 per metre along it, in each direction.
 
-Two bounds keep the work near the route (the README proves them):
+Two bounds keep the work near the route (docs/plan.md proves them):
 
 - **Relaxation.** Among a subset ``S`` of the disks the optimum is no dearer than among all of
   them (fewer obstacles), so a path that is optimal among ``S`` and enters none of the other

@@ -218,7 +218,7 @@ def test_limits_config_reports_what_the_limits_cost(tmp_path):
     result = _run("solve", CONFIGS / "efanx-limits.yaml", "--out", tmp_path, "--json")
     assert result.exit_code == 0, result.output
     s = json.loads(result.stdout)
-    # The BAe 146 MMO of 0.73 binds over the whole route (README, Limits and reserves).
+    # The BAe 146 MMO of 0.73 binds over the whole route (docs/physics.md, Limits and reserves).
     assert s["max_mach"] == pytest.approx(0.73, rel=1e-9)
     assert s["limits_active"] == [{"limit": "max_mach", "from_m": 0.0, "to_m": 450000.0}]
     free = json.loads(_run("solve", CONFIGS / "efanx-paper-results.yaml", "--out",

@@ -88,7 +88,7 @@ def test_wave_drag_config_flies_below_the_drag_rise(tmp_path):
     result, out = solve(CONFIGS / "efanx-wave-drag.yaml", tmp_path)
     assert result.exit_code == 0, result.stderr
     summary = json.loads((out / "summary.json").read_text())
-    # The parabolic polar's optimum flies Mach 0.92 (README "Reproducing the paper"); with the
+    # The parabolic polar's optimum flies Mach 0.92 (docs/paper.md); with the
     # Korn wave drag it slows to about Mach 0.67, 0.10 past the critical Mach of its 0.75
     # lift coefficient (Mcrit 0.571) and short of drag divergence (Mcrit + 0.108).
     assert 0.6 < summary["max_mach"] < 0.7

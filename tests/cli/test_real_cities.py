@@ -233,7 +233,7 @@ def test_sampling_planners_in_helsinki(tmp_path, algorithm):
 
 def test_cylinder_cities_plan_as_before():
     # The paper's city (configs/city.yaml) through run_plan with the exact planner: the path
-    # of the disk planner called directly on the blocking disks, and the README's 10.6893 km.
+    # of the disk planner called directly on the blocking disks, and docs/plan.md's 10.6893 km.
     from docopt_cli.config import load_config
     from docopt_cli.planning.city import blocking_disks
     from docopt_cli.planning.visibility import visibility_path

@@ -81,7 +81,7 @@ def test_plan_table_on_the_shipped_city(tmp_path):
     assert rows["blocking obstacles"] == (str(s["blocking_obstacles"]), "")
     assert rows["planning time"][1] == "s"
     _check_cruise_rows(rows, s)
-    # Paper Section V-B: 130 km/h, constant (130.1 km/h, README, Reproducing the paper).
+    # Paper Section V-B: 130 km/h, constant (130.1 km/h, docs/paper.md, Reproducing the paper).
     assert rows["airspeed (start -> end)"] == ("130.1 -> 130.1", "km/h")
     assert re.search(r"^solver: optimal, \d+ shooting iterations", stdout, re.M)
     _wrote(stdout, out, ["path.csv", "profile.csv", "summary.json"])
@@ -115,7 +115,7 @@ def test_solve_table_with_the_mach_warning(tmp_path):
     stdout, rows, s = _run("solve", CONFIGS / "efanx.yaml", out)
     assert "Minimum-DOC cruise: Airbus E-Fan X" in stdout
     _check_cruise_rows(rows, s)
-    # README, Reproducing the paper (printed density 0.4135): 2,509.27 USD, 1,740.4 s,
+    # docs/paper.md, Reproducing the paper (printed density 0.4135): 2,509.27 USD, 1,740.4 s,
     # Mach 0.87; checked against the direct transcription in tests/cruise.
     assert rows["DOC total"] == ("2,509.27", "USD")
     assert rows["flight time"] == ("1,740.4 (29.0 min)", "s")
@@ -131,9 +131,10 @@ def test_solve_table_with_what_the_limits_cost(tmp_path):
     out = tmp_path / "out"
     stdout, rows, s = _run("solve", CONFIGS / "efanx-limits.yaml", out)
     _check_cruise_rows(rows, s)
-    # The MMO 0.73 binds over the whole route (configs/efanx-limits.yaml, README Limits).
+    # The MMO 0.73 binds over the whole route (configs/efanx-limits.yaml, docs/physics.md,
+    # Limits and reserves).
     assert rows["Mach range"] == ("0.730 - 0.730", "")
-    # Without limits it is the paper-results scenario: 2,363.10 USD (README, Reproducing the
+    # Without limits it is the paper-results scenario: 2,363.10 USD (docs/paper.md, Reproducing the
     # paper, density 0.3653).
     assert rows["DOC without limits/reserves"] == ("2,363.10", "USD")
     cost = rows["what the limits cost"]
@@ -153,7 +154,7 @@ def test_solve_table_with_what_the_limits_cost(tmp_path):
      "warning: the fuel on board binds"),
 ], ids=["battery_reserve", "fuel_floor"])
 def test_solve_table_with_a_shadow_price(tmp_path, extra, row, key, unit, warning):
-    # The E-Fan X scenario leaves 24.1 Ah of 520 Ah and burns 1,141.7 kg (README): a 10 %
+    # The E-Fan X scenario leaves 24.1 Ah of 520 Ah and burns 1,141.7 kg (docs/paper.md): a 10 %
     # reserve (52 Ah) and 1,100 kg of fuel both bind.
     cfg = tmp_path / "c.yaml"
     cfg.write_text((CONFIGS / "efanx.yaml").read_text()

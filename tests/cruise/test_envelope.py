@@ -92,8 +92,8 @@ SPEED_OF_SOUND_10_KM = 299.532
     (240.0, "max_mach"),  # above it: the Mach cap binds
 ])
 def test_the_lower_of_max_airspeed_and_max_mach_binds(max_airspeed, binding):
-    # Both caps set, each one lower in turn, below the free optimum of 273.6-275.9 m/s (README,
-    # "Reproducing the paper"), so the lower cap binds all the way and names itself.
+    # Both caps set, each one lower in turn, below the free optimum of 273.6-275.9 m/s
+    # (docs/paper.md, "Reproducing the paper"), so the lower cap binds all the way and names itself.
     p = with_aircraft(efanx_problem(0.3653), max_mach=0.73, max_airspeed=max_airspeed)
     s = solve_cruise(p)
     cap = min(max_airspeed, 0.73 * SPEED_OF_SOUND_10_KM)
@@ -144,7 +144,7 @@ def distance_hamiltonian(s, problem):
 # C_Lmax = 0.574 (a test value, not an airframe's): at 0.3653 kg/m^3 with the 1.2 margin the stall
 # bound starts just above the free optimum and falls faster than it as fuel burns off
 # (sqrt(W) against about W^0.34: the free optimum goes from 275.9 to 273.6 m/s while 1,072.6 kg
-# burn off, README "Reproducing the paper"), so it binds over roughly the first half.
+# burn off, docs/paper.md "Reproducing the paper"), so it binds over roughly the first half.
 PART_WAY_CL_MAX = 0.574
 
 

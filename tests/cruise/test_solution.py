@@ -51,7 +51,7 @@ def test_totals_are_nan_without_a_profile():
 
 
 def test_status_values_are_the_strings_of_summary_json():
-    # README, "Using solve": summary.json's solver.status; the strings scripts compare with.
+    # docs/solve.md: summary.json's solver.status; the strings scripts compare with.
     expected = {
         Status.OPTIMAL: "optimal",
         Status.BATTERY_DEPLETED: "battery_depleted",

@@ -35,7 +35,7 @@ def test_rrt_paths_are_collision_free(seed, algorithm):
 @pytest.mark.parametrize("seed", [2, 4, 6])
 def test_rrt_star_with_shortcut_within_one_percent(seed):
     # Issue 3: a few thousand samples plus shortcutting come within 1 % of the exact optimum
-    # (2,000 here: 0.001-0.07 % on these cities; the README quotes 3,000).
+    # (2,000 here: 0.001-0.07 % on these cities; docs/performance.md quotes 3,000).
     city, d = paper_city(seed)
     exact = visibility_path(START, GOAL, d)
     r = rrt_star(START, GOAL, d, planning_area(city, START, GOAL), samples=2000,
@@ -154,7 +154,7 @@ def test_rewiring_moves_every_neighbour_it_improves():
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_paper_setting_is_near_the_exact_optimum(seed):
     # The paper's setting (250 Gaussian samples) on its city: about 2 % over the exact
-    # shortest path (README); a broken rewiring or parent choice costs much more.
+    # shortest path (docs/plan.md); a broken rewiring or parent choice costs much more.
     city, d = paper_city(seed)
     exact = visibility_path(START, GOAL, d).optimal_length
     r = rrt_star(START, GOAL, d, planning_area(city, START, GOAL), samples=250,

@@ -167,7 +167,7 @@ def test_sheltered_corridor_the_route_leaves_the_stream_and_saves(corridor):
     assert summary["wind_field_grid"] == [41, 33]
     # The still-air route (the straight line through the stream, bent round buildings) flown
     # in this wind costs over 15 % more than the route planned in the wind (measured with
-    # 3,000 samples: 21 %, the route 2.6 km out of the stream; README, Wind fields).
+    # 3,000 samples: 21 %, the route 2.6 km out of the stream; docs/wind.md, Wind fields).
     assert summary["doc_usd"] < 0.85 * summary["still_air_route_doc_usd"]
     assert np.abs(path["y_m"] - 4000.0).max() > 1500.0
     assert any("informed RRT* starts from the exact still-air route" in w

@@ -44,7 +44,7 @@ class Pointwise:
 
     The airspeed is the pointwise optimum of the solver (it minimizes the cost per ground metre
     with the costate term, ``[C_t + C_i U i + (C_f e / g - J_W) f] / V_g``), and the cost is
-    the DOC per ground metre flown at it (``J_W = 0`` in the same formula), as the README
+    the DOC per ground metre flown at it (``J_W = 0`` in the same formula), as docs/wind.md
     defines an edge's cost ("the DOC of flying it ... with the airspeed that is optimal").
     All-electric, ``f = 0`` and both are the same. For the E-Fan X the DOC so flown is within
     1.3e-6 of the smallest DOC per ground metre over the airspeed (the optimum moves the
