@@ -117,7 +117,13 @@ def bounds(info) -> str:
 
     visit(info.metadata)
     walk(info.annotation)
-    return ", ".join(dict.fromkeys(found))
+    words = list(dict.fromkeys(found))
+    for low, high in [(w, w.replace("length >=", "length <=")) for w in words
+                      if w.startswith("length >=")]:
+        if high in words:  # a fixed length: "length 2"
+            words[words.index(low)] = low.replace(">= ", "")
+            words.remove(high)
+    return ", ".join(words)
 
 
 def default_text(info) -> str:
