@@ -150,15 +150,22 @@ def _echo_warnings(warnings) -> None:
 
 
 def _plan(cfg, show: bool, run_plan):
-    """``run_plan(cfg)``, with a progress bar of the sampling planners on a terminal."""
-    if show and cfg.planner.algorithm != "visibility":
-        from rich.progress import Progress
+    """``run_plan(cfg)``, on a terminal with a progress bar of the sampling planners, or a
+    spinner that says what the exact planner is doing (its first run on a machine compiles
+    its kernels, which takes tens of seconds and would look like a hang)."""
+    if not show:
+        return run_plan(cfg)
+    if cfg.planner.algorithm == "visibility":
+        from rich.console import Console
 
-        with Progress(transient=True) as bar:
-            task = bar.add_task("planning", total=cfg.planner.samples)
-            return run_plan(cfg, progress=lambda done, total: bar.update(task,
-                                                                         completed=done))
-    return run_plan(cfg)
+        with Console(stderr=True).status("planning the exact route (the first run on this "
+                                         "machine compiles the planner: about 30 s)"):
+            return run_plan(cfg)
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        task = bar.add_task("planning", total=cfg.planner.samples)
+        return run_plan(cfg, progress=lambda done, total: bar.update(task, completed=done))
 
 
 def _finish(folder, files, summary, json_out, quiet, printer):

@@ -74,3 +74,38 @@ def test_tiles_that_do_nothing_say_so(tmp_path):
     assert result.exit_code == 0, result.output
     assert "the map is drawn without tiles" in result.stderr
     assert "tile.example" not in (tmp_path / "b" / "map.html").read_text()
+
+
+def test_the_exact_planner_shows_what_it_is_doing_on_a_terminal(monkeypatch):
+    """On a terminal the exact planner runs under a spinner that says it may be compiling
+    (rich's status, on standard error); the sampling planners under a progress bar."""
+    import types
+
+    import rich.console
+
+    from docopt_cli.cli import app as app_module
+
+    said = []
+
+    class Status:
+        def __init__(self, text):
+            said.append(text)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            return False
+
+    monkeypatch.setattr(rich.console.Console, "status", lambda self, text: Status(text))
+    cfg = types.SimpleNamespace(planner=types.SimpleNamespace(algorithm="visibility",
+                                                              samples=10))
+    assert app_module._plan(cfg, True, lambda c, **kw: "route") == "route"
+    assert said and "compiles the planner" in said[0]
+    assert app_module._plan(cfg, False, lambda c, **kw: "quiet") == "quiet"
+    assert len(said) == 1  # not off a terminal
+    cfg.planner.algorithm = "rrt_star"
+    calls = []
+    assert app_module._plan(cfg, True, lambda c, progress=None: calls.append(progress)
+                            or "sampled") == "sampled"
+    assert calls and callable(calls[0])
