@@ -79,11 +79,12 @@ def test_tiles_that_do_nothing_say_so(tmp_path):
 def test_the_exact_planner_shows_what_it_is_doing_on_a_terminal(monkeypatch):
     """On a terminal the exact planner runs under a spinner that says it may be compiling
     (rich's status, on standard error); the sampling planners under a progress bar."""
+    import importlib
     import types
 
     import rich.console
 
-    from docopt_cli.cli import app as app_module
+    app_module = importlib.import_module("docopt_cli.cli.app")
 
     said = []
 
