@@ -598,6 +598,36 @@ class PlannerConfig(_Model):
                                else float(self.memory_limit))
 
 
+#: How far beyond the city's data a start or goal may lie before a warning asks whether
+#: longitude and latitude were swapped [m] (or a few times the data's own size, if larger).
+FAR_FROM_DATA = 50_000.0
+
+
+def _far_from_the_data(geo) -> list[str]:
+    """A warning for each of start and goal that lies far beyond the footprints and zones (a
+    sign of swapped longitude and latitude)."""
+    import numpy as np
+
+    shapes = getattr(geo.city, "shapes", None)
+    if shapes is None or not len(shapes):
+        return []
+    import shapely
+
+    x0, y0, x1, y1 = shapely.total_bounds(shapes)
+    limit = max(FAR_FROM_DATA, 3.0 * float(np.hypot(x1 - x0, y1 - y0)))
+    out = []
+    for name, p in (("start", geo.start), ("goal", geo.goal)):
+        dx = max(x0 - p[0], 0.0, p[0] - x1)
+        dy = max(y0 - p[1], 0.0, p[1] - y1)
+        far = float(np.hypot(dx, dy))
+        if far > limit:
+            out.append(f"mission.{name} lies {far / 1000:,.0f} km from the city's footprints "
+                       f"and zones (which span {np.hypot(x1 - x0, y1 - y0) / 1000:,.1f} km): "
+                       "are its longitude and latitude swapped? ({lon, lat} is longitude "
+                       "first)")
+    return out
+
+
 class PlanConfig(_MissionConfig):
     """``doc-aero plan``: an aircraft, its costs, a start and a goal in a city."""
 
@@ -624,6 +654,9 @@ class PlanConfig(_MissionConfig):
 
             base = (info.context or {}).get("base_dirs", {}).get("city", Path("."))
             self._geo = build_city(self, Path(base))
+            warnings = (info.context or {}).get("warnings")
+            if warnings is not None:
+                warnings.extend(_far_from_the_data(self._geo))
         elif c.extent is not None and isinstance(c.extent[0], list):
             raise ValueError("city.extent: [[xmin, ymin], [xmax, ymax]] needs geographic input "
                              "(footprints, zones or a start in lon/lat); give [width, depth]")

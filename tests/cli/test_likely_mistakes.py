@@ -110,3 +110,24 @@ def test_the_exact_planner_shows_what_it_is_doing_on_a_terminal(monkeypatch):
     assert app_module._plan(cfg, True, lambda c, progress=None: calls.append(progress)
                             or "sampled") == "sampled"
     assert calls and callable(calls[0])
+
+
+def test_swapped_longitude_and_latitude_are_suspected(tmp_path):
+    text = (CONFIGS / "helsinki.yaml").read_text()
+    swapped = text.replace("goal: {lon: 24.9525, lat: 60.1775}",
+                           "goal: {lon: 60.1775, lat: 24.9525}")
+    assert swapped != text
+    path = tmp_path / "h.yaml"
+    path.write_text(swapped.replace("helsinki-", f"{CONFIGS}/helsinki-").replace(
+        "aircraft: aircraft/", f"aircraft: {CONFIGS}/aircraft/"))
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 0, result.output
+    assert ("doc-aero: warning: mission.goal lies 5,019 km from the city's footprints and "
+            "zones (which span 1.9 km): are its longitude and latitude swapped?") \
+        in result.stderr
+    result = runner.invoke(app, ["plan", str(path), "--out", str(tmp_path / "o"), "-q"])
+    assert result.exit_code == 3
+    lines = result.stderr.strip().splitlines()
+    assert lines[0].startswith("doc-aero: error: ") and "swapped" in lines[1]
+    assert "warning" not in runner.invoke(app, ["validate", str(CONFIGS / "helsinki.yaml")]
+                                          ).stderr
