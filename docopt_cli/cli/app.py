@@ -241,7 +241,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
 
             files["profile.png"] = profile_png(solution, f"{problem.aircraft.name}: "
                                                "minimum-DOC cruise",
-                                               battery=problem.aircraft.battery)
+                                               battery=problem.aircraft.battery,
+                                               reserve_charge=problem.mission.reserve_charge)
         _finish(folder, files, summary, json_out, quiet, "print_solve_summary")
 
     run_guarded(body, debug)
@@ -389,7 +390,8 @@ def _plan_figures(route) -> dict:
     figures = {
         "profile.png": profile_png(route.cruise, f"{name}: minimum-DOC cruise along the path",
                                    cum if len(wp) <= 60 else None,
-                                   battery=route.problem.aircraft.battery),
+                                   battery=route.problem.aircraft.battery,
+                                   reserve_charge=route.problem.mission.reserve_charge),
         "path.png": path_png(route.city, route.problem.mission.altitude, route.clearance, wp,
                              wp[0], wp[-1], route.path.tree, optimal,
                              f"{route.path.planner}: {route.path.length / KILOMETRE:.3f} km",

@@ -55,6 +55,19 @@ def _battery_panel(ax, r, solution, battery) -> None:
     ax.legend(lines, [ln.get_label() for ln in lines], loc="best", fontsize=8)
 
 
+def _least_span(ax, values) -> None:
+    """Widen the y-axis about the data to :data:`MIN_SPAN` of their mean, saying so."""
+    lo, hi = float(np.min(values)), float(np.max(values))
+    mid = 0.5 * (lo + hi)
+    need = MIN_SPAN * max(abs(mid), 1e-9)
+    if hi - lo >= need:
+        return
+    pad = 0.5 * (need - (hi - lo))
+    ax.set_ylim(lo - pad, hi + pad)
+    ax.text(0.99, 0.03, f"axis widened to {MIN_SPAN:.0%} of the value", ha="right",
+            va="bottom", transform=ax.transAxes, fontsize=7, color="0.4")
+
+
 def _png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
@@ -65,10 +78,18 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def profile_png(solution, title, waypoint_distances=None, battery=None) -> bytes:
-    """Airspeed [km/h], weight [N] and battery charge [Ah] against distance [km]; with a
-    ``battery`` model (:class:`~docopt_cli.battery.Battery`), a fourth panel of its terminal
-    voltage and current, with its limits and where they bind."""
+#: Least span of a profile panel's y-axis, relative to its mean value: a change of 1 % must
+#: not fill the panel (926 to 935 km/h looked like a steep fall).
+MIN_SPAN = 0.10
+
+
+def profile_png(solution, title, waypoint_distances=None, battery=None,
+                reserve_charge: float = 0.0) -> bytes:
+    """Airspeed [km/h] (and the ground speed in wind), weight [N] and battery charge [Ah]
+    against distance [km], each y-axis spanning at least :data:`MIN_SPAN` of its mean (said on
+    the panel when widened); the battery reserve [C] as a line; with a ``battery`` model
+    (:class:`~docopt_cli.battery.Battery`), a fourth panel of its terminal voltage and
+    current, with its limits and where they bind."""
     plt = _pyplot()
     panels = 3 if battery is None else 4
     fig, axes = plt.subplots(panels, 1, figsize=(7, 2.5 * panels), sharex=True)
@@ -76,13 +97,23 @@ def profile_png(solution, title, waypoint_distances=None, battery=None) -> bytes
     series = [(solution.airspeed / KILOMETRE_PER_HOUR, "airspeed [km/h]"),
               (solution.weight, "weight [N]"),
               (solution.charge / AMPERE_HOUR, "battery charge [Ah]")]
-    for ax, (y, label) in zip(axes, series):
-        ax.plot(r, y, color="tab:red", lw=1.8)
+    ground = getattr(solution, "ground_speed", np.empty(0))
+    for i, (ax, (y, label)) in enumerate(zip(axes, series)):
+        ax.plot(r, y, color="tab:red", lw=1.8, label=label.split(" [")[0])
+        shown = [y]
+        if i == 0 and ground.size == r.size and not np.allclose(ground, solution.airspeed):
+            g = ground / KILOMETRE_PER_HOUR
+            ax.plot(r, g, color="tab:gray", lw=1.2, ls="--", label="ground speed")
+            shown.append(g)
+            ax.legend(loc="best", fontsize=8)
+        if i == 2 and reserve_charge > 0:
+            ax.axhline(reserve_charge / AMPERE_HOUR, color="tab:blue", ls="--", lw=1,
+                       label="reserve")
+            shown.append(np.array([reserve_charge / AMPERE_HOUR]))
+            ax.legend(loc="best", fontsize=8)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        if np.ptp(y) < 1e-9 * max(abs(float(np.mean(y))), 1.0):  # constant: show a band
-            mid = float(np.mean(y))
-            ax.set_ylim(mid - 0.05 * abs(mid) - 1e-9, mid + 0.05 * abs(mid) + 1e-9)
+        _least_span(ax, np.concatenate(shown))
         if waypoint_distances is not None:
             yw = np.interp(waypoint_distances / KILOMETRE, r, y)
             ax.plot(waypoint_distances / KILOMETRE, yw, "o", ms=4, mfc="none", color="tab:green",

@@ -34,3 +34,40 @@ def test_wind_arrow_points_where_the_air_goes(direction_deg):
         assert x0 <= head[0] <= x1 and y0 <= head[1] <= y1  # inside the plot
     finally:
         plt.close(fig)
+
+
+def test_profile_panels_do_not_exaggerate_and_show_ground_speed_and_reserve(monkeypatch):
+    """A 1 % change of airspeed does not fill its panel (each y-axis spans at least 10 % of
+    its value, and says when it was widened); in wind the ground speed is drawn; the battery
+    reserve is a line on the charge panel."""
+    pytest.importorskip("matplotlib")
+    import dataclasses
+
+    import numpy as np
+
+    from docopt_cli.cli import plots
+    from docopt_cli.cruise import solve_cruise
+    from docopt_cli.model import Wind
+    from tests.problems import efanx_problem
+
+    p = efanx_problem()
+    p = dataclasses.replace(p, mission=dataclasses.replace(
+        p.mission, wind=Wind.constant(30.0), reserve_charge=50 * 3600.0))
+    s = solve_cruise(p)
+    assert s.success
+    seen = {}
+
+    def keep(fig):
+        seen["axes"] = fig.axes
+        return b""
+
+    monkeypatch.setattr(plots, "_png", keep)
+    plots.profile_png(s, "t", reserve_charge=p.mission.reserve_charge)
+    speed, weight, charge = seen["axes"][:3]
+    for ax, values in ((speed, s.airspeed * 3.6), (weight, s.weight)):
+        lo, hi = ax.get_ylim()
+        assert hi - lo >= 0.1 * np.mean(values) * (1 - 1e-9)
+    assert any("widened" in t.get_text() for t in weight.texts)
+    assert "ground speed" in [ln.get_label() for ln in speed.get_lines()]
+    reserve = [ln for ln in charge.get_lines() if ln.get_label() == "reserve"]
+    assert reserve and np.allclose(reserve[0].get_ydata(), 50.0)
