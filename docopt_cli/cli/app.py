@@ -380,7 +380,7 @@ def _plan_figures(route) -> dict:
     import numpy as np
 
     from ..units import KILOMETRE
-    from .plots import convergence_png, path_png, profile_png
+    from .plots import convergence_png, path_png, planner_name, profile_png
 
     wp = route.path.waypoints
     cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(wp, axis=0).T))])
@@ -394,14 +394,18 @@ def _plan_figures(route) -> dict:
                                    reserve_charge=route.problem.mission.reserve_charge),
         "path.png": path_png(route.city, route.problem.mission.altitude, route.clearance, wp,
                              wp[0], wp[-1], route.path.tree, optimal,
-                             f"{route.path.planner}: {route.path.length / KILOMETRE:.3f} km",
+                             f"{planner_name(route.path.planner)}: path of "
+                             f"{route.path.length / KILOMETRE:.3f} km"
+                             + (f" (exact optimum {ref.optimal_length / KILOMETRE:.3f} km, "
+                                "dashed)" if optimal is not None else ""),
                              wind=route.wind),
     }
     if len(route.path.history):
         opt_cost = None if ref is None or not ref.success else \
             ref.optimal_length * route.doc_per_metre
         figures["convergence.png"] = convergence_png(route.path.history, opt_cost,
-                                                     title=f"{route.path.planner} convergence")
+                                                     title=f"{planner_name(route.path.planner)}: "
+                                                           "cost against samples")
     return figures
 
 

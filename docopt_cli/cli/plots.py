@@ -132,13 +132,25 @@ def _draw_route(ax, waypoints, start, goal, tree, optimal, color, width) -> None
     from matplotlib.collections import LineCollection
 
     if tree is not None and len(tree):
-        ax.add_collection(LineCollection(tree, colors="tab:blue", linewidths=0.4, alpha=0.25))
+        ax.add_collection(LineCollection(tree, colors="tab:blue", linewidths=0.4, alpha=0.25,
+                                         label="planner's tree"))
     if optimal is not None:
         ax.plot(optimal[:, 0], optimal[:, 1], "--", color="tab:orange", lw=1.4,
                 label="exact optimum")
     ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color=color, lw=width, label="path")
     ax.plot(*start, "o", color=color, ms=8, label="start")
     ax.plot(*goal, "o", color="black", ms=8, label="goal")
+
+
+#: Readable names of the planners, for titles.
+PLANNER_NAMES = {"rrt_star": "RRT*", "informed_rrt_star": "informed RRT*",
+                 "visibility": "exact planner", "polyanya": "exact planner (Polyanya)",
+                 "roadmap": "roadmap", "rrt_connect": "RRT-Connect"}
+
+
+def planner_name(name: str) -> str:
+    """How a title names a planner (``rrt_star``: RRT*)."""
+    return PLANNER_NAMES.get(name, name.replace("_", " "))
 
 
 #: Wind-field arrows along each side of a path plot (about).
@@ -206,8 +218,14 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
                                                  city.radius[~blocking])]
     high = [Circle((x, y), r + clearance) for x, y, r in zip(city.x[blocking], city.y[blocking],
                                                               city.radius[blocking])]
-    ax.add_collection(PatchCollection(low, facecolor="0.85", edgecolor="none", alpha=0.6))
-    ax.add_collection(PatchCollection(high, facecolor="0.35", edgecolor="none"))
+    if low:
+        ax.add_collection(PatchCollection(low, facecolor="0.85", edgecolor="none", alpha=0.6,
+                                          label=f"lower than {altitude:g} m"))
+    if high:
+        ax.add_collection(PatchCollection(
+            high, facecolor="0.35", edgecolor="none",
+            label=f"blocking at {altitude:g} m"
+                  + (f" (+ {clearance:g} m clearance)" if clearance else "")))
     _draw_route(ax, waypoints, start, goal, tree, optimal, "tab:red", 1.8)
     pts = np.concatenate([waypoints, [start, goal], np.column_stack([city.x, city.y])]) \
         if len(city) else np.concatenate([waypoints, [start, goal]])
