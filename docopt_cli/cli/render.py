@@ -16,6 +16,11 @@ from rich.table import Table
 from ..units import KILOMETRE, KILOMETRE_PER_HOUR
 
 
+def _usd(x: float) -> str:
+    """Money for the tables: cents from 100 USD up, else four significant digits (a drone's
+    0.0004 USD of electricity is not 0.00, and two planners' 0.2356 and 0.2349 USD differ)."""
+    return f"{x:,.2f}" if abs(x) >= 100 or x == 0 else f"{x:.4g}"
+
 def _row(table, label, value, unit=""):
     table.add_row(label, value, unit)
 
@@ -56,25 +61,25 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     _row(table, "charge used", f"{summary['charge_used_ah']:,.2f}", "Ah")
     _row(table, "charge left", f"{summary['final_charge_ah']:,.2f}", "Ah")
     table.add_section()
-    _row(table, "DOC: time", f"{summary['doc_time_usd']:,.2f}", "USD")
-    _row(table, "DOC: electricity", f"{summary['doc_electricity_usd']:,.2f}", "USD")
-    _row(table, "DOC: fuel", f"{summary['doc_fuel_usd']:,.2f}", "USD")
-    _row(table, "DOC total", f"[bold]{summary['doc_usd']:,.2f}[/bold]", "USD")
+    _row(table, "DOC: time", _usd(summary['doc_time_usd']), "USD")
+    _row(table, "DOC: electricity", _usd(summary['doc_electricity_usd']), "USD")
+    _row(table, "DOC: fuel", _usd(summary['doc_fuel_usd']), "USD")
+    _row(table, "DOC total", f"[bold]{_usd(summary['doc_usd'])}[/bold]", "USD")
     _row(table, "DOC per hour", f"{summary['doc_per_hour_usd']:,.2f}", "USD/h")
     if "still_air_doc_usd" in summary and summary["still_air_doc_usd"] != summary["doc_usd"]:
         table.add_section()
         _row(table, "mean ground speed",
              f"{summary['mean_ground_speed_mps'] / KILOMETRE_PER_HOUR:,.1f}", "km/h")
         still = summary.get("still_air_doc_usd")
-        _row(table, "DOC in still air", "-" if still is None else f"{still:,.2f}", "USD")
+        _row(table, "DOC in still air", "-" if still is None else _usd(still), "USD")
         unaware = summary.get("wind_unaware_doc_usd")
         _row(table, "DOC flying the still-air profile",
-             "cannot be flown" if unaware is None else f"{unaware:,.2f}", "USD")
+             "cannot be flown" if unaware is None else _usd(unaware), "USD")
     if "unconstrained_doc_usd" in summary:
         table.add_section()
-        _row(table, "DOC without limits/reserves", f"{summary['unconstrained_doc_usd']:,.2f}",
+        _row(table, "DOC without limits/reserves", _usd(summary['unconstrained_doc_usd']),
              "USD")
-        _row(table, "what the limits cost", f"{summary['limits_cost_usd']:,.2f}", "USD")
+        _row(table, "what the limits cost", _usd(summary['limits_cost_usd']), "USD")
         if summary.get("battery_shadow_price_usd_per_kwh"):
             _row(table, "battery shadow price",
                  f"{summary['battery_shadow_price_usd_per_kwh']:,.4f}", "USD/kWh")

@@ -22,6 +22,13 @@ from tests.problems import CONFIGS
 runner = CliRunner(env={"COLUMNS": "250"})
 
 
+
+def usd(x: float) -> str:
+    """The tables' money: cents from 100 USD up, else four significant digits (so that a
+    drone's fraction of a cent, or two planners' 0.2356 and 0.2349 USD, are not rounded to
+    the same cents)."""
+    return f"{x:,.2f}" if abs(x) >= 100 or x == 0 else f"{x:.4g}"
+
 def _table(output):
     """{label: (value, unit)} from rich's box-drawn rows."""
     rows = {}
@@ -44,11 +51,11 @@ def _run(command, config, out):
 def _check_cruise_rows(rows, s):
     assert rows["distance"] == (f"{s['distance_m'] / 1000:,.3f}", "km")
     assert rows["flight time"][0].startswith(f"{s['flight_time_s']:,.1f} (")
-    assert rows["DOC total"] == (f"{s['doc_usd']:,.2f}", "USD")
+    assert rows["DOC total"] == (usd(s['doc_usd']), "USD")
     assert rows["DOC per hour"] == (f"{s['doc_per_hour_usd']:,.2f}", "USD/h")
     assert rows["charge used"] == (f"{s['charge_used_ah']:,.2f}", "Ah")
     for part in ("time", "electricity", "fuel"):
-        assert rows[f"DOC: {part}"] == (f"{s[f'doc_{part}_usd']:,.2f}", "USD")
+        assert rows[f"DOC: {part}"] == (usd(s[f'doc_{part}_usd']), "USD")
 
 
 def _flat(text):
@@ -138,7 +145,7 @@ def test_solve_table_with_what_the_limits_cost(tmp_path):
     # paper, density 0.3653).
     assert rows["DOC without limits/reserves"] == ("2,363.10", "USD")
     cost = rows["what the limits cost"]
-    assert cost == (f"{s['limits_cost_usd']:,.2f}", "USD")
+    assert cost == (usd(s['limits_cost_usd']), "USD")
     total = float(rows["DOC total"][0].replace(",", ""))
     assert float(cost[0].replace(",", "")) == pytest.approx(total - 2363.10, abs=0.011)
     assert "battery shadow price" not in rows and "fuel shadow price" not in rows
@@ -164,7 +171,7 @@ def test_solve_table_with_a_shadow_price(tmp_path, extra, row, key, unit, warnin
     stdout, rows, s = _run("solve", cfg, out)
     assert s[key] > 0
     assert rows[row] == (f"{s[key]:,.4f}", unit)
-    assert rows["what the limits cost"] == (f"{s['limits_cost_usd']:,.2f}", "USD")
+    assert rows["what the limits cost"] == (usd(s['limits_cost_usd']), "USD")
     assert rows["DOC without limits/reserves"] == ("2,509.27", "USD")  # as efanx.yaml, above
     _warnings_shown(stdout, s)
     assert warning in _flat(stdout)
