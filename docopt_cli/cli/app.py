@@ -404,6 +404,7 @@ def _plan_figures(route) -> dict:
         opt_cost = None if ref is None or not ref.success else \
             ref.optimal_length * route.doc_per_metre
         figures["convergence.png"] = convergence_png(route.path.history, opt_cost,
+                                                     samples=route.path.samples,
                                                      title=f"{planner_name(route.path.planner)}: "
                                                            "cost against samples")
     return figures

@@ -297,14 +297,18 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
     return _png(fig)
 
 
-def convergence_png(history, optimal_cost=None, unit="USD", title="") -> bytes:
-    """Best path cost against samples drawn."""
+def convergence_png(history, optimal_cost=None, unit="USD", title="", samples=None) -> bytes:
+    """Best path cost against samples drawn, held to the last sample (``samples``, the
+    planner's total) rather than ending at the last improvement."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 4))
     h = np.asarray(history)
     ok = np.isfinite(h[:, 1]) if len(h) else np.zeros(0, bool)
     if ok.any():
-        ax.step(h[ok, 0], h[ok, 1], where="post", color="tab:blue", label="best path")
+        x, y = h[ok, 0], h[ok, 1]
+        if samples is not None and samples > x[-1]:
+            x, y = np.append(x, float(samples)), np.append(y, y[-1])
+        ax.step(x, y, where="post", color="tab:blue", label="best path")
     if optimal_cost is not None:
         ax.axhline(optimal_cost, color="tab:orange", ls="--", label="exact optimum")
     ax.set_xlabel("samples")

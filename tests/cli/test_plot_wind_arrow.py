@@ -71,3 +71,17 @@ def test_profile_panels_do_not_exaggerate_and_show_ground_speed_and_reserve(monk
     assert "ground speed" in [ln.get_label() for ln in speed.get_lines()]
     reserve = [ln for ln in charge.get_lines() if ln.get_label() == "reserve"]
     assert reserve and np.allclose(reserve[0].get_ydata(), 50.0)
+
+
+def test_convergence_is_drawn_to_the_last_sample(monkeypatch):
+    pytest.importorskip("matplotlib")
+    import numpy as np
+
+    from docopt_cli.cli import plots
+
+    seen = {}
+    monkeypatch.setattr(plots, "_png", lambda fig: seen.setdefault("ax", fig.axes[0]) and b"")
+    history = np.array([[10.0, 5.0, 0.1], [40.0, 4.0, 0.2], [90.0, 3.5, 0.3]])
+    plots.convergence_png(history, 3.0, samples=250)
+    (line,) = [ln for ln in seen["ax"].get_lines() if ln.get_label() == "best path"]
+    assert line.get_xdata()[-1] == 250 and line.get_ydata()[-1] == 3.5
