@@ -15,6 +15,8 @@ from importlib import resources
 
 import numpy as np
 
+from .plots import planner_name
+
 
 def _static(name: str) -> str:
     return resources.files("docopt_cli.cli").joinpath("static").joinpath(name).read_text("utf-8")
@@ -61,10 +63,38 @@ def map_data(route, summary: dict) -> dict:
     wp = route.path.waypoints
     data["route"] = ll(wp)
     data["start"], data["goal"] = ll(wp[0])[0], ll(wp[-1])[0]
-    data["label"] = (f"{route.path.planner}: {route.path.length / 1000:.3f} km, DOC "
+    data["label"] = (f"{planner_name(route.path.planner)}: "
+                     f"{route.path.length / 1000:.3f} km, DOC "
                      f"{summary.get('doc_usd', float('nan')):.4f} USD at {altitude:g} m")
     data["attribution"] = getattr(city, "attribution", None) or ""
+    data["legend"] = _legend(data, route.clearance)
     return data
+
+
+def _legend(data: dict, clearance: float) -> list[list[str]]:
+    """``[css of the swatch, label]`` of each layer the map has, and only those."""
+    items = []
+    kinds = {(s["kind"], s["blocking"]) for s in data["shapes"]}
+    disks = {d["blocking"] for d in data["disks"]}
+    if ("building", True) in kinds:
+        items.append(["background:#4a4a4a", "blocking building"])
+    if ("building", False) in kinds:
+        items.append(["background:#dcdcdc", "lower building"])
+    if True in disks:
+        items.append(["background:#4a4a4a;border-radius:50%", "blocking obstacle"])
+    if False in disks:
+        items.append(["background:#dcdcdc;border-radius:50%", "lower obstacle"])
+    if ("zone", True) in kinds:
+        items.append(["background:rgba(214,39,40,0.4)", "no-fly zone"])
+    if ("zone", False) in kinds:
+        items.append(["border-top:2px dotted #d62728;height:0", "no-fly zone above or below"])
+    if data["outline"] and clearance > 0:
+        items.append(["border-top:2px dashed #111;height:0",
+                      f"blocking outline with {clearance:g} m clearance"])
+    items += [["background:#1f77b4", "route"],
+              ["background:#1f77b4;border-radius:50%", "start"],
+              ["background:#000;border-radius:50%", "goal"]]
+    return items
 
 
 _PAGE = """<!DOCTYPE html>
@@ -128,15 +158,14 @@ var TILES = {tiles};
   var legend = L.control({{position: "topright"}});
   legend.onAdd = function () {{
     var div = L.DomUtil.create("div", "doc-aero-legend");
-    div.innerHTML = "<b>" + DATA.label.replace(/&/g, "&amp;").replace(/</g, "&lt;") +
-      "</b><br><i style='background:#4a4a4a'></i>blocking building" +
-      "<br><i style='background:#dcdcdc'></i>lower building" +
-      "<br><i style='background:rgba(214,39,40,0.4)'></i>no-fly zone" +
-      "<br><i style='border-top:2px dashed #111;height:0'></i>with clearance" +
-      "<br><i style='background:#1f77b4'></i>route";
+    var esc = function (t) {{ return t.replace(/&/g, "&amp;").replace(/</g, "&lt;"); }};
+    div.innerHTML = "<b>" + esc(DATA.label) + "</b>" + DATA.legend.map(function (it) {{
+      return "<br><i style='" + it[0] + "'></i>" + esc(it[1]);
+    }}).join("");
     return div;
   }};
   legend.addTo(map);
+  L.control.scale({{imperial: false, position: "bottomleft"}}).addTo(map);
   document.body.setAttribute("data-route-points", String(DATA.route.length));
 }})();
 </script>

@@ -131,3 +131,16 @@ def test_swapped_longitude_and_latitude_are_suspected(tmp_path):
     assert lines[0].startswith("doc-aero: error: ") and "swapped" in lines[1]
     assert "warning" not in runner.invoke(app, ["validate", str(CONFIGS / "helsinki.yaml")]
                                           ).stderr
+
+
+def test_the_map_legend_lists_only_the_layers_it_has(tmp_path):
+    """The paper's city has cylinders only: no buildings and no no-fly zone in its legend."""
+    from docopt_cli.cli.map import map_data
+    from docopt_cli.config import load_config
+    from docopt_cli.runs import run_plan
+
+    route = run_plan(load_config(CONFIGS / "city.yaml"))
+    labels = [label for _, label in map_data(route, {"doc_usd": 1.0})["legend"]]
+    assert "blocking obstacle" in labels and "lower obstacle" in labels
+    assert not any("zone" in label or "building" in label for label in labels)
+    assert labels[-3:] == ["route", "start", "goal"]

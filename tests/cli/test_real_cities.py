@@ -157,6 +157,12 @@ def test_map_shows_the_route_in_headless_chromium(helsinki, tmp_path):
     assert route is not None, dom[:2000]
     assert len(re.findall(r"[0-9.-]+", route.group(1))) >= 4
     assert "doc-aero-start" in dom and "doc-aero-goal" in dom
+    # A scale bar, and a legend of the layers the map has, start and goal included.
+    assert "leaflet-control-scale" in dom
+    legend = re.search(r'<div class="[^"]*doc-aero-legend[^"]*"[^>]*>(.*?)</div>', dom, re.S)
+    assert legend is not None
+    for label in ("blocking building", "no-fly zone", "route", "start", "goal"):
+        assert label in legend.group(1), label
 
 
 def test_start_in_a_building_is_exit_3(tmp_path):
