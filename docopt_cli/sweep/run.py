@@ -97,6 +97,21 @@ def _chunks(items: list, size: int) -> list[list]:
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
+#: Cases in each of the first tasks of a sweep (one per worker slot, twice over), so that the
+#: progress bar and its ETA start within a second or so instead of after a whole large task.
+FIRST_TASK = 32
+
+
+def _ramped(items: list, size: int, slots: int) -> list[list]:
+    """:func:`_chunks` whose first ``2 * slots`` tasks hold at most :data:`FIRST_TASK` cases
+    (the results do not depend on the tasks)."""
+    small = min(size, FIRST_TASK)
+    if small >= size:
+        return _chunks(items, size)
+    head = items[:2 * slots * small]
+    return _chunks(head, small) + _chunks(items[len(head):], size)
+
+
 def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False, skip_invalid: bool = False,
               cases_per_task: int | None = None, plot: bool = False,
@@ -220,7 +235,8 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         if todo:
             assert pool is not None
             per_task = task_size(len(todo), pool.slots, sweep.kind, size)
-            run_tasks(pool, run_task, ctx, _chunks(todo, per_task), on_done, on_failed)
+            run_tasks(pool, run_task, ctx, _ramped(todo, per_task, pool.slots), on_done,
+                      on_failed)
         for row in decode_rows(b"".join(chunks)):
             done[row["case"]] = row
         failed = False

@@ -359,3 +359,14 @@ def test_a_misspelt_varied_field_is_said_once(tmp_path):
                                 "  mission.wind.hedwind: [0, 10]\n", name="bad.yaml")
     with pytest.raises(ConfigError, match=r"mission\.wind has no field 'hedwind'"):
         load_sweep(bad)
+
+
+def test_the_first_tasks_are_small_so_progress_starts_early():
+    from docopt_cli.sweep.run import FIRST_TASK, _ramped
+
+    items = list(range(10_000))
+    tasks = _ramped(items, 1024, 2)
+    assert [c for t in tasks for c in t] == items  # every case once, in order
+    assert [len(t) for t in tasks[:4]] == [FIRST_TASK] * 4
+    assert max(len(t) for t in tasks) == 1024
+    assert _ramped(items[:10], 8, 2) == [items[:8], items[8:]]  # small tasks: as they were
