@@ -369,4 +369,5 @@ def test_the_first_tasks_are_small_so_progress_starts_early():
     assert [c for t in tasks for c in t] == items  # every case once, in order
     assert [len(t) for t in tasks[:4]] == [FIRST_TASK] * 4
     assert max(len(t) for t in tasks) == 1024
-    assert _ramped(items[:10], 8, 2) == [items[:8], items[8:]]  # small tasks: as they were
+    few = items[:10]
+    assert _ramped(few, 8, 2) == [few[:8], few[8:]]  # small tasks: as they were
