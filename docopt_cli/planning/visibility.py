@@ -1014,7 +1014,9 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
                 if not math.isfinite(relax.bound):
                     return fail(NO_HEADWAY if costs.no_headway else WALLED_IN,
                                 len(relax.members))
-                cost_bound = base + 4.0 * (cost_bound - base)
+                # The excess four times larger; from at least 1e-9 of the straight line, so
+                # that a first bound with no slack (initial_slack 0) widens too.
+                cost_bound = base + 4.0 * max(cost_bound - base, 1e-9 * base)
                 if cost_bound / costs.unit > _complete_bound(relax):
                     cost_bound = math.inf
                 relax.rebuild(cost_bound / costs.unit)
