@@ -172,7 +172,8 @@ def unit_expressions(draw, depth=0):
         else:
             atom = draw(st.sampled_from(NAMES))
         if draw(st.booleans()):
-            atom += draw(st.sampled_from(["^", "**"])) + str(draw(st.sampled_from([-3, -2, -1, 1, 2, 3])))
+            power = draw(st.sampled_from([-3, -2, -1, 1, 2, 3]))  # pint fails on 0 powers
+            atom += draw(st.sampled_from(["^", "**"])) + str(power)
         if k:
             parts.append(draw(st.sampled_from(["*", "/", " * ", " / "])))
         parts.append(atom)

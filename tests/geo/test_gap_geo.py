@@ -21,12 +21,12 @@ import pytest
 pytest.importorskip("shapely")
 pytest.importorskip("pyproj")
 
-from pyproj import Geod  # noqa: E402
+from pyproj import Geod
 
-from docopt_cli.config import load_config  # noqa: E402
-from docopt_cli.geo import build  # noqa: E402
-from docopt_cli.geo.heights import parse_height  # noqa: E402
-from docopt_cli.geo.projection import LocalFrame  # noqa: E402
+from docopt_cli.config import load_config
+from docopt_cli.geo import build
+from docopt_cli.geo.heights import parse_height
+from docopt_cli.geo.projection import LocalFrame
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 GEOD = Geod(ellps="WGS84")

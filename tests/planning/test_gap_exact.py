@@ -357,7 +357,7 @@ def test_the_relaxation_widens_its_bound_to_the_optimum(seed, monkeypatch):
     monkeypatch.setattr(visibility, "EXACT_KERNEL", "relaxation")
     rows, s, g = _scene(30 + seed, 1.0, 1.0)
     d = _disks(rows)
-    res = visibility_path(s, g, d, initial_slack=0.0)
+    res = visibility_path(s, g, d, initial_slack=0.0, time_limit=20.0)  # not for ever
     assert res.success
     assert res.optimal_length == pytest.approx(brute_shortest(s, g, d.centers, d.radii),
                                                rel=1e-8)
