@@ -73,9 +73,10 @@ def test_two_writers_in_threads_leave_one_run(tmp_path, monkeypatch):
     real = os.replace
     started = threading.Event()
 
-    def slow(src, dst):  # slow renames: without the lock two commits would interleave
-        started.set()
-        time.sleep(0.05)
+    def slow(src, dst):  # the first writer renames slowly, the second at once: without an
+        started.set()    # exclusive lock the second would finish inside the first's commit
+        if threading.current_thread().name == "a":
+            time.sleep(0.1)
         real(src, dst)
 
     monkeypatch.setattr(os, "replace", slow)
@@ -87,16 +88,17 @@ def test_two_writers_in_threads_leave_one_run(tmp_path, monkeypatch):
         except Exception as exc:  # pragma: no cover - reported below
             errors.append(exc)
 
-    a = threading.Thread(target=writer, args=("a",))
+    a = threading.Thread(target=writer, args=("a",), name="a")
     a.start()
     assert started.wait(5)
-    b = threading.Thread(target=writer, args=("b",))
+    b = threading.Thread(target=writer, args=("b",), name="b")
     b.start()
     a.join(10)
     b.join(10)
     assert not errors
     runs = _runs_in(tmp_path)
     assert len(set(runs.values())) == 1, runs
+    assert set(runs.values()) == {"b"}  # the second waited for the first, then replaced it
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp or backup
 
 
@@ -128,9 +130,11 @@ def test_a_writer_waits_for_the_folder_lock(tmp_path):
 
 
 def test_a_writer_in_another_process_waits_for_the_lock(tmp_path):
+    # Here the test holds a shared lock (as a reader might): an exclusive lock must wait for
+    # it too, where a shared one would not.
     write_reports(tmp_path, _files("old"))
     fd = os.open(tmp_path, os.O_RDONLY)
-    fcntl.flock(fd, fcntl.LOCK_EX)
+    fcntl.flock(fd, fcntl.LOCK_SH)
     code = ("import sys, json; from docopt_cli.cli.reports import write_reports; "
             "from tests.cli.test_gap_reports import _files; "
             "write_reports(sys.argv[1], _files('other')); print('done')")

@@ -91,6 +91,10 @@ def test_the_exponent_limit(power):
             to_si(text, "area")
     else:
         assert to_si(text, "area") == 1.0
+    # Each power alone, either sign: a power below -4 is refused as one above 4 is.
+    if abs(power) > 4:
+        with pytest.raises(UnitError, match="power above 4"):
+            _parse_unit(f"s^{power}")
     # The factor of a prefixed unit is raised to the power (1 km^p = 1000^p m^p).
     if abs(power) <= 4:
         factor, dims = _parse_unit(f"km^{power}")

@@ -247,6 +247,25 @@ def test_ends_close_to_large_disks_match_a_brute_force_tangent_graph(kernel, see
     assert res.length >= expected * (1 - 1e-9)
 
 
+@pytest.mark.parametrize("kernel", PLANNERS)
+@pytest.mark.parametrize("overlap", [30.0, 300.0])
+def test_round_overlapping_disks_along_the_union(kernel, overlap, monkeypatch):
+    # Two large disks overlapping by ``overlap`` [m] and a small one beside them: the path
+    # round the union follows its boundary, never the arc of one circle inside the other.
+    monkeypatch.setattr(visibility, "EXACT_KERNEL", kernel)
+    r1, r2 = 800.0, 600.0
+    rows = [(0.0, 0.0, r1), (r1 + r2 - overlap, 0.0, r2), (700.0, -1250.0, 120.0)]
+    d = _disks(rows)
+    for s, g in (((-900.0, 300.0), (2300.0, 250.0)), ((-850.0, -400.0), (2200.0, -300.0)),
+                 ((300.0, 805.0), (1200.0, -620.0))):
+        s, g = np.array(s), np.array(g)
+        expected = brute_shortest(s, g, d.centers, d.radii)
+        res = visibility_path(s, g, d)
+        assert res.success, res.message
+        assert res.optimal_length == pytest.approx(expected, rel=1e-8, abs=1e-5)
+        assert penetration(res.waypoints, d.centers, d.radii) <= 1e-6
+
+
 def test_closed_form_and_brute_force_agree():
     # The reference checked against the one-disk closed form, so that the two tests above rest
     # on something: a disk of 1 km, the ends 1.5 km and 2 km from its centre, 160 deg apart.

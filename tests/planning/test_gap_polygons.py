@@ -244,7 +244,8 @@ def test_roadmap_graph_in_use_is_the_free_knn_graph(monkeypatch):
     assert seen
     points, ea, eb, dist = seen[0]
     assert np.array_equal(points[0], s) and np.array_equal(points[1], g)
-    free = {e for e in _brute_knn(points, roadmap.NEIGHBOURS)
+    # README, Metropolitan scale: "each node joined to its 16 nearest".
+    free = {e for e in _brute_knn(points, 16)
             if not _enters_interior(points[e[0]], points[e[1]], shapes)}
     assert set(zip(ea.tolist(), eb.tolist())) == free
     edges = sorted(free)
