@@ -256,8 +256,11 @@ def test_round_overlapping_disks_along_the_union(kernel, overlap, monkeypatch):
     r1, r2 = 800.0, 600.0
     rows = [(0.0, 0.0, r1), (r1 + r2 - overlap, 0.0, r2), (700.0, -1250.0, 120.0)]
     d = _disks(rows)
+    # The last pair lies just off the first circle on either side of the second disk: the
+    # arc of the first circle between them runs inside the second disk.
+    off = (r1 + 5.0) * np.array([math.cos(math.radians(40)), math.sin(math.radians(40))])
     for s, g in (((-900.0, 300.0), (2300.0, 250.0)), ((-850.0, -400.0), (2200.0, -300.0)),
-                 ((300.0, 805.0), (1200.0, -620.0))):
+                 ((300.0, 805.0), (1200.0, -620.0)), (tuple(off), (off[0], -off[1]))):
         s, g = np.array(s), np.array(g)
         expected = brute_shortest(s, g, d.centers, d.radii)
         res = visibility_path(s, g, d)
@@ -318,8 +321,9 @@ def _key(p, q):
 
 
 @pytest.mark.parametrize("seed", range(3))
-@pytest.mark.parametrize("factor", [1.02, 1.1, 1.4])
-def test_the_pruned_graph_keeps_every_segment_within_the_bound(seed, factor):
+@pytest.mark.parametrize("factor", [1.02, 1.1, 1.4, 2.0])
+@pytest.mark.parametrize("count, radii", [(12, (40, 250)), (5, (200, 700))])
+def test_the_pruned_graph_keeps_every_segment_within_the_bound(seed, factor, count, radii):
     # Every free tangent segment P-Q of the full graph (the reference's) on a path s -> P -> Q
     # -> g no longer than the bound (either way round) must be in the pruned graph: the
     # ellipse bounds of the disks, of the pairs and of the segments may only leave out
@@ -327,9 +331,9 @@ def test_the_pruned_graph_keeps_every_segment_within_the_bound(seed, factor):
     rng = np.random.default_rng(10 + seed)
     s, g = np.array([0.0, 0.0]), np.array([2000.0, 300.0])
     rows = []
-    while len(rows) < 12:
+    while len(rows) < count:
         c = rng.uniform((-600, -900), (2600, 1200))
-        r = rng.uniform(40, 250)
+        r = rng.uniform(*radii)
         if all(math.hypot(c[0] - x, c[1] - y) > r + q + 2.0 for x, y, q in rows) and \
                 min(math.hypot(*(c - s)), math.hypot(*(c - g))) > r + 5.0:
             rows.append((c[0], c[1], r))
