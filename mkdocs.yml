@@ -78,4 +78,5 @@ nav:
   - Contributing:
       - Architecture: architecture.md
       - Development and tests: development.md
+      - Mutation audit: mutation-audit.md
       - Changelog of measurements: changelog.md
