@@ -172,8 +172,13 @@ class CostsConfig(_Model):
                "battery_wear": (KILOWATT_HOUR, "USD/J", "USD/kWh")}
         for name, (factor, si, usual) in per.items():
             value = data.get(name)
-            if isinstance(value, (int, float)) and not isinstance(value, bool) and value and \
-                    math.isfinite(value):
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                continue
+            try:
+                value = float(value)
+            except OverflowError:  # refused by the field's own check, with its message
+                continue
+            if value and math.isfinite(value):
                 warnings.append(f"costs.{name}: the bare number {value:g} is read in SI units, "
                                 f"{value:g} {si} ({_amount(value * factor)} {usual}); write the "
                                 f"unit to mean otherwise (e.g. '{value:g} {usual}')")

@@ -144,3 +144,12 @@ def test_the_map_legend_lists_only_the_layers_it_has(tmp_path):
     assert "blocking obstacle" in labels and "lower obstacle" in labels
     assert not any("zone" in label or "building" in label for label in labels)
     assert labels[-3:] == ["route", "start", "goal"]
+
+
+def test_a_huge_bare_price_is_refused_not_a_crash(tmp_path):
+    """The property test's case: an integer too large for a float (10**400) as a bare price
+    is the field's own error (exit 2), not an OverflowError in the bare-number warning."""
+    path = config(tmp_path, electricity="1" + "0" * 400)
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2, result.output
+    assert result.stderr.startswith("doc-aero: error: costs.electricity")

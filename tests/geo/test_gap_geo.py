@@ -25,7 +25,7 @@ from pyproj import Geod
 
 from docopt_cli.config import load_config
 from docopt_cli.geo import build
-from docopt_cli.geo.heights import parse_height
+from docopt_cli.geo.heights import Unreadable, parse_height
 from docopt_cli.geo.projection import LocalFrame
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
@@ -70,16 +70,19 @@ def test_frames_beyond_90_degrees_match_the_geodesic(name):
 
 @pytest.mark.parametrize("text, metres", [
     ("60 ft", 60 * 0.3048), ("60 feet", 60 * 0.3048), ("60ft", 60 * 0.3048),
-    ("60 FT", 60 * 0.3048), ("60'", 60 * 0.3048), ("12.5 feet", 12.5 * 0.3048),
+    ("60'", 60 * 0.3048), ("12.5 feet", 12.5 * 0.3048), ("60 yards", 60 * 0.9144),
     ("18 metres", 18.0), ("18 meter", 18.0), ("18 m", 18.0), ("18", 18.0), (18, 18.0),
-    ("0 ft", 0.0), ("60 yards", None), ("-3 ft", None), ("six ft", None), ("60 ft 3", None),
+    ("0 ft", 0.0), ("60 FT", None), ("-3 ft", None), ("six ft", None), ("60 ft 3", None),
 ])
 def test_heights_in_feet_spelt_out(text, metres):
-    h = parse_height(text)
+    """Lengths in any unit of length (the config's parser); a value that is given but not a
+    length >= 0 is Unreadable (named by the reader in an error or a warning, never silently
+    replaced by the default height)."""
     if metres is None:
-        assert h is None
+        with pytest.raises(Unreadable):
+            parse_height(text)
     else:
-        assert h == pytest.approx(metres, rel=1e-15, abs=0)
+        assert parse_height(text) == pytest.approx(metres, rel=1e-15, abs=0)
 
 
 def _square(lon, lat, half=0.0004):
