@@ -148,6 +148,18 @@ class Checkpoint:
             view = view[written:]
         os.fsync(self._fd)
 
+    def rows_on_disk(self) -> int:
+        """Whole row lines in the file now (the count an interrupted sweep reports: what a
+        resume will find, even when the interrupt fell between a write and its bookkeeping)."""
+        lines = 0
+        try:
+            with open(self.path, "rb") as fh:
+                for block in iter(lambda: fh.read(1 << 20), b""):
+                    lines += block.count(b"\n")
+        except OSError:
+            return 0
+        return max(lines - 1, 0)  # the header
+
     def close(self) -> None:
         """Close the file (it stays on disk)."""
         if self._fd >= 0:

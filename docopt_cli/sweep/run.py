@@ -184,7 +184,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
     pool: Pool | None = None
     size = cases_per_task or sweep.spec.cases_per_task
     failed = True
-    finished = [from_checkpoint]  # rows in the checkpoint
+    finished = [from_checkpoint]  # cases with a row, for the progress
     try:
         if remaining:
             pool = _InlinePool() if workers == 0 and scheduler is None else \
@@ -241,7 +241,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
             done[row["case"]] = row
         failed = False
     except BaseException as exc:  # for the message of Ctrl-C or SIGTERM: what was kept
-        exc.sweep_kept = (finished[0] if checkpoint is not None else 0,  # type: ignore
+        exc.sweep_kept = (checkpoint.rows_on_disk() if checkpoint is not None else 0,  # type: ignore
                           len(sweep.cases), folder)
         raise
     finally:
