@@ -615,11 +615,19 @@ def _far_from_the_data(geo) -> list[str]:
 
     x0, y0, x1, y1 = shapely.total_bounds(shapes)
     limit = max(FAR_FROM_DATA, 3.0 * float(np.hypot(x1 - x0, y1 - y0)))
+    frame = getattr(geo.city, "frame", None)
     out = []
     for name, p in (("start", geo.start), ("goal", geo.goal)):
-        dx = max(x0 - p[0], 0.0, p[0] - x1)
-        dy = max(y0 - p[1], 0.0, p[1] - y1)
-        far = float(np.hypot(dx, dy))
+        near = (min(max(p[0], x0), x1), min(max(p[1], y0), y1))  # the data's nearest point
+        far = float(np.hypot(p[0] - near[0], p[1] - near[1]))
+        if far > limit and frame is not None:
+            # Said as the geodesic: far from the origin the frame's plane stretches distances
+            # (5,019 km in the plane for Helsinki's swapped goal, 4,754 km on the ellipsoid).
+            from pyproj import Geod
+
+            (lon0, lon1), (lat0, lat1) = frame.to_lonlat(np.array([near[0], p[0]]),
+                                                         np.array([near[1], p[1]]))
+            far = Geod(ellps="WGS84").inv(lon0, lat0, lon1, lat1)[2]
         if far > limit:
             out.append(f"mission.{name} lies {far / 1000:,.0f} km from the city's footprints "
                        f"and zones (which span {np.hypot(x1 - x0, y1 - y0) / 1000:,.1f} km): "

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
@@ -122,9 +123,18 @@ def test_swapped_longitude_and_latitude_are_suspected(tmp_path):
         "aircraft: aircraft/", f"aircraft: {CONFIGS}/aircraft/"))
     result = runner.invoke(app, ["validate", str(path)])
     assert result.exit_code == 0, result.output
-    assert ("doc-aero: warning: mission.goal lies 5,019 km from the city's footprints and "
-            "zones (which span 1.9 km): are its longitude and latitude swapped?") \
-        in result.stderr
+    import re
+
+    from pyproj import Geod
+
+    found = re.search(r"doc-aero: warning: mission\.goal lies ([0-9,]+) km from the city's "
+                      r"footprints and zones \(which span [0-9.]+ km\): are its longitude "
+                      r"and latitude swapped\?", result.stderr)
+    assert found, result.stderr
+    # Independently: the geodesic from the data (around the start, 1.9 km across) to the
+    # swapped goal, by pyproj's Geod (the tool measures in its local frame).
+    _, _, metres = Geod(ellps="WGS84").inv(24.9360, 60.1655, 60.1775, 24.9525)
+    assert float(found.group(1).replace(",", "")) == pytest.approx(metres / 1000, rel=0.01)
     result = runner.invoke(app, ["plan", str(path), "--out", str(tmp_path / "o"), "-q"])
     assert result.exit_code == 3
     lines = result.stderr.strip().splitlines()

@@ -87,7 +87,7 @@ def test_edited_foreign_and_broken_rows_are_run_again(tmp_path):
     no_class = json.loads(body[2])
     del no_class["r"]["exit_class"]
     ghost = json.loads(body[3])
-    ghost["r"]["case"] = 99  # a case this sweep does not have
+    ghost["r"]["case"] = 4  # one past the sweep's last case (0 to 3)
     (out / CHECKPOINT_NAME).write_text("\n".join(
         [header, body[0], json.dumps(edited), json.dumps(no_class), json.dumps(ghost),
          "not json", '{"h": "0", "r": {"case": 3, "exit_class": "ok"}}']) + "\n")
