@@ -54,8 +54,7 @@ def _fail(message: str, code: int, warnings=()):
     """The error line (always the first on standard error), then ``warnings`` about the
     config that may explain it, then exit with ``code``."""
     typer.echo(f"doc-aero: error: {message}", err=True)
-    for line in warnings:
-        typer.echo(f"doc-aero: warning: {line}", err=True)
+    _echo_warnings(warnings)
     raise typer.Exit(code)
 
 

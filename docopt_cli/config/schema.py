@@ -60,11 +60,7 @@ def _bounds(node: Any) -> None:
         return
     found = {key: node.pop(key) for key in list(node) if key in _BOUNDS}
     if found:
-        words = ", ".join(f"{_BOUNDS[k][1]} {v:g}" for k, v in found.items())
-        for branch in _number_branches(node):
-            for key, value in found.items():
-                branch[_BOUNDS[key][0]] = value
-        node["description"] = (node.get("description", "") + f" ({words})").strip()
+        _apply(node, _number_branches(node), found)
     for value in node.values():
         _bounds(value)
 
@@ -129,8 +125,14 @@ def _field_bounds(model, schema: dict) -> None:
             if not found or not branches or any(
                     _BOUNDS[k][0] in b for b in branches for k in found):
                 continue
-            for branch in branches:
-                for key, value in found.items():
-                    branch[_BOUNDS[key][0]] = value
-            words = ", ".join(f"{_BOUNDS[k][1]} {v:g}" for k, v in found.items())
-            prop["description"] = (prop.get("description", "") + f" ({words})").strip()
+            _apply(prop, branches, found)
+
+
+def _apply(node: dict, branches: list[dict], found: dict[str, float]) -> None:
+    """Put the bounds ``found`` (``gt``: value, ...) on the number ``branches`` of ``node``
+    as JSON Schema's keywords, and name them in its description."""
+    for branch in branches:
+        for key, value in found.items():
+            branch[_BOUNDS[key][0]] = value
+    words = ", ".join(f"{_BOUNDS[k][1]} {v:g}" for k, v in found.items())
+    node["description"] = (node.get("description", "") + f" ({words})").strip()

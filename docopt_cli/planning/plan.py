@@ -244,7 +244,7 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         instance,
         number,
     )
-    from ..checks import point as checked_point
+    from ..checks import point as checked_point  # "point" is a loop variable below
 
     check_aircraft(aircraft)
     check_costs(costs)
