@@ -68,6 +68,7 @@ nav:
       - Physics and solver: physics.md
       - Reproducing the paper: paper.md
       - Paper notes and errata: paper-notes.md
+      - The whole flight: whole-flight.md
   - Real cities: real-cities.md
   - Wind: wind.md
   - Sweeps and clusters: sweeps.md

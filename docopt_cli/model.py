@@ -64,6 +64,10 @@ class Aircraft:
         for the paper's constant ``battery_voltage`` without losses.
     wave_drag : WaveDrag or None
         Compressibility drag by the Korn equation; None for the paper's parabolic polar.
+    max_climb_rate, max_descent_rate : float or None
+        Largest vertical speed up and down in a whole flight's climb and descent [m/s].
+    vtol : Vtol or None
+        Rotors for vertical take-off and landing (hover phases of a whole flight).
     """
 
     name: str
@@ -86,6 +90,9 @@ class Aircraft:
     zero_fuel_mass: float | None = None
     battery: Battery | None = None
     wave_drag: WaveDrag | None = None
+    max_climb_rate: float | None = None
+    max_descent_rate: float | None = None
+    vtol: Vtol | None = None
 
     @property
     def battery_charge_capacity(self) -> float:
@@ -102,6 +109,23 @@ class Aircraft:
         """Whether the aircraft is the paper's: a constant-voltage battery without losses or
         limits, and a parabolic polar."""
         return (self.battery is None or self.battery.is_ideal) and self.wave_drag is None
+
+
+@dataclass(frozen=True)
+class Vtol:
+    """Rotors that lift the aircraft in hover, for momentum theory's hover power
+    ``P = W^1.5 / (FM sqrt(2 rho A))``.
+
+    Attributes
+    ----------
+    disk_area : float
+        Total rotor disk area ``A`` [m^2].
+    figure_of_merit : float
+        Ideal over actual hover power, ``FM`` in (0, 1] [-].
+    """
+
+    disk_area: float
+    figure_of_merit: float
 
 
 @dataclass(frozen=True)
@@ -393,6 +417,9 @@ class CruiseMission:
         Fuel mass that must remain at the destination, above the zero-fuel mass [kg].
     wind : Wind or None
         The wind along the route; None for still air.
+    depth_from : float or None
+        The charge the Woehler depth of discharge counts from [C]: the flight's first charge
+        where this cruise is one phase of a whole flight (None: ``initial_charge``).
     """
 
     distance: float
@@ -404,6 +431,12 @@ class CruiseMission:
     reserve_charge: float = 0.0
     fuel_reserve: float = 0.0
     wind: Wind | None = field(default=None, compare=False)
+    depth_from: float | None = None
+
+    @property
+    def depth_origin(self) -> float:
+        """The charge the depth of discharge counts from [C]."""
+        return self.initial_charge if self.depth_from is None else self.depth_from
 
 
 @dataclass(frozen=True)

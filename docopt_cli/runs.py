@@ -4,6 +4,7 @@ and a sweep worker all call. Nothing here reads or writes files, prints, or form
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -92,6 +93,8 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
     instance(cfg, "cfg", SolveConfig)
     problem = cfg.problem()
     options = solver_options(cfg)
+    if cfg.whole:
+        return _run_whole(cfg, problem, options)
     solution = solve_cruise(problem, **options)
     unconstrained = None
     if cfg.constrained:  # what the limits and reserves cost against the paper's optimum
@@ -127,6 +130,21 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
             flown = fly_profile(problem, ignored.distance, ignored.airspeed)
             wear_unaware = None if flown is None else flown["doc_usd"]
     return SolveRun(problem, solution, unconstrained, still_air, unaware, note, wear_unaware)
+
+
+def _run_whole(cfg: SolveConfig, problem: CruiseProblem, options: dict) -> SolveRun:
+    """A whole flight (``mission.profile: whole``): at the cruise altitude or the cheapest of
+    the candidates, to the arrival time and with the reserve asked for."""
+    from .flight import fly
+
+    m = cfg.mission
+    solution = fly(problem, cfg.flight_plan(), m.altitude_candidates,
+                   arrival=cfg.core_arrival(), reserve=cfg.core_reserve(), **options)
+    from .flight.whole import isa_mission
+
+    if math.isfinite(solution.cruise_altitude):
+        problem = isa_mission(problem, solution.cruise_altitude)
+    return SolveRun(problem, solution)
 
 
 def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:

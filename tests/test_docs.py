@@ -109,7 +109,9 @@ def test_generated_rows_give_type_unit_default_and_bounds():
     # hybridization is a fraction in [0, 1].
     assert _row("AircraftConfig", "wing_area")[1:4] == ["quantity \\[m^2\\]", "required", "> 0"]
     assert _row("SolverConfig", "points")[1:4] == ["int", "`301`", ">= 2, <= 100000"]
-    assert _row("SolveMission", "altitude")[3] == ">= -500, <= 20000"
+    assert _row("PlanMission", "altitude")[3] == ">= -500, <= 20000"
+    # a solve's altitude may also be a list or a choice: its bounds are in its description
+    assert "-500 m to 20 km" in _row("SolveMission", "altitude")[4]
     assert _row("AircraftConfig", "hybridization")[3] == ">= 0, <= 1"
     assert "Fraction of thrust produced electrically" in _row("AircraftConfig",
                                                               "hybridization")[4]

@@ -45,14 +45,31 @@ def _clean(x):
 
 
 def mach_numbers(airspeed, altitude):
-    """Mach number of each airspeed at the altitude (ISA), or None outside the ISA range."""
+    """Mach number of each airspeed at the altitude (ISA; one or one per airspeed), or None
+    outside the ISA range."""
     if altitude is None:
         return None
     from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE, speed_of_sound
 
-    if not MIN_ALTITUDE <= altitude <= MAX_ALTITUDE:
+    if np.size(altitude) == 0 or not np.all((MIN_ALTITUDE <= np.asarray(altitude)) &
+                                            (np.asarray(altitude) <= MAX_ALTITUDE)):
         return None
     return np.asarray(airspeed) / speed_of_sound(altitude)
+
+
+def flight_samples(solution, problem):
+    """``(airspeed, weight, air density, altitude)`` of the samples in flight: the cruise's
+    (its density and altitude), or a whole flight's outside its hover phases (ISA density at
+    each sample's altitude)."""
+    m = problem.mission
+    altitude = getattr(solution, "altitude", None)
+    if altitude is None or altitude.size == 0:
+        return solution.airspeed, solution.weight, m.air_density, m.altitude
+    from ..atmosphere import air_density
+
+    flying = solution.airspeed > 0
+    h = altitude[flying]
+    return solution.airspeed[flying], solution.weight[flying], air_density(h), h
 
 
 def solver_diagnostics(solution) -> dict:
@@ -77,7 +94,8 @@ def warnings_for(solution, problem) -> list[str]:
     out: list[str] = []
     if not solution.has_profile:
         return out
-    mach = mach_numbers(solution.airspeed, problem.mission.altitude)
+    airspeed, weight, density, altitude = flight_samples(solution, problem)
+    mach = mach_numbers(airspeed, altitude)
     rise = max_mach_drag_rise(solution, problem)
     if rise is not None and rise > KORN_OFFSET:
         out.append(f"the optimum flies {rise:.3f} past the critical Mach number: beyond drag "
@@ -85,7 +103,9 @@ def warnings_for(solution, problem) -> list[str]:
                    "quartic drag rise is an extrapolation")
     if problem.aircraft.wave_drag is None and mach is not None and mach.max() > 0.8 and \
             problem.aircraft.max_mach is None:
-        out.append(f"the optimum reaches Mach {mach.max():.2f} at {problem.mission.altitude:.0f} "
+        at = float(np.atleast_1d(altitude)[int(np.argmax(mach))] if np.ndim(altitude) else
+                   altitude)
+        out.append(f"the optimum reaches Mach {mach.max():.2f} at {at:.0f} "
                    "m: past the drag-divergence Mach of most airframes, where the paper's "
                    "parabolic drag polar no longer holds")
     if solution.battery_shadow_price > 0:
@@ -104,8 +124,8 @@ def warnings_for(solution, problem) -> list[str]:
     ac, m = problem.aircraft, problem.mission
     from ..aerodynamics import lift_coefficient
 
-    cl = lift_coefficient(solution.airspeed, solution.weight, m.air_density, ac.wing_area)
-    if cl.max() > 1.4:
+    cl = lift_coefficient(airspeed, weight, density, ac.wing_area)
+    if cl.size and cl.max() > 1.4:
         out.append(f"the optimum needs a lift coefficient of {cl.max():.2f}: near or past stall "
                    "for most wings")
     return out
@@ -128,14 +148,14 @@ def battery_summary(solution, problem) -> dict:
 def max_mach_drag_rise(solution, problem) -> float | None:
     """How far past its critical Mach number the optimum flies at most, ``max(M - Mcrit)``
     (negative below it), with wave drag; None without."""
-    wd, m = problem.aircraft.wave_drag, problem.mission
-    mach = mach_numbers(solution.airspeed, m.altitude)
+    wd = problem.aircraft.wave_drag
+    airspeed, weight, density, altitude = flight_samples(solution, problem)
+    mach = mach_numbers(airspeed, altitude)
     if wd is None or mach is None:
         return None
     from ..aerodynamics import critical_mach, lift_coefficient
 
-    cl = lift_coefficient(solution.airspeed, solution.weight, m.air_density,
-                          problem.aircraft.wing_area)
+    cl = lift_coefficient(airspeed, weight, density, problem.aircraft.wing_area)
     return float(np.max(mach - critical_mach(cl, wd.sweep, wd.thickness_ratio,
                                              wd.airfoil_factor)))
 
@@ -178,7 +198,8 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
     if solution.has_profile:
         flight_time = solution.flight_time
         doc = solution.total_doc
-        mach = mach_numbers(solution.airspeed, m.altitude)
+        airspeed, _, _, altitude = flight_samples(solution, problem)
+        mach = mach_numbers(airspeed, altitude)
         summary.update({
             "distance_m": float(solution.distance[-1]),
             "flight_time_s": flight_time,
@@ -196,13 +217,14 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
             "doc_per_hour_usd": doc / flight_time * HOUR,
             "initial_airspeed_mps": float(solution.airspeed[0]),
             "final_airspeed_mps": float(solution.airspeed[-1]),
-            "min_airspeed_mps": float(solution.airspeed.min()),
+            "min_airspeed_mps": float(airspeed.min()),
             "max_airspeed_mps": float(solution.airspeed.max()),
             "max_mach": float(mach.max()) if mach is not None else None,
             "air_density_kg_m3": m.air_density,
             "altitude_m": m.altitude,
         })
         summary.update(battery_summary(solution, problem))
+        summary.update(flight_summary(solution))
         if not problem.costs.is_paper_model:
             summary["wear_unaware_doc_usd"] = wear_unaware_doc
         summary["limits_active"] = limits_active(solution)
@@ -224,6 +246,22 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
                                    "wind_unaware_doc_usd is null")
     summary["solver"] = solver_diagnostics(solution)
     return _clean(summary)
+
+
+def flight_summary(solution) -> dict:
+    """What a whole flight adds to ``summary.json``: its phases, the cruise altitude (and the
+    DOC of each candidate), the reserve and the arrival's time price."""
+    if not getattr(solution, "phases", ()):
+        return {}
+    out = {"altitude_m": solution.cruise_altitude, "cruise_altitude_m": solution.cruise_altitude,
+           "phases": [dict(p) for p in solution.phases], "fixed_point_rounds": solution.rounds}
+    if solution.altitudes:
+        out["altitudes"] = [dict(a) for a in solution.altitudes]
+    if getattr(solution, "reserve", None):
+        out["reserve"] = dict(solution.reserve)
+    if getattr(solution, "arrival", None):
+        out.update(solution.arrival)
+    return out
 
 
 def _with_run_id(text: str, run_id: str | None) -> str:
@@ -251,13 +289,22 @@ def profile_csv(solution, extra_columns=None, run_id: str | None = None) -> str:
         column(solution.terminal_voltage), column(solution.current),
         column(solution.state_of_charge), column(solution.battery_loss),
         column(solution.wave_drag), wear)))
+    phase = getattr(solution, "phase", None)
+    whole = phase is not None and phase.size == n
+    if whole:
+        columns["altitude_m"] = solution.altitude
+        columns["vertical_speed_mps"] = solution.vertical_speed
     if extra_columns:
         columns.update(extra_columns)
     data = np.column_stack(list(columns.values()))
     buf = io.StringIO()
-    buf.write(",".join(columns) + "\n")
     np.savetxt(buf, data, delimiter=",", fmt="%.12g")
-    return _with_run_id(buf.getvalue(), run_id)
+    rows = buf.getvalue().splitlines()
+    header = ",".join(columns)
+    if whole:  # the phase names, a text column
+        header += ",phase"
+        rows = [f"{row},{name}" for row, name in zip(rows, phase)]
+    return _with_run_id("\n".join([header, *rows]) + "\n", run_id)
 
 
 def summary_json(summary: dict) -> str:

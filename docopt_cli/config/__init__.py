@@ -100,6 +100,16 @@ def resolved(cfg) -> dict:
     mission["initial_charge"], mission["reserve_charge"] = cfg._charges(cfg.mission)
     for key in ("initial_mass", "initial_soc", "reserve_soc"):
         mission.pop(key, None)
+    if mission.get("profile") == "cruise":  # the level cruise: no whole-flight keys to show
+        from .flight import FlightFields
+
+        for key in FlightFields.model_fields:
+            mission.pop(key, None)
+        for key in ("max_climb_rate", "max_descent_rate", "vtol"):
+            if data["aircraft"].get(key) is None:
+                data["aircraft"].pop(key, None)
+    elif "profile" in mission:  # a whole flight: the ISA's density at each altitude
+        mission.pop("air_density", None)
     return data
 
 

@@ -44,6 +44,7 @@ SI_UNITS = {
     "current": "A",
     "rate": "1/s",
     "money": "USD",
+    "time": "s",
 }
 
 #: Base dimensions, in the order of the exponent tuples below.
@@ -103,7 +104,7 @@ KIND_DIMENSIONS = {
     "density": _d(-3, 1), "acceleration": _d(1, 0, -2), "voltage": _d(2, 1, -3, -1),
     "charge": _d(time=1, current=1), "energy": _ENERGY, "specific_energy": _d(2, 0, -2),
     "tsfc": _d(-1, 0, 1), "time_cost": _d(time=-1, currency=1),
-    "energy_price": _d(-2, -1, 2, 0, 1), "dimensionless": _d(), "velocity": _d(1, 0, -1),
+    "energy_price": _d(-2, -1, 2, 0, 1), "dimensionless": _d(), "velocity": _d(1, 0, -1), "time": _d(time=1),
     "power": _POWER, "angle": _d(), "resistance": _d(2, 1, -3, -2), "current": _d(current=1),
     "rate": _d(time=-1), "money": _d(currency=1),
 }
@@ -442,3 +443,51 @@ def to_angle(value) -> float:
 Angle = Annotated[float, BeforeValidator(to_angle), WithJsonSchema({
     "anyOf": [{"type": "number"}, {"type": "string"}],
     "description": "number in degrees, or a string with units (deg, rad)"})]
+
+
+#: A duration as parts that add up, "1 h 10 min", or hours and minutes "1:10" (":ss" too).
+_CLOCK = re.compile(r"(\d{1,3}):([0-5]\d)(?::([0-5]\d))?")
+_PART = re.compile(r"\s*([0-9][0-9.eE+-]*)\s*([A-Za-z]+)\s*")
+
+
+def to_duration(value) -> float:
+    """A time [s] from a config value: a plain number (seconds), a quantity ``"70 min"``,
+    parts that add up, ``"1 h 10 min"``, or a clock reading ``"1:10"`` (hours and minutes)."""
+    if isinstance(value, str):
+        text = value.strip()
+        clock = _CLOCK.fullmatch(text)
+        if clock:
+            h, mnt, sec = clock.groups()
+            return int(h) * 3600.0 + int(mnt) * 60.0 + int(sec or 0)
+        if len(text) <= MAX_QUANTITY_LENGTH:
+            parts = [(m.group(1), m.group(2), m.end()) for m in _PART.finditer(text)]
+            ends = [0] + [p[2] for p in parts]
+            whole = len(parts) > 1 and ends[-1] == len(text) and all(
+                m.start() == e for m, e in zip(_PART.finditer(text), ends))
+            if whole:
+                return sum(to_si(f"{n} {u}", "time") for n, u, _ in parts)
+    return to_si(value, "time")
+
+
+#: A duration: seconds, a quantity ("70 min"), parts ("1 h 10 min") or "1:10".
+Duration = Annotated[float, BeforeValidator(to_duration), WithJsonSchema({
+    "anyOf": [{"type": "number"}, {"type": "string"}],
+    "description": "number in s, a string with units (70 min), parts (1 h 10 min) or h:mm"})]
+
+_FLIGHT_LEVEL = re.compile(r"FL\s*(\d{1,3})", re.IGNORECASE)
+
+
+def to_altitude(value) -> float:
+    """An altitude [m]: a length, or a flight level ``FL350`` (hundreds of feet of pressure
+    altitude, taken as the ISA altitude)."""
+    if isinstance(value, str):
+        level = _FLIGHT_LEVEL.fullmatch(value.strip())
+        if level:
+            return int(level.group(1)) * 30.48
+    return to_si(value, "length")
+
+
+#: An altitude: a length or a flight level (FL100).
+Altitude = Annotated[float, BeforeValidator(to_altitude), WithJsonSchema({
+    "anyOf": [{"type": "number"}, {"type": "string"}],
+    "description": "number in m, a string with units, or a flight level (FL100)"})]

@@ -12,9 +12,10 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, 
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
 from ..battery import Battery, Table, charge_capacity_from_energy
-from ..model import Aircraft, Costs, CruiseMission, Wind
+from ..model import Aircraft, Costs, CruiseMission, Vtol, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
+from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig
 from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
 from .quantities import (
     Acceleration,
@@ -96,6 +97,13 @@ class AircraftConfig(_Model):
                                     "times airspeed, electric and thermal together [W].")
     zero_fuel_mass: Mass | None = Field(None, gt=0, description="Mass without usable fuel "
                                         "[kg].")
+    max_climb_rate: Velocity | None = Field(None, gt=0, le=100, description=(
+        "Largest vertical speed of a whole flight's climb [m/s]."))
+    max_descent_rate: Velocity | None = Field(None, gt=0, le=100, description=(
+        "Largest vertical speed of a whole flight's descent [m/s] (without it the descent is "
+        "no steeper than the idle glide)."))
+    vtol: VtolConfig | None = Field(None, description="Rotors for hover {disk_area, "
+                                    "figure_of_merit} (a whole flight's hover phases).")
 
     @model_validator(mode="after")
     def _masses(self):
@@ -128,7 +136,8 @@ class AircraftConfig(_Model):
         """The core's aircraft, in SI."""
         fields = self.model_dump(exclude={"battery_voltage", "battery_capacity",
                                           "battery_resistance", "max_battery_current",
-                                          "max_c_rate", "min_battery_voltage", "wave_drag"})
+                                          "max_c_rate", "min_battery_voltage", "wave_drag",
+                                          "vtol"})
         ocv = self.open_circuit_voltage()
         q_cap = self.charge_capacity()
         energy = q_cap * ocv.mean()
@@ -144,7 +153,9 @@ class AircraftConfig(_Model):
                           min_voltage=self.min_battery_voltage)
         return Aircraft(**fields, battery_voltage=ocv.mean(), battery_capacity=energy,
                         battery=None if battery.is_ideal else battery,
-                        wave_drag=None if self.wave_drag is None else self.wave_drag.to_core())
+                        wave_drag=None if self.wave_drag is None else self.wave_drag.to_core(),
+                        vtol=None if self.vtol is None else Vtol(self.vtol.disk_area,
+                                                                 self.vtol.figure_of_merit))
 
 
 class CostsConfig(_Model):
@@ -262,13 +273,23 @@ class MissionBase(_Model):
         return self.initial_mass * self.gravity
 
     @property
+    def cruise_altitude(self) -> float:
+        """The cruise altitude [m]: the one given, or the lowest candidate of a choice."""
+        h = self.altitude
+        if isinstance(h, AltitudeChoice):
+            return h.candidates[0]
+        if isinstance(h, tuple):
+            return h[0]
+        return h
+
+    @property
     def density(self) -> float:
         """Air density [kg/m^3], given or from ISA."""
         if self.air_density is not None:
             return self.air_density
         from ..atmosphere import air_density
 
-        return air_density(self.altitude)
+        return air_density(self.cruise_altitude)
 
 
 class WindConfig(_Model):
@@ -431,10 +452,16 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
     return data
 
 
-class SolveMission(MissionBase):
-    """A cruise over a fixed distance, in still air or in wind."""
+class SolveMission(MissionBase, FlightFields):
+    """A cruise over a fixed distance, in still air or in wind; or the whole flight
+    (``profile: whole``)."""
 
-    distance: Length = Field(gt=0, le=40_075_000, description="Route length [m].")
+    altitude: AltitudeField = Field(description=(  # type: ignore[assignment]
+        "Cruise altitude [m], from -500 m to 20 km (a length or flight level FL100); with "
+        "profile: whole also a list of candidates or {choose: [low, high], step}: the "
+        "cheapest is flown."))
+    distance: Length = Field(gt=0, le=40_075_000, description="Route length [m] (the ground "
+                             "distance of a whole flight).")
     wind: WindConfig | None = Field(None, description="A constant wind: {headwind, crosswind} "
                                     "or {speed, direction} (with course).")
     wind_file: str | None = Field(None, description="CSV of the wind along the route: distance "
@@ -455,7 +482,45 @@ class SolveMission(MissionBase):
         if polar and self.course is None:
             raise ValueError("course: required when the wind is given by speed and direction "
                              "(the route's true course, degrees clockwise from north)")
+        self._check_profile()
         return self
+
+    def _check_profile(self):
+        """The whole flight's keys only with ``profile: whole``, and consistent."""
+        whole_only = ("departure_elevation", "destination_elevation", "hover", "arrival",
+                      "reserve", "min_vertical_rate")
+        if self.profile == "cruise":
+            given = [k for k in whole_only if k in self.model_fields_set]
+            if given:
+                raise ValueError(f"{given[0]}: only with profile: whole (the level cruise "
+                                 "has no take-off or landing)")
+            if not isinstance(self.altitude, float):
+                raise ValueError("altitude: a choice of altitudes needs profile: whole (the "
+                                 "climb is what makes altitudes differ in price)")
+            return
+        if self.air_density is not None:
+            raise ValueError("air_density: a whole flight takes the ISA's density at each "
+                             "altitude; give the altitude only")
+        rise = self.hover.height if self.hover is not None else 0.0
+        floor = max(self.departure_elevation, self.destination_elevation) + rise
+        if isinstance(self.altitude, float):
+            if self.altitude < floor:
+                raise ValueError(f"altitude: {readable(self.altitude)} m is below the "
+                                 f"departure or destination ({readable(floor)} m with the "
+                                 "hover height)")
+        elif max(self.altitude_candidates) < floor:
+            raise ValueError(f"altitude: every candidate is below the departure or destination "
+                             f"({readable(floor)} m with the hover height)")
+
+    @property
+    def altitude_candidates(self) -> tuple[float, ...]:
+        """The cruise altitudes to choose from (one for a fixed altitude) [m]."""
+        h = self.altitude
+        if isinstance(h, AltitudeChoice):
+            return h.candidates
+        if isinstance(h, tuple):
+            return h
+        return (h,)
 
     def core_wind(self) -> Wind | None:
         """The wind as the core's :class:`~docopt_cli.model.Wind`, or None for still air."""
@@ -556,7 +621,8 @@ class _MissionConfig(_Model):
         q0, reserve = self._charges(m)
         wind = m.core_wind() if isinstance(m, SolveMission) else None
         return CruiseMission(distance=distance, air_density=m.density, initial_weight=m.weight,
-                             initial_charge=q0, gravity=m.gravity, altitude=m.altitude,
+                             initial_charge=q0, gravity=m.gravity,
+                             altitude=m.cruise_altitude,
                              reserve_charge=reserve, fuel_reserve=m.fuel_reserve, wind=wind)
 
     def core_aircraft(self):
@@ -584,7 +650,59 @@ class SolveConfig(_MissionConfig):
     @model_validator(mode="after")
     def _consistent(self):
         self._check_mission(self.mission)
+        m, ac = self.mission, self.aircraft
+        if m.profile == "whole":
+            if m.hover is not None and ac.vtol is None:
+                raise ValueError("mission.hover: the aircraft has no rotors to hover on (give "
+                                 "aircraft.vtol: {disk_area, figure_of_merit})")
+            if ac.max_power is None and ac.max_climb_rate is None and \
+                    ac.max_battery_current is None and ac.max_c_rate is None and \
+                    ac.battery_resistance is None:
+                raise ValueError("aircraft: a whole flight's climb needs a bound on its rate: "
+                                 "give aircraft.max_power or aircraft.max_climb_rate")
+            r = m.reserve
+            if r is not None and r.hybridization is not None and r.hybridization < 1 and \
+                    ac.tsfc == 0:
+                raise ValueError("mission.reserve.hybridization: below 1 the reserve burns fuel, "
+                                 "but the aircraft has no engines (aircraft.tsfc is 0)")
+            if m.wind_file is not None:
+                raise ValueError("mission.wind_file: a whole flight takes a constant wind "
+                                 "(mission.wind) for now")
         return self
+
+    @property
+    def whole(self) -> bool:
+        """Whether the mission is the whole flight."""
+        return self.mission.profile == "whole"
+
+    def core_arrival(self):
+        """The core's :class:`~docopt_cli.flight.Arrival`, or None."""
+        a = self.mission.arrival
+        if a is None:
+            return None
+        from ..flight import Arrival
+
+        return Arrival(a.flight_time, a.after, a.before)
+
+    def core_reserve(self):
+        """The core's :class:`~docopt_cli.flight.Reserve` of the rule, or None."""
+        r = self.mission.reserve
+        if r is None:
+            return None
+        from ..flight import Reserve
+
+        return Reserve.by_rule(r.rule, r.alternate, r.contingency, r.holding_altitude,
+                               r.minutes, r.speed, r.hybridization)
+
+    def flight_plan(self):
+        """The core's :class:`~docopt_cli.flight.FlightPlan` of a whole flight."""
+        from ..flight import FlightPlan, Hover
+
+        m = self.mission
+        hover = None if m.hover is None else Hover(m.hover.takeoff, m.hover.landing,
+                                                    m.hover.height)
+        return FlightPlan(m.departure_elevation, m.destination_elevation, hover,
+                          m.min_vertical_rate)
 
     def problem(self):
         """The core problem, in SI."""

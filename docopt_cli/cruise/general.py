@@ -698,7 +698,7 @@ def _woehler(problem: CruiseProblem, final_charge: float):
     if wo is None:
         return 0.0, 0.0
     cap = problem.aircraft.battery_charge_capacity
-    depth = (problem.mission.initial_charge - final_charge) / cap
+    depth = (problem.mission.depth_origin - final_charge) / cap
     wear, slope = woehler_wear(depth, wo.pack_price, wo.cycle_life, wo.at_depth, wo.exponent)
     return wear, -slope / cap
 
@@ -1237,7 +1237,7 @@ def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, 
             residual = max(residual, abs(f) / (abs(n_v * opt.vg) + abs(n_ * vgv)))
     woehler_cost, _ = _woehler(problem, q[-1])
     cap_q = problem.aircraft.battery_charge_capacity
-    depth = (mission.initial_charge - q) / cap_q
+    depth = (mission.depth_origin - q) / cap_q
     wo = problem.costs.woehler
     cycle = np.zeros(points) if wo is None else np.array(
         [woehler_wear(d, wo.pack_price, wo.cycle_life, wo.at_depth, wo.exponent)[0]

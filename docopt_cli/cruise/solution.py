@@ -26,6 +26,10 @@ class Status(str, Enum):
     SHOOTING_FAILED = "shooting_failed"
     #: No airspeed satisfies the aircraft's limits somewhere on the route.
     ENVELOPE_EMPTY = "envelope_empty"
+    #: A climb, descent or hover of a whole flight cannot be flown, or they leave no cruise.
+    PHASE_INFEASIBLE = "phase_infeasible"
+    #: No profile meets the arrival time asked for.
+    ARRIVAL_INFEASIBLE = "arrival_infeasible"
 
     def __str__(self) -> str:
         return self.value
@@ -99,6 +103,20 @@ MESSAGES = {
                       "at {at_km:.1f} km (charge {charge_ah:.1f} Ah) the battery can deliver at "
                       "most {limit_kw:.1f} kW at its terminals ({limit}), less than the "
                       "{need_kw:.1f} kW of the least-power admissible airspeed"),
+    "phase_infeasible": (Status.PHASE_INFEASIBLE,
+                         "the {phase} cannot be flown at {altitude:.0f} m: {reason}"),
+    "flight_too_short": (Status.PHASE_INFEASIBLE,
+                         "the climb to {altitude:.0f} m ({climb_km:.1f} km) and the descent "
+                         "({descent_km:.1f} km) need more than the route's {route_km:.1f} km: "
+                         "cruise lower"),
+    "flight_battery_short": (Status.BATTERY_DEPLETED,
+                             "the climb to {altitude:.0f} m, the descent, the landing and the "
+                             "reserve need {need_ah:.1f} Ah more than the battery holds after "
+                             "the climb"),
+    "arrival_infeasible": (Status.ARRIVAL_INFEASIBLE,
+                           "no flight meets a flight time of {target}: the fastest feasible "
+                           "flight takes {earliest} and the slowest sensible one (no time "
+                           "cost) {latest}"),
     "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
                           "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
                           "profile would end at {end_kg:.0f} kg"),

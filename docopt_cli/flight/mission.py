@@ -1,0 +1,251 @@
+"""A whole flight as a dispatcher asks for it (issue 23): at the cheapest of the candidate
+cruise altitudes, keeping a reserve by rule on board, and arriving on time.
+
+Each layer wraps the one below it:
+
+- :func:`~docopt_cli.flight.whole.choose_altitude` flies every candidate altitude;
+- the reserve by rule is a fixed point on the charge and fuel that must remain at landing:
+  they are what the reserve flight (:func:`~docopt_cli.flight.reserve.fly_reserve`) from the
+  landing weight takes, plus the contingency share of the trip, which the flight in turn
+  depends on; two to four rounds;
+- the arrival time is met by the time price: the flight time falls as the price of time rises,
+  so the price that gives the flight time asked for is found by bracketing and the Illinois
+  method (an airline's flight-management system flies a required time of arrival the same way,
+  through its cost index). The DOC reported is then priced at the config's own time cost; the
+  implied price is reported beside it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..cruise.solution import status_message
+from ..model import CruiseProblem
+from ..units import HOUR, KILOWATT_HOUR
+from .reserve import RULES, Reserve, fly_reserve
+from .whole import FlightPlan, FlightSolution, choose_altitude, isa_mission, solve_flight
+
+#: Rounds of the reserve's fixed point and its tolerance relative to the charge capacity.
+RESERVE_ROUNDS, RESERVE_RTOL = 8, 1e-10
+#: The arrival time is met to this many seconds.
+ARRIVAL_TOL = 0.01
+#: The largest time price tried when looking for the earliest arrival [USD/s] (1e7 USD/h).
+MAX_TIME_PRICE = 1e7 / HOUR
+
+
+@dataclass(frozen=True)
+class Arrival:
+    """The flight time to meet: ``flight_time``, or a window ``[after, before]`` [s]."""
+
+    flight_time: float | None = None
+    after: float | None = None
+    before: float | None = None
+
+
+def _hms(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s // 3600} h {s % 3600 // 60:02d} min {s % 60:02d} s ({seconds:.1f} s)"
+
+
+def fly(problem: CruiseProblem, plan: FlightPlan, candidates, *, arrival: Arrival | None = None,
+        reserve: Reserve | None = None, **options) -> FlightSolution:
+    """The minimum-DOC whole flight of ``problem`` at the cheapest of the ``candidates`` cruise
+    altitudes [m], with ``reserve`` on board at landing, meeting ``arrival``.
+
+    ``problem.mission.reserve_charge`` and ``fuel_reserve`` are floors the reserve flight ends
+    at (the battery's own reserve, a fuel floor). ``options`` go to
+    :func:`~docopt_cli.cruise.solve_cruise`.
+    """
+    candidates = tuple(float(h) for h in candidates)
+
+    def at_altitude(prob: CruiseProblem) -> FlightSolution:
+        if len(candidates) == 1:
+            return solve_flight(isa_mission(prob, candidates[0]), plan, **options)
+        return choose_altitude(prob, plan, candidates, **options)
+
+    def with_reserve(prob: CruiseProblem) -> FlightSolution:
+        if reserve is None:
+            return at_altitude(prob)
+        return _with_reserve(prob, plan, reserve, at_altitude)
+
+    if arrival is None:
+        return with_reserve(problem)
+    return _arrive(problem, arrival, with_reserve)
+
+
+def _with_reserve(problem: CruiseProblem, plan: FlightPlan, reserve: Reserve,
+                  at_altitude) -> FlightSolution:
+    m = problem.mission
+    g = m.gravity
+    floor, fuel_floor = m.reserve_charge, m.fuel_reserve
+    cap = problem.aircraft.battery_charge_capacity
+    sol = at_altitude(problem)
+    need_q, need_fuel, flight = floor, fuel_floor, None
+    for _ in range(RESERVE_ROUNDS):
+        if not sol.has_profile or sol.cruise is None:
+            break
+        flight = fly_reserve(problem, reserve, float(sol.weight[-1]), floor,
+                             float(sol.cruise.airspeed[-1]), sol.cruise_altitude,
+                             plan.destination_elevation)
+        trip_q = float(sol.charge[0] - sol.charge[-1])
+        trip_w = float(sol.weight[0] - sol.weight[-1])
+        new_q = flight.start_charge + reserve.contingency * trip_q
+        new_fuel = fuel_floor + (flight.fuel_weight + reserve.contingency * trip_w) / g
+        done = abs(new_q - need_q) <= RESERVE_RTOL * cap and \
+            abs(new_fuel - need_fuel) * g <= RESERVE_RTOL * m.initial_weight
+        need_q, need_fuel = new_q, new_fuel
+        slack = sol.success and float(sol.charge[-1]) >= need_q and \
+            _fuel_left(problem, sol) >= need_fuel
+        if done or slack:  # a reserve the flight keeps anyway does not change its optimum
+            break
+        mission = dataclasses.replace(m, reserve_charge=need_q, fuel_reserve=need_fuel)
+        sol = at_altitude(dataclasses.replace(problem, mission=mission))
+    if flight is None:
+        return sol
+    _, _, source = RULES.get(reserve.rule, (0, "", "custom"))
+    details = {
+        "rule": reserve.rule, "source": source, "minutes": reserve.minutes / 60.0,
+        "speed": reserve.speed, "alternate_m": reserve.alternate,
+        "altitude_m": flight.altitude, "airspeed_mps": flight.airspeed,
+        "duration_s": flight.duration,
+        "energy_kwh": flight.energy / KILOWATT_HOUR, "charge_ah": flight.charge / 3600.0,
+        "fuel_kg": flight.fuel_weight / g, "contingency": reserve.contingency,
+        "landing_charge_needed_ah": need_q / 3600.0, "landing_fuel_needed_kg": need_fuel,
+    }
+    if not sol.success:
+        what = f"{reserve.minutes / 60:g} min" + (f" after a {reserve.alternate / 1e3:g} km "
+                                                  "alternate" if reserve.alternate else "")
+        sol = dataclasses.replace(sol, message=f"with the {reserve.rule} reserve ({what}, "
+                                  f"{flight.charge / 3600:.1f} Ah and {flight.fuel_weight / g:.1f}"
+                                  f" kg of fuel at landing): {sol.message}")
+    return dataclasses.replace(sol, reserve=details)
+
+
+def _fuel_left(problem: CruiseProblem, sol: FlightSolution) -> float:
+    """Fuel left at landing above the weight floor (zero-fuel or empty mass) [kg]; inf without
+    a floor."""
+    ac, g = problem.aircraft, problem.mission.gravity
+    floor = ac.zero_fuel_mass if ac.zero_fuel_mass is not None else ac.empty_mass
+    if floor is None:
+        return math.inf
+    return float(sol.weight[-1]) / g - floor
+
+
+def _repriced(sol: FlightSolution, price: float, time_cost: float) -> FlightSolution:
+    """``sol``, flown at the time price ``price``, with its DOC at the config's ``time_cost``."""
+    doc_time = time_cost * sol.time
+    phases = tuple(dict(p, doc_usd=p["doc_usd"] + (time_cost - price) * p["time_s"])
+                   for p in sol.phases)
+    return dataclasses.replace(sol, doc_time=doc_time, phases=phases)
+
+
+def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
+    """The minimum-DOC flight that meets ``arrival``, by the time price."""
+    user = problem.costs.time
+    cache: dict[float, FlightSolution] = {}
+
+    def at(price: float) -> FlightSolution:
+        if price not in cache:
+            costs = dataclasses.replace(problem.costs, time=price)
+            cache[price] = fly_at(dataclasses.replace(problem, costs=costs))
+        return cache[price]
+
+    free = at(user)
+    if not free.success:
+        return free
+    t_free = free.flight_time
+    if arrival.flight_time is not None:
+        target = arrival.flight_time
+        asked = _hms(target)
+    else:
+        lo = arrival.after if arrival.after is not None else -math.inf
+        hi = arrival.before if arrival.before is not None else math.inf
+        asked = f"between {_hms(lo) if math.isfinite(lo) else 'any'} and " \
+                f"{_hms(hi) if math.isfinite(hi) else 'any'}"
+        if lo <= t_free <= hi:
+            return dataclasses.replace(free, arrival=_arrival_block(free, free, user, user))
+        target = lo if t_free < lo else hi
+
+    def ends():
+        slow = at(0.0)
+        price, fast = user if user > 0 else 1e-3 / HOUR, free
+        while price < MAX_TIME_PRICE:
+            price *= 10.0
+            trial = at(price)
+            if not trial.success:
+                break
+            fast = trial
+        latest = slow.flight_time if slow.success else math.nan
+        return fast.flight_time, latest
+
+    def infeasible():
+        earliest, latest = ends()
+        status, msg = status_message("arrival_infeasible", target=asked, earliest=_hms(earliest),
+                                     latest=_hms(latest) if math.isfinite(latest) else
+                                     "cannot be found")
+        e = np.empty(0)
+        return FlightSolution(status, msg, e, e, e, e, e, e, e, e, e,
+                              cruise_altitude=free.cruise_altitude)
+
+    # bracket the price: the flight time falls as the price rises
+    if target > t_free:
+        a, b = 0.0, user
+        sa = at(a)
+        if not sa.success or sa.flight_time < target - ARRIVAL_TOL:
+            return infeasible()
+    else:
+        a, b = user, max(user, 1e-3 / HOUR)
+        while True:
+            b *= 4.0
+            sb = at(b)
+            if sb.success and sb.flight_time <= target:
+                break
+            if b > MAX_TIME_PRICE or not sb.success:
+                return infeasible()
+    fa, fb = at(a).flight_time - target, at(b).flight_time - target
+    side = 0
+    best = a if abs(fa) < abs(fb) else b
+    for _ in range(200):
+        if abs(at(best).flight_time - target) <= ARRIVAL_TOL:
+            break
+        # Illinois on the price (the flight time is smooth and monotone in it)
+        c = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
+        if not min(a, b) < c < max(a, b):
+            c = 0.5 * (a + b)
+        sc = at(c)
+        if not sc.success:
+            return infeasible()
+        fc = sc.flight_time - target
+        best = c
+        if (fc > 0) == (fb > 0):
+            b, fb = c, fc
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = c, fc
+            if side == 1:
+                fb *= 0.5
+            side = 1
+        if abs(b - a) <= 1e-15 * max(abs(a), abs(b), 1e-300):
+            break
+    sol = at(best)
+    if abs(sol.flight_time - target) > max(ARRIVAL_TOL, 1.0):
+        return infeasible()
+    return dataclasses.replace(_repriced(sol, best, user),
+                               arrival=_arrival_block(sol, free, best, user, target))
+
+
+def _arrival_block(sol: FlightSolution, free: FlightSolution, price: float, user: float,
+                   target: float | None = None) -> dict:
+    repriced = _repriced(sol, price, user)
+    return {
+        "target_flight_time_s": target if target is not None else sol.flight_time,
+        "implied_time_cost_usd_per_h": price * HOUR,
+        "free_doc_usd": free.doc_usd, "free_flight_time_s": free.flight_time,
+        "arrival_cost_usd": repriced.doc_usd - free.doc_usd,
+    }

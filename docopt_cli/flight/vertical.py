@@ -1,0 +1,478 @@
+"""Climb and descent at the minimum DOC, layer by layer in altitude, and hover (issue 23).
+
+Pontryagin's principle in the time domain, with altitude ``h``, ground distance ``x``, weight
+``W`` and charge ``Q`` as states and the final time free, keeps the Hamiltonian at zero. Where
+the aircraft climbs or descends, dividing it by the vertical speed makes the altitude the
+independent variable: at each altitude the airspeed ``v`` and the vertical speed ``v_z``
+minimize, per metre of altitude,
+
+    Phi(v, v_z) = (N(v, T) - G* V_g) / |v_z|,
+
+with ``N = C_t + mu I + (c_w - J_W) s T`` the cost rate of the general cruise
+(:mod:`docopt_cli.cruise.general`) at the thrust ``T = D(v, W cos g) + W sin g``
+(``sin g = v_z / v``; lift ``W cos g``; never below 0: a descent steeper than the glide
+regenerates nothing), ``I`` the battery current of the electric share ``beta T v / eta``,
+``V_g`` the ground speed and ``G* = -J_x`` the price of a ground metre: the cruise's
+Hamiltonian per metre where the phase meets it (each metre the climb covers is a metre the
+cruise does not fly). The weight and charge prices ``J_W`` and ``J_Q`` (``mu = (C_e + C_wear)
+V_oc - J_Q``) are the cruise's costates at the junction, held over the phase: they change
+little over a climb or descent; the test against a direct transcription of the whole flight
+(``tests/reference_whole.py``) bounds what holding them costs.
+
+The vertical speed is searched as a fraction ``u`` of its admissible range at each airspeed,
+from ``min_vertical_rate`` to the most the power, the battery, ``max_climb_rate`` (climb) or
+``max_descent_rate`` (descent; the idle glide without one) allow, so that the bounds, where the
+optimum usually lies, are grid lines. All layers are searched at once (numpy), on a grid that
+is zoomed around each layer's best point until the airspeed is known to about 1e-8 of its
+range.
+
+Hover (momentum theory): ``P = W^1.5 / (FM sqrt(2 rho A))``, plus ``W h / t`` for the rise to
+the hover height at take-off.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..aerodynamics import korn_constants
+from ..atmosphere import air_density, speed_of_sound
+from ..battery import Battery, discharge_current, power_limit
+from ..cost import fuel_weight_price
+from ..model import CruiseProblem
+from ..propulsion import fuel_weight_rate
+
+#: Largest altitude step of a climb or descent [m]; at least MIN_LAYERS layers.
+MAX_LAYER = 200.0
+MIN_LAYERS = 8
+#: The first grid in (airspeed, fraction of the vertical-speed range), the zoomed grids' points
+#: per axis, and the number of zooms (each a quarter of the last spacing).
+GRID_V, GRID_U, ZOOM_POINTS, ZOOMS = 48, 25, 13, 11
+#: 500 ft/min, the least vertical speed of a climb or descent unless the mission says otherwise
+#: (the rate air traffic control expects; AIM 4-4-10).
+MIN_VERTICAL_RATE = 500 * 0.3048 / 60
+#: The steepest flight path the search allows, as sin(gamma) (the quasi-steady model's reach).
+MAX_SIN_GAMMA = 0.5
+
+
+@dataclass(frozen=True)
+class Prices:
+    """The cruise's costates where a climb or descent meets it.
+
+    Attributes
+    ----------
+    weight : float
+        ``J_W`` [USD/N].
+    charge : float
+        ``J_Q`` [USD/C].
+    metre : float
+        ``G* = -J_x``, the cruise's Hamiltonian per ground metre [USD/m].
+    """
+
+    weight: float
+    charge: float
+    metre: float
+
+
+class PhaseInfeasible(Exception):
+    """No admissible airspeed and vertical speed at some altitude of a climb or descent, or a
+    hover the battery cannot power.
+
+    Attributes
+    ----------
+    phase : str
+    altitude : float
+        Where [m].
+    reason : str
+        What is short, as a clause for a sentence.
+    """
+
+    def __init__(self, phase: str, altitude: float, reason: str):
+        super().__init__(f"{phase} at {altitude:.0f} m: {reason}")
+        self.phase, self.altitude, self.reason = phase, altitude, reason
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A flight phase, sampled at its layers' edges (hover: its start and end).
+
+    Attributes
+    ----------
+    name : str
+        ``hover_takeoff``, ``climb``, ``descent`` or ``hover_landing``.
+    altitude, distance, time, weight, charge, energy : ndarray
+        At the edges: [m], ground distance from the phase's start [m], time from its start [s],
+        [N], [C], chemical battery energy drawn since its start [J].
+    doc_time, doc_electricity, doc_fuel, doc_wear : ndarray
+        Cumulative DOC terms from the phase's start [USD].
+    airspeed, vertical_speed, thrust, current, voltage, resistance : ndarray
+        In each layer: [m/s], [m/s] (negative down), [N], [A], open-circuit [V], [ohm].
+    limit : tuple of str
+        In each layer, the bounds the optimum lies on (``""`` for none).
+    """
+
+    name: str
+    altitude: np.ndarray
+    distance: np.ndarray
+    time: np.ndarray
+    weight: np.ndarray
+    charge: np.ndarray
+    energy: np.ndarray
+    doc_time: np.ndarray
+    doc_electricity: np.ndarray
+    doc_fuel: np.ndarray
+    doc_wear: np.ndarray
+    airspeed: np.ndarray
+    vertical_speed: np.ndarray
+    thrust: np.ndarray
+    current: np.ndarray
+    voltage: np.ndarray
+    resistance: np.ndarray
+    limit: tuple[str, ...]
+
+    @property
+    def doc(self) -> np.ndarray:
+        """Cumulative DOC from the phase's start [USD]."""
+        return self.doc_time + self.doc_electricity + self.doc_fuel + self.doc_wear
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1])
+
+    @property
+    def ground_distance(self) -> float:
+        return float(self.distance[-1])
+
+    @property
+    def fuel_weight(self) -> float:
+        """Fuel burnt, as weight [N]."""
+        return float(self.weight[0] - self.weight[-1])
+
+    @property
+    def charge_drawn(self) -> float:
+        return float(self.charge[0] - self.charge[-1])
+
+
+def battery_of(problem: CruiseProblem) -> Battery:
+    """The aircraft's pack, or the paper's constant-voltage battery."""
+    from ..cruise.general import ideal_battery
+
+    ac = problem.aircraft
+    return ac.battery if ac.battery is not None else ideal_battery(problem)
+
+
+def hover_power(weight, air_density, disk_area, figure_of_merit):
+    """Shaft power to hover by momentum theory, ``W^1.5 / (FM sqrt(2 rho A))`` [W].
+
+    Parameters
+    ----------
+    weight : float or ndarray
+        [N].
+    air_density : float or ndarray
+        [kg/m^3].
+    disk_area : float
+        Total rotor disk area [m^2].
+    figure_of_merit : float
+        [-].
+    """
+    return weight ** 1.5 / (figure_of_merit * np.sqrt(2.0 * air_density * disk_area))
+
+
+def hover_phase(problem: CruiseProblem, name: str, elevation: float, duration: float,
+                rise: float, weight: float, charge: float) -> Phase:
+    """A hover of ``duration`` [s] at ``elevation`` [m], rising ``rise`` [m] (take-off), from
+    ``weight`` and ``charge``: the power of :func:`hover_power` plus ``W rise / duration``,
+    shared between battery and fuel as in flight (thrust ``W`` for the fuel flow)."""
+    ac, costs, g = problem.aircraft, problem.costs, problem.mission.gravity
+    assert ac.vtol is not None
+    battery = battery_of(problem)
+    rho = air_density(elevation)
+    power = float(hover_power(weight, rho, ac.vtol.disk_area, ac.vtol.figure_of_merit))
+    if duration > 0:
+        power += weight * rise / duration
+    voc, _, r, _ = battery.state(charge)
+    p_e = ac.hybridization * power / ac.electrical_efficiency
+    p_lim, _, lim_name = power_limit(battery, voc, r)
+    if p_e > p_lim:
+        raise PhaseInfeasible(name, elevation, f"the hover needs {p_e / 1e3:.4g} kW from the "
+                              f"battery, which delivers at most {p_lim / 1e3:.4g} kW "
+                              f"({lim_name.replace('_', ' ')})")
+    current = discharge_current(p_e, voc, r) if p_e > 0 else 0.0
+    s = fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, g)
+    fuel = s * weight * duration
+    energy = voc * current * duration
+    c_w = fuel_weight_price(costs.fuel, ac.fuel_heating_value, g)
+    two = np.array
+    return Phase(
+        name, two([elevation, elevation + rise]), two([0.0, 0.0]), two([0.0, duration]),
+        two([weight, weight - fuel]), two([charge, charge - current * duration]),
+        two([0.0, energy]), two([0.0, costs.time * duration]),
+        two([0.0, costs.electricity * energy]), two([0.0, c_w * fuel]),
+        two([0.0, costs.battery_wear * energy]), two([0.0]), two([rise / duration if duration
+                                                                  else 0.0]),
+        two([weight]), two([current]), two([voc]), two([r]), ("",))
+
+
+def _drag(ac, korn, v, lift, rho, sound):
+    """Drag [N] at airspeed ``v`` and lift ``lift`` (arrays), with the Korn rise if any."""
+    qs = 0.5 * rho * ac.wing_area * v * v
+    cl = lift / qs
+    d = qs * (ac.cd0 + ac.cd2 * cl * cl)
+    if korn is not None:
+        x = np.maximum(v / sound - korn[0] + cl / korn[1], 0.0)
+        d = d + qs * 20.0 * x ** 4
+    return d
+
+
+class _Layers:
+    """The constants of every layer of a phase, shaped ``(L, 1, 1)`` to broadcast over a grid
+    of airspeeds and vertical-speed fractions."""
+
+    def __init__(self, problem, climb, altitude, weight, charge, prices, min_rate, wind):
+        ac, costs, g = problem.aircraft, problem.costs, problem.mission.gravity
+        self.ac, self.climb, self.min_rate = ac, climb, min_rate
+        self.korn = None if ac.wave_drag is None else korn_constants(
+            ac.wave_drag.sweep, ac.wave_drag.thickness_ratio, ac.wave_drag.airfoil_factor)
+        col = lambda x: np.asarray(x, dtype=float).reshape(-1, 1, 1)  # noqa: E731
+        self.rho = col(air_density(altitude))
+        self.sound = col(speed_of_sound(altitude))
+        self.w = col(weight)
+        battery = battery_of(problem)
+        states = [battery.state(q) for q in np.atleast_1d(charge)]
+        self.voc = col([s[0] for s in states])
+        self.r = col([s[2] for s in states])
+        limits = [power_limit(battery, s[0], s[2]) for s in states]
+        p_lim = np.array([p[0] for p in limits])
+        self.p_lim = col(p_lim)
+        # The propulsive power bound: max_power and what the battery delivers.
+        pb = np.full(len(states), math.inf)
+        names = np.full(len(states), "", dtype=object)
+        if ac.hybridization > 0:
+            pb = ac.electrical_efficiency * p_lim / ac.hybridization
+            names[:] = [p[2] or "" for p in limits]
+        if ac.max_power is not None:
+            names = np.where(ac.max_power < pb, "max_power", names)
+            pb = np.minimum(pb, ac.max_power)
+        self.pb, self.pb_name = col(pb), names
+        self.s = fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, g)
+        self.c_w = fuel_weight_price(costs.fuel, ac.fuel_heating_value, g)
+        self.time_cost = costs.time
+        self.mu = (costs.electricity + costs.battery_wear) * self.voc - prices.charge
+        self.jbar_s = (self.c_w - prices.weight) * self.s
+        self.metre = prices.metre
+        self.hw, self.cw = wind
+        # Airspeed range: the stall (with its margin) to the cap; without them, wide brackets
+        # of the minimum-drag airspeed (the cost per metre rises steeply on both sides).
+        v_md = (2.0 * self.w / (self.rho * ac.wing_area)) ** 0.5 * \
+            (ac.cd2 / ac.cd0) ** 0.25 if ac.cd2 > 0 else np.full_like(self.w, 30.0)
+        self.v_lo = 0.25 * v_md if ac.cl_max is None else \
+            ac.stall_margin * (2.0 * self.w / (self.rho * ac.wing_area * ac.cl_max)) ** 0.5
+        self.lo_name = "" if ac.cl_max is None else "stall"
+        cap = np.full_like(self.w, math.inf)
+        cap_name = np.full(cap.shape, "", dtype=object)
+        if ac.max_airspeed is not None:
+            cap = np.minimum(cap, ac.max_airspeed)
+            cap_name[:] = "max_airspeed"
+        if ac.max_mach is not None:
+            mach_cap = ac.max_mach * self.sound
+            cap_name = np.where(mach_cap < cap, "max_mach", cap_name)
+            cap = np.minimum(cap, mach_cap)
+        self.cap_name = cap_name.ravel()
+        self.v_hi = np.where(np.isfinite(cap), cap, 5.0 * v_md)
+        self.hi_artificial = ~np.isfinite(cap.ravel())
+
+    def drag(self, v, lift):
+        return _drag(self.ac, self.korn, v, lift, self.rho, self.sound)
+
+    def rate_range(self, v):
+        """``(lo, hi, which)``: the vertical-speed magnitudes admitted at airspeed ``v`` and which
+        bound sets ``hi`` (0: the aircraft's rate limit, 1: power or glide, 2: the angle).
+
+        With lift ``W cos g`` the polar's drag is ``q S C_D0 + k cos^2 g``, ``k = C_D2 W^2 /
+        (q S)``: the power bound ``(D + W sin g) v = P`` and the glide ``D = W sin g`` are
+        quadratics in ``sin g`` (solved in the form without cancellation); the Korn rise, which
+        depends on the lift too, is added by a short fixed point."""
+        ac, w = self.ac, self.w
+        qs = 0.5 * self.rho * ac.wing_area * v * v
+        k = ac.cd2 * w * w / qs
+        d0 = qs * ac.cd0
+        angle = MAX_SIN_GAMMA * v
+        if self.climb:
+            rate_cap = ac.max_climb_rate if ac.max_climb_rate is not None else math.inf
+            if np.isfinite(self.pb).any():
+                sin = np.zeros_like(v * w)
+                wave = 0.0
+                for _ in range(3 if self.korn is not None else 1):
+                    c = self.pb / v - d0 - k - wave
+                    disc = w * w - 4.0 * k * c
+                    sin = np.where(disc >= 0.0, 2.0 * c / (w + np.sqrt(np.maximum(disc, 0.0))),
+                                   MAX_SIN_GAMMA)
+                    if self.korn is not None:
+                        cos = np.sqrt(1.0 - np.minimum(np.maximum(sin, 0.0), MAX_SIN_GAMMA) ** 2)
+                        wave = self.drag(v, w * cos) - d0 - k * cos * cos
+                power = sin * v
+            else:
+                power = np.full_like(v * w, math.inf)
+        else:
+            rate_cap = ac.max_descent_rate if ac.max_descent_rate is not None else math.inf
+            if ac.max_descent_rate is None:
+                wave = 0.0
+                for _ in range(3 if self.korn is not None else 1):  # the idle glide
+                    c = d0 + k + wave
+                    sin = 2.0 * c / (w + np.sqrt(w * w + 4.0 * k * c))
+                    if self.korn is not None:
+                        cos = np.sqrt(1.0 - np.minimum(sin, MAX_SIN_GAMMA) ** 2)
+                        wave = self.drag(v, w * cos) - d0 - k * cos * cos
+                power = sin * v
+            else:
+                power = np.full_like(v * w, math.inf)
+        hi = np.minimum(np.minimum(power, rate_cap), angle)
+        which = np.where(hi == angle, 2, np.where(hi == rate_cap, 0, 1))
+        return self.min_rate, hi, which
+
+    def cost(self, v, u, detail=False):
+        """``Phi`` per metre of altitude at airspeeds ``v`` and fractions ``u`` of the
+        vertical-speed range (inf where inadmissible), or with ``detail`` the quantities of
+        the flight there."""
+        ac = self.ac
+        lo, hi, which = self.rate_range(v)
+        ok = hi >= lo
+        vz = lo + u * np.maximum(hi - lo, 0.0)
+        sin = vz / v
+        cos = np.sqrt(1.0 - sin * sin)
+        d = self.drag(v, self.w * cos)
+        t = d + self.w * sin if self.climb else np.maximum(d - self.w * sin, 0.0)
+        p = t * v
+        pe = ac.hybridization * p / ac.electrical_efficiency
+        disc = self.voc * self.voc - 4.0 * self.r * pe
+        ok = ok & (disc >= 0.0)
+        if not self.climb:  # the climb's range keeps within the power bound by construction
+            ok = ok & (p <= self.pb * (1 + 1e-12))
+        current = 2.0 * pe / (self.voc + np.sqrt(np.maximum(disc, 0.0)))
+        n = self.time_cost + self.mu * current + self.jbar_s * t
+        horizontal = v * cos
+        if self.cw:
+            ok = ok & (horizontal > abs(self.cw))
+            vg = np.sqrt(np.maximum(horizontal ** 2 - self.cw ** 2, 0.0)) - self.hw
+        else:
+            vg = horizontal - self.hw
+        ok = ok & (vg > 0.0)
+        phi = np.where(ok, (n - self.metre * vg) / vz, math.inf)
+        if not detail:
+            return phi
+        return dict(phi=phi, vz=vz, thrust=t, current=current, ground=vg, which=which, ok=ok)
+
+
+def _search(layers: _Layers):
+    """The minimizing ``(v, u)`` of each layer: a grid, zoomed around each layer's best."""
+    lo, hi = layers.v_lo.reshape(-1, 1), layers.v_hi.reshape(-1, 1)
+    n = lo.shape[0]
+    rows = np.arange(n)
+    v = lo + (hi - lo) * np.linspace(0.0, 1.0, GRID_V)
+    u = np.broadcast_to(np.linspace(0.0, 1.0, GRID_U), (n, GRID_U))
+    dv, du = (hi - lo).ravel() / (GRID_V - 1), np.full(n, 1.0 / (GRID_U - 1))
+    offsets = np.linspace(-1.5, 1.5, ZOOM_POINTS)
+    for zoom in range(ZOOMS + 1):
+        phi = layers.cost(v[:, :, None], u[:, None, :])
+        flat = phi.reshape(n, -1).argmin(axis=1)
+        i, j = np.unravel_index(flat, phi.shape[1:])
+        best = phi[rows, i, j]
+        vb, ub = v[rows, i], u[rows, j]
+        if zoom == 0 and not np.isfinite(best).all():
+            return None, None, best
+        if zoom == ZOOMS:
+            break
+        v = np.clip(vb[:, None] + dv[:, None] * offsets, lo, hi)
+        u = np.clip(ub[:, None] + du[:, None] * offsets, 0.0, 1.0)
+        dv, du = dv * 0.25, du * 0.25
+    return vb, ub, best
+
+
+def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
+                   weight: float, charge: float, prices: Prices,
+                   min_rate: float = MIN_VERTICAL_RATE, wind=(0.0, 0.0)) -> Phase:
+    """The minimum-DOC climb (``end > start``) or descent from altitude ``start`` to ``end``
+    [m], from ``weight`` [N] and ``charge`` [C], at the cruise's ``prices``, in a constant
+    ``wind`` ``(headwind, crosswind)`` [m/s].
+
+    Raises
+    ------
+    PhaseInfeasible
+        Where no airspeed admits a vertical speed of at least ``min_rate`` within the power,
+        battery and rate limits (the aircraft's ceiling at that rate, in a climb).
+    """
+    climb = end > start
+    span = abs(end - start)
+    count = max(MIN_LAYERS, math.ceil(span / MAX_LAYER))
+    edges = np.linspace(start, end, count + 1)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    dh = span / count
+    w_mid, q_mid = np.full(count, weight), np.full(count, charge)
+    for _ in range(3):  # the layers' weight and charge from the last pass (midpoint rule)
+        layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind)
+        v, u, best = _search(layers)
+        if v is None:
+            k = int(np.flatnonzero(~np.isfinite(best))[0])
+            raise PhaseInfeasible(name, float(edges[k]), _why(layers, climb, k))
+        out = layers.cost(v.reshape(-1, 1, 1), u.reshape(-1, 1, 1), detail=True)
+        vz = out["vz"].ravel()
+        dt = dh / vz
+        dq = out["current"].ravel() * dt
+        dw = layers.s * out["thrust"].ravel() * dt
+        w_new = weight - (np.cumsum(dw) - 0.5 * dw)
+        q_new = charge - (np.cumsum(dq) - 0.5 * dq)
+        done = np.allclose(w_new, w_mid, rtol=1e-13, atol=0) and \
+            np.allclose(q_new, q_mid, rtol=1e-13, atol=1e-9)
+        w_mid, q_mid = w_new, q_new
+        if done:
+            break
+    ac, costs = problem.aircraft, problem.costs
+    voc = layers.voc.ravel()
+    energy = voc * dq
+    zero = np.zeros(1)
+    cum = lambda x: np.concatenate([zero, np.cumsum(x)])  # noqa: E731
+    limits = _limits(layers, v, u, out["which"].ravel())
+    return Phase(
+        name, edges, cum(out["ground"].ravel() * dt), cum(dt), weight - cum(dw),
+        charge - cum(dq), cum(energy), cum(costs.time * dt), cum(costs.electricity * energy),
+        cum(layers.c_w * dw), cum(costs.battery_wear * energy), v,
+        vz if climb else -vz, out["thrust"].ravel(), out["current"].ravel(), voc,
+        layers.r.ravel(), limits)
+
+
+def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:
+    """The bounds each layer's optimum lies on."""
+    out = []
+    ac = layers.ac
+    lo, hi = layers.v_lo.ravel(), layers.v_hi.ravel()
+    for k in range(len(v)):
+        names = []
+        if v[k] <= lo[k] * (1 + 1e-9) and layers.lo_name:
+            names.append(layers.lo_name)
+        if v[k] >= hi[k] * (1 - 1e-9) and not layers.hi_artificial[k]:
+            names.append(str(layers.cap_name[k]))
+        if u[k] >= 1.0 - 1e-9:
+            if which[k] == 2:
+                names.append("max_flight_path_angle")
+            elif layers.climb:
+                names.append("max_climb_rate" if which[k] == 0 else
+                             str(layers.pb_name[k]) or "max_power")
+            else:
+                names.append("max_descent_rate" if which[k] == 0 or
+                             ac.max_descent_rate is not None else "idle_glide")
+        elif u[k] <= 1e-9:
+            names.append("min_vertical_rate")
+        out.append("+".join(names))
+    return tuple(out)
+
+
+def _why(layers: _Layers, climb: bool, k: int) -> str:
+    """Why layer ``k`` admits no airspeed."""
+    rate = f"{layers.min_rate:.3g} m/s"
+    if climb:
+        limit = str(layers.pb_name[k]).replace("_", " ") or "max power"
+        return (f"the aircraft cannot climb at the least vertical speed of {rate} within its "
+                f"airspeed range ({limit} at {float(layers.pb.ravel()[k]) / 1e3:.4g} kW)")
+    return f"no airspeed descends at {rate} or more within the aircraft's limits"

@@ -1,0 +1,477 @@
+"""The whole flight (issue 23): hover, climb, cruise, descent, hover, at the minimum DOC.
+
+The cruise is :func:`~docopt_cli.cruise.solve_cruise`'s, unchanged, over what the climb and
+descent leave of the route, from the state the climb ends in, keeping on board what the
+descent, the landing hover and the reserve need (through the cruise's battery-reserve and
+fuel-floor machinery, with their shadow prices). The climb and descent are
+:func:`~docopt_cli.flight.vertical.vertical_phase`'s, priced at the cruise's costates where they
+meet it. The two are iterated to a fixed point: the climb's and descent's ground distances and
+end states, and the cruise's costates, stop changing within a few rounds (each a cruise solve).
+
+With the departure and destination at the cruise altitude and no hover, the flight is the
+cruise, bit for bit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..atmosphere import air_density
+from ..cruise import CruiseSolution, Status, solve_cruise
+from ..cruise.solution import km, status_message
+from ..model import CruiseProblem, Wind
+from .vertical import (MIN_VERTICAL_RATE, Phase, PhaseInfeasible, Prices, _drag, battery_of,
+                       hover_phase, vertical_phase)
+
+#: Rounds of the climb/descent-cruise fixed point, and its tolerance on the phases' ground
+#: distances relative to the route.
+ROUNDS, ROUND_RTOL = 12, 1e-8
+
+
+@dataclass(frozen=True)
+class Hover:
+    """Vertical phases of a VTOL aircraft.
+
+    Attributes
+    ----------
+    takeoff, landing : float
+        Hover time at take-off (rising to ``height``) and at landing [s].
+    height : float
+        Height of the hover above the pad, where the climb starts and the descent ends [m].
+    """
+
+    takeoff: float
+    landing: float
+    height: float
+
+
+@dataclass(frozen=True)
+class FlightPlan:
+    """What makes a cruise mission a whole flight.
+
+    Attributes
+    ----------
+    departure_elevation, destination_elevation : float
+        Elevations of the two ends [m].
+    hover : Hover or None
+        Hover phases (the aircraft needs ``vtol``).
+    min_vertical_rate : float
+        Least vertical speed of the climb and the descent [m/s].
+    """
+
+    departure_elevation: float = 0.0
+    destination_elevation: float = 0.0
+    hover: Hover | None = None
+    min_vertical_rate: float = MIN_VERTICAL_RATE
+
+
+@dataclass(frozen=True)
+class FlightSolution(CruiseSolution):
+    """A whole flight: :class:`~docopt_cli.cruise.CruiseSolution`'s arrays over all phases
+    (distance repeats where the aircraft hovers) and what the phases add.
+
+    Attributes
+    ----------
+    altitude, vertical_speed : ndarray
+        At each sample [m], [m/s].
+    phase : ndarray of str
+        The phase of each sample.
+    phases : tuple of dict
+        ``{name, time_s, distance_m, energy_kwh, fuel_kg, doc_usd}`` per phase, in order.
+    cruise_altitude : float
+        [m].
+    cruise : CruiseSolution or None
+        The cruise phase as solved.
+    altitudes : tuple of dict
+        With an altitude choice, ``{altitude_m, doc_usd, status}`` per candidate.
+    rounds : int
+        Rounds of the climb/descent-cruise fixed point.
+    reserve : dict or None
+        The reserve by rule as flown: ``{rule, minutes, alternate_m, ...}``.
+    arrival : dict or None
+        With an arrival time: the time met and the implied time price.
+    """
+
+    altitude: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    vertical_speed: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    phase: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=object), repr=False)
+    phases: tuple = ()
+    cruise_altitude: float = math.nan
+    cruise: CruiseSolution | None = field(default=None, repr=False)
+    altitudes: tuple = ()
+    rounds: int = 0
+    reserve: dict | None = None
+    arrival: dict | None = None
+
+
+def _prices(problem: CruiseProblem, sol: CruiseSolution, end: bool) -> Prices:
+    """The cruise's costates and its Hamiltonian per ground metre at its start or end."""
+    ac, costs, m = problem.aircraft, problem.costs, problem.mission
+    k = -1 if end else 0
+    jw = float(sol.costate[k])
+    if sol.charge_costate.size:
+        jq = float(sol.charge_costate[k])
+    else:  # the paper's battery: the reserve's shadow price per joule, at the constant voltage
+        jq = -sol.battery_shadow_price * ac.battery_voltage
+    battery = battery_of(problem)
+    v, w, q = float(sol.airspeed[k]), float(sol.weight[k]), float(sol.charge[k])
+    voc, _, r, _ = battery.state(q)
+    from ..aerodynamics import korn_constants
+    from ..atmosphere import speed_of_sound
+    from ..cost import fuel_weight_price
+    from ..propulsion import fuel_weight_rate
+
+    korn = None if ac.wave_drag is None else korn_constants(
+        ac.wave_drag.sweep, ac.wave_drag.thickness_ratio, ac.wave_drag.airfoil_factor)
+    sound = speed_of_sound(m.altitude) if m.altitude is not None else math.nan
+    d = float(_drag(ac, korn, v, w, m.air_density, sound))
+    pe = ac.hybridization * d * v / ac.electrical_efficiency
+    disc = max(voc * voc - 4.0 * r * pe, 0.0)
+    current = 2.0 * pe / (voc + math.sqrt(disc)) if pe > 0 else 0.0
+    s = fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, m.gravity)
+    c_w = fuel_weight_price(costs.fuel, ac.fuel_heating_value, m.gravity)
+    mu = (costs.electricity + costs.battery_wear) * voc - jq
+    n = costs.time + mu * current + (c_w - jw) * s * d
+    return Prices(jw, jq, n / float(sol.ground_speed[k]))
+
+
+def _shifted(wind: Wind | None, offset: float) -> Wind | None:
+    """The wind of a route that starts ``offset`` [m] further on."""
+    if wind is None or len(wind.distance) == 1 or offset == 0.0:
+        return wind
+    return Wind(wind.distance - offset, wind.headwind, wind.crosswind,
+                tuple(b - offset for b in wind.breaks if b > offset))
+
+
+def _wind_at(wind: Wind | None, x: float):
+    return (0.0, 0.0) if wind is None else wind.at(x)
+
+
+def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightSolution:
+    """The minimum-DOC whole flight of ``problem`` (its mission's distance is the ground
+    distance and its altitude the cruise altitude; its reserves are what must remain at
+    landing) with the ends and hover of ``plan``.
+
+    ``options`` go to :func:`~docopt_cli.cruise.solve_cruise`. Infeasible flights are results
+    (``success`` False, with a message), not exceptions.
+    """
+    ac, m = problem.aircraft, problem.mission
+    hc = m.altitude
+    if hc is None:
+        raise ValueError("a whole flight needs the cruise altitude")
+    hover = plan.hover if ac.vtol is not None else None
+    rise = hover.height if hover is not None else 0.0
+    h_a, h_b = plan.departure_elevation + rise, plan.destination_elevation + rise
+    if hc < max(h_a, h_b):
+        raise ValueError(f"the cruise altitude ({hc:g} m) is below the departure or "
+                         "destination (with the hover height)")
+    x_total = m.distance
+    w0, q0 = m.initial_weight, m.initial_charge
+    phases_before: list[Phase] = []
+    try:
+        if hover is not None:
+            phases_before.append(hover_phase(problem, "hover_takeoff",
+                                             plan.departure_elevation, hover.takeoff, rise,
+                                             w0, q0))
+    except PhaseInfeasible as exc:
+        return _infeasible(exc)
+    w1 = phases_before[-1].weight[-1] if phases_before else w0
+    q1 = phases_before[-1].charge[-1] if phases_before else q0
+
+    def cruise_of(distance, w, q, reserve, fuel_reserve, offset):
+        mission = dataclasses.replace(m, distance=distance, initial_weight=float(w),
+                                      initial_charge=float(q), reserve_charge=reserve,
+                                      fuel_reserve=fuel_reserve, depth_from=q0,
+                                      wind=_shifted(m.wind, offset))
+        return dataclasses.replace(problem, mission=mission)
+
+    climb = descent = landing = None
+    x1 = x3 = 0.0
+    cruise_problem = cruise_of(x_total, w1, q1, m.reserve_charge, m.fuel_reserve, 0.0)
+    sol = solve_cruise(cruise_problem, **options)
+    rounds = 0
+    for rounds in range(1, ROUNDS + 1):  # noqa: B007
+        if not sol.has_profile:
+            break
+        start, end = _prices(cruise_problem, sol, False), _prices(cruise_problem, sol, True)
+        try:
+            climb = vertical_phase(problem, "climb", h_a, hc, w1, q1, start,
+                                   plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1)) \
+                if hc > h_a else None
+            descent = vertical_phase(problem, "descent", hc, h_b, float(sol.weight[-1]),
+                                     float(sol.charge[-1]), end, plan.min_vertical_rate,
+                                     _wind_at(m.wind, x_total - 0.5 * x3)) \
+                if hc > h_b else None
+            w_d = descent.weight[-1] if descent else sol.weight[-1]
+            q_d = descent.charge[-1] if descent else sol.charge[-1]
+            landing = hover_phase(problem, "hover_landing", plan.destination_elevation,
+                                  hover.landing, 0.0, float(w_d), float(q_d)) \
+                if hover is not None else None
+        except PhaseInfeasible as exc:
+            return _infeasible(exc)
+        new_x1 = climb.ground_distance if climb else 0.0
+        new_x3 = descent.ground_distance if descent else 0.0
+        after = [p for p in (descent, landing) if p is not None]
+        need_q = sum(p.charge_drawn for p in after)
+        need_fuel = sum(p.fuel_weight for p in after) / m.gravity
+        length = x_total - new_x1 - new_x3
+        if length <= 0.0:
+            status, msg = status_message(
+                "flight_too_short", climb_km=km(new_x1), descent_km=km(new_x3),
+                route_km=km(x_total), altitude=hc)
+            return _empty_flight(status, msg, hc)
+        w2 = climb.weight[-1] if climb else w1
+        q2 = climb.charge[-1] if climb else q1
+        reserve = m.reserve_charge + need_q
+        if reserve > q2:
+            status, msg = status_message(
+                "flight_battery_short", need_ah=(reserve - q2) / 3600.0, altitude=hc)
+            return _empty_flight(status, msg, hc)
+        converged = abs(new_x1 - x1) + abs(new_x3 - x3) <= ROUND_RTOL * x_total
+        x1, x3 = new_x1, new_x3
+        cruise_problem = cruise_of(length, w2, q2, reserve, m.fuel_reserve + need_fuel, x1)
+        sol = solve_cruise(cruise_problem, **options)
+        if converged:
+            break
+    if not sol.has_profile:
+        return _from_cruise_failure(sol, hc)
+    phases = [p for p in (*phases_before, climb) if p is not None], \
+        [p for p in (descent, landing) if p is not None]
+    return _compose(problem, sol, phases, x1, hc, rounds)
+
+
+def _infeasible(exc: PhaseInfeasible) -> FlightSolution:
+    status, msg = status_message("phase_infeasible", phase=exc.phase.replace("_", " "),
+                                 altitude=exc.altitude, reason=exc.reason)
+    return _empty_flight(status, msg, math.nan)
+
+
+def _empty_flight(status: Status, message: str, altitude: float) -> FlightSolution:
+    e = np.empty(0)
+    return FlightSolution(status, message, e, e, e, e, e, e, e, e, e, cruise_altitude=altitude)
+
+
+def _from_cruise_failure(sol: CruiseSolution, altitude: float) -> FlightSolution:
+    fields = {f.name: getattr(sol, f.name) for f in dataclasses.fields(CruiseSolution)}
+    return FlightSolution(**fields, cruise_altitude=altitude, cruise=sol)
+
+
+def _summary(name: str, time, distance, energy, fuel_weight, doc, g) -> dict:
+    return {"name": name, "time_s": float(time), "distance_m": float(distance),
+            "energy_kwh": float(energy) / 3.6e6, "fuel_kg": float(fuel_weight) / g,
+            "doc_usd": float(doc)}
+
+
+def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, hc: float,
+             rounds: int) -> FlightSolution:
+    """One solution over the phases before the cruise, the cruise and those after it."""
+    before, after = phases
+    g = problem.mission.gravity
+    m = problem.mission
+    battery = battery_of(problem)
+    cap = battery.charge_capacity
+    wear_priced = cruise.doc_battery_wear.size > 0
+    has_battery = cruise.current.size > 0
+    rows: dict[str, list] = {k: [] for k in (
+        "distance", "time", "airspeed", "weight", "charge", "costate", "doc_time",
+        "doc_electricity", "doc_fuel", "doc_wear", "limit", "ground", "head", "cross",
+        "current", "voltage", "soc", "loss", "wave", "jq", "altitude", "vz", "phase")}
+    summaries = []
+    offset = dict(distance=0.0, time=0.0, doc_time=0.0, doc_electricity=0.0, doc_fuel=0.0,
+                  doc_wear=0.0)
+
+    def add_phase(p: Phase, price_w, price_q, wind):
+        n = len(p.altitude)
+        # controls at the edges: the layers' values, interpolated in altitude between the
+        # layers' midpoints (held beyond them)
+        if len(p.airspeed) > 1:
+            mid = 0.5 * (p.altitude[1:] + p.altitude[:-1])
+            order = np.argsort(mid)
+            at = lambda x: np.interp(p.altitude, mid[order], x[order])  # noqa: E731
+        else:
+            at = lambda x: np.full(n, x[0])  # noqa: E731
+        layer = np.minimum(np.arange(n), len(p.limit) - 1)
+        hw, cw = wind
+        v, vz = at(p.airspeed), at(p.vertical_speed)
+        hover = p.name.startswith("hover")
+        rows["distance"].append(offset["distance"] + p.distance)
+        rows["time"].append(offset["time"] + p.time)
+        rows["airspeed"].append(np.zeros(n) if hover else v)
+        rows["weight"].append(p.weight)
+        rows["charge"].append(p.charge)
+        rows["costate"].append(np.full(n, price_w))
+        rows["jq"].append(np.full(n, price_q))
+        for k, arr in (("doc_time", p.doc_time), ("doc_electricity", p.doc_electricity),
+                       ("doc_fuel", p.doc_fuel), ("doc_wear", p.doc_wear)):
+            rows[k].append(offset[k] + arr)
+        rows["limit"].append(np.array([p.limit[i] for i in layer], dtype=object))
+        horizontal = np.sqrt(np.maximum(v * v - vz * vz, 0.0))
+        ground = np.zeros(n) if hover else \
+            np.sqrt(np.maximum(horizontal ** 2 - cw ** 2, 0.0)) - hw
+        rows["ground"].append(ground)
+        rows["head"].append(np.full(n, hw))
+        rows["cross"].append(np.full(n, cw))
+        cur, voc, r = at(p.current), at(p.voltage), at(p.resistance)
+        rows["current"].append(cur)
+        rows["voltage"].append(voc - cur * r)
+        rows["soc"].append(p.charge / cap)
+        rows["loss"].append(cur * cur * r)
+        rows["wave"].append(np.full(n, math.nan))
+        rows["altitude"].append(p.altitude)
+        rows["vz"].append(vz)
+        rows["phase"].append(np.full(n, p.name, dtype=object))
+        summaries.append(_summary(p.name, p.time[-1], p.distance[-1], p.energy[-1],
+                                  p.weight[0] - p.weight[-1], p.doc[-1], g))
+        for k in offset:
+            offset[k] = rows[k][-1][-1] if k != "distance" else offset[k] + p.distance[-1]
+            if k == "time":
+                offset[k] = float(rows["time"][-1][-1])
+
+    def wind_at(x):
+        return (0.0, 0.0) if m.wind is None else m.wind.at(x)
+
+    start_w, start_q = float(cruise.costate[0]), _jq(cruise, problem, 0)
+    for p in before:
+        add_phase(p, start_w, start_q, wind_at(0.5 * x1))
+    # the cruise
+    n = cruise.distance.size
+    rows["distance"].append(offset["distance"] + cruise.distance)
+    rows["time"].append(offset["time"] + cruise.time)
+    rows["airspeed"].append(cruise.airspeed)
+    rows["weight"].append(cruise.weight)
+    rows["charge"].append(cruise.charge)
+    rows["costate"].append(cruise.costate)
+    rows["jq"].append(cruise.charge_costate if cruise.charge_costate.size else
+                      np.full(n, _jq(cruise, problem, 0)))
+    wear = cruise.doc_battery_wear if wear_priced else np.zeros(n)
+    # the cruise's cumulative wear counts the Woehler wear of the depth since the flight's
+    # first charge (depth_from), so it continues the phases' throughput wear
+    wear_offset = offset["doc_wear"] - (float(wear[0]) if wear_priced else 0.0)
+    for k, arr in (("doc_time", cruise.doc_time), ("doc_electricity", cruise.doc_electricity),
+                   ("doc_fuel", cruise.doc_fuel)):
+        rows[k].append(offset[k] + arr)
+    rows["doc_wear"].append(wear_offset + wear)
+    rows["limit"].append(cruise.active_limit if cruise.active_limit.size else
+                         np.full(n, "", dtype=object))
+    rows["ground"].append(cruise.ground_speed)
+    rows["head"].append(cruise.headwind)
+    rows["cross"].append(cruise.crosswind)
+    if has_battery:
+        rows["current"].append(cruise.current)
+        rows["voltage"].append(cruise.terminal_voltage)
+        rows["soc"].append(cruise.state_of_charge)
+        rows["loss"].append(cruise.battery_loss)
+    else:
+        for k in ("current", "voltage", "soc", "loss"):
+            rows[k].append(np.full(n, math.nan))
+    rows["wave"].append(cruise.wave_drag if cruise.wave_drag.size else np.full(n, math.nan))
+    rows["altitude"].append(np.full(n, hc))
+    rows["vz"].append(np.zeros(n))
+    rows["phase"].append(np.full(n, "cruise", dtype=object))
+    summaries.append(_summary("cruise", cruise.flight_time, cruise.distance[-1],
+                              _energy(cruise, problem), cruise.weight[0] - cruise.weight[-1],
+                              cruise.doc_usd - (float(wear[0]) if wear_priced else 0.0), g))
+    offset["distance"] += float(cruise.distance[-1])
+    for k in ("time", "doc_time", "doc_electricity", "doc_fuel", "doc_wear"):
+        offset[k] = float(rows[k][-1][-1])
+    end_w, end_q = float(cruise.costate[-1]), _jq(cruise, problem, -1)
+    for p in after:
+        add_phase(p, end_w, end_q, wind_at(m.distance - 0.5 * p.ground_distance))
+    cat = {k: np.concatenate(v) for k, v in rows.items()}
+    if wear_priced and problem.costs.woehler is not None:
+        # the phases after the cruise deepen the discharge: their Woehler wear
+        from ..cost import woehler_wear
+
+        wo = problem.costs.woehler
+        tail = slice(len(cat["charge"]) - sum(len(p.altitude) for p in after), None)
+        depth = (m.initial_charge - cat["charge"][tail]) / cap
+        cycle = np.array([woehler_wear(d, wo.pack_price, wo.cycle_life, wo.at_depth,
+                                       wo.exponent)[0] for d in depth])
+        base = float(cruise.battery_wear_cycle)
+        cat["doc_wear"][tail] += cycle - base
+    phase_doc = cat["doc_time"] + cat["doc_electricity"] + cat["doc_fuel"] + cat["doc_wear"]
+    del phase_doc
+    battery_cols = has_battery or not battery.is_ideal
+    empty = np.empty(0)
+    fields = {f.name: getattr(cruise, f.name) for f in dataclasses.fields(CruiseSolution)}
+    fields.update(
+        distance=cat["distance"], time=cat["time"], airspeed=cat["airspeed"],
+        weight=cat["weight"], charge=cat["charge"], costate=cat["costate"],
+        doc_time=cat["doc_time"], doc_electricity=cat["doc_electricity"],
+        doc_fuel=cat["doc_fuel"],
+        doc_battery_wear=cat["doc_wear"] if wear_priced else empty,
+        active_limit=cat["limit"], ground_speed=cat["ground"], headwind=cat["head"],
+        crosswind=cat["cross"],
+        current=cat["current"] if battery_cols and has_battery else empty,
+        terminal_voltage=cat["voltage"] if battery_cols and has_battery else empty,
+        state_of_charge=cat["soc"] if battery_cols and has_battery else empty,
+        battery_loss=cat["loss"] if battery_cols and has_battery else empty,
+        wave_drag=cat["wave"] if cruise.wave_drag.size else empty,
+        charge_costate=cat["jq"] if cruise.charge_costate.size else empty,
+        battery_wear_cycle=_cycle(problem, float(cat["charge"][-1])),
+        battery_loss_energy=cruise.battery_loss_energy + sum(
+            float(np.sum(p.current * p.current * p.resistance * np.diff(p.time)))
+            for p in (*before, *after)))
+    return FlightSolution(**fields, altitude=cat["altitude"], vertical_speed=cat["vz"],
+                          phase=cat["phase"], phases=tuple(summaries), cruise_altitude=hc,
+                          cruise=cruise, rounds=rounds)
+
+
+def _cycle(problem: CruiseProblem, final_charge: float) -> float:
+    wo = problem.costs.woehler
+    if wo is None:
+        return 0.0
+    from ..cost import woehler_wear
+
+    depth = (problem.mission.initial_charge - final_charge) / \
+        battery_of(problem).charge_capacity
+    return float(woehler_wear(depth, wo.pack_price, wo.cycle_life, wo.at_depth,
+                              wo.exponent)[0])
+
+
+def _jq(sol: CruiseSolution, problem: CruiseProblem, k: int) -> float:
+    if sol.charge_costate.size:
+        return float(sol.charge_costate[k])
+    return -sol.battery_shadow_price * problem.aircraft.battery_voltage
+
+
+def _energy(sol: CruiseSolution, problem: CruiseProblem) -> float:
+    """Chemical energy the cruise drew [J]."""
+    if problem.costs.electricity > 0:
+        return float(sol.doc_electricity[-1]) / problem.costs.electricity
+    battery = battery_of(problem)
+    if battery.open_circuit_voltage.is_constant:
+        return battery.open_circuit_voltage.values[0] * sol.charge_used
+    # the integral of V_oc over the charge drawn
+    qs = np.linspace(float(sol.charge[-1]), float(sol.charge[0]), 65)
+    return float(np.trapezoid([battery.state(q)[0] for q in qs], qs))
+
+
+def isa_mission(problem: CruiseProblem, altitude: float) -> CruiseProblem:
+    """``problem`` cruising at ``altitude`` [m] in the ISA."""
+    mission = dataclasses.replace(problem.mission, altitude=altitude,
+                                  air_density=float(air_density(altitude)))
+    return dataclasses.replace(problem, mission=mission)
+
+
+def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates,
+                    **options) -> FlightSolution:
+    """The whole flight at each candidate cruise altitude [m], and the cheapest of them (with
+    the table of all in ``altitudes``). None of them feasible: the lowest's failure, with the
+    table."""
+    table, best, first = [], None, None
+    for h in candidates:
+        sol = solve_flight(isa_mission(problem, float(h)), plan, **options)
+        first = first or sol
+        table.append({"altitude_m": float(h),
+                      "doc_usd": sol.doc_usd if sol.success else None,
+                      "status": str(sol.status), "message": sol.message})
+        if sol.success and (best is None or sol.doc_usd < best.doc_usd):
+            best = sol
+    chosen = best if best is not None else first
+    assert chosen is not None
+    return dataclasses.replace(chosen, altitudes=tuple(table))
