@@ -121,7 +121,7 @@ def warnings_for(solution, problem) -> list[str]:
     for run in limits_active(solution):
         out.append(f"the {run['limit']} limit binds from {run['from_m'] / KILOMETRE:.1f} km to "
                    f"{run['to_m'] / KILOMETRE:.1f} km")
-    ac, m = problem.aircraft, problem.mission
+    ac = problem.aircraft
     from ..aerodynamics import lift_coefficient
 
     cl = lift_coefficient(airspeed, weight, density, ac.wing_area)
@@ -302,6 +302,7 @@ def profile_csv(solution, extra_columns=None, run_id: str | None = None) -> str:
     rows = buf.getvalue().splitlines()
     header = ",".join(columns)
     if whole:  # the phase names, a text column
+        assert phase is not None
         header += ",phase"
         rows = [f"{row},{name}" for row, name in zip(rows, phase)]
     return _with_run_id("\n".join([header, *rows]) + "\n", run_id)

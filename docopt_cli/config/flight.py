@@ -6,12 +6,10 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, \
-    model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
-from .quantities import Altitude, Area, Duration, Fraction, Length, UnitError, Velocity, \
-    to_altitude
+from .quantities import Altitude, Area, Duration, Fraction, Length, UnitError, Velocity, to_altitude
 
 #: Most candidate altitudes an altitude choice may have.
 MAX_CANDIDATES = 200
@@ -57,8 +55,9 @@ class AltitudeChoice(_Model):
 
     @property
     def candidates(self) -> tuple[float, ...]:
+        """The candidate altitudes, from low to high (high included) [m]."""
         low, high = self.choose
-        n = int(math.floor((high - low) / self.step * (1 + 1e-12))) + 1
+        n = math.floor((high - low) / self.step * (1 + 1e-12)) + 1
         out = [low + i * self.step for i in range(n)]
         if high - out[-1] > 1e-9 * self.step:
             out.append(high)

@@ -104,7 +104,8 @@ KIND_DIMENSIONS = {
     "density": _d(-3, 1), "acceleration": _d(1, 0, -2), "voltage": _d(2, 1, -3, -1),
     "charge": _d(time=1, current=1), "energy": _ENERGY, "specific_energy": _d(2, 0, -2),
     "tsfc": _d(-1, 0, 1), "time_cost": _d(time=-1, currency=1),
-    "energy_price": _d(-2, -1, 2, 0, 1), "dimensionless": _d(), "velocity": _d(1, 0, -1), "time": _d(time=1),
+    "energy_price": _d(-2, -1, 2, 0, 1), "dimensionless": _d(), "velocity": _d(1, 0, -1),
+    "time": _d(time=1),
     "power": _POWER, "angle": _d(), "resistance": _d(2, 1, -3, -2), "current": _d(current=1),
     "rate": _d(time=-1), "money": _d(currency=1),
 }

@@ -15,8 +15,8 @@ from ..battery import Battery, Table, charge_capacity_from_energy
 from ..model import Aircraft, Costs, CruiseMission, Vtol, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
-from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig
 from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
+from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig
 from .quantities import (
     Acceleration,
     Angle,

@@ -104,7 +104,7 @@ MESSAGES = {
                       "most {limit_kw:.1f} kW at its terminals ({limit}), less than the "
                       "{need_kw:.1f} kW of the least-power admissible airspeed"),
     "phase_infeasible": (Status.PHASE_INFEASIBLE,
-                         "the {phase} cannot be flown at {altitude:.0f} m: {reason}"),
+                         "the {phase} cannot be flown at {altitude:.0f} m: {why}"),
     "flight_too_short": (Status.PHASE_INFEASIBLE,
                          "the climb to {altitude:.0f} m ({climb_km:.1f} km) and the descent "
                          "({descent_km:.1f} km) need more than the route's {route_km:.1f} km: "

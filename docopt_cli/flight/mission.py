@@ -47,7 +47,7 @@ class Arrival:
 
 
 def _hms(seconds: float) -> str:
-    s = int(round(seconds))
+    s = round(seconds)
     return f"{s // 3600} h {s % 3600 // 60:02d} min {s % 60:02d} s ({seconds:.1f} s)"
 
 
@@ -79,33 +79,102 @@ def fly(problem: CruiseProblem, plan: FlightPlan, candidates, *, arrival: Arriva
 
 def _with_reserve(problem: CruiseProblem, plan: FlightPlan, reserve: Reserve,
                   at_altitude) -> FlightSolution:
+    """The flight that lands with what ``reserve`` needs, found as a root on the landing
+    charge ``R``: ``g(R) = need(flight(R)) - R``, where ``flight(R)`` is the minimum-DOC flight
+    that lands with ``R`` and ``need`` what the reserve flown from its landing weight (at its
+    final cruise airspeed, for the cruise-speed rules) and the contingency of its trip take.
+
+    The plain iteration ``R <- need(flight(R))`` can oscillate for ever: a cruise-speed reserve
+    shrinks as the flight slows down to keep it, by more than the flight saves. ``g`` falls
+    from positive (at the free flight's landing charge) to negative, and Illinois finds its
+    root. The fuel a reserve burns is updated along (it moves the landing weight little)."""
     m = problem.mission
     g = m.gravity
     floor, fuel_floor = m.reserve_charge, m.fuel_reserve
     cap = problem.aircraft.battery_charge_capacity
-    sol = at_altitude(problem)
-    need_q, need_fuel, flight = floor, fuel_floor, None
-    for _ in range(RESERVE_ROUNDS):
-        if not sol.has_profile or sol.cruise is None:
-            break
+    tol = RESERVE_RTOL * cap
+
+    def needs(sol: FlightSolution):
+        assert sol.cruise is not None
         flight = fly_reserve(problem, reserve, float(sol.weight[-1]), floor,
                              float(sol.cruise.airspeed[-1]), sol.cruise_altitude,
                              plan.destination_elevation)
         trip_q = float(sol.charge[0] - sol.charge[-1])
         trip_w = float(sol.weight[0] - sol.weight[-1])
-        new_q = flight.start_charge + reserve.contingency * trip_q
-        new_fuel = fuel_floor + (flight.fuel_weight + reserve.contingency * trip_w) / g
-        done = abs(new_q - need_q) <= RESERVE_RTOL * cap and \
-            abs(new_fuel - need_fuel) * g <= RESERVE_RTOL * m.initial_weight
-        need_q, need_fuel = new_q, new_fuel
-        slack = sol.success and float(sol.charge[-1]) >= need_q and \
-            _fuel_left(problem, sol) >= need_fuel
-        if done or slack:  # a reserve the flight keeps anyway does not change its optimum
-            break
-        mission = dataclasses.replace(m, reserve_charge=need_q, fuel_reserve=need_fuel)
-        sol = at_altitude(dataclasses.replace(problem, mission=mission))
-    if flight is None:
-        return sol
+        return (flight.start_charge + reserve.contingency * trip_q,
+                fuel_floor + (flight.fuel_weight + reserve.contingency * trip_w) / g, flight)
+
+    free = at_altitude(problem)
+    if not free.has_profile or free.cruise is None:
+        return free
+    need_q, need_fuel, flight = needs(free)
+    sol = free
+    # a reserve the flight without it keeps anyway does not change its optimum
+    kept = free.success and float(free.charge[-1]) >= need_q - tol and \
+        _fuel_left(problem, free) >= need_fuel
+    if not kept:
+        fuel = [need_fuel]
+        cache: dict[float, tuple] = {}
+
+        def gap(r: float):
+            if r not in cache:
+                trial = at_altitude(dataclasses.replace(problem, mission=dataclasses.replace(
+                    m, reserve_charge=r, fuel_reserve=fuel[0])))
+                if trial.success:
+                    q, f, fl = needs(trial)
+                    fuel[0] = f
+                    cache[r] = (q - r, trial, fl)
+                else:
+                    cache[r] = (None, trial, None)
+            return cache[r]
+
+        lo = max(floor, float(free.charge[-1]))  # g(lo) = need_q - lo > 0
+        g_lo = need_q - lo
+        hi = need_q
+        g_hi, trial, fl = gap(hi)
+        grow = 0
+        while g_hi is not None and g_hi > 0 and grow < RESERVE_ROUNDS:  # needs even more
+            lo, g_lo = hi, g_hi
+            hi = hi + 2.0 * g_hi
+            g_hi, trial, fl = gap(hi)
+            grow += 1
+        if g_hi is None:  # the battery cannot keep hi: is the root below it?
+            mid = 0.5 * (lo + hi)
+            for _ in range(60):
+                g_mid, t_mid, f_mid = gap(mid)
+                if g_mid is None:
+                    hi = mid
+                elif g_mid > 0:
+                    lo, g_lo = mid, g_mid
+                else:
+                    hi, g_hi, trial, fl = mid, g_mid, t_mid, f_mid
+                    break
+                if hi - lo <= tol:
+                    break
+                mid = 0.5 * (lo + hi)
+        if g_hi is None or g_hi > 0:
+            sol, flight = trial, fl or flight
+        else:
+            a, fa, b, fb = lo, g_lo, hi, g_hi
+            sol, flight = trial, fl
+            side = 0
+            for _ in range(100):  # Illinois on the landing charge
+                if abs(fb) <= tol or abs(b - a) <= tol:
+                    break
+                c = b - fb * (b - a) / (fb - fa)
+                fc, t_c, f_c = gap(c)
+                if fc is None:
+                    break
+                sol, flight = t_c, f_c
+                if (fc > 0) == (fb > 0):
+                    b, fb = c, fc
+                    if side == -1:
+                        fa *= 0.5
+                    side = -1
+                else:
+                    a, fa, b, fb = b, fb, c, fc
+                    side = 1
+            need_q = flight.start_charge if flight is not None else need_q
     _, _, source = RULES.get(reserve.rule, (0, "", "custom"))
     details = {
         "rule": reserve.rule, "source": source, "minutes": reserve.minutes / 60.0,
@@ -114,9 +183,11 @@ def _with_reserve(problem: CruiseProblem, plan: FlightPlan, reserve: Reserve,
         "duration_s": flight.duration,
         "energy_kwh": flight.energy / KILOWATT_HOUR, "charge_ah": flight.charge / 3600.0,
         "fuel_kg": flight.fuel_weight / g, "contingency": reserve.contingency,
-        "landing_charge_needed_ah": need_q / 3600.0, "landing_fuel_needed_kg": need_fuel,
     }
-    if not sol.success:
+    if sol.success:
+        q, f, _ = needs(sol)
+        details.update(landing_charge_needed_ah=q / 3600.0, landing_fuel_needed_kg=f)
+    else:
         what = f"{reserve.minutes / 60:g} min" + (f" after a {reserve.alternate / 1e3:g} km "
                                                   "alternate" if reserve.alternate else "")
         sol = dataclasses.replace(sol, message=f"with the {reserve.rule} reserve ({what}, "

@@ -145,7 +145,7 @@ def endurance_airspeed(problem: CruiseProblem, altitude: float, weight: float) -
     electric and fuel together (minimum power for an electric aircraft, minimum drag for a
     thermal one), within the stall speed and the airspeed caps."""
     ac = problem.aircraft
-    rho, sound, drag, electric, fuel = _power_rates(problem, altitude)
+    rho, sound, _, electric, fuel = _power_rates(problem, altitude)
     fuel_power = ac.fuel_heating_value / problem.mission.gravity  # J per N of fuel weight
 
     def power(v):
@@ -181,7 +181,7 @@ def fly_reserve(problem: CruiseProblem, reserve: Reserve, landing_weight: float,
             problem.aircraft, hybridization=reserve.hybridization))
     holding = reserve.speed == "holding"
     altitude = destination_elevation + reserve.holding_altitude if holding else cruise_altitude
-    rho, sound, drag, electric, fuel = _power_rates(problem, altitude)
+    _, _, _, electric, fuel = _power_rates(problem, altitude)
 
     def airspeed(w):
         return endurance_airspeed(problem, altitude, w) if holding else cruise_airspeed

@@ -22,9 +22,10 @@ little over a climb or descent; the test against a direct transcription of the w
 The vertical speed is searched as a fraction ``u`` of its admissible range at each airspeed,
 from ``min_vertical_rate`` to the most the power, the battery, ``max_climb_rate`` (climb) or
 ``max_descent_rate`` (descent; the idle glide without one) allow, so that the bounds, where the
-optimum usually lies, are grid lines. All layers are searched at once (numpy), on a grid that
-is zoomed around each layer's best point until the airspeed is known to about 1e-8 of its
-range.
+optimum usually lies, are grid lines (in a descent the idle glide, where the thrust's floor
+puts a kink in the cost, is the line ``u = 1/2``: a kink across the grid would trap the
+zoom). All layers are searched at once (numpy), on a grid that is zoomed around each layer's
+best point until the airspeed is known to about 1e-8 of its range.
 
 Hover (momentum theory): ``P = W^1.5 / (FM sqrt(2 rho A))``, plus ``W h / t`` for the rise to
 the hover height at take-off.
@@ -139,10 +140,12 @@ class Phase:
 
     @property
     def duration(self) -> float:
+        """[s]."""
         return float(self.time[-1])
 
     @property
     def ground_distance(self) -> float:
+        """[m]."""
         return float(self.distance[-1])
 
     @property
@@ -152,6 +155,7 @@ class Phase:
 
     @property
     def charge_drawn(self) -> float:
+        """[C]."""
         return float(self.charge[0] - self.charge[-1])
 
 
@@ -317,17 +321,16 @@ class _Layers:
                 power = np.full_like(v * w, math.inf)
         else:
             rate_cap = ac.max_descent_rate if ac.max_descent_rate is not None else math.inf
-            if ac.max_descent_rate is None:
-                wave = 0.0
-                for _ in range(3 if self.korn is not None else 1):  # the idle glide
-                    c = d0 + k + wave
-                    sin = 2.0 * c / (w + np.sqrt(w * w + 4.0 * k * c))
-                    if self.korn is not None:
-                        cos = np.sqrt(1.0 - np.minimum(sin, MAX_SIN_GAMMA) ** 2)
-                        wave = self.drag(v, w * cos) - d0 - k * cos * cos
-                power = sin * v
-            else:
-                power = np.full_like(v * w, math.inf)
+            wave = 0.0
+            for _ in range(3 if self.korn is not None else 1):  # the idle glide
+                c = d0 + k + wave
+                sin = 2.0 * c / (w + np.sqrt(w * w + 4.0 * k * c))
+                if self.korn is not None:
+                    cos = np.sqrt(1.0 - np.minimum(sin, MAX_SIN_GAMMA) ** 2)
+                    wave = self.drag(v, w * cos) - d0 - k * cos * cos
+            glide = sin * v
+            self.glide = glide
+            power = glide if ac.max_descent_rate is None else np.full_like(v * w, math.inf)
         hi = np.minimum(np.minimum(power, rate_cap), angle)
         which = np.where(hi == angle, 2, np.where(hi == rate_cap, 0, 1))
         return self.min_rate, hi, which
@@ -339,7 +342,12 @@ class _Layers:
         ac = self.ac
         lo, hi, which = self.rate_range(v)
         ok = hi >= lo
-        vz = lo + u * np.maximum(hi - lo, 0.0)
+        if self.climb:
+            vz = lo + u * np.maximum(hi - lo, 0.0)
+        else:  # the idle glide, where the thrust's floor puts a kink, on the grid line u = 1/2
+            knee = np.minimum(np.maximum(self.glide, lo), np.maximum(hi, lo))
+            vz = np.where(u <= 0.5, lo + 2.0 * u * (knee - lo),
+                          knee + (2.0 * u - 1.0) * np.maximum(hi - knee, 0.0))
         sin = vz / v
         cos = np.sqrt(1.0 - sin * sin)
         d = self.drag(v, self.w * cos)
@@ -428,7 +436,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         w_mid, q_mid = w_new, q_new
         if done:
             break
-    ac, costs = problem.aircraft, problem.costs
+    costs = problem.costs
     voc = layers.voc.ravel()
     energy = voc * dq
     zero = np.zeros(1)
@@ -453,15 +461,18 @@ def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:
             names.append(layers.lo_name)
         if v[k] >= hi[k] * (1 - 1e-9) and not layers.hi_artificial[k]:
             names.append(str(layers.cap_name[k]))
-        if u[k] >= 1.0 - 1e-9:
+        if u[k] >= 1.0 - 1e-9 or (not layers.climb and ac.max_descent_rate is None and
+                                  u[k] >= 0.5 - 1e-9):
             if which[k] == 2:
                 names.append("max_flight_path_angle")
             elif layers.climb:
                 names.append("max_climb_rate" if which[k] == 0 else
                              str(layers.pb_name[k]) or "max_power")
             else:
-                names.append("max_descent_rate" if which[k] == 0 or
-                             ac.max_descent_rate is not None else "idle_glide")
+                names.append("max_descent_rate" if ac.max_descent_rate is not None else
+                             "idle_thrust")
+        elif not layers.climb and abs(u[k] - 0.5) <= 1e-9:
+            names.append("idle_thrust")  # the thrust's floor: no regeneration
         elif u[k] <= 1e-9:
             names.append("min_vertical_rate")
         out.append("+".join(names))

@@ -24,12 +24,20 @@ from ..atmosphere import air_density
 from ..cruise import CruiseSolution, Status, solve_cruise
 from ..cruise.solution import km, status_message
 from ..model import CruiseProblem, Wind
-from .vertical import (MIN_VERTICAL_RATE, Phase, PhaseInfeasible, Prices, _drag, battery_of,
-                       hover_phase, vertical_phase)
+from .vertical import (
+    MIN_VERTICAL_RATE,
+    Phase,
+    PhaseInfeasible,
+    Prices,
+    _drag,
+    battery_of,
+    hover_phase,
+    vertical_phase,
+)
 
 #: Rounds of the climb/descent-cruise fixed point, and its tolerance on the phases' ground
 #: distances relative to the route.
-ROUNDS, ROUND_RTOL = 12, 1e-8
+ROUNDS, ROUND_RTOL = 30, 1e-7
 
 
 @dataclass(frozen=True)
@@ -139,6 +147,10 @@ def _prices(problem: CruiseProblem, sol: CruiseSolution, end: bool) -> Prices:
     return Prices(jw, jq, n / float(sol.ground_speed[k]))
 
 
+def _astuple(p: Prices) -> tuple[float, float, float]:
+    return (p.weight, p.charge, p.metre)
+
+
 def _shifted(wind: Wind | None, offset: float) -> Wind | None:
     """The wind of a route that starts ``offset`` [m] further on."""
     if wind is None or len(wind.distance) == 1 or offset == 0.0:
@@ -194,10 +206,29 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
     cruise_problem = cruise_of(x_total, w1, q1, m.reserve_charge, m.fuel_reserve, 0.0)
     sol = solve_cruise(cruise_problem, **options)
     rounds = 0
+    used = None  # the prices the phases are flown at: relaxed toward the cruise's
+    omega, last_step = 1.0, None
+    drawn = (0.0, 0.0)
     for rounds in range(1, ROUNDS + 1):  # noqa: B007
         if not sol.has_profile:
             break
-        start, end = _prices(cruise_problem, sol, False), _prices(cruise_problem, sol, True)
+        new = np.array([*_astuple(_prices(cruise_problem, sol, False)),
+                        *_astuple(_prices(cruise_problem, sol, True))])
+        if used is None:
+            used = new
+        else:
+            # Aitken's dynamic relaxation: where a binding reserve couples the climb's charge
+            # to the cruise's shadow price, the plain iteration oscillates (a factor of about
+            # -0.6 a round); the relaxation converges in a few rounds
+            step = new - used
+            if last_step is not None:
+                diff = step - last_step
+                denom = float(diff @ diff)
+                if denom > 0.0:
+                    omega = min(max(-omega * float(last_step @ diff) / denom, 0.05), 1.5)
+            last_step = step
+            used = used + omega * step
+        start, end = Prices(*used[:3]), Prices(*used[3:])
         try:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1, start,
                                    plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1)) \
@@ -231,8 +262,12 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
             status, msg = status_message(
                 "flight_battery_short", need_ah=(reserve - q2) / 3600.0, altitude=hc)
             return _empty_flight(status, msg, hc)
-        converged = abs(new_x1 - x1) + abs(new_x3 - x3) <= ROUND_RTOL * x_total
-        x1, x3 = new_x1, new_x3
+        # converged when the phases' distances, charges and fuel stop changing
+        now = (q1 - q2 + need_q, w1 - w2 + need_fuel * m.gravity)
+        converged = abs(new_x1 - x1) + abs(new_x3 - x3) <= ROUND_RTOL * x_total and \
+            abs(now[0] - drawn[0]) <= ROUND_RTOL * q0 + 1e-9 and \
+            abs(now[1] - drawn[1]) <= ROUND_RTOL * w0
+        x1, x3, drawn = new_x1, new_x3, now
         cruise_problem = cruise_of(length, w2, q2, reserve, m.fuel_reserve + need_fuel, x1)
         sol = solve_cruise(cruise_problem, **options)
         if converged:
@@ -246,7 +281,7 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
 
 def _infeasible(exc: PhaseInfeasible) -> FlightSolution:
     status, msg = status_message("phase_infeasible", phase=exc.phase.replace("_", " "),
-                                 altitude=exc.altitude, reason=exc.reason)
+                                 altitude=exc.altitude, why=exc.reason)
     return _empty_flight(status, msg, math.nan)
 
 

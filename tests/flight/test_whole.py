@@ -1,0 +1,305 @@
+"""The whole flight (issue 23) against what can be checked without the solver: the level-cruise
+limit, hover by hand, each layer's optimum by brute force, the arrival time by a bisection by
+hand, and each reserve rule by flying it independently."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from docopt_cli.cruise import solve_cruise
+from docopt_cli.flight import Arrival, FlightPlan, Hover, Reserve, fly, solve_flight
+from docopt_cli.flight.reserve import RULES
+from docopt_cli.flight.vertical import MIN_VERTICAL_RATE, Prices, vertical_phase
+from docopt_cli.flight.whole import isa_mission
+from docopt_cli.model import Aircraft, Costs, CruiseMission, CruiseProblem, Vtol
+from tests.problems import E430, E430_COSTS, EFANX, EFANX_COSTS, KWH
+
+G0, R_AIR = 9.80665, 287.05287
+
+
+def isa(z):
+    """ISA density and speed of sound at geometric altitude z (troposphere and above), for the
+    tests' own arithmetic."""
+    h = 6356766.0 * z / (6356766.0 + z)
+    if h <= 11000.0:
+        t = 288.15 - 0.0065 * h
+        p = 101325.0 * (t / 288.15) ** (G0 / (0.0065 * R_AIR))
+    else:
+        t = 216.65
+        p = 101325.0 * (216.65 / 288.15) ** (G0 / (0.0065 * R_AIR)) * \
+            math.exp(-G0 * (h - 11000.0) / (R_AIR * t))
+    return p / (R_AIR * t), math.sqrt(1.4 * R_AIR * t)
+
+
+EFANX_CLIMB = dataclasses.replace(EFANX, cl_max=1.5, max_mach=0.73, max_power=9e6,
+                                  max_climb_rate=15.24, max_descent_rate=15.24)
+E430_CLIMB = dataclasses.replace(E430, cl_max=1.5, max_power=40e3, max_climb_rate=4.0,
+                                 max_descent_rate=5.0)
+TAXI = Aircraft("taxi", 12.0, 0.035, 0.045, 0.0, 800.0, 150 * KWH, 0.85, 1.0, 11.94 * KWH,
+                empty_mass=1700.0, cl_max=1.4, max_power=300e3, max_airspeed=89.0,
+                max_climb_rate=5.08, max_descent_rate=4.064, vtol=Vtol(39.6, 0.7))
+TAXI_COSTS = Costs(0.2, 0.15 / KWH, 0.0)
+
+
+def efanx(altitude=8000.0, distance=450e3):
+    m = CruiseMission(distance, isa(altitude)[0], 430000.0, 1516000.0, gravity=9.8,
+                      altitude=altitude)
+    return CruiseProblem(EFANX_CLIMB, EFANX_COSTS, m)
+
+
+def e430(altitude=1500.0, distance=30e3, **kw):
+    m = CruiseMission(distance, isa(altitude)[0], 4600.0, 342000.0, gravity=9.8,
+                      altitude=altitude, **kw)
+    return CruiseProblem(E430_CLIMB, E430_COSTS, m)
+
+
+def taxi(altitude=600.0, distance=40e3, **kw):
+    m = CruiseMission(distance, isa(altitude)[0], 2177 * 9.80665,
+                      TAXI.battery_charge_capacity, altitude=altitude, **kw)
+    return CruiseProblem(TAXI, TAXI_COSTS, m)
+
+
+# --- the level-cruise limit ------------------------------------------------------------------
+
+@pytest.mark.parametrize("make", [efanx, e430])
+def test_a_flight_without_climb_or_descent_is_todays_cruise_bit_for_bit(make):
+    problem = make()
+    h = problem.mission.altitude
+    flight = solve_flight(problem, FlightPlan(h, h))
+    cruise = solve_cruise(problem)
+    assert flight.success and cruise.success
+    assert flight.doc_usd == cruise.doc_usd
+    assert np.array_equal(flight.airspeed, cruise.airspeed)
+    assert np.array_equal(flight.weight, cruise.weight)
+    assert [p["name"] for p in flight.phases] == ["cruise"]
+    assert set(flight.phase) == {"cruise"}
+
+
+def test_the_flight_converges_to_the_level_cruise_as_the_climb_shrinks():
+    # A climb and descent of a few metres cost a few metres' worth of potential energy and time
+    # more than the level cruise: the difference shrinks with the height.
+    base = solve_cruise(e430(altitude=300.0)).doc_usd
+    gaps = []
+    for dh in (80.0, 40.0, 20.0):
+        sol = solve_flight(e430(altitude=300.0), FlightPlan(300.0 - dh, 300.0 - dh))
+        assert sol.success
+        gaps.append(sol.doc_usd - base)
+    assert gaps[0] > gaps[1] > gaps[2] > 0
+    assert gaps[2] / gaps[0] < 0.4
+
+
+# --- hover ----------------------------------------------------------------------------------
+
+def test_hover_phases_draw_momentum_theorys_power():
+    problem = taxi()
+    sol = solve_flight(problem, FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
+    assert sol.success
+    w = 2177 * 9.80665
+    rho0 = isa(0.0)[0]
+    p_hover = w ** 1.5 / (0.7 * math.sqrt(2 * rho0 * 39.6))
+    take_off, landing = sol.phases[0], sol.phases[-1]
+    assert take_off["name"] == "hover_takeoff" and landing["name"] == "hover_landing"
+    # an ideal battery: the energy drawn is the power over the efficiency, times the time
+    assert take_off["energy_kwh"] * KWH == pytest.approx((p_hover + w * 15.0 / 30.0) * 30.0 /
+                                                         0.85, rel=1e-12)
+    assert landing["energy_kwh"] * KWH == pytest.approx(p_hover * 45.0 / 0.85, rel=1e-12)
+    assert take_off["doc_usd"] == pytest.approx(0.2 * 30 + 0.15 / KWH * take_off["energy_kwh"] *
+                                                KWH, rel=1e-12)
+    assert take_off["distance_m"] == 0.0
+    # the climb starts and the descent ends at the hover height
+    alt = sol.altitude[sol.phase == "climb"]
+    assert alt[0] == 15.0 and sol.altitude[sol.phase == "descent"][-1] == 15.0
+
+
+# --- each layer's optimum ---------------------------------------------------------------------
+
+def _phi_brute(problem, climb, h, w, prices, min_rate):
+    """The least cost per metre of altitude at one altitude by a fine grid over the airspeed
+    and the vertical speed directly (not the solver's fraction of the range), from the
+    definitions: lift W cos(g), T = D + W sin(g) >= 0, P = T v <= max_power, I = beta P /
+    (eta U) for the paper's battery."""
+    ac, c, g = problem.aircraft, problem.costs, problem.mission.gravity
+    rho, a = isa(h)
+    v = np.linspace(40.0, 0.73 * a, 1500)[:, None]
+    top = ac.max_climb_rate if climb else ac.max_descent_rate
+    vz = np.linspace(min_rate, top, 1500)[None, :]
+    sin = vz / v
+    cos = np.sqrt(1 - sin ** 2)
+    q = 0.5 * rho * v * v * ac.wing_area
+    drag = q * ac.cd0 + ac.cd2 * (w * cos) ** 2 / q
+    t = drag + w * sin if climb else np.maximum(drag - w * sin, 0.0)
+    ok = (t * v <= ac.max_power) & (v >= 1.2 * np.sqrt(2 * w / (rho * ac.wing_area * 1.5)))
+    current = ac.hybridization * t * v / ac.electrical_efficiency / ac.battery_voltage
+    mu = c.electricity * ac.battery_voltage - prices.charge
+    c_w = c.fuel * ac.fuel_heating_value / g
+    s = g * ac.tsfc * (1 - ac.hybridization)
+    n = c.time + mu * current + (c_w - prices.weight) * s * t
+    phi = np.where(ok, (n - prices.metre * v * cos) / vz, np.inf)
+    return float(phi.min())
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_each_layer_is_no_worse_than_a_brute_force_of_its_cost(climb):
+    problem = dataclasses.replace(efanx(), aircraft=dataclasses.replace(
+        EFANX_CLIMB, cl_max=1.5))
+    prices = Prices(weight=2.4e-4, charge=0.0, metre=6.5e-3)
+    start, end = (0.0, 8000.0) if climb else (8000.0, 0.0)
+    phase = vertical_phase(problem, "climb" if climb else "descent", start, end, 430000.0,
+                           1.5e6, prices)
+    mid = 0.5 * (phase.altitude[1:] + phase.altitude[:-1])
+    w_mid = 0.5 * (phase.weight[1:] + phase.weight[:-1])
+    for k in (0, len(mid) // 2, len(mid) - 1):
+        brute = _phi_brute(problem, climb, mid[k], w_mid[k], prices, MIN_VERTICAL_RATE)
+        # the solver's optimum, costed by the same definitions
+        rho = isa(mid[k])[0]
+        v, vz = phase.airspeed[k], abs(phase.vertical_speed[k])
+        sin = vz / v
+        cos = math.sqrt(1 - sin * sin)
+        q = 0.5 * rho * v * v * 77.3
+        drag = q * 0.028 + 0.026 * (w_mid[k] * cos) ** 2 / q
+        t = drag + w_mid[k] * sin if climb else max(drag - w_mid[k] * sin, 0.0)
+        n = 0.5 + 0.06 / KWH * 0.25 * t * v / 0.9 + (0.115 / KWH * 11.94 * KWH / 9.8 - 2.4e-4) * \
+            9.8 * 2.55e-5 * 0.75 * t
+        phi = (n - 6.5e-3 * v * cos) / vz
+        assert phi <= brute + 1e-9 * abs(brute)
+        assert phi == pytest.approx(brute, rel=2e-4)  # the brute force's grid is coarser
+
+
+def test_a_climb_beyond_the_power_at_the_least_rate_is_refused_with_the_altitude():
+    weak = dataclasses.replace(EFANX_CLIMB, max_power=4e6)
+    problem = dataclasses.replace(efanx(altitude=11000.0), aircraft=weak)
+    sol = solve_flight(problem, FlightPlan())
+    assert not sol.success and str(sol.status) == "phase_infeasible"
+    assert "climb cannot be flown at" in sol.message and "4000 kW" in sol.message, sol.message
+
+
+def test_a_route_too_short_for_the_climb_and_descent_is_infeasible():
+    sol = solve_flight(efanx(altitude=11000.0, distance=100e3), FlightPlan())
+    assert not sol.success
+    assert "need more than the route's 100.0 km" in sol.message
+
+
+# --- arrival on time --------------------------------------------------------------------------
+
+def test_the_arrival_time_is_met_and_its_price_matches_a_bisection_by_hand():
+    problem = e430(altitude=900.0)
+    plan = FlightPlan(0.0, 0.0)
+    free = fly(problem, plan, (900.0,))
+    target = free.flight_time * 0.93
+    sol = fly(problem, plan, (900.0,), arrival=Arrival(flight_time=target))
+    assert sol.success
+    assert abs(sol.flight_time - target) <= 1.0
+    implied = sol.arrival["implied_time_cost_usd_per_h"] / 3600.0
+
+    def time_at(price):
+        costs = dataclasses.replace(problem.costs, time=price)
+        return fly(dataclasses.replace(problem, costs=costs), plan, (900.0,)).flight_time
+
+    lo, hi = problem.costs.time, problem.costs.time
+    while time_at(hi) > target:
+        hi *= 2.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if time_at(mid) > target else (lo, mid)
+    assert implied == pytest.approx(0.5 * (lo + hi), rel=1e-3)
+    # the DOC is priced at the config's own time cost, and costs more than the free optimum
+    assert sol.doc_time[-1] == pytest.approx(problem.costs.time * sol.flight_time, rel=1e-12)
+    assert sol.doc_usd > free.doc_usd
+    assert sol.arrival["arrival_cost_usd"] == pytest.approx(sol.doc_usd - free.doc_usd)
+
+
+def test_an_arrival_window_around_the_free_optimum_changes_nothing():
+    problem = e430(altitude=900.0)
+    free = fly(problem, FlightPlan(), (900.0,))
+    sol = fly(problem, FlightPlan(), (900.0,), arrival=Arrival(after=free.flight_time - 60,
+                                                               before=free.flight_time + 60))
+    assert sol.doc_usd == free.doc_usd
+    assert abs(sol.arrival["arrival_cost_usd"]) < 1e-12
+
+
+def test_an_arrival_too_early_says_the_earliest_and_latest_times():
+    problem = e430(altitude=900.0)
+    sol = fly(problem, FlightPlan(), (900.0,), arrival=Arrival(flight_time=60.0))
+    assert not sol.success and str(sol.status) == "arrival_infeasible"
+    assert "the fastest feasible flight takes" in sol.message
+    assert "the slowest sensible one (no time cost)" in sol.message
+
+
+# --- reserves by rule -------------------------------------------------------------------------
+
+def _endurance_power(ac, rho, w):
+    """The least propulsive power of level flight (within the stall speed): by a grid."""
+    v = np.linspace(1.2 * math.sqrt(2 * w / (rho * ac.wing_area * ac.cl_max)), 120.0, 200001)
+    q = 0.5 * rho * v * v * ac.wing_area
+    p = (q * ac.cd0 + ac.cd2 * w * w / q) * v
+    return float(p.min())
+
+
+@pytest.mark.parametrize("rule, distance, fraction", [("easa-nco-helicopter", 60e3, 0.7),
+                                                      ("easa-nco-aeroplane-day", 70e3, 0.85)])
+def test_a_holding_reserve_left_at_landing_flies_exactly_the_rules_minutes(rule, distance,
+                                                                           fraction):
+    # a route and a start charge where the reserve binds (the free optimum would land with
+    # less) but can be kept
+    cap = TAXI.battery_charge_capacity
+    floor = 0.1 * cap
+    base = taxi(distance=distance)
+    problem = dataclasses.replace(base, mission=dataclasses.replace(
+        base.mission, initial_charge=fraction * cap, reserve_charge=floor))
+    plan = FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))
+    sol = fly(problem, plan, (600.0,), reserve=Reserve.by_rule(rule))
+    assert sol.success
+    free = fly(problem, plan, (600.0,))
+    minutes = RULES[rule][0]
+    # fly it by hand: all-electric, constant weight, the paper's battery: constant power
+    rho = isa(457.2)[0]
+    w = float(sol.weight[-1])
+    power = _endurance_power(TAXI, rho, w) / 0.85
+    charge = power * minutes * 60 / 800.0
+    assert sol.charge[-1] - floor == pytest.approx(charge, rel=1e-6)
+    assert free.charge[-1] < sol.charge[-1] - 0.01 * cap  # it binds
+    assert sol.reserve["minutes"] == minutes
+
+
+def test_a_cruise_speed_reserve_flies_the_alternate_then_the_minutes_at_the_final_cruise():
+    floor = 0.05 * E430_CLIMB.battery_charge_capacity
+    problem = e430(altitude=900.0, distance=40e3, reserve_charge=floor)
+    reserve = Reserve.by_rule("custom", alternate=10e3, minutes=1200.0, speed="cruise")
+    sol = fly(problem, FlightPlan(), (900.0,), reserve=reserve)
+    assert sol.success
+    v = float(sol.cruise.airspeed[-1])
+    rho = isa(900.0)[0]
+    q = 0.5 * rho * v * v * 11.37
+    power = (q * 0.035 + 0.009 * 4600.0 ** 2 / q) * v / 0.7
+    seconds = 1200 + 10e3 / v
+    assert sol.charge[-1] - floor == pytest.approx(power * seconds / 133.2, rel=1e-8)
+    # the reserve binds: without it the flight ends with less
+    assert fly(problem, FlightPlan(), (900.0,)).charge[-1] < sol.charge[-1] - 1.0
+
+
+def test_the_contingency_adds_its_share_of_the_trip():
+    problem = taxi(reserve_charge=0.1 * TAXI.battery_charge_capacity)
+    plan = FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))
+    plain = fly(problem, plan, (600.0,), reserve=Reserve.by_rule("easa-nco-helicopter"))
+    more = fly(problem, plan, (600.0,), reserve=Reserve.by_rule("easa-nco-helicopter",
+                                                                  contingency=0.05))
+    trip = float(more.charge[0] - more.charge[-1])
+    need = more.reserve["landing_charge_needed_ah"] * 3600 - plain.reserve[
+        "landing_charge_needed_ah"] * 3600
+    assert need == pytest.approx(0.05 * trip, rel=1e-6)
+
+
+# --- the altitude choice ----------------------------------------------------------------------
+
+def test_the_chosen_altitude_is_the_cheapest_candidate():
+    problem = e430(altitude=300.0, distance=40e3)
+    sol = fly(problem, FlightPlan(), (300.0, 900.0, 1500.0))
+    docs = {a["altitude_m"]: a["doc_usd"] for a in sol.altitudes}
+    assert sol.cruise_altitude == min(docs, key=lambda h: docs[h] if docs[h] else math.inf)
+    for h, doc in docs.items():  # each candidate is the fixed-altitude flight
+        one = solve_flight(isa_mission(problem, h), FlightPlan())
+        assert doc == one.doc_usd
