@@ -1,43 +1,58 @@
 """Independent reference for the minimum-DOC whole flight (not used by the package).
 
 A direct transcription written from the specification alone (it shares no code with the
-package): hover (optional), climb, cruise, descent, hover (optional).
+package): hover (optional), climb, cruise, descent, hover (optional). Entry point:
+``whole_flight(p)``; example parameter sets ``e_fan_x()``, ``e430()``, ``air_taxi()``.
 
 Transcription
 -------------
 * Climb and descent: ``N`` segments of equal altitude change, each flown at its own constant
-  airspeed ``v`` and vertical speed ``vz`` (descent: sink rate ``s = -vz > 0``). The segment
-  lasts ``dh / |vz|``, covers ``v cos(gamma) dh / |vz|`` of ground, ``sin(gamma) = vz / v``.
+  airspeed ``v`` and vertical speed ``vz`` (descent: sink rate ``s = -vz > 0``). A segment
+  lasts ``dh / |vz|`` and covers ``v cos(gamma) dh / |vz|`` of ground, ``sin(gamma) = vz / v``.
 * Cruise: ``M`` segments of equal ground length ``(X - climb distance - descent distance) / M``
   (a derived quantity, constrained ``>= 0``), each at its own constant airspeed.
-* Within a segment the controls are constant and the state (weight, battery energy, fuel) is
-  integrated in time with ONE classical RK4 step, the density following the altitude (ISA at
-  the segment's two ends and its middle, exact for the altitude, which is linear in time). For
-  an all-electric aircraft the weight is constant and this is Simpson's rule in altitude.
-  Integration error O(dh^4) per phase; the control discretization error is second order.
-* Path constraints (power, stall, Mach, airspeed, climb/descent rates) are imposed at both ends
-  (nodes) of every segment with the node's weight. For a constant (v, vz) the propulsive power
-  ``v (a rho + b / rho + W sin gamma)`` is convex in the density, the stall speed is largest
-  where the density is least (the segment's top end) and the speed of sound is least at the
-  top, so the flown piecewise-constant profile is feasible everywhere between the nodes too
-  (exactly so for a constant weight): the reference's DOC is that of a flyable profile.
-* Descent thrust ``max(0, D + W sin gamma)`` has a kink (the glide) where the optimum of the
-  descent usually sits. The NLP is solved on the smoothed ``(x + sqrt(x^2 + eps^2)) / 2`` with a
-  continuation ``eps = 1e-3 W0 -> 1e-5 W0 -> 1e-7 W0``, and every returned number is evaluated
-  with the exact ``max`` (the exact DOC is never above the smoothed one).
-* scipy's SLSQP with exact first derivatives (complex step over the whole model, vectorized
-  across the perturbations), scaled variables (airspeeds by the cruise guess, vertical rates by
-  the climb guess, the DOC by that of the initial guess), ``ftol = 1e-12``; several starts.
+* Within a segment the controls are constant and the state (weight; battery energy and fuel as
+  quadratures) is integrated in time with classical RK4, the density following the altitude
+  (which is linear in time): one RK4 step per climb or cruise segment (for an all-electric
+  aircraft, whose weight is constant, Simpson's rule in altitude), four per descent segment,
+  whose thrust ``max(0, D + W sin gamma)`` has a kink (the glide) inside the segment. Checked
+  against an adaptive ODE solver in the tests (climb and cruise to 1e-7, descent to 3e-4 of
+  its phase's DOC).
+* Path constraints (power, stall; the Mach and airspeed limits and the vertical-rate limits are
+  simple bounds). ``path_constraints="mid"`` (default) imposes them at each segment's midpoint
+  (altitude and weight; the Mach bound with the midpoint's speed of sound), second-order
+  accurate where a limit stays active along the climb (the E-Fan X climbs at full power);
+  between midpoints a limit may be exceeded by O(dh) (about 1.3 % of the power at the ends
+  of the E-Fan X's 24 climb segments, returned as ``node_constraint_min``). ``"nodes"``
+  imposes them at both ends of every segment with the node's weight: for a constant (v, vz)
+  the power ``v (a rho + b / rho + W sin gamma)`` is convex in the density, the stall speed
+  is largest and the speed of sound least at the top, so that profile is flyable everywhere
+  (exactly so at constant weight); its DOC converges from above, but only first order where
+  a limit is active.
+* The descent's kink: the NLP is solved on the smoothed ``(x + sqrt(x^2 + eps^2)) / 2`` with
+  a continuation ``eps = 1e-3 W0 -> 1e-5 W0 -> 1e-7 W0`` (coupled with a refinement of the
+  segments 1/4 -> 1/2 -> 1); every returned number is evaluated with the exact ``max``.
+* scipy's SLSQP with exact first derivatives (a complex step through each segment, vectorized
+  over the segments, and the chain rule along the weight and through the cruise length),
+  scaled variables (airspeeds by the cruise guess, vertical rates by the climb guess, the DOC
+  by that of the initial guess), ``ftol = 1e-12``; three starts at the coarsest level.
 
-Convergence (segments (climb, cruise, descent) = (24, 12, 24) vs (48, 24, 48), measured when the
-reference was written; see ``tests/test_reference_whole.py``)::
+Convergence (measured when written; segments climb/cruise/descent = 2k/k/2k; mid mode)::
 
-    case          DOC (24/12/24)      DOC (48/24/48)      relative change
-    e_fan_x       see _CONVERGENCE below
-    e430
-    air_taxi
+    case      k=6           k=12 (default)  k=24          k=48          default vs 2x
+    e_fan_x   3209.48411    3207.75780      3207.04615    3206.71936    2.2e-4
+    e430      0.6517035     0.6516050       0.6515563     0.6515320     7.5e-5
+    air_taxi  102.609983    102.609859      102.609827    102.609820    3.1e-7
 
-The DOC of the default transcription is thus within about 0.05 % of its own refinement limit.
+The remaining error is first order in the descent's segment length: piecewise-constant
+controls cannot follow the glide ``D + W sin gamma = 0`` as the density changes within a
+segment, so each segment wastes a little thrust (E-Fan X: about 0.9 kg of fuel at k = 12).
+From the halving of the differences the default DOC lies about 0.04 % (e_fan_x), 0.015 %
+(e430) and 4e-7 (air_taxi) above the limit of infinitely many segments. The phase split is
+less well determined than the DOC: the E-Fan X's climb distance moves by 1 % between k = 12 and
+k = 24 (the optimum is flat in it), so compare phase distances and times loosely.
+Nodes mode (first order, from above where a limit is active): e_fan_x k=12 3210.6023,
+k=24 3208.4560; air_taxi 102.633644, 102.621718; e430 as in mid mode (no path limit active).
 """
 
 from __future__ import annotations
@@ -51,8 +66,6 @@ G0 = 9.80665
 R_AIR = 287.05287
 R_EARTH = 6356766.0
 KWH = 3.6e6
-
-_CONVERGENCE = None  # filled in the docstring above
 
 
 # --------------------------------------------------------------------------- atmosphere, hover
@@ -589,11 +602,11 @@ def _phase_totals(model, rec):
     ph = {}
     if model.hover:
         _, e, fu, d = model.hover_to
-        ph["hover_takeoff"] = {"time": model.hover["takeoff_time"], "distance": 0.0,
-                               "energy_j": e, "fuel_kg": fu, "doc": d}
+        ph["hover_takeoff"] = {"time": float(model.hover["takeoff_time"]), "distance": 0.0,
+                               "energy_j": float(e), "fuel_kg": float(fu), "doc": float(d)}
     offs = {"climb": 0, "cruise": model.N, "descent": model.N + model.M}
     for kind in ("climb", "cruise", "descent"):
-        W1, dt, work, doc, dist, _, _ = out[kind]
+        _, dt, work, doc, dist, _, _ = out[kind]
         nn = dt.shape[1]
         o = offs[kind]
         ph[kind] = {"time": float(dt[0].sum()), "distance": float(dist[0].sum()),
@@ -602,7 +615,7 @@ def _phase_totals(model, rec):
                     "doc": float(doc[0].sum())}
     if model.hover:
         _, e, fu, d = model.hover_phase(Ws[-1], model.rho1, model.hover["landing_time"], 0.0)
-        ph["hover_landing"] = {"time": model.hover["landing_time"], "distance": 0.0,
+        ph["hover_landing"] = {"time": float(model.hover["landing_time"]), "distance": 0.0,
                                "energy_j": float(e), "fuel_kg": float(fu), "doc": float(d)}
     return ph
 

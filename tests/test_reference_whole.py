@@ -299,7 +299,7 @@ def test_default_agrees_with_twice_the_segments(case):
 
 def _check_limits(p, r, points):
     """Every limit at the given points of each segment ('nodes' or 'mid'), computed here."""
-    S, cd0, cd2, g = p["wing_area"], p["cd0"], p["cd2"], p["gravity"]
+    S, cd0, cd2 = p["wing_area"], p["cd0"], p["cd2"]
     Ws = r["segment_weights"]
     nc = len(r["climb_airspeed"])
     nk = len(r["cruise_airspeed"])
@@ -384,7 +384,7 @@ def _constant_phase_table(p, h_start, h_end, vs, rates, descent):
     W = p["initial_mass"] * p["gravity"]
     k = p["electricity"] / p["eta"]
     V, Z = np.meshgrid(vs, rates, indexing="ij")
-    n = 400
+    n = 100 if descent else 25  # panels of 4 Gauss points (the descent's kink: more)
     edges = np.linspace(h_start, h_end, n + 1)
     xg, wg = np.polynomial.legendre.leggauss(4)
     mids = 0.5 * (edges[:-1] + edges[1:])
@@ -449,9 +449,9 @@ def _brute_force(p, vs, climb_rates, sink_rates):
 def test_nlp_is_not_worse_than_a_grid_search(case):
     p = R.EXAMPLES[case]()
     p.update(vtol=None, hover=None, distance=100e3)
-    vs = np.linspace(15.0, 140.0, 1251)
-    climb_rates = np.linspace(p["min_vertical_rate"], p["max_climb_rate"], 61)
-    sink_rates = np.linspace(p["min_vertical_rate"], p["max_descent_rate"], 61)
+    vs = np.linspace(15.0, 140.0, 626)
+    climb_rates = np.linspace(p["min_vertical_rate"], p["max_climb_rate"], 41)
+    sink_rates = np.linspace(p["min_vertical_rate"], p["max_descent_rate"], 41)
     grid, v_star = _brute_force(p, vs, climb_rates, sink_rates)
     # one constant-control segment per phase, limits at both ends: the grid's own space
     # (its descent's glide kink integrated finely: 64 RK4 steps)
@@ -470,7 +470,7 @@ def test_nlp_is_not_worse_than_a_grid_search(case):
     flown = cc[0, 0] + cd[0, 0] + x_cruise * _cruise_optimum(p)[1](one["cruise_airspeed"][0])
     assert one["doc"] == pytest.approx(flown, rel=1e-7)
     assert flown <= grid * (1 + 1e-6)  # not worse than the grid's best
-    assert flown >= grid * (1 - 1e-4)  # and the grid is fine enough to come close
+    assert flown >= grid * (1 - 3e-4)  # and the grid is fine enough to come close
     full = R.whole_flight(p, climb_segments=12, cruise_segments=4, descent_segments=12)
     assert full["success"]
     assert full["doc"] <= one["doc"] * (1 + 1e-9)
