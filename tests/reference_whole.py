@@ -57,6 +57,8 @@ k=24 3208.4560; air_taxi 102.633644, 102.621718; e430 as in mid mode (no path li
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import math
 
 import numpy as np
@@ -578,6 +580,37 @@ class _Model:
 # --------------------------------------------------------------------------- the NLP
 
 
+@contextlib.contextmanager
+def _one_blas_thread():
+    """Run with the loaded OpenBLAS libraries on one thread, restoring their count after.
+
+    SLSQP's small dense subproblems gain nothing from threads, and on a loaded 2-core machine
+    OpenBLAS's threads made a solve four times slower. Linux wheels only (the libraries are
+    found in /proc/self/maps); anywhere else this does nothing.
+    """
+    libs = []
+    try:
+        with open("/proc/self/maps") as fh:
+            paths = {line.split()[-1] for line in fh if "openblas" in line and ".so" in line}
+        for path in sorted(paths):
+            lib = ctypes.CDLL(path)
+            for suffix in ("64_", ""):
+                set_ = getattr(lib, "scipy_openblas_set_num_threads" + suffix, None)
+                get_ = getattr(lib, "scipy_openblas_get_num_threads" + suffix, None)
+                if set_ is not None and get_ is not None:
+                    libs.append((set_, int(get_())))
+                    set_(1)
+                    break
+    except (OSError, ValueError):
+        pass
+    try:
+        yield
+    finally:
+        for set_, n in libs:
+            set_(n)
+
+
+
 def _solve(model, x0, eps, doc_ref, maxiter):
     cache = {}
 
@@ -734,6 +767,12 @@ def whole_flight(p: dict, *, climb_segments=24, cruise_segments=12, descent_segm
         m.guesses()
         return m
 
+    with _one_blas_thread():
+        return _whole_flight(p, levels, make, starts, maxiter, path_constraints,
+                             descent_substeps)
+
+
+def _whole_flight(p, levels, make, starts, maxiter, path_constraints, descent_substeps):
     model = make(levels[0][0])
     guesses = model.guesses()
     if starts is not None:
