@@ -105,6 +105,9 @@ MESSAGES = {
                       "{need_kw:.1f} kW of the least-power admissible airspeed"),
     "phase_infeasible": (Status.PHASE_INFEASIBLE,
                          "the {phase} cannot be flown at {altitude:.0f} m: {why}"),
+    "no_cruise": (Status.OPTIMAL,
+                  "optimal profile found: the climb and descent meet at {altitude:.0f} m with "
+                  "no cruise between (the route is too short to cruise there)"),
     "flight_too_short": (Status.PHASE_INFEASIBLE,
                          "the climb to {altitude:.0f} m ({climb_km:.1f} km) and the descent "
                          "({descent_km:.1f} km) need more than the route's {route_km:.1f} km: "

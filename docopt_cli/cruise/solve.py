@@ -551,7 +551,7 @@ def solve_cruise(problem: CruiseProblem, *, steps: int | None = None, points: in
     def fuel_fix(shadow):
         """Solve at a battery shadow price, raising the fuel's shadow price if the weight
         floor needs it. None when the inner solve fails."""
-        sol = run(shadow)
+        sol = base if shadow == 0.0 else run(shadow)  # run(0.0) is the base solve
         if not sol.has_profile:
             return None
         if floor is None or not s_fuel or sol.weight[-1] >= floor - weight_tol:

@@ -183,10 +183,16 @@ def fly_reserve(problem: CruiseProblem, reserve: Reserve, landing_weight: float,
     altitude = destination_elevation + reserve.holding_altitude if holding else cruise_altitude
     _, _, _, electric, fuel = _power_rates(problem, altitude)
 
-    def airspeed(w):
-        return endurance_airspeed(problem, altitude, w) if holding else cruise_airspeed
+    v_land = endurance_airspeed(problem, altitude, landing_weight) if holding else \
+        cruise_airspeed
 
-    v0 = airspeed(landing_weight)
+    def airspeed(w):
+        # the best-endurance airspeed scales with sqrt(W) as fuel burns (exactly for the
+        # parabolic polar of an all-electric or all-thermal aircraft; a hybrid's holding burns
+        # a few percent of its weight, and the power is flat at its minimum)
+        return v_land * math.sqrt(w / landing_weight) if holding else cruise_airspeed
+
+    v0 = v_land
     duration = reserve.minutes + reserve.alternate / v0
     n = RESERVE_STEPS
     h = duration / n

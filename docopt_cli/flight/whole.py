@@ -250,11 +250,9 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
         need_q = sum(p.charge_drawn for p in after)
         need_fuel = sum(p.fuel_weight for p in after) / m.gravity
         length = x_total - new_x1 - new_x3
-        if length <= 0.0:
-            status, msg = status_message(
-                "flight_too_short", climb_km=km(new_x1), descent_km=km(new_x3),
-                route_km=km(x_total), altitude=hc)
-            return _empty_flight(status, msg, hc)
+        if length <= 0.0:  # no room to cruise: the climb and descent meet at the top
+            return _without_cruise(problem, plan, phases_before, (h_a, hc, h_b), (w1, q1),
+                                   start, end, hover, rounds)
         w2 = climb.weight[-1] if climb else w1
         q2 = climb.charge[-1] if climb else q1
         reserve = m.reserve_charge + need_q
@@ -277,6 +275,102 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
     phases = [p for p in (*phases_before, climb) if p is not None], \
         [p for p in (descent, landing) if p is not None]
     return _compose(problem, sol, phases, x1, hc, rounds)
+
+
+def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heights, state,
+                    start: Prices, end: Prices, hover, rounds: int) -> FlightSolution:
+    """The flight whose climb and descent meet at the cruise altitude with no cruise between:
+    the price of a ground metre is no longer the cruise's but what makes the two phases cover
+    the route exactly (the multiplier of the distance constraint); the ground they cover rises
+    with it, so Illinois finds it. The weight and charge prices are the last cruise's."""
+    m = problem.mission
+    h_a, hc, h_b = heights
+    w1, q1 = state
+    x_total = m.distance
+    cache: dict[float, tuple] = {}
+
+    def phases_at(metre: float):
+        if metre not in cache:
+            climb = vertical_phase(problem, "climb", h_a, hc, w1, q1,
+                                   Prices(start.weight, start.charge, metre),
+                                   plan.min_vertical_rate, _wind_at(m.wind, 0.0)) \
+                if hc > h_a else None
+            w2 = float(climb.weight[-1]) if climb else w1
+            q2 = float(climb.charge[-1]) if climb else q1
+            descent = vertical_phase(problem, "descent", hc, h_b, w2, q2,
+                                     Prices(end.weight, end.charge, metre),
+                                     plan.min_vertical_rate, _wind_at(m.wind, x_total)) \
+                if hc > h_b else None
+            covered = sum(p.ground_distance for p in (climb, descent) if p is not None)
+            cache[metre] = (covered - x_total, climb, descent)
+        return cache[metre]
+
+    try:
+        b = start.metre
+        fb = phases_at(b)[0]
+        a, fa = b, fb
+        step = max(abs(b), 1e-12)
+        for _ in range(60):  # a price low enough to make the phases fit
+            a = a - step
+            step *= 2.0
+            fa = phases_at(a)[0]
+            if fa <= 0.0:
+                break
+        if fa > 0.0:
+            covered = fa + x_total
+            status, msg = status_message("flight_too_short", climb_km=km(covered),
+                                         descent_km=0.0, route_km=km(x_total), altitude=hc)
+            return _empty_flight(status, msg.replace("(0.0 km)", "(with it)"), hc)
+        side = 0
+        best = a
+        for _ in range(100):  # Illinois on the price of a ground metre
+            if abs(phases_at(best)[0]) <= ROUND_RTOL * x_total:
+                break
+            c = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
+            fc = phases_at(c)[0]
+            best = c
+            if (fc > 0) == (fb > 0):
+                b, fb = c, fc
+                if side == -1:
+                    fa *= 0.5
+                side = -1
+            else:
+                a, fa, b, fb = b, fb, c, fc
+                side = 1
+        _, climb, descent = phases_at(best)
+        top = climb if climb is not None else None
+        w_d = float(descent.weight[-1]) if descent else float(top.weight[-1]) if top else w1
+        q_d = float(descent.charge[-1]) if descent else float(top.charge[-1]) if top else q1
+        landing = hover_phase(problem, "hover_landing", plan.destination_elevation,
+                              hover.landing, 0.0, w_d, q_d) if hover is not None else None
+    except PhaseInfeasible as exc:
+        return _infeasible(exc)
+    q_land = float(landing.charge[-1]) if landing else q_d
+    if q_land < m.reserve_charge - 1e-9 * battery_of(problem).charge_capacity:
+        status, msg = status_message("flight_battery_short", altitude=hc,
+                                     need_ah=(m.reserve_charge - q_land) / 3600.0)
+        return _empty_flight(status, msg + " (with no room to cruise, the reserve is not "
+                             "traded against the climb's airspeed)", hc)
+    # a cruise of no length at the top, so that the flight composes as every other
+    x_top = climb.ground_distance if climb else 0.0
+    w_top = float(climb.weight[-1]) if climb else w1
+    q_top = float(climb.charge[-1]) if climb else q1
+    v_top = float(climb.airspeed[-1]) if climb else float(descent.airspeed[0])
+    two = np.zeros(2)
+    status, message = status_message("no_cruise", altitude=hc)
+    pad = (lambda x: np.full(2, x))  # noqa: E731
+    cruise = CruiseSolution(
+        status, message, two.copy(), two.copy(), pad(v_top), pad(w_top), pad(q_top),
+        pad(start.weight), two.copy(), two.copy(), two.copy(),
+        active_limit=np.full(2, "", dtype=object), gravity=m.gravity,
+        ground_speed=pad(v_top), headwind=two.copy(), crosswind=two.copy(),
+        doc_battery_wear=_woehler_rows(problem, pad(q_top))
+        if not problem.costs.is_paper_model else np.empty(0),
+        charge_costate=pad(start.charge) if not problem.aircraft.is_paper_model or
+        not problem.costs.is_paper_model else np.empty(0))
+    after = [p for p in (descent, landing) if p is not None]
+    return _compose(problem, cruise, ([p for p in (*before, climb) if p is not None], after),
+                    x_top, hc, rounds)
 
 
 def _infeasible(exc: PhaseInfeasible) -> FlightSolution:
@@ -383,13 +477,15 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
     rows["jq"].append(cruise.charge_costate if cruise.charge_costate.size else
                       np.full(n, _jq(cruise, problem, 0)))
     wear = cruise.doc_battery_wear if wear_priced else np.zeros(n)
-    # the cruise's cumulative wear counts the Woehler wear of the depth since the flight's
-    # first charge (depth_from), so it continues the phases' throughput wear
-    wear_offset = offset["doc_wear"] - (float(wear[0]) if wear_priced else 0.0)
+    # the cruise's wear is its throughput plus the Woehler wear of the depth since the
+    # flight's first charge (depth_from): its throughput continues the phases'; the Woehler
+    # wear of every row is added below
+    throughput = wear - _woehler_rows(problem, cruise.charge) if wear_priced else wear
+    wear_offset = offset["doc_wear"]
     for k, arr in (("doc_time", cruise.doc_time), ("doc_electricity", cruise.doc_electricity),
                    ("doc_fuel", cruise.doc_fuel)):
         rows[k].append(offset[k] + arr)
-    rows["doc_wear"].append(wear_offset + wear)
+    rows["doc_wear"].append(wear_offset + throughput)
     rows["limit"].append(cruise.active_limit if cruise.active_limit.size else
                          np.full(n, "", dtype=object))
     rows["ground"].append(cruise.ground_speed)
@@ -410,6 +506,11 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
     summaries.append(_summary("cruise", cruise.flight_time, cruise.distance[-1],
                               _energy(cruise, problem), cruise.weight[0] - cruise.weight[-1],
                               cruise.doc_usd - (float(wear[0]) if wear_priced else 0.0), g))
+    if wear_priced:  # the cruise's summary: its throughput and its part of the Woehler wear
+        summaries[-1]["doc_usd"] = float(cruise.doc_time[-1] + cruise.doc_electricity[-1] +
+                                         cruise.doc_fuel[-1] + throughput[-1] - throughput[0]
+                                         + _woehler_rows(problem, cruise.charge[[0, -1]]) @
+                                         np.array([-1.0, 1.0]))
     offset["distance"] += float(cruise.distance[-1])
     for k in ("time", "doc_time", "doc_electricity", "doc_fuel", "doc_wear"):
         offset[k] = float(rows[k][-1][-1])
@@ -418,18 +519,12 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
         add_phase(p, end_w, end_q, wind_at(m.distance - 0.5 * p.ground_distance))
     cat = {k: np.concatenate(v) for k, v in rows.items()}
     if wear_priced and problem.costs.woehler is not None:
-        # the phases after the cruise deepen the discharge: their Woehler wear
-        from ..cost import woehler_wear
-
-        wo = problem.costs.woehler
-        tail = slice(len(cat["charge"]) - sum(len(p.altitude) for p in after), None)
-        depth = (m.initial_charge - cat["charge"][tail]) / cap
-        cycle = np.array([woehler_wear(d, wo.pack_price, wo.cycle_life, wo.at_depth,
-                                       wo.exponent)[0] for d in depth])
-        base = float(cruise.battery_wear_cycle)
-        cat["doc_wear"][tail] += cycle - base
-    phase_doc = cat["doc_time"] + cat["doc_electricity"] + cat["doc_fuel"] + cat["doc_wear"]
-    del phase_doc
+        # the Woehler wear of the depth of discharge at every row, and each phase's part of it
+        cat["doc_wear"] = cat["doc_wear"] + _woehler_rows(problem, cat["charge"])
+        for summary, p in zip(summaries, [*before, None, *after]):
+            if p is not None:
+                summary["doc_usd"] += float(_woehler_rows(problem, p.charge[[0, -1]]) @
+                                            np.array([-1.0, 1.0]))
     battery_cols = has_battery or not battery.is_ideal
     empty = np.empty(0)
     fields = {f.name: getattr(cruise, f.name) for f in dataclasses.fields(CruiseSolution)}
@@ -454,6 +549,19 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
     return FlightSolution(**fields, altitude=cat["altitude"], vertical_speed=cat["vz"],
                           phase=cat["phase"], phases=tuple(summaries), cruise_altitude=hc,
                           cruise=cruise, rounds=rounds)
+
+
+def _woehler_rows(problem: CruiseProblem, charge) -> np.ndarray:
+    """The Woehler wear of the depth of discharge from the flight's first charge [USD]."""
+    wo = problem.costs.woehler
+    charge = np.atleast_1d(np.asarray(charge, dtype=float))
+    if wo is None:
+        return np.zeros(charge.shape)
+    from ..cost import woehler_wear
+
+    depth = (problem.mission.initial_charge - charge) / battery_of(problem).charge_capacity
+    return np.array([woehler_wear(d, wo.pack_price, wo.cycle_life, wo.at_depth,
+                                  wo.exponent)[0] for d in depth])
 
 
 def _cycle(problem: CruiseProblem, final_charge: float) -> float:
