@@ -241,23 +241,19 @@ def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
             return dataclasses.replace(free, arrival=_arrival_block(free, free, user, user))
         target = lo if t_free < lo else hi
 
-    def ends():
-        slow = at(0.0)
-        price, fast = user if user > 0 else 1e-3 / HOUR, free
-        while price < MAX_TIME_PRICE:
-            price *= 10.0
-            trial = at(price)
-            if not trial.success:
-                break
-            fast = trial
-        latest = slow.flight_time if slow.success else math.nan
-        return fast.flight_time, latest
+    # The fastest flight: at a time price that dwarfs every other cost (a thousand times the
+    # free flight's mean DOC rate), the flight time is within a fraction of a percent of its
+    # least; the slowest sensible flight has no time cost at all.
+    fast_price = min(max(1e3 * free.doc_usd / t_free, 1e3 * user), MAX_TIME_PRICE)
 
     def infeasible():
-        earliest, latest = ends()
-        status, msg = status_message("arrival_infeasible", target=asked, earliest=_hms(earliest),
-                                     latest=_hms(latest) if math.isfinite(latest) else
-                                     "cannot be found")
+        fast, slow = at(fast_price), at(0.0)
+        earliest = fast.flight_time if fast.success else math.nan
+        latest = slow.flight_time if slow.success else math.nan
+        status, msg = status_message(
+            "arrival_infeasible", target=asked,
+            earliest=_hms(earliest) if math.isfinite(earliest) else "cannot be found",
+            latest=_hms(latest) if math.isfinite(latest) else "cannot be found")
         e = np.empty(0)
         return FlightSolution(status, msg, e, e, e, e, e, e, e, e, e,
                               cruise_altitude=free.cruise_altitude)
@@ -269,40 +265,43 @@ def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
         if not sa.success or sa.flight_time < target - ARRIVAL_TOL:
             return infeasible()
     else:
-        a, b = user, max(user, 1e-3 / HOUR)
-        while True:
-            b *= 4.0
-            sb = at(b)
-            if sb.success and sb.flight_time <= target:
-                break
-            if b > MAX_TIME_PRICE or not sb.success:
-                return infeasible()
+        a, b = user, fast_price
+        sb = at(b)
+        if not sb.success or sb.flight_time > target + ARRIVAL_TOL:
+            return infeasible()
+    # Illinois on the logarithm of the price (the flight time is smooth and monotone in it);
+    # on the price itself where the bracket starts at zero
+    def x_of(price):
+        return math.log(price) if a > 0.0 else price
+
+    def price_of(x):
+        return math.exp(x) if a > 0.0 else x
+
+    xa, xb = x_of(a), x_of(b)
     fa, fb = at(a).flight_time - target, at(b).flight_time - target
     side = 0
     best = a if abs(fa) < abs(fb) else b
-    for _ in range(200):
+    for _ in range(100):
         if abs(at(best).flight_time - target) <= ARRIVAL_TOL:
             break
-        # Illinois on the price (the flight time is smooth and monotone in it)
-        c = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
-        if not min(a, b) < c < max(a, b):
-            c = 0.5 * (a + b)
+        xc = xb - fb * (xb - xa) / (fb - fa) if fb != fa else 0.5 * (xa + xb)
+        if not min(xa, xb) < xc < max(xa, xb):
+            xc = 0.5 * (xa + xb)
+        c = price_of(xc)
         sc = at(c)
         if not sc.success:
             return infeasible()
         fc = sc.flight_time - target
         best = c
         if (fc > 0) == (fb > 0):
-            b, fb = c, fc
+            xb, fb = xc, fc
             if side == -1:
                 fa *= 0.5
             side = -1
         else:
-            a, fa = c, fc
-            if side == 1:
-                fb *= 0.5
+            xa, fa, xb, fb = xb, fb, xc, fc
             side = 1
-        if abs(b - a) <= 1e-15 * max(abs(a), abs(b), 1e-300):
+        if abs(xb - xa) <= 1e-14 * max(abs(xa), abs(xb), 1e-300):
             break
     sol = at(best)
     if abs(sol.flight_time - target) > max(ARRIVAL_TOL, 1.0):

@@ -34,7 +34,7 @@ the hover height at take-off.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -51,6 +51,8 @@ MIN_LAYERS = 8
 #: The first grid in (airspeed, fraction of the vertical-speed range), the zoomed grids' points
 #: per axis, and the number of zooms (each a quarter of the last spacing).
 GRID_V, GRID_U, ZOOM_POINTS, ZOOMS = 48, 25, 13, 11
+#: A warm start's first window (a fraction of the ranges) and its zooms: to the same spacing.
+WARM_SPAN, WARM_ZOOMS = 4e-3, 10
 #: 500 ft/min, the least vertical speed of a climb or descent unless the mission says otherwise
 #: (the rate air traffic control expects; AIM 4-4-10).
 MIN_VERTICAL_RATE = 500 * 0.3048 / 60
@@ -112,6 +114,9 @@ class Phase:
         In each layer: [m/s], [m/s] (negative down), [N], [A], open-circuit [V], [ohm].
     limit : tuple of str
         In each layer, the bounds the optimum lies on (``""`` for none).
+    fraction : ndarray
+        In each layer, the vertical speed's fraction of its admissible range (the search's
+        coordinate; a warm start of the next search).
     """
 
     name: str
@@ -132,6 +137,7 @@ class Phase:
     voltage: np.ndarray
     resistance: np.ndarray
     limit: tuple[str, ...]
+    fraction: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
 
     @property
     def doc(self) -> np.ndarray:
@@ -348,7 +354,8 @@ class _Layers:
             knee = np.minimum(np.maximum(self.glide, lo), np.maximum(hi, lo))
             vz = np.where(u <= 0.5, lo + 2.0 * u * (knee - lo),
                           knee + (2.0 * u - 1.0) * np.maximum(hi - knee, 0.0))
-        sin = vz / v
+        ok = ok & (vz <= MAX_SIN_GAMMA * v)  # a least rate steeper than the model's reach
+        sin = np.minimum(vz / v, MAX_SIN_GAMMA)
         cos = np.sqrt(1.0 - sin * sin)
         d = self.drag(v, self.w * cos)
         t = d + self.w * sin if self.climb else np.maximum(d - self.w * sin, 0.0)
@@ -373,24 +380,41 @@ class _Layers:
         return dict(phi=phi, vz=vz, thrust=t, current=current, ground=vg, which=which, ok=ok)
 
 
-def _search(layers: _Layers):
-    """The minimizing ``(v, u)`` of each layer: a grid, zoomed around each layer's best."""
+def _search(layers: _Layers, warm=None):
+    """The minimizing ``(v, u)`` of each layer: a grid, zoomed around each layer's best.
+
+    ``warm``: ``(v, u)`` of each layer from a search at nearby prices; the zoom starts there
+    at WARM_SPAN of the ranges, and falls back to the whole grid where a layer's best leaves
+    that first window (the optimum moved further than a warm start may assume)."""
     lo, hi = layers.v_lo.reshape(-1, 1), layers.v_hi.reshape(-1, 1)
     n = lo.shape[0]
     rows = np.arange(n)
-    v = lo + (hi - lo) * np.linspace(0.0, 1.0, GRID_V)
-    u = np.broadcast_to(np.linspace(0.0, 1.0, GRID_U), (n, GRID_U))
-    dv, du = (hi - lo).ravel() / (GRID_V - 1), np.full(n, 1.0 / (GRID_U - 1))
     offsets = np.linspace(-1.5, 1.5, ZOOM_POINTS)
-    for zoom in range(ZOOMS + 1):
+    if warm is not None:
+        dv = (hi - lo).ravel() * WARM_SPAN
+        du = np.full(n, WARM_SPAN)
+        v = np.clip(warm[0][:, None] + dv[:, None] * offsets, lo, hi)
+        u = np.clip(warm[1][:, None] + du[:, None] * offsets, 0.0, 1.0)
+        zooms = WARM_ZOOMS
+    else:
+        v = lo + (hi - lo) * np.linspace(0.0, 1.0, GRID_V)
+        u = np.broadcast_to(np.linspace(0.0, 1.0, GRID_U), (n, GRID_U))
+        dv, du = (hi - lo).ravel() / (GRID_V - 1), np.full(n, 1.0 / (GRID_U - 1))
+        zooms = ZOOMS
+    for zoom in range(zooms + 1):
         phi = layers.cost(v[:, :, None], u[:, None, :])
         flat = phi.reshape(n, -1).argmin(axis=1)
         i, j = np.unravel_index(flat, phi.shape[1:])
         best = phi[rows, i, j]
         vb, ub = v[rows, i], u[rows, j]
+        if zoom == 0 and warm is not None:
+            edge = ((i == 0) & (vb > lo.ravel())) | ((i == ZOOM_POINTS - 1) & (vb < hi.ravel())) \
+                | ((j == 0) & (ub > 0.0)) | ((j == ZOOM_POINTS - 1) & (ub < 1.0))
+            if edge.any() or not np.isfinite(best).all():
+                return _search(layers)
         if zoom == 0 and not np.isfinite(best).all():
             return None, None, best
-        if zoom == ZOOMS:
+        if zoom == zooms:
             break
         v = np.clip(vb[:, None] + dv[:, None] * offsets, lo, hi)
         u = np.clip(ub[:, None] + du[:, None] * offsets, 0.0, 1.0)
@@ -400,10 +424,12 @@ def _search(layers: _Layers):
 
 def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
                    weight: float, charge: float, prices: Prices,
-                   min_rate: float = MIN_VERTICAL_RATE, wind=(0.0, 0.0)) -> Phase:
+                   min_rate: float = MIN_VERTICAL_RATE, wind=(0.0, 0.0),
+                   warm: Phase | None = None) -> Phase:
     """The minimum-DOC climb (``end > start``) or descent from altitude ``start`` to ``end``
     [m], from ``weight`` [N] and ``charge`` [C], at the cruise's ``prices``, in a constant
-    ``wind`` ``(headwind, crosswind)`` [m/s].
+    ``wind`` ``(headwind, crosswind)`` [m/s]; ``warm``, the same phase at nearby prices
+    (a warm start).
 
     Raises
     ------
@@ -418,9 +444,15 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
     mid = 0.5 * (edges[1:] + edges[:-1])
     dh = span / count
     w_mid, q_mid = np.full(count, weight), np.full(count, charge)
+    start_at = None
+    if warm is not None and len(warm.airspeed) == count and warm.fraction.size == count and \
+            warm.altitude[0] == start and warm.altitude[-1] == end:
+        w_mid = weight - (warm.weight[0] - 0.5 * (warm.weight[1:] + warm.weight[:-1]))
+        q_mid = charge - (warm.charge[0] - 0.5 * (warm.charge[1:] + warm.charge[:-1]))
+        start_at = (warm.airspeed, warm.fraction)
     for _ in range(3):  # the layers' weight and charge from the last pass (midpoint rule)
         layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind)
-        v, u, best = _search(layers)
+        v, u, best = _search(layers, start_at)
         if v is None:
             k = int(np.flatnonzero(~np.isfinite(best))[0])
             raise PhaseInfeasible(name, float(edges[k]), _why(layers, climb, k))
@@ -431,11 +463,12 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         dw = layers.s * out["thrust"].ravel() * dt
         w_new = weight - (np.cumsum(dw) - 0.5 * dw)
         q_new = charge - (np.cumsum(dq) - 0.5 * dq)
-        done = np.allclose(w_new, w_mid, rtol=1e-13, atol=0) and \
-            np.allclose(q_new, q_mid, rtol=1e-13, atol=1e-9)
+        done = np.allclose(w_new, w_mid, rtol=1e-11, atol=0) and \
+            np.allclose(q_new, q_mid, rtol=1e-11, atol=1e-9)
         w_mid, q_mid = w_new, q_new
         if done:
             break
+        start_at = (v, u)
     costs = problem.costs
     voc = layers.voc.ravel()
     energy = voc * dq
@@ -447,7 +480,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         charge - cum(dq), cum(energy), cum(costs.time * dt), cum(costs.electricity * energy),
         cum(layers.c_w * dw), cum(costs.battery_wear * energy), v,
         vz if climb else -vz, out["thrust"].ravel(), out["current"].ravel(), voc,
-        layers.r.ravel(), limits)
+        layers.r.ravel(), limits, u)
 
 
 def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:

@@ -163,13 +163,15 @@ def _wind_at(wind: Wind | None, x: float):
     return (0.0, 0.0) if wind is None else wind.at(x)
 
 
-def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightSolution:
+def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
+                 **options) -> FlightSolution:
     """The minimum-DOC whole flight of ``problem`` (its mission's distance is the ground
     distance and its altitude the cruise altitude; its reserves are what must remain at
     landing) with the ends and hover of ``plan``.
 
-    ``options`` go to :func:`~docopt_cli.cruise.solve_cruise`. Infeasible flights are results
-    (``success`` False, with a message), not exceptions.
+    ``options`` go to :func:`~docopt_cli.cruise.solve_cruise`; ``guess``, the ground
+    distances ``(climb, descent)`` [m] of a similar flight, starts the fixed point there.
+    Infeasible flights are results (``success`` False, with a message), not exceptions.
     """
     ac, m = problem.aircraft, problem.mission
     hc = m.altitude
@@ -203,7 +205,10 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
 
     climb = descent = landing = None
     x1 = x3 = 0.0
-    cruise_problem = cruise_of(x_total, w1, q1, m.reserve_charge, m.fuel_reserve, 0.0)
+    g1, g3 = guess if guess is not None else (0.0, 0.0)
+    if not 0.0 <= g1 + g3 < 0.9 * x_total:
+        g1 = g3 = 0.0
+    cruise_problem = cruise_of(x_total - g1 - g3, w1, q1, m.reserve_charge, m.fuel_reserve, g1)
     sol = solve_cruise(cruise_problem, **options)
     rounds = 0
     used = None  # the prices the phases are flown at: relaxed toward the cruise's
@@ -231,12 +236,12 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, **options) -> FlightS
         start, end = Prices(*used[:3]), Prices(*used[3:])
         try:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1, start,
-                                   plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1)) \
-                if hc > h_a else None
+                                   plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1),
+                                   warm=climb) if hc > h_a else None
             descent = vertical_phase(problem, "descent", hc, h_b, float(sol.weight[-1]),
                                      float(sol.charge[-1]), end, plan.min_vertical_rate,
-                                     _wind_at(m.wind, x_total - 0.5 * x3)) \
-                if hc > h_b else None
+                                     _wind_at(m.wind, x_total - 0.5 * x3),
+                                     warm=descent) if hc > h_b else None
             w_d = descent.weight[-1] if descent else sol.weight[-1]
             q_d = descent.charge[-1] if descent else sol.charge[-1]
             landing = hover_phase(problem, "hover_landing", plan.destination_elevation,
@@ -607,8 +612,18 @@ def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates,
     the table of all in ``altitudes``). None of them feasible: the lowest's failure, with the
     table."""
     table, best, first = [], None, None
+    guess, last_h = None, None
     for h in candidates:
-        sol = solve_flight(isa_mission(problem, float(h)), plan, **options)
+        if guess is not None and last_h:  # the last candidate's phases, scaled by the height
+            rise = (float(h) - plan.departure_elevation) / max(last_h - plan.departure_elevation,
+                                                              1.0)
+            fall = (float(h) - plan.destination_elevation) / \
+                max(last_h - plan.destination_elevation, 1.0)
+            guess = (guess[0] * rise, guess[1] * fall)
+        sol = solve_flight(isa_mission(problem, float(h)), plan, guess=guess, **options)
+        if sol.success and sol.phases:
+            names = {p["name"]: p["distance_m"] for p in sol.phases}
+            guess, last_h = (names.get("climb", 0.0), names.get("descent", 0.0)), float(h)
         first = first or sol
         table.append({"altitude_m": float(h),
                       "doc_usd": sol.doc_usd if sol.success else None,
