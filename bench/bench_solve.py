@@ -11,6 +11,13 @@ A second table times the general model (issue 22: a battery with voltage and res
 state of charge, current limits, wear, wave drag), one solve of each shipped config that uses
 it and of the E-Fan X with a resistive pack, against the paper's solver on the same aircraft
 where they coincide.
+
+A third table times the whole flight (issue 23): each shipped whole-flight config as `solve`
+runs it (the altitude choice, the reserve by rule), and one fixed-altitude flight of each of
+the reference's examples beside the independent direct transcription of
+tests/reference_whole.py (SLSQP over piecewise-constant controls), in the same run. OpenAP's
+optimizer (opentop, CompleteFlight, CasADi/IPOPT collocation) takes about 90 s for an airliner
+flight on a machine like this one (the issue's measurement; opentop is not installed here).
 """
 
 from __future__ import annotations
@@ -92,6 +99,29 @@ def main():
         general.append((label, t[0] * 1e3, t[1] * 1e3, sol.steps, sol.iterations,
                         sol.status.value))
 
+    whole = []
+    from docopt_cli.runs import run_solve
+
+    for name in ("efanx-whole", "e430-whole", "air-taxi-whole"):
+        cfg = load_config(ROOT / "configs" / f"{name}.yaml", SolveConfig)
+        run = run_solve(cfg)
+        t = timed(lambda: run_solve(cfg), max(3, repeat // 10))
+        n = max(len(run.solution.altitudes), 1)
+        whole.append((name, t[0], t[1], n, run.solution.cruise_altitude, run.solution.doc_usd))
+    from tests import reference_whole as reference
+    from tests.flight.against_reference import solve_dict
+
+    versus = []
+    for name, make in sorted(reference.EXAMPLES.items()):
+        p = make()
+        ours = solve_dict(p)
+        t_ours = timed(lambda: solve_dict(p), max(3, repeat // 10))
+        t0 = time.process_time()
+        theirs = reference.whole_flight(p)
+        t_ref = time.process_time() - t0
+        versus.append((name, t_ours[0] * 1e3, t_ref, t_ref / t_ours[0], ours.doc_usd,
+                       theirs["doc"]))
+
     cli = []
     env = dict(os.environ)
     exe = [sys.executable, "-m", "docopt_cli"]
@@ -121,6 +151,19 @@ def main():
     print("|---|---|---|---|---|---|")
     for g in general:
         print(f"| {g[0]} | {g[1]:.1f} | {g[2]:.1f} | {g[3]} | {g[4]} | {g[5]} |")
+    print()
+    print("| whole-flight config | solve [s] median | min | candidate altitudes | per "
+          "candidate [ms] | chosen [m] | DOC [USD] |")
+    print("|---|---|---|---|---|---|---|")
+    for w in whole:
+        print(f"| {w[0]} | {w[1]:.2f} | {w[2]:.2f} | {w[3]} | {w[1] / w[3] * 1e3:.0f} | "
+              f"{w[4]:.0f} | {w[5]:.4g} |")
+    print()
+    print("| fixed-altitude whole flight | ours [ms] | direct transcription [s] | ratio | "
+          "DOC ours | DOC transcription |")
+    print("|---|---|---|---|---|---|")
+    for v in versus:
+        print(f"| {v[0]} | {v[1]:.0f} | {v[2]:.2f} | {v[3]:.0f}x | {v[4]:.6g} | {v[5]:.6g} |")
     print()
     print(f"CLI `doc-aero solve configs/efanx.yaml` wall time: median "
           f"{statistics.median(cli):.2f} s, min {min(cli):.2f} s (10 runs)")

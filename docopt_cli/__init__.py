@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # for type checkers and editors; at run time __getattr__ imports lazily
     from .config import ConfigError, load_config, load_problem
     from .cruise import CruiseSolution, Status, solve_cruise
+    from .flight import Arrival, FlightPlan, FlightSolution, Hover, Reserve, fly, solve_flight
     from .model import Aircraft, Costs, CruiseMission, CruiseProblem
     from .planning.city import City
     from .planning.plan import PlannerSettings, PlanningError, RoutePlan, plan_route
@@ -35,6 +36,13 @@ _EXPORTS = {
     "CruiseSolution": "docopt_cli.cruise",
     "Status": "docopt_cli.cruise",
     "solve_cruise": "docopt_cli.cruise",
+    "Arrival": "docopt_cli.flight.mission",
+    "FlightPlan": "docopt_cli.flight.whole",
+    "FlightSolution": "docopt_cli.flight.whole",
+    "Hover": "docopt_cli.flight.whole",
+    "Reserve": "docopt_cli.flight.reserve",
+    "fly": "docopt_cli.flight.mission",
+    "solve_flight": "docopt_cli.flight.whole",
     "City": "docopt_cli.planning.city",
     "PlannerSettings": "docopt_cli.planning.plan",
     "PlanningError": "docopt_cli.planning.plan",
@@ -50,24 +58,31 @@ _EXPORTS = {
 
 __all__ = [
     "Aircraft",
+    "Arrival",
     "City",
     "ConfigError",
     "Costs",
     "CruiseMission",
     "CruiseProblem",
     "CruiseSolution",
+    "FlightPlan",
+    "FlightSolution",
+    "Hover",
     "PlannerSettings",
     "PlanningError",
+    "Reserve",
     "RoutePlan",
     "SolveRun",
     "Status",
     "__version__",
+    "fly",
     "load_config",
     "load_problem",
     "plan_route",
     "run_plan",
     "run_solve",
     "solve_cruise",
+    "solve_flight",
 ]
 
 

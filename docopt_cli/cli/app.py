@@ -218,7 +218,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             _pyplot()  # fail early, before any work, when matplotlib is missing
         with step(f"reading {config}"):
             cfg = load_config(config, SolveConfig)
-        with step("solving the cruise"):
+        with step("solving the whole flight" if getattr(cfg, "whole", False) else
+                  "solving the cruise"):
             run = run_solve(cfg)
         solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
         run_id = new_run_id()
@@ -236,10 +237,15 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
         files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, run_id=run_id),
                                          "summary.json": summary_json(summary)}
         if plot:
-            from .plots import profile_png
+            from .plots import altitude_png, profile_png
 
+            whole = bool(getattr(solution, "phases", ()))
+            if getattr(solution, "altitudes", ()):
+                files["altitude.png"] = altitude_png(solution, f"{problem.aircraft.name}: "
+                                                     "DOC against the cruise altitude")
             files["profile.png"] = profile_png(solution, f"{problem.aircraft.name}: "
-                                               "minimum-DOC cruise",
+                                               "minimum-DOC " + ("flight" if whole else
+                                                                 "cruise"),
                                                battery=problem.aircraft.battery,
                                                reserve_charge=problem.mission.reserve_charge)
         _finish(folder, files, summary, json_out, quiet, "print_solve_summary")

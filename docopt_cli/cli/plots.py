@@ -91,8 +91,13 @@ def profile_png(solution, title, waypoint_distances=None, battery=None,
     (:class:`~docopt_cli.battery.Battery`), a fourth panel of its terminal voltage and
     current, with its limits and where they bind."""
     plt = _pyplot()
-    panels = 3 if battery is None else 4
+    altitude = getattr(solution, "altitude", np.empty(0))
+    whole = altitude.size == solution.distance.size and altitude.size > 0
+    panels = (3 if battery is None else 4) + whole
     fig, axes = plt.subplots(panels, 1, figsize=(7, 2.5 * panels), sharex=True)
+    if whole:  # a whole flight: its altitude on a panel of its own, on top
+        _altitude_panel(axes[0], solution)
+        axes = axes[1:]
     r = solution.distance / KILOMETRE
     series = [(solution.airspeed / KILOMETRE_PER_HOUR, "airspeed [km/h]"),
               (solution.weight, "weight [N]"),
@@ -123,7 +128,49 @@ def profile_png(solution, title, waypoint_distances=None, battery=None,
     if battery is not None and solution.current.size == r.size:
         _battery_panel(axes[3], r, solution, battery)
     axes[-1].set_xlabel("distance travelled [km]")
-    axes[0].set_title(title)
+    (fig.axes[0]).set_title(title)
+    return _png(fig)
+
+
+#: Colours of a whole flight's phases.
+PHASE_COLOURS = {"hover_takeoff": "tab:purple", "climb": "tab:orange", "cruise": "tab:red",
+                 "descent": "tab:blue", "hover_landing": "tab:purple"}
+
+
+def _altitude_panel(ax, solution) -> None:
+    """A whole flight's altitude against distance, each phase in its colour."""
+    r = solution.distance / KILOMETRE
+    for name in dict.fromkeys(solution.phase):
+        mask = solution.phase == name
+        ax.plot(r[mask], solution.altitude[mask], color=PHASE_COLOURS.get(name, "black"),
+                lw=1.8, label=name.replace("_", " "))
+    ax.set_ylabel("altitude [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+
+
+def altitude_png(solution, title) -> bytes:
+    """The whole flight's DOC [USD] against the candidate cruise altitudes [m], the chosen one
+    marked and the infeasible ones shown along the bottom."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    rows = solution.altitudes
+    ok = [(a["altitude_m"], a["doc_usd"]) for a in rows if a["doc_usd"] is not None]
+    bad = [a["altitude_m"] for a in rows if a["doc_usd"] is None]
+    if ok:
+        h, doc = np.array(ok).T
+        ax.plot(h, doc, "o-", color="tab:red", lw=1.5, ms=4, label="DOC of the whole flight")
+        ax.plot([solution.cruise_altitude], [solution.doc_usd], "*", color="black", ms=12,
+                label=f"chosen: {solution.cruise_altitude:.0f} m")
+        _least_span(ax, doc)
+    if bad:
+        low = ax.get_ylim()[0]
+        ax.plot(bad, [low] * len(bad), "x", color="tab:gray", label="infeasible")
+    ax.set_xlabel("cruise altitude [m]")
+    ax.set_ylabel("DOC [USD]")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title)
     return _png(fig)
 
 

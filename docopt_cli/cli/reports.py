@@ -121,6 +121,12 @@ def warnings_for(solution, problem) -> list[str]:
     for run in limits_active(solution):
         out.append(f"the {run['limit']} limit binds from {run['from_m'] / KILOMETRE:.1f} km to "
                    f"{run['to_m'] / KILOMETRE:.1f} km")
+    table = getattr(solution, "altitudes", ())
+    feasible = [a["altitude_m"] for a in table if a["doc_usd"] is not None]
+    if len(feasible) > 1 and solution.cruise_altitude in (min(feasible), max(feasible)):
+        edge = "highest" if solution.cruise_altitude == max(feasible) else "lowest"
+        out.append(f"the cheapest cruise altitude is the {edge} feasible candidate "
+                   f"({solution.cruise_altitude:.0f} m): the optimum may lie beyond the range")
     ac = problem.aircraft
     from ..aerodynamics import lift_coefficient
 
@@ -317,7 +323,7 @@ def summary_json(summary: dict) -> str:
 #: write itself (a plan's path.csv, figures without --plot), so that a folder never mixes runs;
 #: other files in the folder are never touched.
 REPORT_NAMES = ("summary.json", "profile.csv", "path.csv", "profile.png", "path.png",
-                "convergence.png", "path.geojson", "map.html")
+                "convergence.png", "path.geojson", "map.html", "altitude.png")
 
 
 def new_run_id() -> str:

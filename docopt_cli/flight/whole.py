@@ -214,7 +214,7 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
     used = None  # the prices the phases are flown at: relaxed toward the cruise's
     omega, last_step = 1.0, None
     drawn = (0.0, 0.0)
-    for rounds in range(1, ROUNDS + 1):  # noqa: B007
+    for rounds in range(1, ROUNDS + 1):
         if not sol.has_profile:
             break
         new = np.array([*_astuple(_prices(cruise_problem, sol, False)),
