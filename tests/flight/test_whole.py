@@ -303,3 +303,26 @@ def test_the_chosen_altitude_is_the_cheapest_candidate():
     for h, doc in docs.items():  # each candidate is the fixed-altitude flight
         one = solve_flight(isa_mission(problem, h), FlightPlan())
         assert doc == one.doc_usd
+
+
+# --- duality: a binding reserve is a price of charge ----------------------------------------
+
+@pytest.mark.parametrize("make, plan", [
+    (lambda: taxi(distance=60e3), FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))),
+    (lambda: e430(altitude=900.0, distance=40e3), FlightPlan(0.0, 0.0))])
+def test_a_binding_reserve_flies_as_its_shadow_price_on_electricity(make, plan):
+    # Lagrangian duality for the paper's battery: the flight that keeps a binding reserve is
+    # the free flight at an electricity price raised by the reserve's shadow price; this ties
+    # the climb's and descent's prices of charge to the cruise's (J_Q).
+    base = make()
+    free = solve_flight(base, plan)
+    reserve = float(free.charge[-1]) + 0.05 * base.aircraft.battery_charge_capacity
+    kept = solve_flight(dataclasses.replace(base, mission=dataclasses.replace(
+        base.mission, reserve_charge=reserve)), plan)
+    assert kept.success and kept.charge[-1] == pytest.approx(reserve, rel=1e-7)
+    nu = kept.cruise.battery_shadow_price
+    assert nu > 0
+    priced = solve_flight(dataclasses.replace(base, costs=dataclasses.replace(
+        base.costs, electricity=base.costs.electricity + nu)), plan)
+    assert priced.flight_time == pytest.approx(kept.flight_time, rel=1e-6)
+    assert priced.charge[-1] == pytest.approx(kept.charge[-1], rel=1e-6)
