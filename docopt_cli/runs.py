@@ -176,7 +176,23 @@ def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:
 
     m = cfg.mission
     start, goal = cfg.endpoints()
-    return plan_route(cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
-                      start, goal, cfg.core_city(), cfg.planner.to_core(),
-                      clearance=cfg.city.clearance, solver_options=solver_options(cfg),
-                      progress=progress, wind=m.core_wind())
+    route = plan_route(cfg.core_aircraft(), cfg.costs.to_core(), cfg.cruise_mission(1.0),
+                       start, goal, cfg.core_city(), cfg.planner.to_core(),
+                       clearance=cfg.city.clearance, solver_options=solver_options(cfg),
+                       progress=progress, wind=m.core_wind())
+    if not cfg.whole:
+        return route
+    # The whole flight along the planned route: its length is the ground distance; the
+    # planner's route is the level cruise's (the climb and descent are not planned around
+    # buildings: docs/whole-flight.md)
+    from .flight import fly
+    from .flight.whole import isa_mission
+
+    problem = isa_mission(route.problem, m.cruise_altitude)
+    flight = fly(problem, cfg.flight_plan(), m.altitude_candidates,
+                 arrival=cfg.core_arrival(), reserve=cfg.core_reserve(),
+                 **solver_options(cfg))
+    note = ("the whole flight's climb and descent follow the planned route; buildings below "
+            "them are not checked (the route is planned for the cruise altitude)")
+    return dataclasses.replace(route, cruise=flight, problem=problem,
+                               notes=(*route.notes, note))

@@ -189,3 +189,34 @@ class FlightFields(_Model):
                                           "{flight_time} or {after, before} (profile: whole).")
     reserve: ReserveConfig | None = Field(None, description="Reserve by rule {rule, "
                                           "alternate, contingency, ...} (profile: whole).")
+
+
+def check_profile(mission) -> None:
+    """The whole flight's keys only with ``profile: whole``, and consistent with the mission
+    (a solve's or a plan's)."""
+    from ..units import readable
+
+    whole_only = ("departure_elevation", "destination_elevation", "hover", "arrival",
+                  "reserve", "min_vertical_rate")
+    if mission.profile == "cruise":
+        given = [k for k in whole_only if k in mission.model_fields_set]
+        if given:
+            raise ValueError(f"{given[0]}: only with profile: whole (the level cruise "
+                             "has no take-off or landing)")
+        if not isinstance(mission.altitude, float):
+            raise ValueError("altitude: a choice of altitudes needs profile: whole (the "
+                             "climb is what makes altitudes differ in price)")
+        return
+    if mission.air_density is not None:
+        raise ValueError("air_density: a whole flight takes the ISA's density at each "
+                         "altitude; give the altitude only")
+    rise = mission.hover.height if mission.hover is not None else 0.0
+    floor = max(mission.departure_elevation, mission.destination_elevation) + rise
+    if isinstance(mission.altitude, float):
+        if mission.altitude < floor:
+            raise ValueError(f"altitude: {readable(mission.altitude)} m is below the "
+                             f"departure or destination ({readable(floor)} m with the "
+                             "hover height)")
+    elif max(mission.altitude_candidates) < floor:
+        raise ValueError(f"altitude: every candidate is below the departure or destination "
+                         f"({readable(floor)} m with the hover height)")

@@ -16,8 +16,9 @@ from pydantic import (
 
 from ..model import UniformWind, WindField
 from .files import FileProblem, read_limited
+from .flight import check_profile
 from .quantities import Length, UnitError, to_si
-from .solve import MAX_WIND_ROWS, MissionBase, WindConfig, _MissionConfig, _Model
+from .solve import MAX_WIND_ROWS, FlightMission, WindConfig, _MissionConfig, _Model
 
 Point = Annotated[list[Length], Field(min_length=2, max_length=2)]
 Box = Annotated[list[Point], Field(min_length=2, max_length=2)]
@@ -53,8 +54,9 @@ class FootprintsConfig(_Model):
 MAX_TABLE_BYTES = 400_000_000
 
 
-class PlanMission(MissionBase):
-    """A flight from ``start`` to ``goal`` through a city, at constant altitude."""
+class PlanMission(FlightMission):
+    """A flight from ``start`` to ``goal`` through a city, at constant altitude (or the whole
+    flight along the planned route, ``profile: whole``)."""
 
     start: Place = Field(description="Start [x, y] in the city frame [m], or {lon, lat} "
                                      "[deg].")
@@ -82,6 +84,10 @@ class PlanMission(MissionBase):
                              "crosswind depend on each segment's heading)")
         if self.wind is not None and self.wind_field is not None:
             raise ValueError("give at most one of wind and wind_field")
+        check_profile(self)
+        if self.profile == "whole" and (self.wind is not None or self.wind_field is not None):
+            raise ValueError("profile: a whole flight along a planned route is flown in still "
+                             "air for now (the route's legs have winds of their own)")
         if self.wind_field is not None:
             base = (info.context or {}).get("base_dirs", {}).get("mission", Path("."))
             path = Path(base) / self.wind_field
@@ -90,6 +96,11 @@ class PlanMission(MissionBase):
             else:
                 self._field = read_wind_field(path)
         return self
+
+    @property
+    def altitude_candidates(self) -> tuple[float, ...]:
+        """The cruise altitude, as the one candidate [m]."""
+        return (self.altitude,)
 
     def core_wind(self) -> UniformWind | WindField | None:
         """The wind as the core's :class:`~docopt_cli.model.UniformWind` or
@@ -650,6 +661,7 @@ class PlanConfig(_MissionConfig):
     @model_validator(mode="after")
     def _consistent(self, info: ValidationInfo):
         self._check_mission(self.mission)
+        self._check_whole()
         m, c = self.mission, self.city
         if m.wind_field is not None and self.planner.algorithm == "visibility":
             raise ValueError("planner.algorithm: visibility is exact only in still air or a "

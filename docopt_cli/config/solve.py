@@ -16,7 +16,7 @@ from ..model import Aircraft, Costs, CruiseMission, Vtol, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
 from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
-from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig
+from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig, check_profile
 from .quantities import (
     Acceleration,
     Angle,
@@ -452,7 +452,11 @@ def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray
     return data
 
 
-class SolveMission(MissionBase, FlightFields):
+class FlightMission(MissionBase, FlightFields):
+    """A mission with the whole flight's keys (``profile: whole``): a solve's or a plan's."""
+
+
+class SolveMission(FlightMission):
     """A cruise over a fixed distance, in still air or in wind; or the whole flight
     (``profile: whole``)."""
 
@@ -486,31 +490,7 @@ class SolveMission(MissionBase, FlightFields):
         return self
 
     def _check_profile(self):
-        """The whole flight's keys only with ``profile: whole``, and consistent."""
-        whole_only = ("departure_elevation", "destination_elevation", "hover", "arrival",
-                      "reserve", "min_vertical_rate")
-        if self.profile == "cruise":
-            given = [k for k in whole_only if k in self.model_fields_set]
-            if given:
-                raise ValueError(f"{given[0]}: only with profile: whole (the level cruise "
-                                 "has no take-off or landing)")
-            if not isinstance(self.altitude, float):
-                raise ValueError("altitude: a choice of altitudes needs profile: whole (the "
-                                 "climb is what makes altitudes differ in price)")
-            return
-        if self.air_density is not None:
-            raise ValueError("air_density: a whole flight takes the ISA's density at each "
-                             "altitude; give the altitude only")
-        rise = self.hover.height if self.hover is not None else 0.0
-        floor = max(self.departure_elevation, self.destination_elevation) + rise
-        if isinstance(self.altitude, float):
-            if self.altitude < floor:
-                raise ValueError(f"altitude: {readable(self.altitude)} m is below the "
-                                 f"departure or destination ({readable(floor)} m with the "
-                                 "hover height)")
-        elif max(self.altitude_candidates) < floor:
-            raise ValueError(f"altitude: every candidate is below the departure or destination "
-                             f"({readable(floor)} m with the hover height)")
+        check_profile(self)
 
     @property
     def altitude_candidates(self) -> tuple[float, ...]:
@@ -554,7 +534,7 @@ class SolverConfig(_Model):
 
 class _MissionConfig(_Model):
     aircraft: AircraftConfig
-    mission: MissionBase
+    mission: FlightMission
     costs: CostsConfig
     solver: SolverConfig = SolverConfig()
     #: Warnings of the file as read (likely mistakes that are valid input), set by load_config.
@@ -632,43 +612,24 @@ class _MissionConfig(_Model):
         return dataclasses.replace(self.aircraft.to_core(),
                                    zero_fuel_mass=self._zero_fuel_mass(self.mission))
 
-    @property
-    def constrained(self) -> bool:
-        """Whether limits or reserves may change the paper's unconstrained optimum."""
-        ac, m = self.aircraft, self.mission
-        return any(x is not None for x in (ac.cl_max, ac.max_mach, ac.max_airspeed,
-                                           ac.max_power, ac.zero_fuel_mass, m.fuel_mass,
-                                           m.reserve_soc, m.reserve_charge)) or \
-            m.fuel_reserve > 0
-
-
-class SolveConfig(_MissionConfig):
-    """``doc-aero solve``: an aircraft, its costs and a cruise of given length."""
-
-    mission: SolveMission
-
-    @model_validator(mode="after")
-    def _consistent(self):
-        self._check_mission(self.mission)
+    def _check_whole(self):
+        """The whole flight's keys against the aircraft (profile: whole)."""
         m, ac = self.mission, self.aircraft
-        if m.profile == "whole":
-            if m.hover is not None and ac.vtol is None:
-                raise ValueError("mission.hover: the aircraft has no rotors to hover on (give "
-                                 "aircraft.vtol: {disk_area, figure_of_merit})")
-            if ac.max_power is None and ac.max_climb_rate is None and \
-                    ac.max_battery_current is None and ac.max_c_rate is None and \
-                    ac.battery_resistance is None:
-                raise ValueError("aircraft: a whole flight's climb needs a bound on its rate: "
-                                 "give aircraft.max_power or aircraft.max_climb_rate")
-            r = m.reserve
-            if r is not None and r.hybridization is not None and r.hybridization < 1 and \
-                    ac.tsfc == 0:
-                raise ValueError("mission.reserve.hybridization: below 1 the reserve burns fuel, "
-                                 "but the aircraft has no engines (aircraft.tsfc is 0)")
-            if m.wind_file is not None:
-                raise ValueError("mission.wind_file: a whole flight takes a constant wind "
-                                 "(mission.wind) for now")
-        return self
+        if m.profile != "whole":
+            return
+        if m.hover is not None and ac.vtol is None:
+            raise ValueError("mission.hover: the aircraft has no rotors to hover on (give "
+                             "aircraft.vtol: {disk_area, figure_of_merit})")
+        if ac.max_power is None and ac.max_climb_rate is None and \
+                ac.max_battery_current is None and ac.max_c_rate is None and \
+                ac.battery_resistance is None:
+            raise ValueError("aircraft: a whole flight's climb needs a bound on its rate: "
+                             "give aircraft.max_power or aircraft.max_climb_rate")
+        r = m.reserve
+        if r is not None and r.hybridization is not None and r.hybridization < 1 and \
+                ac.tsfc == 0:
+            raise ValueError("mission.reserve.hybridization: below 1 the reserve burns fuel, "
+                             "but the aircraft has no engines (aircraft.tsfc is 0)")
 
     @property
     def whole(self) -> bool:
@@ -703,6 +664,30 @@ class SolveConfig(_MissionConfig):
                                                     m.hover.height)
         return FlightPlan(m.departure_elevation, m.destination_elevation, hover,
                           m.min_vertical_rate)
+
+    @property
+    def constrained(self) -> bool:
+        """Whether limits or reserves may change the paper's unconstrained optimum."""
+        ac, m = self.aircraft, self.mission
+        return any(x is not None for x in (ac.cl_max, ac.max_mach, ac.max_airspeed,
+                                           ac.max_power, ac.zero_fuel_mass, m.fuel_mass,
+                                           m.reserve_soc, m.reserve_charge)) or \
+            m.fuel_reserve > 0
+
+
+class SolveConfig(_MissionConfig):
+    """``doc-aero solve``: an aircraft, its costs and a cruise of given length."""
+
+    mission: SolveMission
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        self._check_mission(self.mission)
+        self._check_whole()
+        if self.whole and self.mission.wind_file is not None:
+            raise ValueError("mission.wind_file: a whole flight takes a constant wind "
+                             "(mission.wind) for now")
+        return self
 
     def problem(self):
         """The core problem, in SI."""

@@ -130,3 +130,38 @@ def test_an_arrival_time_is_met_and_reported(tmp_path):
     assert abs(summary["flight_time_s"] - 540.0) <= 1.0
     assert summary["implied_time_cost_usd_per_h"] > 0
     assert summary["arrival_cost_usd"] >= 0
+
+
+def _city_whole(tmp_path, **mission):
+    data = yaml.safe_load((CONFIGS / "city.yaml").read_text())
+    aircraft = yaml.safe_load((CONFIGS / "aircraft" / "e430.yaml").read_text())
+    aircraft.update({"cl_max": 1.5, "max_power": "40 kW", "max_climb_rate": "800 ft/min",
+                     "max_descent_rate": "1000 ft/min"})
+    data["aircraft"] = aircraft
+    data["mission"].pop("air_density")
+    data["mission"].update({"profile": "whole", "min_vertical_rate": "300 ft/min", **mission})
+    path = tmp_path / "city-whole.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_plan_flies_the_whole_flight_along_its_route(tmp_path):
+    path = _city_whole(tmp_path)
+    result = runner.invoke(app, ["plan", str(path), "--out", str(tmp_path / "out"), "--quiet"])
+    assert result.exit_code == 0, result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert [p["name"] for p in summary["phases"]] == ["climb", "cruise", "descent"]
+    # the phases cover the planned path
+    assert sum(p["distance_m"] for p in summary["phases"]) == pytest.approx(
+        summary["path_length_m"], rel=1e-9)
+    assert any("buildings below them are not checked" in w for w in summary["warnings"])
+    with open(tmp_path / "out" / "profile.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert {"x_m", "y_m", "phase", "altitude_m"} <= set(rows[0])
+
+
+def test_plan_refuses_a_whole_flight_in_wind(tmp_path):
+    path = _city_whole(tmp_path, wind={"speed": "5 m/s", "direction": 90})
+    result = runner.invoke(app, ["plan", str(path), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2
+    assert "a whole flight along a planned route is flown in still air" in result.stderr
