@@ -123,13 +123,44 @@ def profile_png(solution, title, waypoint_distances=None, battery=None,
             yw = np.interp(waypoint_distances / KILOMETRE, r, y)
             ax.plot(waypoint_distances / KILOMETRE, yw, "o", ms=4, mfc="none", color="tab:green",
                     label="waypoints")
-    if waypoint_distances is not None:
+    _limit_bands(axes[0], solution)
+    if waypoint_distances is not None or getattr(solution, "active_limit", np.empty(0)).size:
         axes[0].legend(loc="best", fontsize=8)
     if battery is not None and solution.current.size == r.size:
         _battery_panel(axes[3], r, solution, battery)
     axes[-1].set_xlabel("distance travelled [km]")
     (fig.axes[0]).set_title(title)
     return _png(fig)
+
+
+#: Colours of the bands where a limit binds, by limit (others take the next of LIMIT_CYCLE).
+LIMIT_COLOURS = {"stall": "tab:purple", "max_mach": "tab:orange", "max_airspeed": "tab:orange",
+                 "max_power": "tab:brown", "max_climb_rate": "tab:olive",
+                 "max_descent_rate": "tab:cyan", "min_vertical_rate": "tab:gray",
+                 "idle_thrust": "tab:blue"}
+LIMIT_CYCLE = ("tab:pink", "tab:green", "tab:olive", "tab:cyan")
+
+
+def _limit_bands(ax, solution) -> None:
+    """Faint bands over the distances where each limit binds (one legend entry a limit; a
+    sample where two bind counts for both)."""
+    from .reports import limits_active
+
+    runs = limits_active(solution)
+    if not runs:
+        return
+    seen: dict[str, str] = {}
+    for run in runs:
+        for name in run["limit"].split("+"):
+            colour = seen.get(name) or LIMIT_COLOURS.get(name) or \
+                LIMIT_CYCLE[len(seen) % len(LIMIT_CYCLE)]
+            label = None if name in seen else f"{name.replace('_', ' ')} binds"
+            seen[name] = colour
+            lo, hi = run["from_m"] / KILOMETRE, run["to_m"] / KILOMETRE
+            if hi <= lo:  # one sample: a thin band, so that it shows
+                span = max(float(solution.distance[-1]) / KILOMETRE, 1e-9) * 2e-3
+                lo, hi = lo - span, hi + span
+            ax.axvspan(lo, hi, color=colour, alpha=0.12, lw=0, label=label)
 
 
 #: Colours of a whole flight's phases.

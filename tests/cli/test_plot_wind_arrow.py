@@ -85,3 +85,32 @@ def test_convergence_is_drawn_to_the_last_sample(monkeypatch):
     plots.convergence_png(history, 3.0, samples=250)
     (line,) = [ln for ln in seen["ax"].get_lines() if ln.get_label() == "best path"]
     assert line.get_xdata()[-1] == 250 and line.get_ydata()[-1] == 3.5
+
+
+def test_binding_limits_are_bands_over_where_they_bind(monkeypatch):
+    # efanx-limits: max_mach binds over part of the route; the band spans the distances
+    # limits_active reports, with one legend entry per limit
+    pytest.importorskip("matplotlib")
+    from docopt_cli.cli import plots
+    from docopt_cli.cli.reports import limits_active
+    from docopt_cli.config import SolveConfig, load_config
+    from docopt_cli.cruise import solve_cruise
+    from tests.problems import CONFIGS
+
+    s = solve_cruise(load_config(CONFIGS / "efanx-limits.yaml", SolveConfig).problem())
+    runs = limits_active(s)
+    assert runs
+    seen = {}
+    monkeypatch.setattr(plots, "_png", lambda fig: seen.setdefault("axes", fig.axes) and b"")
+    plots.profile_png(s, "t")
+    speed = seen["axes"][0]
+    bands = [p for p in speed.patches if p.get_label().endswith("binds")]
+    assert sorted(p.get_label() for p in bands) == sorted(
+        {f"{r['limit'].replace('_', ' ')} binds" for r in runs})
+    band = bands[0]
+    if hasattr(band, "get_width"):  # a Rectangle (matplotlib 3.9 on)
+        x0, x1 = band.get_x(), band.get_x() + band.get_width()
+    else:  # a Polygon
+        xs = [v[0] for v in band.get_xy()]
+        x0, x1 = min(xs), max(xs)
+    assert (x0 * 1e3, x1 * 1e3) == pytest.approx((runs[0]["from_m"], runs[0]["to_m"]))
