@@ -39,7 +39,9 @@ def to_text(printer, summary: dict, written) -> str:
 def print_solve_summary(summary: dict, written, console: Console | None = None):
     """Print the totals, the DOC breakdown, the airspeed range and the warnings."""
     console = console or Console()
-    table = Table(title=f"Minimum-DOC cruise: {escape(str(summary['aircraft']))}",
+    phases = summary.get("phases") or []
+    what = "flight" if phases else "cruise"
+    table = Table(title=f"Minimum-DOC {what}: {escape(str(summary['aircraft']))}",
                   title_justify="left",
                   show_header=True, header_style="bold")
     table.add_column("quantity")
@@ -49,9 +51,12 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     _row(table, "distance", f"{summary['distance_m'] / KILOMETRE:,.3f}", "km")
     _row(table, "flight time", f"{t:,.1f} ({t / 60:.1f} min)", "s")
     vmin, vmax = summary["min_airspeed_mps"], summary["max_airspeed_mps"]
-    _row(table, "airspeed (start -> end)",
-         f"{summary['initial_airspeed_mps'] / KILOMETRE_PER_HOUR:,.1f} -> "
-         f"{summary['final_airspeed_mps'] / KILOMETRE_PER_HOUR:,.1f}", "km/h")
+    if phases:
+        _row(table, "cruise altitude", f"{summary['cruise_altitude_m']:,.0f}", "m")
+    else:
+        _row(table, "airspeed (start -> end)",
+             f"{summary['initial_airspeed_mps'] / KILOMETRE_PER_HOUR:,.1f} -> "
+             f"{summary['final_airspeed_mps'] / KILOMETRE_PER_HOUR:,.1f}", "km/h")
     _row(table, "airspeed range",
          f"{vmin / KILOMETRE_PER_HOUR:,.1f} - {vmax / KILOMETRE_PER_HOUR:,.1f}", "km/h")
     if summary.get("max_mach") is not None:
@@ -66,6 +71,25 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     _row(table, "DOC: fuel", _usd(summary['doc_fuel_usd']), "USD")
     _row(table, "DOC total", f"[bold]{_usd(summary['doc_usd'])}[/bold]", "USD")
     _row(table, "DOC per hour", f"{summary['doc_per_hour_usd']:,.2f}", "USD/h")
+    if phases:
+        table.add_section()
+        for ph in phases:
+            _row(table, ph["name"].replace("_", " "),
+                 f"{ph['time_s']:,.0f} s, {ph['distance_m'] / KILOMETRE:,.1f} km, "
+                 f"{_usd(ph['doc_usd'])}", "USD")
+    reserve = summary.get("reserve")
+    if reserve:
+        table.add_section()
+        alternate = f" + {reserve['alternate_m'] / KILOMETRE:,.0f} km" \
+            if reserve["alternate_m"] else ""
+        _row(table, f"reserve ({escape(reserve['rule'])})",
+             f"{reserve['minutes']:g} min{alternate}, {reserve['energy_kwh']:,.2f} kWh, "
+             f"{reserve['fuel_kg']:,.1f} kg", "")
+    if "implied_time_cost_usd_per_h" in summary:
+        table.add_section()
+        _row(table, "time price that arrives on time",
+             f"{summary['implied_time_cost_usd_per_h']:,.2f}", "USD/h")
+        _row(table, "what arriving on time costs", _usd(summary["arrival_cost_usd"]), "USD")
     if "still_air_doc_usd" in summary and summary["still_air_doc_usd"] != summary["doc_usd"]:
         table.add_section()
         _row(table, "mean ground speed",
@@ -88,7 +112,9 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
                  "USD/kg")
     console.print(table)
     sv = summary["solver"]
-    console.print(f"solver: {sv['status']}, {sv['iterations']} shooting iterations, "
+    rounds = f"{summary['fixed_point_rounds']} rounds of the phases, the cruise's " \
+        if phases else ""
+    console.print(f"solver: {sv['status']}, {rounds}{sv['iterations']} shooting iterations, "
                   f"{sv['steps']} RK4 steps, costate residual {sv['costate_residual']:.1e}, "
                   f"quintic residual {sv['quintic_residual']:.1e}, "
                   + ("|H| n/a (the wind varies along the route)"
