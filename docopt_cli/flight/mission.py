@@ -27,6 +27,7 @@ from ..cruise.solution import status_message
 from ..model import CruiseProblem
 from ..units import HOUR, KILOWATT_HOUR
 from .reserve import RULES, Reserve, fly_reserve
+from .roots import illinois
 from .whole import FlightPlan, FlightSolution, choose_altitude, isa_mission, solve_flight
 
 #: Rounds of the reserve's fixed point and its tolerance relative to the charge capacity.
@@ -155,26 +156,10 @@ def _with_reserve(problem: CruiseProblem, plan: FlightPlan, reserve: Reserve,
         if g_hi is None or g_hi > 0:
             sol, flight = trial, fl or flight
         else:
-            a, fa, b, fb = lo, g_lo, hi, g_hi
             sol, flight = trial, fl
-            side = 0
-            for _ in range(100):  # Illinois on the landing charge
-                if abs(fb) <= tol or abs(b - a) <= tol:
-                    break
-                c = b - fb * (b - a) / (fb - fa)
-                fc, t_c, f_c = gap(c)
-                if fc is None:
-                    break
-                sol, flight = t_c, f_c
-                if (fc > 0) == (fb > 0):
-                    b, fb = c, fc
-                    if side == -1:
-                        fa *= 0.5
-                    side = -1
-                else:
-                    a, fa, b, fb = b, fb, c, fc
-                    side = 1
-            need_q = flight.start_charge if flight is not None else need_q
+            found = illinois(lambda r: gap(r)[0], lo, g_lo, hi, g_hi, tol, tol)
+            if found is not None and found[0] in cache:  # the root's flight
+                _, sol, flight = cache[found[0]]
     _, _, source = RULES.get(reserve.rule, (0, "", "custom"))
     details = {
         "rule": reserve.rule, "source": source, "minutes": reserve.minutes / 60.0,
@@ -277,32 +262,16 @@ def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
     def price_of(x):
         return math.exp(x) if a > 0.0 else x
 
+    def late(x):  # how much later than the target the flight at price_of(x) lands [s]
+        trial = at(price_of(x))
+        return trial.flight_time - target if trial.success else None
+
     xa, xb = x_of(a), x_of(b)
-    fa, fb = at(a).flight_time - target, at(b).flight_time - target
-    side = 0
-    best = a if abs(fa) < abs(fb) else b
-    for _ in range(100):
-        if abs(at(best).flight_time - target) <= ARRIVAL_TOL:
-            break
-        xc = xb - fb * (xb - xa) / (fb - fa) if fb != fa else 0.5 * (xa + xb)
-        if not min(xa, xb) < xc < max(xa, xb):
-            xc = 0.5 * (xa + xb)
-        c = price_of(xc)
-        sc = at(c)
-        if not sc.success:
-            return infeasible()
-        fc = sc.flight_time - target
-        best = c
-        if (fc > 0) == (fb > 0):
-            xb, fb = xc, fc
-            if side == -1:
-                fa *= 0.5
-            side = -1
-        else:
-            xa, fa, xb, fb = xb, fb, xc, fc
-            side = 1
-        if abs(xb - xa) <= 1e-14 * max(abs(xa), abs(xb), 1e-300):
-            break
+    found = illinois(late, xa, at(a).flight_time - target, xb, at(b).flight_time - target,
+                     ARRIVAL_TOL, 1e-14 * max(abs(xa), abs(xb), 1e-300))
+    if found is None:
+        return infeasible()
+    best = price_of(found[0])
     sol = at(best)
     if abs(sol.flight_time - target) > max(ARRIVAL_TOL, 1.0):
         return infeasible()

@@ -24,6 +24,7 @@ from ..atmosphere import air_density
 from ..cruise import CruiseSolution, Status, solve_cruise
 from ..cruise.solution import km, status_message
 from ..model import CruiseProblem, Wind
+from .roots import illinois
 from .vertical import (
     MIN_VERTICAL_RATE,
     Phase,
@@ -326,23 +327,9 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
             status, msg = status_message("flight_too_short", climb_km=km(covered),
                                          descent_km=0.0, route_km=km(x_total), altitude=hc)
             return _empty_flight(status, msg.replace("(0.0 km)", "(with it)"), hc)
-        side = 0
-        best = a
-        for _ in range(100):  # Illinois on the price of a ground metre
-            if abs(phases_at(best)[0]) <= ROUND_RTOL * x_total:
-                break
-            c = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
-            fc = phases_at(c)[0]
-            best = c
-            if (fc > 0) == (fb > 0):
-                b, fb = c, fc
-                if side == -1:
-                    fa *= 0.5
-                side = -1
-            else:
-                a, fa, b, fb = b, fb, c, fc
-                side = 1
-        _, climb, descent = phases_at(best)
+        found = illinois(lambda g: phases_at(g)[0], a, fa, b, fb, ROUND_RTOL * x_total, 0.0)
+        assert found is not None  # phases_at never fails but by raising
+        _, climb, descent = phases_at(found[0])
         top = climb if climb is not None else None
         w_d = float(descent.weight[-1]) if descent else float(top.weight[-1]) if top else w1
         q_d = float(descent.charge[-1]) if descent else float(top.charge[-1]) if top else q1
