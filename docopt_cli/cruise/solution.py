@@ -112,6 +112,9 @@ MESSAGES = {
                          "the climb to {altitude:.0f} m ({climb_km:.1f} km) and the descent "
                          "({descent_km:.1f} km) need more than the route's {route_km:.1f} km: "
                          "cruise lower"),
+    "hover_battery_short": (Status.BATTERY_DEPLETED,
+                            "the take-off hover alone draws {drawn_ah:.1f} Ah, more than the "
+                            "{left_ah:.1f} Ah on board above the reserve"),
     "flight_battery_short": (Status.BATTERY_DEPLETED,
                              "the climb to {altitude:.0f} m, the descent, the landing and the "
                              "reserve need {need_ah:.1f} Ah more than the battery holds after "

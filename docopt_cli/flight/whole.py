@@ -196,6 +196,11 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         return _infeasible(exc)
     w1 = phases_before[-1].weight[-1] if phases_before else w0
     q1 = phases_before[-1].charge[-1] if phases_before else q0
+    if q1 < m.reserve_charge:
+        status, msg = status_message("hover_battery_short",
+                                     drawn_ah=(q0 - q1) / 3600.0,
+                                     left_ah=(q0 - m.reserve_charge) / 3600.0)
+        return _empty_flight(status, msg, hc)
 
     def cruise_of(distance, w, q, reserve, fuel_reserve, offset):
         mission = dataclasses.replace(m, distance=distance, initial_weight=float(w),

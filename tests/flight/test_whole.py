@@ -326,3 +326,12 @@ def test_a_binding_reserve_flies_as_its_shadow_price_on_electricity(make, plan):
         base.costs, electricity=base.costs.electricity + nu)), plan)
     assert priced.flight_time == pytest.approx(kept.flight_time, rel=1e-6)
     assert priced.charge[-1] == pytest.approx(kept.charge[-1], rel=1e-6)
+
+
+def test_a_hover_that_drains_the_battery_is_infeasible_not_a_crash():
+    problem = taxi()
+    low = dataclasses.replace(problem, mission=dataclasses.replace(
+        problem.mission, initial_charge=0.01 * TAXI.battery_charge_capacity))
+    sol = solve_flight(low, FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
+    assert str(sol.status) == "battery_depleted"
+    assert "the take-off hover alone draws" in sol.message
