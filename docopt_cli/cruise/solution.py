@@ -112,6 +112,15 @@ MESSAGES = {
                          "the climb to {altitude:.0f} m ({climb_km:.1f} km) and the descent "
                          "({descent_km:.1f} km) need more than the route's {route_km:.1f} km: "
                          "cruise lower"),
+    "arrival_unsettled": (Status.SHOOTING_FAILED,
+                          "the arrival time's search flew {flights} flights without meeting "
+                          "it (the flight time is not monotone in the time price here: a "
+                          "binding reserve or the climb and descent leaving no room to "
+                          "cruise): no verdict"),
+    "phases_unsettled": (Status.SHOOTING_FAILED,
+                         "the climb, the cruise at {altitude:.0f} m and the descent did not "
+                         "settle in {rounds} rounds (the phases' ground distances still moved "
+                         "by {moved:.3g} m): no verdict for this altitude"),
     "hover_battery_short": (Status.BATTERY_DEPLETED,
                             "the take-off hover alone draws {drawn_ah:.1f} Ah, more than the "
                             "{left_ah:.1f} Ah on board above the reserve"),
@@ -121,8 +130,8 @@ MESSAGES = {
                              "the climb"),
     "arrival_infeasible": (Status.ARRIVAL_INFEASIBLE,
                            "no flight meets a flight time of {target}: the fastest feasible "
-                           "flight takes {earliest} and the slowest sensible one (no time "
-                           "cost) {latest}"),
+                           "flight {earliest} and the slowest sensible one (no time cost) "
+                           "{latest}"),
     "floor_unreachable": (Status.BELOW_EMPTY_WEIGHT,
                           "no airspeed profile keeps the weight above {floor}: the minimum-DOC "
                           "profile would end at {end_kg:.0f} kg"),

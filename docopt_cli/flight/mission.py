@@ -32,10 +32,22 @@ from .whole import FlightPlan, FlightSolution, choose_altitude, isa_mission, sol
 
 #: Rounds of the reserve's fixed point and its tolerance relative to the charge capacity.
 RESERVE_ROUNDS, RESERVE_RTOL = 8, 1e-10
+#: Halvings of the landing charge's bracket where the battery cannot keep its top (to about
+#: 1e-9 of it; Illinois refines the root from there).
+BRACKET_HALVINGS = 30
 #: The arrival time is met to this many seconds.
 ARRIVAL_TOL = 0.01
 #: The largest time price tried when looking for the earliest arrival [USD/s] (1e7 USD/h).
 MAX_TIME_PRICE = 1e7 / HOUR
+#: Halvings of the logarithm of the time price that look for the fastest feasible flight when
+#: the fastest price's flight is not (about 1 % in the price from 1e3 times it).
+FASTEST_HALVINGS = 10
+#: The most flights an arrival's search flies before it gives up and says so.
+MAX_ARRIVAL_FLIGHTS = 24
+
+
+class _SearchSpent(Exception):
+    """The arrival's search flew MAX_ARRIVAL_FLIGHTS flights without meeting the time."""
 
 
 @dataclass(frozen=True)
@@ -75,7 +87,12 @@ def fly(problem: CruiseProblem, plan: FlightPlan, candidates, *, arrival: Arriva
 
     if arrival is None:
         return with_reserve(problem)
-    return _arrive(problem, arrival, with_reserve)
+    try:
+        return _arrive(problem, arrival, with_reserve)
+    except _SearchSpent:
+        status, msg = status_message("arrival_unsettled", flights=MAX_ARRIVAL_FLIGHTS)
+        e = np.empty(0)
+        return FlightSolution(status, msg, e, e, e, e, e, e, e, e, e)
 
 
 def _with_reserve(problem: CruiseProblem, plan: FlightPlan, reserve: Reserve,
@@ -141,7 +158,7 @@ def _with_reserve(problem: CruiseProblem, plan: FlightPlan, reserve: Reserve,
             grow += 1
         if g_hi is None:  # the battery cannot keep hi: is the root below it?
             mid = 0.5 * (lo + hi)
-            for _ in range(60):
+            for _ in range(BRACKET_HALVINGS):
                 g_mid, t_mid, f_mid = gap(mid)
                 if g_mid is None:
                     hi = mid
@@ -205,6 +222,8 @@ def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
     cache: dict[float, FlightSolution] = {}
 
     def at(price: float) -> FlightSolution:
+        if price not in cache and len(cache) >= MAX_ARRIVAL_FLIGHTS:
+            raise _SearchSpent
         if price not in cache:
             costs = dataclasses.replace(problem.costs, time=price)
             cache[price] = fly_at(dataclasses.replace(problem, costs=costs))
@@ -229,16 +248,30 @@ def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
     # The fastest flight: at a time price that dwarfs every other cost (a thousand times the
     # free flight's mean DOC rate), the flight time is within a fraction of a percent of its
     # least; the slowest sensible flight has no time cost at all.
-    fast_price = min(max(1e3 * free.doc_usd / t_free, 1e3 * user), MAX_TIME_PRICE)
+    top = min(max(1e3 * free.doc_usd / t_free, 1e3 * user), MAX_TIME_PRICE)
+
+    def fastest() -> float:
+        """The highest time price whose flight is feasible, up to ``top``: a fast flight may
+        not be (a long shallow climb and descent that leave no room to cruise can run the
+        battery short), so the price is halved in its logarithm from ``top`` toward the
+        config's, whose flight is feasible."""
+        if at(top).success:
+            return top
+        lo, hi = math.log(max(user, 1e-6 / HOUR)), math.log(top)
+        if not at(math.exp(lo)).success:
+            return user
+        for _ in range(FASTEST_HALVINGS):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if at(math.exp(mid)).success else (lo, mid)
+        return math.exp(lo)
 
     def infeasible():
-        fast, slow = at(fast_price), at(0.0)
-        earliest = fast.flight_time if fast.success else math.nan
-        latest = slow.flight_time if slow.success else math.nan
+        fast, slow = at(fastest()), at(0.0)
         status, msg = status_message(
             "arrival_infeasible", target=asked,
-            earliest=_hms(earliest) if math.isfinite(earliest) else "cannot be found",
-            latest=_hms(latest) if math.isfinite(latest) else "cannot be found")
+            earliest=f"takes {_hms(fast.flight_time)}" if fast.success else
+            "cannot be found",
+            latest=f"takes {_hms(slow.flight_time)}" if slow.success else "cannot be found")
         e = np.empty(0)
         return FlightSolution(status, msg, e, e, e, e, e, e, e, e, e,
                               cruise_altitude=free.cruise_altitude)
@@ -250,7 +283,7 @@ def _arrive(problem: CruiseProblem, arrival: Arrival, fly_at) -> FlightSolution:
         if not sa.success or sa.flight_time < target - ARRIVAL_TOL:
             return infeasible()
     else:
-        a, b = user, fast_price
+        a, b = user, fastest()
         sb = at(b)
         if not sb.success or sb.flight_time > target + ARRIVAL_TOL:
             return infeasible()

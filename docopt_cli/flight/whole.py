@@ -220,6 +220,7 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
     used = None  # the prices the phases are flown at: relaxed toward the cruise's
     omega, last_step = 1.0, None
     drawn = (0.0, 0.0)
+    moved = 0.0
     for rounds in range(1, ROUNDS + 1):
         if not sol.has_profile:
             break
@@ -273,7 +274,8 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
             return _empty_flight(status, msg, hc)
         # converged when the phases' distances, charges and fuel stop changing
         now = (q1 - q2 + need_q, w1 - w2 + need_fuel * m.gravity)
-        converged = abs(new_x1 - x1) + abs(new_x3 - x3) <= ROUND_RTOL * x_total and \
+        moved = abs(new_x1 - x1) + abs(new_x3 - x3)
+        converged = moved <= ROUND_RTOL * x_total and \
             abs(now[0] - drawn[0]) <= ROUND_RTOL * q0 + 1e-9 and \
             abs(now[1] - drawn[1]) <= ROUND_RTOL * w0
         x1, x3, drawn = new_x1, new_x3, now
@@ -281,6 +283,11 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         sol = solve_cruise(cruise_problem, **options)
         if converged:
             break
+    else:  # never settled: no verdict rather than a wrong one
+        if sol.has_profile:
+            status, msg = status_message("phases_unsettled", rounds=ROUNDS, altitude=hc,
+                                         moved=abs(moved))
+            return _empty_flight(status, msg, hc)
     if not sol.has_profile:
         return _from_cruise_failure(sol, hc)
     phases = [p for p in (*phases_before, climb) if p is not None], \
@@ -321,12 +328,12 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
         fb = phases_at(b)[0]
         a, fa = b, fb
         step = max(abs(b), 1e-12)
-        for _ in range(60):  # a price low enough to make the phases fit
+        for _ in range(40):  # a price low enough to make the phases fit
             a = a - step
             step *= 2.0
-            fa = phases_at(a)[0]
-            if fa <= 0.0:
-                break
+            last, fa = fa, phases_at(a)[0]
+            if fa <= 0.0 or abs(last - fa) <= ROUND_RTOL * x_total:
+                break  # they fit, or they are as steep as the limits allow
         if fa > 0.0:
             covered = fa + x_total
             status, msg = status_message("flight_too_short", climb_km=km(covered),
