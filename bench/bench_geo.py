@@ -41,10 +41,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from docopt_cli.planning import route_mesh  # noqa: E402
+from docopt_cli.planning.exact import mesh as route_mesh  # noqa: E402
+from docopt_cli.planning.exact.polyanya import NavMesh  # noqa: E402
+from docopt_cli.planning.exact.polygons_wind import polygon_visibility_path  # noqa: E402
 from docopt_cli.planning.plan import exact_path  # noqa: E402
-from docopt_cli.planning.polyanya import NavMesh  # noqa: E402
-from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
 
 SOURCE = ROOT.parent / "shared" / "data" / "monaco-2016.osm.pbf"
 SHORT = ("centre diagonal 1.1 km", "centre diagonal 2.2 km")
@@ -84,8 +84,7 @@ def load_city(default_height):
     from docopt_cli.geo.load import footprints
     from docopt_cli.geo.osm import read_osm_buildings
     from docopt_cli.geo.projection import LocalFrame
-    from docopt_cli.planning.city import City
-    from docopt_cli.planning.polygon_city import PolygonCity
+    from docopt_cli.planning.cities import City, PolygonCity
 
     feats = read_osm_buildings(SOURCE)
     allc = np.concatenate(feats.rings)
@@ -148,7 +147,7 @@ def main():
                     help="Polyanya's search kernel (polyanya.KERNEL)")
     ap.add_argument("--trace", action="store_true")
     args = ap.parse_args()
-    from docopt_cli.planning import polyanya
+    from docopt_cli.planning.exact import polyanya
 
     polyanya.KERNEL = args.kernel
     global TRACE
@@ -211,7 +210,7 @@ def main():
     if args.whole:
         # One mesh of the whole city, built once, then every route on it (for many queries
         # in one city; the box of the polygons and every route's ends, padded).
-        from docopt_cli.planning.polyanya import default_box
+        from docopt_cli.planning.exact.polyanya import default_box
 
         ends = np.array([p for pair in routes.values() for p in pair])
         mesh, _ = phase("\nmesh of the whole city", lambda: NavMesh(obstacles, default_box(

@@ -23,15 +23,16 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from docopt_cli.planning.city import (  # noqa: E402
+from docopt_cli.planning.cities import (  # noqa: E402
     blocking_disks,
     containing_disk,
     planning_area,
     random_city,
 )
-from docopt_cli.planning.geometry import DiskIndex, path_length  # noqa: E402
-from docopt_cli.planning.rrt import rrt_star  # noqa: E402
-from docopt_cli.planning.visibility import visibility_path  # noqa: E402
+from docopt_cli.planning.exact.disks import visibility_path  # noqa: E402
+from docopt_cli.planning.obstacles.disks import DiskIndex  # noqa: E402
+from docopt_cli.planning.paths import path_length  # noqa: E402
+from docopt_cli.planning.sampling.rrt import rrt_star  # noqa: E402
 
 START, GOAL = np.array([200.0, 4800.0]), np.array([9800.0, 100.0])
 CITIES = {

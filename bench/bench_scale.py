@@ -53,7 +53,7 @@ def build(buildings, extent, seed):
     200 m inside the top-left corner to 200 m inside the bottom-right one (the paper's
     diagonal); an end inside a building moves along the diagonal, 5 m at a time, until it is
     free."""
-    from docopt_cli.planning.city import blocking_disks, containing_disk, random_city
+    from docopt_cli.planning.cities import blocking_disks, containing_disk, random_city
 
     city = random_city(buildings, extent, (20.0, 80.0), (200.0, 400.0),
                        np.random.default_rng(seed))
@@ -75,7 +75,7 @@ def exact_child(buildings, width, depth, seed):
     """One exact run in this (fresh) process: prints a JSON line."""
     import resource
 
-    from docopt_cli.planning.visibility import separated, visibility_path
+    from docopt_cli.planning.exact.disks import separated, visibility_path
 
     _city, disks, s, g = build(buildings, (width, depth), seed)
     # scipy's sparse-graph and spatial modules, imported on first use, are a fresh process's
@@ -105,8 +105,8 @@ def run_exact(buildings, extent, seed):
 
 
 def run_ours(disks, city, s, g, seed, budget, informed, first_path="roadmap"):
-    from docopt_cli.planning.city import planning_area
-    from docopt_cli.planning.rrt import _load_segment_kernel, rrt_star
+    from docopt_cli.planning.cities import planning_area
+    from docopt_cli.planning.sampling.rrt import _load_segment_kernel, rrt_star
 
     area = planning_area(city, s, g, disks)
     # Start-up, before the planner's clock as in rrt_star: the compiled segment test loaded
@@ -193,7 +193,7 @@ def main():
         if ompl:
             from bench_plan import run_ompl
 
-            from docopt_cli.planning.city import planning_area
+            from docopt_cli.planning.cities import planning_area
 
             ob, og = ompl
             for name in ("RRTstar", "InformedRRTstar", "BITstar"):

@@ -51,8 +51,8 @@ def child(k: int, repeat: int):
     import numpy as np
 
     t0 = time.perf_counter()
-    from docopt_cli.planning import _tangent_numba as tn
-    from docopt_cli.planning.geometry import Disks
+    from docopt_cli.planning.exact import _tangent_numba as tn
+    from docopt_cli.planning.obstacles.disks import Disks
     t_import = time.perf_counter() - t0
 
     from bench_scale import build
@@ -106,8 +106,8 @@ def main():
         return
     import numpy as np
 
-    from docopt_cli.planning import _tangent_numba as tn
-    from docopt_cli.planning.geometry import Disks
+    from docopt_cli.planning.exact import _tangent_numba as tn
+    from docopt_cli.planning.obstacles.disks import Disks
 
     # Compile (or load) the kernel here once, so that the children only load it.
     t0 = time.perf_counter()

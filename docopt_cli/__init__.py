@@ -23,7 +23,7 @@ if TYPE_CHECKING:  # for type checkers and editors; at run time __getattr__ impo
     from .cruise import CruiseSolution, Status, solve_cruise
     from .flight import Arrival, FlightPlan, FlightSolution, Hover, Reserve, fly, solve_flight
     from .model import Aircraft, Costs, CruiseMission, CruiseProblem
-    from .planning.city import City
+    from .planning.cities import City
     from .planning.plan import PlannerSettings, PlanningError, RoutePlan, plan_route
     from .runs import SolveRun, run_plan, run_solve
 
@@ -43,7 +43,7 @@ _EXPORTS = {
     "Reserve": "docopt_cli.flight.reserve",
     "fly": "docopt_cli.flight.mission",
     "solve_flight": "docopt_cli.flight.whole",
-    "City": "docopt_cli.planning.city",
+    "City": "docopt_cli.planning.cities",
     "PlannerSettings": "docopt_cli.planning.plan",
     "PlanningError": "docopt_cli.planning.plan",
     "RoutePlan": "docopt_cli.planning.plan",

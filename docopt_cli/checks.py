@@ -152,8 +152,7 @@ def check_problem(problem, name: str = "problem") -> None:
 def check_city(city, name: str = "city") -> None:
     """A city of cylinders (finite centres, radii > 0, heights >= 0, of one length) or of
     footprints and zones."""
-    from .planning.city import City
-    from .planning.polygon_city import PolygonCity
+    from .planning.cities import City, PolygonCity
 
     instance(city, name, (City, PolygonCity))
     if isinstance(city, City):

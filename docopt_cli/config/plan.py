@@ -427,11 +427,11 @@ class CityConfig(_Model):
         return any(getattr(self, n) is not None for n in ("buildings", "osm", "no_fly_zones"))
 
     def to_core(self):
-        """The cylinders as the core's :class:`~docopt_cli.planning.city.City` (an empty one
+        """The cylinders as the core's :class:`~docopt_cli.planning.cities.City` (an empty one
         when the city has only footprints and zones)."""
         import numpy as np
 
-        from ..planning.city import City, random_city
+        from ..planning.cities import City, random_city
 
         extent: tuple[float, float] | None = None
         if self.extent is not None and not isinstance(self.extent[0], list):
@@ -692,6 +692,6 @@ class PlanConfig(_MissionConfig):
                 np.asarray(self.mission.goal, dtype=float))
 
     def core_city(self):
-        """The core's city: a :class:`~docopt_cli.planning.city.City` of cylinders, or a
-        :class:`~docopt_cli.planning.polygon_city.PolygonCity` with geographic input."""
+        """The core's city: a :class:`~docopt_cli.planning.cities.City` of cylinders, or a
+        :class:`~docopt_cli.planning.cities.PolygonCity` with geographic input."""
         return self._geo.city if self._geo is not None else self.city.to_core()

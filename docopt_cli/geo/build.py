@@ -67,7 +67,7 @@ def build_city(cfg, base: Path) -> GeoSetup:
         import shapely  # noqa: F401
     except ImportError as exc:
         raise _missing_extra(exc) from None
-    from ..planning.polygon_city import PolygonCity
+    from ..planning.cities import PolygonCity
     from .features import read_geojson
     from .load import footprints, zones
     from .osm import read_osm_buildings

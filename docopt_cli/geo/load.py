@@ -1,4 +1,4 @@
-"""From checked features to the core's :class:`~docopt_cli.planning.polygon_city.PolygonCity`:
+"""From checked features to the core's :class:`~docopt_cli.planning.cities.PolygonCity`:
 projection into the local frame, repair of invalid polygons, heights and vertical limits."""
 
 from __future__ import annotations

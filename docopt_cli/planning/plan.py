@@ -12,28 +12,27 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ..cruise import CruiseSolution, solve_cruise
 from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind, WindField
-from .city import City, blocking_disks, containing_disk, planning_area
-from .geometry import Disks, Obstacles
+from .cities import City, PolygonCity, blocking_disks, containing_disk, planning_area
+from .exact.disks import separated, visibility_path
+from .obstacles.base import Obstacles
+from .obstacles.disks import Disks
 from .result import PlanResult
-from .rrt import LengthCost, rrt_star
-from .visibility import separated, visibility_path
+from .sampling.rrt import LengthCost, rrt_star
 from .wind import FieldCost, HeadingCost
-
-if TYPE_CHECKING:
-    from .polygon_city import PolygonCity
 
 ALGORITHMS = ("rrt_star", "informed_rrt_star", "visibility")
 
 
 @dataclass(frozen=True)
 class PlannerSettings:
-    """How to plan (see :func:`docopt_cli.planning.rrt.rrt_star` for the sampling options)."""
+    """How to plan (see :func:`docopt_cli.planning.sampling.rrt.rrt_star` for the sampling
+    options)."""
 
     algorithm: str = "rrt_star"
     samples: int = 1000
@@ -144,18 +143,18 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
         return visibility_path(start, goal, obstacles, edge_cost=edge_cost,
                                memory_limit=memory_limit, check_separation=check_separation,
                                time_limit=time_limit)
-    from .polygons import Polygons
+    from .obstacles.polygons import Polygons
 
     if not isinstance(obstacles, Polygons):
         raise TypeError(f"no exact planner for {type(obstacles).__name__}")
     directed = edge_cost if isinstance(edge_cost, HeadingCost) and edge_cost.convex else None
     if directed is None:  # the shortest path: Polyanya on a mesh of the route's ellipse
-        from .route_mesh import route_mesh_path
+        from .exact.mesh import route_mesh_path
 
         result = route_mesh_path(start, goal, obstacles, time_limit=time_limit,
                                  memory_limit=memory_limit)
     else:  # a directed cost: the visibility graph, relaxed round by round
-        from .polygon_visibility import polygon_visibility_path
+        from .exact.polygons_wind import polygon_visibility_path
 
         result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
                                          edge_cost=directed)

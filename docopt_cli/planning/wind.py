@@ -21,8 +21,8 @@ from ..cruise.costate import _rates
 from ..cruise.envelope import FlightEnvelope, clip
 from ..cruise.optimality import _constants, min_airspeed_for_headway, optimal_airspeed
 from ..model import CruiseProblem, UniformWind, Wind, WindField
+from .constants import TWO_PI
 
-TWO_PI = 2.0 * math.pi
 #: Headings in the table (one degree apart).
 HEADINGS = 360
 

@@ -470,7 +470,7 @@ def test_memory_limit_bounds_the_navigation_mesh_before_it_is_built(tmp_path, mo
     # planner.memory_limit: 1 GB let the polygon planner's mesh take 3.5 GB: the mesh is now
     # estimated (from the polygon vertices in its box) and not started when it would not fit.
     pytest.importorskip("shapely")
-    from docopt_cli.planning import polyanya
+    from docopt_cli.planning.exact import polyanya
 
     built = []
     real = polyanya.NavMesh
@@ -492,8 +492,8 @@ def test_memory_limit_bounds_the_navigation_mesh_before_it_is_built(tmp_path, mo
 
 
 def test_the_mesh_estimate_grows_with_the_vertices_in_its_box():
-    from docopt_cli.planning.polyanya import MESH_BYTES_PER_VERTEX, mesh_bytes
-    from docopt_cli.planning.polygons import Polygons
+    from docopt_cli.planning.exact.polyanya import MESH_BYTES_PER_VERTEX, mesh_bytes
+    from docopt_cli.planning.obstacles.polygons import Polygons
 
     rings = [np.array([[x, 0.0], [x + 10, 0.0], [x + 10, 10.0], [x, 10.0]])
              for x in range(0, 1000, 20)]

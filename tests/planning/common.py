@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from docopt_cli.planning.city import blocking_disks, random_city
-from docopt_cli.planning.geometry import Disks
+from docopt_cli.planning.cities import blocking_disks, random_city
+from docopt_cli.planning.obstacles.disks import Disks
 
 START, GOAL = np.array([200.0, 4800.0]), np.array([9800.0, 100.0])
 

@@ -19,11 +19,11 @@ import pytest
 
 shapely = pytest.importorskip("shapely")
 
-from docopt_cli.planning import roadmap  # noqa: E402
+from docopt_cli.planning.exact.polygons_wind import polygon_visibility_path  # noqa: E402
+from docopt_cli.planning.obstacles.polygons import Polygons  # noqa: E402
 from docopt_cli.planning.plan import exact_path  # noqa: E402
-from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
-from docopt_cli.planning.polygons import Polygons  # noqa: E402
-from docopt_cli.planning.rrt import rrt_star  # noqa: E402
+from docopt_cli.planning.sampling import roadmap  # noqa: E402
+from docopt_cli.planning.sampling.rrt import rrt_star  # noqa: E402
 from tests.brute_polygons import brute_force_polygon_length, path_penetration  # noqa: E402
 
 

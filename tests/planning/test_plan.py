@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from docopt_cli.cruise import solve_cruise
-from docopt_cli.planning.city import City, blocking_disks, random_city
+from docopt_cli.planning.cities import City, blocking_disks, random_city
 from docopt_cli.planning.plan import PlannerSettings, PlanningError, plan_route
 from tests.planning.common import GOAL, START, paper_city
 from tests.problems import E430, E430_COSTS, e430_problem
@@ -42,7 +42,7 @@ def test_low_cylinders_do_not_block_and_clearance_widens():
 def test_walled_in_goal_inside_a_dense_city():
     # A ring of 12 overlapping disks around the goal, among 2,000 random buildings: reported
     # from the ring's component alone (Janiszewski), not by searching the whole city.
-    from docopt_cli.planning.visibility import separated
+    from docopt_cli.planning.exact.disks import separated
 
     base = random_city(2000, (10000, 5000), (20, 80), (200, 400), np.random.default_rng(2))
     ang = 2 * np.pi * np.arange(12) / 12

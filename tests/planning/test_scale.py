@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 
-from docopt_cli.planning.city import City, blocking_disks, planning_area, random_city
-from docopt_cli.planning.geometry import Disks
+from docopt_cli.planning.cities import City, blocking_disks, planning_area, random_city
+from docopt_cli.planning.exact.disks import separated, visibility_path
+from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.plan import PlannerSettings, PlanningError, plan_route
-from docopt_cli.planning.rrt import rrt_star
-from docopt_cli.planning.visibility import separated, visibility_path
+from docopt_cli.planning.sampling.rrt import rrt_star
 from tests.brute_planning import brute_force_shortest_length, path_penetration
 from tests.problems import E430, E430_COSTS, e430_problem
 
@@ -73,7 +73,7 @@ def test_exact_planner_refuses_beyond_its_memory_limit():
     city = random_city(2000, (10000, 5000), (20, 80), (200, 400), np.random.default_rng(2))
     d = blocking_disks(city, 300.0)
     s, g = np.array([200.0, 4800.0]), np.array([9800.0, 100.0])
-    from docopt_cli.planning import visibility as v
+    from docopt_cli.planning.exact import disks as v
 
     # Room for the city's index, the working memory and a chunk of candidates, and for 200
     # segments of the graph (this route needs over a thousand): refused while building it.
@@ -118,7 +118,7 @@ def test_time_budget_holds_for_search_and_shortcut(informed, monkeypatch):
     # Issue 11: a time budget bounds sampling and shortcutting together. On a clock that
     # ticks 1 ms at each reading the planner must stop within the budget plus a few ticks,
     # having spent most of it sampling (informed RRT* spends its budget on samples first).
-    from docopt_cli.planning import roadmap, rrt
+    from docopt_cli.planning.sampling import roadmap, rrt
 
     clock = FakeClock(1e-3)
     monkeypatch.setattr(rrt, "time", clock)
@@ -195,7 +195,7 @@ def test_near_optimal_segments_include_the_rounds_own_path():
     # the costs to and from every node: the round's own path is on such a path (slack 0), so
     # each of its free segments is marked verified and the disks its segments enter are
     # exactly those the path check finds on its segments.
-    from docopt_cli.planning import visibility as v
+    from docopt_cli.planning.exact import disks as v
 
     city = random_city(300, (3000, 1500), (20, 80), (200, 400), np.random.default_rng(1))
     d = blocking_disks(city, 300.0)

@@ -18,10 +18,12 @@ from typer.testing import CliRunner
 import docopt_cli as d
 from docopt_cli.cli import app
 from docopt_cli.model import CruiseMission, CruiseProblem, UniformWind, WindField
-from docopt_cli.planning.city import City
-from docopt_cli.planning.geometry import Disks, path_length
+from docopt_cli.planning.cities import City
+from docopt_cli.planning.obstacles.disks import Disks
+from docopt_cli.planning.paths import path_length
 from docopt_cli.planning.plan import PlannerSettings, PlanningError, plan_route
-from docopt_cli.planning.rrt import LengthCost, rrt_star, shortcut
+from docopt_cli.planning.sampling.rrt import LengthCost, rrt_star
+from docopt_cli.planning.sampling.shortcut import shortcut
 from docopt_cli.planning.wind import FieldCost, HeadingCost
 from tests.problems import E430, E430_COSTS
 
@@ -247,11 +249,11 @@ def test_the_exact_planner_gives_up_at_its_time_limit(monkeypatch):
     # A fake clock that jumps 10 s at every reading: the first round check is past 1 s.
     import itertools
 
-    from docopt_cli.planning import visibility as v
+    from docopt_cli.planning.exact import disks as v
 
     cfg = d.load_config(ROOT / "configs/city.yaml")
     city = cfg.city.to_core()
-    from docopt_cli.planning.city import blocking_disks
+    from docopt_cli.planning.cities import blocking_disks
 
     disks = blocking_disks(city, 300.0)
     clock = itertools.count(0.0, 10.0)

@@ -11,7 +11,7 @@ from scipy.optimize import minimize_scalar
 
 import docopt_cli as d
 from docopt_cli.model import Costs, CruiseMission, CruiseProblem, UniformWind, Wind
-from docopt_cli.planning.city import City
+from docopt_cli.planning.cities import City
 from docopt_cli.planning.plan import PlannerSettings, plan_route
 from docopt_cli.planning.wind import HeadingCost, heading
 from tests.problems import E430, E430_COSTS, KWH
