@@ -29,7 +29,7 @@ from docopt_cli.planning.cities import (  # noqa: E402
     planning_area,
     random_city,
 )
-from docopt_cli.planning.exact.disks import visibility_path  # noqa: E402
+from docopt_cli.planning.exact import visibility_path  # noqa: E402
 from docopt_cli.planning.obstacles.disks import DiskIndex  # noqa: E402
 from docopt_cli.planning.paths import path_length  # noqa: E402
 from docopt_cli.planning.sampling.rrt import rrt_star  # noqa: E402

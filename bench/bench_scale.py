@@ -75,7 +75,8 @@ def exact_child(buildings, width, depth, seed):
     """One exact run in this (fresh) process: prints a JSON line."""
     import resource
 
-    from docopt_cli.planning.exact.disks import separated, visibility_path
+    from docopt_cli.planning.exact import visibility_path
+    from docopt_cli.planning.exact.disks import separated
 
     _city, disks, s, g = build(buildings, (width, depth), seed)
     # scipy's sparse-graph and spatial modules, imported on first use, are a fresh process's
@@ -106,12 +107,12 @@ def run_exact(buildings, extent, seed):
 
 def run_ours(disks, city, s, g, seed, budget, informed, first_path="roadmap"):
     from docopt_cli.planning.cities import planning_area
-    from docopt_cli.planning.sampling.rrt import _load_segment_kernel, rrt_star
+    from docopt_cli.planning.sampling.rrt import rrt_star
 
     area = planning_area(city, s, g, disks)
     # Start-up, before the planner's clock as in rrt_star: the compiled segment test loaded
     # (numba imported: about 0.5 s in a fresh process, once).
-    _load_segment_kernel(disks)
+    disks.preload()
     t0 = time.perf_counter()
     r = rrt_star(s, g, disks, area, samples=10 ** 7, time_limit=budget, informed=informed,
                  do_shortcut=informed, sampling="gaussian" if informed else "uniform",

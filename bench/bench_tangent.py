@@ -1,5 +1,6 @@
-"""Benchmark of the compiled tangent-graph A* (docopt_cli/planning/_tangent_numba.py) on the
-scale benchmark's seeded random cities (bench/bench_scale.py's ``build``), corner to corner.
+"""Benchmark of the compiled tangent-graph A* (docopt_cli/planning/exact/tangent.py and its
+kernels, _tangent_numba.py) on the scale benchmark's seeded random cities
+(bench/bench_scale.py's ``build``), corner to corner.
 
 Each city runs in a fresh process: the city is generated (not timed), then the process loads
 numba's compiled kernel from its on-disk cache (timed apart: a first query on a one-disk
@@ -51,7 +52,7 @@ def child(k: int, repeat: int):
     import numpy as np
 
     t0 = time.perf_counter()
-    from docopt_cli.planning.exact import _tangent_numba as tn
+    from docopt_cli.planning.exact import tangent
     from docopt_cli.planning.obstacles.disks import Disks
     t_import = time.perf_counter() - t0
 
@@ -62,20 +63,20 @@ def child(k: int, repeat: int):
     # Load the compiled kernel (numba's cache) on a one-disk problem.
     one = Disks(np.array([[0.0, 0.0]]), np.array([1.0]), np.arange(1))
     t0 = time.perf_counter()
-    tn.tangent_search([-3.0, 0.1], [3.0, 0.0], one)
+    tangent.tangent_search([-3.0, 0.1], [3.0, 0.0], one)
     t_load = time.perf_counter() - t0
     rss_before = _rss_mb()
     times = []
     for _ in range(repeat):  # a fresh copy of the disks each time: the grid is rebuilt
         d = Disks(disks.centers.copy(), disks.radii.copy(), disks.index.copy())
         t0 = time.perf_counter()
-        res = tn.tangent_search(s, g, d)
+        res = tangent.tangent_search(s, g, d)
         times.append(time.perf_counter() - t0)
     # The PlanResult as a planner returns it (waypoints: arcs sampled, refined against the
     # disks near each arc through the city's k-d tree, built here), on a fresh copy.
     d = Disks(disks.centers.copy(), disks.radii.copy(), disks.index.copy())
     t0 = time.perf_counter()
-    plan = tn.tangent_path(s, g, d)
+    plan = tangent.tangent_path(s, g, d)
     t_path = time.perf_counter() - t0
     print(json.dumps(dict(
         path_s=t_path, path_ok=bool(plan.success and plan.optimal_length == res.length),
@@ -106,12 +107,12 @@ def main():
         return
     import numpy as np
 
-    from docopt_cli.planning.exact import _tangent_numba as tn
+    from docopt_cli.planning.exact import tangent
     from docopt_cli.planning.obstacles.disks import Disks
 
     # Compile (or load) the kernel here once, so that the children only load it.
     t0 = time.perf_counter()
-    tn.tangent_search([-3.0, 0.1], [3.0, 0.0],
+    tangent.tangent_search([-3.0, 0.1], [3.0, 0.0],
                       Disks(np.array([[0.0, 0.0]]), np.array([1.0]), np.arange(1)))
     warm = time.perf_counter() - t0
     import numba

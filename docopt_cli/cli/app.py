@@ -415,11 +415,7 @@ def _plan_figures(route) -> dict:
     return figures
 
 
-# doc-aero sweep: its module imports only typer; the work is imported when it runs.
-from .sweep_cmd import sweep as _sweep  # noqa: E402
-
-app.command(name="sweep")(_sweep)
-
-
 if __name__ == "__main__":  # pragma: no cover
-    app()
+    from docopt_cli.cli.app import app as registered  # the imported copy, with sweep
+
+    registered()

@@ -19,7 +19,8 @@ import numpy as np
 from ..cruise import CruiseSolution, solve_cruise
 from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind, WindField
 from .cities import City, PolygonCity, blocking_disks, containing_disk, planning_area
-from .exact.disks import separated, visibility_path
+from .exact import visibility_path
+from .exact.disks import separated
 from .obstacles.base import Obstacles
 from .obstacles.disks import Disks
 from .result import PlanResult

@@ -6,6 +6,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: The planners' sentence for a goal that no path reaches (or a start that none leaves).
+WALLED_IN = "the goal cannot be reached: restricted airspace walls it in (or walls in the start)"
+#: The same in a wind that no heading beats on the way round.
+NO_HEADWAY = ("the goal cannot be reached: in this wind no heading that makes headway leads "
+              "to it round the restricted airspace")
+
 
 @dataclass(frozen=True)
 class PlanResult:

@@ -242,7 +242,7 @@ def test_cylinder_cities_plan_as_before():
     # of the disk planner called directly on the blocking disks, and docs/plan.md's 10.6893 km.
     from docopt_cli.config import load_config
     from docopt_cli.planning.cities import blocking_disks
-    from docopt_cli.planning.exact.disks import visibility_path
+    from docopt_cli.planning.exact import visibility_path
     from docopt_cli.runs import run_plan
 
     cfg = load_config(CONFIGS / "city.yaml")

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning.cities import City, blocking_disks, planning_area, random_city
-from docopt_cli.planning.exact.disks import separated, visibility_path
+from docopt_cli.planning.exact import visibility_path
+from docopt_cli.planning.exact.disks import separated
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.plan import PlannerSettings, PlanningError, plan_route
 from docopt_cli.planning.sampling.rrt import rrt_star

@@ -249,7 +249,7 @@ def test_the_exact_planner_gives_up_at_its_time_limit(monkeypatch):
     # A fake clock that jumps 10 s at every reading: the first round check is past 1 s.
     import itertools
 
-    from docopt_cli.planning.exact import disks as v
+    from docopt_cli.planning import exact as v
 
     cfg = d.load_config(ROOT / "configs/city.yaml")
     city = cfg.city.to_core()

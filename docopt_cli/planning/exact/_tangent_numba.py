@@ -7,9 +7,10 @@ made of tangent segments joined by arcs: the start's two tangents to each circle
 bitangents of each pair of circles and the two inner ones where the disks are apart by more than
 :data:`~.geometry.GAP_TOLERANCE`, each circle's two tangents to the goal, the straight line, and
 an end point lying on a circle (within the graze tolerance) as a node of that circle. A segment
-is blocked by a disk whose centre comes closer than ``_limit(r) = r (1 - 1e-9) - 1e-9``
-(grazing is free), tested with the formula of ``geometry._pair_distance_sq``; an arc by an
-interval of its circle covered by another disk (``visibility._covered`` and ``_arc_blocked``,
+is blocked by a disk whose centre comes closer than ``collision_limit(r) = r (1 - 1e-9) -
+1e-9`` (grazing is free), tested with the formula of ``obstacles.disks.pair_distance_sq``; an
+arc by an interval of its circle covered by another disk (``exact.disks._covered`` and
+``_arc_blocked``,
 mirrored to the comparison: disks apart by less than the gap tolerance touch and close the
 circle there).
 
@@ -86,20 +87,13 @@ heading-dependent costs of :mod:`.visibility` are not implemented here.
 from __future__ import annotations
 
 import math
-import time
-import weakref
-from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from .._jit import AVAILABLE as AVAILABLE  # whether the kernel is compiled
 from .._jit import jit
 from .._jit import jit as _jit
-from ..constants import GAP_TOLERANCE, GRAZE_TOLERANCE
-from ..obstacles.disks import Disks
-from ..paths import path_length
-from ..result import PlanResult
+from ..constants import GAP_TOLERANCE, GRAZE_TOLERANCE, TWO_PI
 
 
 def _jit_inline(function):
@@ -108,7 +102,6 @@ def _jit_inline(function):
     return jit(function, inline="always")
 
 
-TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
 _GRAZE = GRAZE_TOLERANCE
 _GAP = GAP_TOLERANCE
@@ -121,8 +114,6 @@ WINDOWS = 1024
 #: Cell side of the grid as a multiple of the mean spacing of the disks (at least the largest
 #: diameter).
 CELL_FACTOR = 1.0
-#: Expansions per kernel call (between time checks).
-SLICE = 4096
 
 # Float parameters.
 _SX, _SY, _GX, _GY, _UB, _RMAX, _OX, _OY, _H = range(9)
@@ -238,9 +229,10 @@ def _build_grid(cx, cy, r, ox, oy, h, ncol, nrow, margin):
 
 @_jit
 def _seg_blocked(ax, ay, bx, by, cx, cy, lim2, P, Q, reg_start, reg_idx, stamp):
-    """Whether the segment ``a -> b`` comes closer than ``_limit(r)`` to some disk's centre:
+    """Whether the segment ``a -> b`` comes closer than ``collision_limit(r)`` to some disk's
+    centre:
     the grid's cells walked along it (Amanatides and Woo), each disk tested once, exactly as
-    ``geometry._pair_distance_sq`` does; stops at the first."""
+    ``geometry.pair_distance_sq`` does; stops at the first."""
     n = Q[_N]
     ox, oy, h = P[_OX], P[_OY], P[_H]
     ncol, nrow = Q[_NCOL], Q[_NROW]
@@ -1108,17 +1100,18 @@ def _run(budget, P, Q, cx, cy, r, lim, lim2, cen_start, cen_idx, reg_start, reg_
     return EXHAUSTED, nf, ni, heap, df, di, cvf, evf, evi, hp
 
 
-# --------------------------------------------------------------------------- Python side
+# --------------------------------------------------------------------------- the kernels' state
 
 
-class _Index:
-    """The disks' arrays and grid, built once per :class:`~.geometry.Disks`. The kernel sees
-    the disks sorted by the cell of their centre (neighbours are neighbours in memory, which
-    spares the scans most cache misses); :attr:`order` maps its positions back."""
+class Index:
+    """The disks' arrays and grid as the kernels read them, built once per set of disks
+    (centres ``(n, 2)`` and radii ``(n,)`` [m]). The kernels see the disks sorted by the cell
+    of their centre (neighbours are neighbours in memory, which spares the scans most cache
+    misses); :attr:`order` maps their positions back."""
 
-    def __init__(self, disks: Disks):
-        c = np.asarray(disks.centers, dtype=float).reshape(-1, 2)
-        r = np.asarray(disks.radii, dtype=float).reshape(-1)
+    def __init__(self, centers, radii):
+        c = np.asarray(centers, dtype=float).reshape(-1, 2)
+        r = np.asarray(radii, dtype=float).reshape(-1)
         n = len(r)
         self.n = n
         self.rmax = float(r.max())
@@ -1153,6 +1146,8 @@ class _Index:
         return np.zeros(self.n + 1, np.int64)
 
     def params(self, s, g, ub):
+        """The kernels' float parameters for a search from ``s`` to ``g`` with the bound
+        ``ub`` on the length [m]."""
         return np.array([s[0], s[1], g[0], g[1], ub, self.rmax, self.ox, self.oy, self.h])
 
     def blocked(self, a, b, P, stamp):
@@ -1161,19 +1156,19 @@ class _Index:
                                  self.cy, self.lim2, P, self.Q, self.reg_start, self.reg_idx,
                                  stamp))
 
+    def on_circles(self, point):
+        """The circles (kernel positions) ``point`` lies on, within the graze tolerance, and
+        its angle on each (as ``exact.disks`` finds them for its graph)."""
+        d = np.hypot(point[0] - self.cx, point[1] - self.cy)
+        tol = self.r * _GRAZE + 1e-9
+        on = np.nonzero(np.abs(d - self.r) <= tol)[0]
+        ang = np.mod(np.arctan2(point[1] - self.cy[on], point[0] - self.cx[on]), TWO_PI)
+        return on, ang
 
-_INDEXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
-
-def _index(disks: Disks) -> _Index:
-    idx = _INDEXES.get(disks)
-    if idx is None:
-        idx = _INDEXES[disks] = _Index(disks)
-    return idx
-
-
-class _State:
-    """The kernel's arrays for one search."""
+class State:
+    """The kernels' arrays for one search (grown by doubling inside the kernels), and what
+    the search reads back from them."""
 
     def __init__(self, n):
         self.nf = np.empty((1024, 4))
@@ -1198,6 +1193,8 @@ class _State:
         self.th = np.empty(WINDOWS)
 
     def push(self, c, s, ang, g, f, parent):
+        """Push an arrival on circle ``c`` (kernel position; ``n`` the start) in sense ``s``
+        at angle ``ang``, cost ``g`` and estimate ``f``, from node ``parent``."""
         u = int(self.st[_ST_NN])
         self.nf[u] = (g, f, ang, 0.0)
         self.ni[u] = (c, s, parent, -1)
@@ -1206,266 +1203,60 @@ class _State:
         self.st[_ST_NH] += 1
         return u
 
+    def run(self, idx: Index, P, stamp, budget: int) -> int:
+        """Up to ``budget`` expansions of the A* with the parameters ``P``
+        (:meth:`Index.params`): :data:`FOUND`, :data:`EXHAUSTED` (nothing within the bound) or
+        :data:`SLICED` (the budget spent)."""
+        out = _run(budget, P, idx.Q, idx.cx, idx.cy, idx.r, idx.lim, idx.lim2, idx.cen_start,
+                   idx.cen_idx, idx.reg_start, idx.reg_idx, stamp, self.nf, self.ni,
+                   self.heap, self.df, self.di, self.lst, self.lst_g, self.cvf, self.cvl,
+                   self.exph, self.st, self.evf, self.evi, self.hp, self.wl, self.wh, self.wn,
+                   self.tl, self.th)
+        (self.nf, self.ni, self.heap, self.df, self.di, self.cvf, self.evf, self.evi,
+         self.hp) = out[1:]
+        return int(out[0])
 
-@dataclass
-class TangentPath:
-    """The exact path as the kernel found it.
+    def stats(self) -> dict:
+        """The search's counts: nodes expanded and pushed, circles whose departures were
+        generated (lists), disks their scans met, exact segment tests, candidates certified
+        blocked by the windows."""
+        st = self.st
+        return dict(expanded=int(st[_ST_EXP]), pushed=int(st[_ST_PUSH]),
+                    lists=int(st[_ST_LISTS]), scanned=int(st[_ST_DISKS]),
+                    tests=int(st[_ST_TESTS]), certified=int(st[_ST_CERT]))
 
-    Attributes
-    ----------
-    success : bool
-        Whether a path was found.
-    length : float
-        Its exact length (arcs as arcs) [m]; inf without a path.
-    circles, senses : ndarray of int
-        The circles it goes round, in order (positions in the disks), and the sense on each
-        (0 counter-clockwise, 1 clockwise).
-    arrive, leave : ndarray
-        Angles [rad] where it arrives on and leaves each circle (the arc runs from ``arrive``
-        to ``leave`` in the circle's sense).
-    expanded, pushed, lists, scanned, tests, certified, rounds : int
-        Nodes expanded, nodes pushed, circles whose departures were generated (lists made),
-        disks met by their scans, exact segment tests, candidate segments certified blocked
-        by the windows, bound rounds (the counts are those of the last round).
-    bound : float
-        The last bound on the length [m] (inf: unbounded).
-    timed_out : bool
-        Whether the time limit stopped the search.
-    message : str
-        Why there is no path (empty with one).
-    """
+    def path(self, idx: Index):
+        """After :data:`FOUND`: the path's exact length [m], the circles it goes round (positions
+        in the disks as given), the sense on each (0 counter-clockwise, 1 clockwise) and the
+        angles where it arrives on and leaves each [rad]."""
+        nf, ni = self.nf, self.ni
+        chain = []
+        u = int(self.st[_ST_GOAL])
+        while u >= 0:
+            chain.append(u)
+            u = int(ni[u, _NP])
+        chain.reverse()  # start, circle nodes..., goal
+        mid = chain[1:-1]
+        circles = idx.order[np.array([ni[u, _NC] for u in mid], dtype=np.int64)]
+        senses = np.array([ni[u, _NS] for u in mid], dtype=np.int64)
+        arrive = np.array([nf[u, _NA] for u in mid], dtype=float)
+        leave = np.array([nf[v, _ND] for v in chain[2:]], dtype=float)
+        return float(nf[chain[-1], _NG]), circles, senses, arrive, leave
 
-    success: bool
-    length: float
-    circles: np.ndarray
-    senses: np.ndarray
-    arrive: np.ndarray
-    leave: np.ndarray
-    expanded: int = 0
-    pushed: int = 0
-    lists: int = 0
-    scanned: int = 0
-    tests: int = 0
-    certified: int = 0
-    rounds: int = 0
-    bound: float = math.inf
-    timed_out: bool = False
-    message: str = ""
-
-    def points(self, start, goal, disks: Disks):
-        """The path's nodes and steps in the form of ``visibility._waypoints``."""
-        xy = [np.asarray(start, dtype=float)]
-        steps: list[tuple] = []
-        for c, s, a, b in zip(self.circles, self.senses, self.arrive, self.leave):
-            center, rad = disks.centers[c], float(disks.radii[c])
-            p = center + rad * np.array([math.cos(a), math.sin(a)])
-            q = center + rad * np.array([math.cos(b), math.sin(b)])
-            xy.append(p)
-            steps.append(("segment",))
-            width = (b - a) % TWO_PI if s == 0 else (a - b) % TWO_PI
-            if width > 0:
-                xy.append(q)
-                start_angle = a if s == 0 else b
-                steps.append(("arc", int(c), float(start_angle), float(width), s == 0))
-        xy.append(np.asarray(goal, dtype=float))
-        steps.append(("segment",))
-        points = np.array(xy)
-        return steps, (list(range(len(points))), points, len(points))
-
-
-def _on_circles(point, idx: _Index):
-    """The circles (kernel positions) ``point`` lies on, within the graze tolerance, and its
-    angle on each (as ``visibility._point_on_circles``)."""
-    d = np.hypot(point[0] - idx.cx, point[1] - idx.cy)
-    tol = idx.r * _GRAZE + 1e-9
-    on = np.nonzero(np.abs(d - idx.r) <= tol)[0]
-    ang = np.mod(np.arctan2(point[1] - idx.cy[on], point[0] - idx.cx[on]), TWO_PI)
-    return on, ang
-
-
-def departures(start, goal, disks: Disks, circle, *, bound: float = math.inf,
-               cost: float = 0.0):
-    """The free departures the kernel generates for ``circle`` (a position in ``disks``; -1:
-    the start's tangents) with the given bound, for a circle reached at ``cost`` or more
-    (what the search prunes with), for inspection and tests.
-
-    Returns a dict of arrays: ``target`` (positions in ``disks``; -2 the goal), ``sense``
-    (on the circle; 0 counter-clockwise, 1 clockwise), ``angle`` (contact angle on the
-    circle, 0 for the start), ``target_sense``, ``target_angle`` and ``length``.
-    """
-    s = np.asarray(start, dtype=float).reshape(2)
-    g = np.asarray(goal, dtype=float).reshape(2)
-    idx = _index(disks)
-    rank = np.empty(idx.n, np.int64)
-    rank[idx.order] = np.arange(idx.n)
-    src = idx.n if circle < 0 else int(rank[circle])
-    state = _State(idx.n)
-    gbase = 0.0 if circle < 0 else float(cost)
-    out = _build_list(src, gbase, idx.params(s, g, float(bound)), idx.Q, idx.cx, idx.cy,
-                      idx.r, idx.lim, idx.lim2, idx.cen_start, idx.cen_idx, idx.reg_start,
-                      idx.reg_idx, idx.stamps(), state.df, state.di, state.lst, state.lst_g,
-                      state.st, state.evf, state.evi, state.hp, state.wl, state.wh, state.wn,
-                      state.tl, state.th)
-    df, di = out[0], out[1]
-    first, count = state.lst[src]
-    rows = slice(first, first + count)
-    j = di[rows, _DJ]
-    target = np.where(j >= 0, idx.order[np.maximum(j, 0)], j)
-    return dict(target=target, sense=di[rows, _DS].copy(), angle=df[rows, _DA].copy(),
-                target_sense=di[rows, _DS2].copy(), target_angle=df[rows, _DB].copy(),
-                length=df[rows, _DL].copy(), certified=int(state.st[_ST_CERT]),
-                tests=int(state.st[_ST_TESTS]))
-
-
-def tangent_search(start, goal, disks: Disks, *, initial_slack: float = 3e-3,
-                   time_limit: float | None = None, bound: float | None = None,
-                   check_separation: bool = True) -> TangentPath:
-    """The exact shortest path from ``start`` to ``goal`` among ``disks`` (see the module's
-    docstring), as a :class:`TangentPath`.
-
-    Parameters
-    ----------
-    start, goal : array_like, shape (2,)
-        End points [m], outside every disk (on a circle is outside).
-    disks : Disks
-        Blocking disks.
-    initial_slack : float
-        The first bound is the straight line times ``1 + initial_slack``; a search that finds
-        nothing within it is repeated with the excess over the straight line four times
-        larger, and unbounded once the bound would leave nothing out.
-    time_limit : float, optional
-        Give up after this many seconds [s] (``timed_out``), checked every :data:`SLICE`
-        expansions.
-    bound : float, optional
-        Search with this bound only [m] (inf: unbounded), instead of the widening rounds.
-    check_separation : bool
-        When a bounded round finds nothing, ask :func:`.visibility.separated` whether the
-        disks wall the goal in (the start) before widening: cheap, where the unbounded search
-        would explore everything the start can reach. False leaves it to the search.
-    """
-    if not AVAILABLE:  # pragma: no cover
-        raise RuntimeError("the compiled tangent planner needs numba")
-    from .disks import WALLED_IN
-
-    t0 = time.perf_counter()
-    s = np.asarray(start, dtype=float).reshape(2)
-    g = np.asarray(goal, dtype=float).reshape(2)
-    direct = math.hypot(*(g - s))
-    empty_i = np.empty(0, np.int64)
-    empty_f = np.empty(0)
-    if len(disks) == 0:
-        return TangentPath(True, direct, empty_i, empty_i, empty_f, empty_f)
-    idx = _index(disks)
-    stamp = idx.stamps()
-    P = idx.params(s, g, math.inf)
-    for name, p in (("start", s), ("goal", g)):
-        if idx.blocked(p, p, P, stamp):
-            return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                               message=f"the {name} lies inside restricted airspace")
-    if not idx.blocked(s, g, P, stamp):
-        return TangentPath(True, direct, empty_i, empty_i, empty_f, empty_f)
-    on_s, ang_s = _on_circles(s, idx)
-    lo = np.minimum((np.c_[idx.cx, idx.cy] - idx.r[:, None]).min(axis=0), np.minimum(s, g))
-    hi = np.maximum((np.c_[idx.cx, idx.cy] + idx.r[:, None]).max(axis=0), np.maximum(s, g))
-    complete = direct + 3.0 * math.hypot(*(hi - lo)) + 10.0 * idx.rmax
-    if bound is not None:
-        ub = float(bound)
-    else:
-        ub = direct * (1.0 + initial_slack) + 1e-9 * (1.0 + direct)
-    rounds = 0
-    while True:
-        rounds += 1
-        if ub > complete:
-            ub = math.inf
-        P = idx.params(s, g, ub)
-        state = _State(idx.n)
-        state.push(idx.n, 0, 0.0, 0.0, direct, -1)
-        for c, a in zip(on_s, ang_s):
-            for sense in (0, 1):
-                state.push(int(c), sense, float(a), 0.0, direct, 0)
-        arrays = [state.nf, state.ni, state.heap, state.df, state.di, state.cvf, state.evf,
-                  state.evi, state.hp]
-        timed_out = False
-        while True:
-            out = _run(SLICE, P, idx.Q, idx.cx, idx.cy, idx.r, idx.lim, idx.lim2,
-                       idx.cen_start, idx.cen_idx, idx.reg_start, idx.reg_idx, stamp,
-                       arrays[0], arrays[1], arrays[2], arrays[3], arrays[4], state.lst,
-                       state.lst_g, arrays[5], state.cvl, state.exph, state.st, arrays[6],
-                       arrays[7], arrays[8], state.wl, state.wh, state.wn, state.tl, state.th)
-            status = out[0]
-            arrays = list(out[1:])
-            if status != SLICED:
-                break
-            if time_limit is not None and time.perf_counter() - t0 > time_limit:
-                timed_out = True
-                break
-        st = state.st
-        stats: dict[str, Any] = dict(expanded=int(st[_ST_EXP]), pushed=int(st[_ST_PUSH]),
-                     lists=int(st[_ST_LISTS]), scanned=int(st[_ST_DISKS]),
-                     tests=int(st[_ST_TESTS]),
-                     certified=int(st[_ST_CERT]), rounds=rounds, bound=ub)
-        if status == FOUND:
-            nf, ni = arrays[0], arrays[1]
-            chain = []
-            u = int(st[_ST_GOAL])
-            while u >= 0:
-                chain.append(u)
-                u = int(ni[u, _NP])
-            chain.reverse()  # start, circle nodes..., goal
-            mid = chain[1:-1]
-            circles = idx.order[np.array([ni[u, _NC] for u in mid], dtype=np.int64)]
-            senses = np.array([ni[u, _NS] for u in mid], dtype=np.int64)
-            arrive = np.array([nf[u, _NA] for u in mid], dtype=float)
-            leave = np.array([nf[v, _ND] for v in chain[2:]], dtype=float)
-            return TangentPath(True, float(nf[chain[-1], _NG]), circles, senses, arrive, leave,
-                               **stats)
-        if timed_out:
-            return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                               timed_out=True, message=f"the exact planner gave up after "
-                               f"{time_limit:g} s (planner.time_limit)", **stats)
-        if ub == math.inf or bound is not None:
-            return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                               message=WALLED_IN if ub == math.inf else
-                               "no path within the bound", **stats)
-        if check_separation:
-            from .disks import separated
-
-            check_separation = False
-            if separated(s, g, disks):
-                stats["bound"] = math.inf
-                return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                                   message=WALLED_IN, **stats)
-        ub = direct + 4.0 * (ub - direct)
-
-
-def tangent_path(start, goal, disks: Disks, *, arc_step: float = math.radians(1.0),
-                 initial_slack: float = 3e-3, time_limit: float | None = None,
-                 check_separation: bool = True) -> PlanResult:
-    """The exact shortest path among disks (:func:`tangent_search`, whose parameters these
-    are) as a :class:`~.result.PlanResult`, as :func:`.visibility.visibility_path` returns
-    it: ``optimal_length`` exact (arcs as arcs), ``waypoints`` with the arcs sampled by
-    circumscribed polylines (``visibility._waypoints``, ``arc_step`` the largest angle of one
-    of their segments [rad]), ``tree_size`` the nodes pushed, ``obstacles_considered`` the
-    circles whose departures were generated."""
-    from .disks import _waypoints
-
-    t0 = time.perf_counter()
-    s = np.asarray(start, dtype=float).reshape(2)
-    g = np.asarray(goal, dtype=float).reshape(2)
-    res = tangent_search(s, g, disks, initial_slack=initial_slack, time_limit=time_limit,
-                         check_separation=check_separation)
-    if not res.success:
-        return PlanResult(False, res.message, "tangent", np.empty((0, 2)),
-                          planning_time=time.perf_counter() - t0, obstacles_considered=res.lists)
-    if len(res.circles) == 0:
-        wp = np.array([s, g])
-        return PlanResult(True, "the straight line is free", "tangent", wp, res.length,
-                          res.length, res.length, tree_size=2,
-                          planning_time=time.perf_counter() - t0)
-    steps, nodes = res.points(s, g, disks)
-    wp = _waypoints(steps, nodes, disks, arc_step)
-    return PlanResult(True, f"exact shortest path ({res.expanded} nodes expanded, "
-                      f"{res.lists} circles' tangents generated, {res.rounds} bound rounds)",
-                      "tangent", wp, path_length(wp), res.length, res.length,
-                      tree_size=res.pushed, planning_time=time.perf_counter() - t0,
-                      obstacles_considered=res.lists)
+    def departures(self, idx: Index, src: int, gbase: float, P, stamp) -> dict:
+        """The free departures the kernel generates for the circle ``src`` (a kernel position;
+        ``n`` the start) reached at cost ``gbase``, as :func:`.tangent.departures` returns
+        them."""
+        out = _build_list(src, gbase, P, idx.Q, idx.cx, idx.cy, idx.r, idx.lim, idx.lim2,
+                          idx.cen_start, idx.cen_idx, idx.reg_start, idx.reg_idx, stamp,
+                          self.df, self.di, self.lst, self.lst_g, self.st, self.evf, self.evi,
+                          self.hp, self.wl, self.wh, self.wn, self.tl, self.th)
+        df, di = out[0], out[1]
+        first, count = self.lst[src]
+        rows = slice(first, first + count)
+        j = di[rows, _DJ]
+        target = np.where(j >= 0, idx.order[np.maximum(j, 0)], j)
+        return dict(target=target, sense=di[rows, _DS].copy(), angle=df[rows, _DA].copy(),
+                    target_sense=di[rows, _DS2].copy(), target_angle=df[rows, _DB].copy(),
+                    length=df[rows, _DL].copy(), certified=int(self.st[_ST_CERT]),
+                    tests=int(self.st[_ST_TESTS]))

@@ -39,7 +39,6 @@ polygons bring their own planner (:mod:`.polygon_visibility`).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 
@@ -48,28 +47,20 @@ import numpy as np
 from ..constants import GAP_TOLERANCE, GRAZE_TOLERANCE, TWO_PI
 from ..obstacles.disks import (
     Disks,
-    _Grid,
-    _limit,
-    _pair_distance_sq,
-    _walk,
+    collision_limit,
+    disk_grid,
     disk_point_tangents,
     pair_bitangents,
-    segments_collide,
+    pair_distance_sq,
+    walk_blocked,
 )
 from ..paths import path_length
-from ..result import PlanResult
+from ..result import NO_HEADWAY, WALLED_IN, PlanResult
+from .arcs import waypoints
 
 #: Pairs of disks whose bitangents are generated and tested at once (fewer under a tight
 #: memory limit).
 PAIR_CHUNK = 200_000
-#: The exact planner among disks for lengths: ``"auto"`` (the compiled lazy tangent-graph A*
-#: of :mod:`._tangent_numba` when numba is installed and the city has at least
-#: :data:`KERNEL_MIN_DISKS` blocking disks, else the relaxation below), ``"compiled"`` or
-#: ``"relaxation"``. A cost that depends on the heading (wind) always takes the relaxation.
-EXACT_KERNEL = "auto"
-#: Blocking disks from which ``"auto"`` takes the compiled planner: below, the relaxation
-#: plans in well under a second, less than a new process needs to load the compiled code.
-KERNEL_MIN_DISKS = 30_000
 #: Each relaxation round also tests against the city every segment of its graph on a path
 #: at most this fraction dearer than the round's optimum, and adds the disks they enter: the
 #: paths the next rounds would try, caught at once (fewer rounds). 0 tests the path only. A
@@ -90,11 +81,6 @@ DISK_BYTES = 160
 CANDIDATE_BYTES = 400
 #: Working memory besides the graph and the candidates (estimate) [bytes].
 WORK_BYTES = 2_000_000
-
-WALLED_IN = "the goal cannot be reached: restricted airspace walls it in (or walls in the start)"
-NO_HEADWAY = ("the goal cannot be reached: in this wind no heading that makes headway leads "
-              "to it round the restricted airspace")
-
 
 class MemoryLimitExceeded(Exception):
     """The planner would need more memory than its limit (the message says how much)."""
@@ -253,8 +239,8 @@ class _SubsetIndex:
         self.ids = ids
         self.centers = c = city.centers[ids]
         self.radii = radii = city.radii[ids]
-        self.lim = lim = _limit(radii)
-        self.grid = _Grid(c, radii)
+        self.lim = lim = collision_limit(radii)
+        self.grid = disk_grid(c, radii)
         self.row = np.full(len(city), -1, dtype=np.int64)
         self.row[ids] = np.arange(len(ids))
         n = len(ids)
@@ -379,12 +365,12 @@ class _SubsetIndex:
                 continue
             nb = self.nbr[self.row[ends[sel]]]
             k = nb.shape[1]
-            d2 = _pair_distance_sq(np.repeat(P[sel], k, axis=0), np.repeat(Q[sel], k, axis=0),
+            d2 = pair_distance_sq(np.repeat(P[sel], k, axis=0), np.repeat(Q[sel], k, axis=0),
                                    self.centers[nb.ravel()]).reshape(-1, k)
             out[sel[(d2 < lim_sq[nb]).any(axis=1)]] = True
         rest = np.nonzero(~out)[0]
         if rest.size:
-            out[rest] = _walk(self.grid, P[rest], Q[rest], self.centers, self.lim)
+            out[rest] = walk_blocked(self.grid, P[rest], Q[rest], self.centers, self.lim)
         return out
 
 
@@ -586,12 +572,12 @@ class _Relaxation:
             blocked = np.zeros(len(self.length), dtype=bool)
             lo = np.minimum(self.P, self.Q)
             hi = np.maximum(self.P, self.Q)
-            lim = np.maximum(_limit(self.city.radii[new]), 0.0)
+            lim = np.maximum(collision_limit(self.city.radii[new]), 0.0)
             for c, r, lim_k in zip(self.city.centers[new], self.city.radii[new], lim):
                 near = np.nonzero((lo[:, 0] - r < c[0]) & (hi[:, 0] + r > c[0])
                                   & (lo[:, 1] - r < c[1]) & (hi[:, 1] + r > c[1]))[0]
                 if near.size:
-                    d2 = _pair_distance_sq(self.P[near], self.Q[near],
+                    d2 = pair_distance_sq(self.P[near], self.Q[near],
                                            np.broadcast_to(c, (near.size, 2)))
                     blocked[near[d2 < lim_k * lim_k]] = True
             keep = ~blocked
@@ -755,8 +741,8 @@ class _Relaxation:
             return np.empty(0, np.int64)
         out = ~self.in_s[disk]
         seg, disk = seg[out], disk[out]
-        lim = np.maximum(_limit(city.radii[disk]), 0.0)
-        d2 = _pair_distance_sq(self.P[k[seg]], self.Q[k[seg]], city.centers[disk])
+        lim = np.maximum(collision_limit(city.radii[disk]), 0.0)
+        d2 = pair_distance_sq(self.P[k[seg]], self.Q[k[seg]], city.centers[disk])
         inside = d2 < lim * lim
         free = np.ones(k.size, dtype=bool)
         free[seg[inside]] = False
@@ -812,51 +798,6 @@ def _gb(nbytes: float) -> str:
     return f"{nbytes / 1e9:.2f} GB" if nbytes >= 1e8 else f"{nbytes / 1e6:.0f} MB"
 
 
-# --------------------------------------------------------------------------- waypoints
-
-
-def _arc_points(center, radius, a0, delta, direction, step):
-    """Vertices of the circumscribed polyline along an arc (its edges are tangent to the
-    circle, so it never enters the disk), excluding both ends."""
-    n = max(1, math.ceil(abs(delta) / step))
-    d = delta / n
-    k = np.arange(n)
-    ang = a0 + direction * (k + 0.5) * d
-    rad = radius / math.cos(d / 2)
-    return center[None, :] + rad * np.column_stack([np.cos(ang), np.sin(ang)])
-
-
-def _waypoints(steps, nodes, city: Disks, step, refine: bool = True):
-    """The path's polyline: arcs as circumscribed polylines, refined where one would enter a
-    neighbouring disk (tested against the disks near the arc's circle only)."""
-    path, xy, _ = nodes
-    pts = [xy[path[0]]]
-    for (a, b), how in zip(zip(path[:-1], path[1:]), steps):
-        if how[0] == "arc":
-            _, k, start, width, ccw = how
-            a0, direction = (start, 1.0) if ccw else (start + width, -1.0)
-            c, r = city.centers[k], city.radii[k]
-            sub = step
-            near = None
-            for _ in range(8 if refine else 1):
-                verts = _arc_points(c, r, a0, width, direction, sub)
-                if not refine:
-                    break
-                if near is None:
-                    _, near = city.near_points(c, r / math.cos(step / 2) - r + 1e-6)
-                    near = near[near != k]
-                    if near.size == 0:
-                        break
-                line = np.concatenate([[xy[a]], verts, [xy[b]]])
-                if not segments_collide(line[:-1], line[1:], city.centers[near],
-                                        city.radii[near]).any():
-                    break
-                sub /= 4
-            pts.extend(verts)
-        pts.append(xy[b])
-    return np.array(pts)
-
-
 # --------------------------------------------------------------------------- walled in
 
 
@@ -905,7 +846,7 @@ def separated(start, goal, disks: Disks, *, memory_limit: float | None = None) -
     starts = np.concatenate([[0], np.cumsum(sizes)])
     for comp in candidates:
         members = order[starts[comp]:starts[comp + 1]]
-        result = visibility_path(s, g, disks.subset(members), check_separation=False,
+        result = relaxation_path(s, g, disks.subset(members), check_separation=False,
                                  memory_limit=memory_limit, complete=True)
         if not result.success:
             return True
@@ -915,52 +856,19 @@ def separated(start, goal, disks: Disks, *, memory_limit: float | None = None) -
 # --------------------------------------------------------------------------- the planner
 
 
-def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.radians(1.0),
+def relaxation_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.radians(1.0),
                     initial_slack=3e-3, memory_limit: float | None = None,
                     check_separation: bool = True, complete: bool = False,
                     margin: float | None = None, time_limit: float | None = None,
-                    near_slack: float = NEAR_SLACK) -> PlanResult:
-    """Exact minimum-cost path from ``start`` to ``goal`` among ``disks``.
+                    near_slack: float = NEAR_SLACK, compiled=None) -> PlanResult:
+    """Exact minimum-cost path from ``start`` to ``goal`` among ``disks`` by the relaxation of
+    this module; the parameters and the result are those of
+    :func:`docopt_cli.planning.exact.visibility_path`, which plans through it.
 
-    Parameters
-    ----------
-    start, goal : array_like, shape (2,)
-        End points [m]; they must lie outside every disk (on a circle is outside).
-    disks : Disks
-        Blocking disks.
-    edge_cost : callable, optional
-        None for lengths; a cost proportional to length with the attribute ``per_metre``
-        (:class:`~.rrt.LengthCost`); or a heading-dependent cost with ``per_metre_at(heading)``
-        and ``per_metre`` (the smallest over headings), such as :class:`~.wind.HeadingCost`:
-        then the graph is directed and the path is the exact minimum-cost one where that
-        cost is convex in the displacement.
-    arc_step : float
-        Largest angle subtended by one segment of a sampled arc [rad].
-    initial_slack : float
-        The first pruning bound is the straight line's cost times ``1 + initial_slack``.
-    memory_limit : float, optional
-        Bytes the planner may use; it stops with a message (``success`` False) before it
-        would need more.
-    check_separation : bool
-        Run :func:`separated` first (a caller that already did may skip it).
-    complete : bool
-        No ellipse pruning (every disk of the relaxation in the graph), as the walled-in test
-        needs.
-    margin : float, optional
-        Disks within this distance [m] of a path are added to the relaxation with the ones it
-        enters (fewer rounds, more disks); by default a twentieth of the largest radius.
-    time_limit : float, optional
-        Give up (``success`` False) when a relaxation round starts past this many seconds [s].
-    near_slack : float
-        Each round also tests the graph's segments on paths at most this fraction dearer than
-        its optimum against the city (:data:`NEAR_SLACK`); 0 tests the round's path only.
-
-    Returns
-    -------
-    PlanResult
-        ``optimal_length`` is the exact length, ``cost`` the exact cost (arcs as arcs);
-        ``length`` is that of the sampled waypoints; ``obstacles_considered`` the number of
-        disks the relaxation took into account.
+    ``compiled``, optional, is ``compiled(start, goal, costs, t0)``: asked once the checks
+    common to both planners have passed (the memory for the city's index, the straight line,
+    the walled-in test), it returns the path of another planner (the compiled tangent graph),
+    or None to let the relaxation plan.
     """
     t0 = time.perf_counter()
     s = np.asarray(start, dtype=float)
@@ -987,8 +895,10 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
                           planning_time=time.perf_counter() - t0)
     if check_separation and separated(s, g, disks, memory_limit=memory_limit):
         return fail(WALLED_IN)
-    if _use_kernel(disks, costs, complete):
-        return _kernel_path(s, g, disks, costs, arc_step, initial_slack, time_limit, t0)
+    if compiled is not None:
+        found = compiled(s, g, costs, t0)
+        if found is not None:
+            return found
     if margin is None:
         margin = 0.05 * disks.max_radius
     base = direct * costs.unit  # no path costs less (graph units)
@@ -1024,57 +934,19 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
             hit = relax.entered(steps, nodes)
             if hit.size == 0:
                 break
-            wp = _waypoints(steps, nodes, disks, arc_step, refine=False)
+            wp = waypoints(steps, nodes, disks, arc_step, refine=False)
             if near_slack > 0:
                 hit = np.union1d(hit, relax.near_optimal_entered(cost, near_slack))
             relax.add(_near_path(disks, wp, margin, hit))
     except MemoryLimitExceeded as exc:
         return fail(str(exc), len(relax.members))
-    wp = _waypoints(steps, nodes, disks, arc_step)
+    wp = waypoints(steps, nodes, disks, arc_step)
     return PlanResult(True, f"exact {'minimum-cost' if costs.directed else 'shortest'} path "
                       f"({rounds} relaxation rounds, {len(relax.members)} of {len(disks)} disks"
                       f", {relax.peak_segments} segments)", "visibility", wp,
                       path_length(wp), costs.total(length, cost), length,
                       tree_size=nodes[2], planning_time=time.perf_counter() - t0,
                       obstacles_considered=len(relax.members))
-
-
-def _use_kernel(disks: Disks, costs: _Costs, complete: bool) -> bool:
-    """Whether the compiled lazy tangent-graph A* (:mod:`._tangent_numba`) plans instead of
-    the relaxation: under :data:`EXACT_KERNEL`, for lengths (no directed cost), with numba
-    installed, and under ``"auto"`` for cities of :data:`KERNEL_MIN_DISKS` blocking disks or
-    more (below, the relaxation takes less than loading the compiled code in a new process)."""
-    if EXACT_KERNEL not in ("auto", "compiled", "relaxation"):
-        raise ValueError(f"EXACT_KERNEL: expected 'auto', 'compiled' or 'relaxation', not "
-                         f"{EXACT_KERNEL!r}")
-    if EXACT_KERNEL == "relaxation" or costs.directed or complete:
-        return False
-    if EXACT_KERNEL == "auto" and len(disks) < KERNEL_MIN_DISKS:
-        return False
-    from . import _tangent_numba
-
-    return _tangent_numba.AVAILABLE
-
-
-def _kernel_path(s, g, disks: Disks, costs: _Costs, arc_step, initial_slack, time_limit,
-                 t0) -> PlanResult:
-    """:func:`._tangent_numba.tangent_path` as this module's planner reports it. With a time
-    limit, the compiled code is loaded first (a one-disk query: about 0.4 s in a new process,
-    its first compile 25-35 s), which is start-up, not the search's time."""
-    from . import _tangent_numba
-
-    if time_limit is not None:
-        time_limit -= time.perf_counter() - t0  # the walled-in test counts, the load not
-        _tangent_numba.tangent_search(np.array([-2.0, 0.0]), np.array([2.0, 0.0]),
-                                      Disks(np.zeros((1, 2)), np.ones(1), np.arange(1)))
-    found = _tangent_numba.tangent_path(s, g, disks, arc_step=arc_step,
-                                        initial_slack=initial_slack, time_limit=time_limit)
-    elapsed = time.perf_counter() - t0
-    if not found.success:
-        return dataclasses.replace(found, planner="visibility", planning_time=elapsed)
-    length = float(found.optimal_length if found.optimal_length is not None else found.length)
-    return dataclasses.replace(found, planner="visibility", planning_time=elapsed,
-                               cost=costs.total(length, length))
 
 
 def _near_path(disks: Disks, waypoints, margin, hit):
@@ -1085,7 +957,7 @@ def _near_path(disks: Disks, waypoints, margin, hit):
     seg, disk = disks.grid.candidates(a, b)
     if seg.size == 0:
         return hit
-    d2 = _pair_distance_sq(a[seg], b[seg], disks.centers[disk])
+    d2 = pair_distance_sq(a[seg], b[seg], disks.centers[disk])
     near = disk[d2 < (disks.radii[disk] + margin) ** 2]
     return np.union1d(hit, near)
 

@@ -53,8 +53,8 @@ the box is cut by vertical lines into strips of a few thousand vertices; the pol
 are split beforehand where they cross a cut, with the same computed point for both strips,
 so that the strips' triangles share their edges exactly (checked; else one piece); the strips
 are triangulated on :data:`MESH_THREADS` threads (GEOS releases the GIL). Adjacency,
-corners, pockets and the point-location grid (:class:`~.polygons._BoxGrid` on the triangles'
-boxes) are numpy.
+corners, pockets and the point-location grid (:func:`~..obstacles.polygons.box_grid` on the
+triangles' boxes) are numpy.
 
 Tolerances. ``tolerance`` (default :data:`~.polygons.POLYGON_TOLERANCE`, 1e-6 m) is the
 package's boundary tolerance: an end within it of a building counts as on its boundary. The
@@ -73,7 +73,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..obstacles.polygons import POLYGON_TOLERANCE, Polygons, _BoxGrid
+from ..obstacles.polygons import POLYGON_TOLERANCE, Polygons, box_grid
 from ..paths import path_length
 from ..result import PlanResult
 
@@ -723,7 +723,7 @@ class NavMesh:
         graph = coo_matrix((np.ones(len(t)), (t, nbr[t, k])), shape=(m, m))
         _, self.component = connected_components(graph, directed=False)
         lo, hi = p.min(axis=1), p.max(axis=1)
-        self._grid = _BoxGrid(np.column_stack([lo, hi]))
+        self._grid = box_grid(np.column_stack([lo, hi]))
         self._table = None
 
     def __len__(self):

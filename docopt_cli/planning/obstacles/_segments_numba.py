@@ -1,18 +1,19 @@
 """Whether segments enter disks, through the disks' uniform grid, one segment at a time in
-compiled code (numba, when installed): the test :func:`.geometry._walk` makes with numpy, for
-the calls with many segments (a roadmap's edges, a shortcut's candidate moves).
+compiled code (numba, when installed): the test :func:`.disks.walk_blocked` makes with numpy,
+for the calls with many segments (a roadmap's edges, a shortcut's candidate moves).
 
-The candidates are those of :meth:`.geometry._Grid.candidates`: each segment clipped to the
+The candidates are those of :meth:`.base.UniformGrid.candidates`: each segment clipped to the
 grid's box (Liang and Barsky), sampled every ``h/2`` (``ceil(length / (h/2)) + 1`` samples),
 and every disk registered in a sampled cell (a superset of the disks it enters: each point of
 the segment is within ``h/4`` of a sample, and a disk is registered in every cell within
 ``h/4`` of its box). Each candidate is tested exactly, with the arithmetic of
-:func:`.geometry._pair_distance_sq` on the whole segment, against the squared limit
+:func:`.disks.pair_distance_sq` on the whole segment, against the squared limit
 ``max(lim, 0)^2``; a segment stops at its first hit. The result is the numpy walk's.
 
 The first call in a fresh environment compiles the kernel (a few seconds); the code is cached
-on disk next to the module, and :func:`load` imports numba and loads it (the start-up of a
-planner with a time budget, before its clock starts).
+on disk next to the module, and :func:`.disks.load_segment_kernel` imports numba and loads it
+(the start-up of a planner with a time budget, before its clock starts). The module imports only
+the package's jit options: the grid comes in as its arrays.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from .._jit import jit as _jit
 
 def _clip(ax, ay, dx, dy, ox, oy, tx, ty):
     """The parameter range of ``a + t d`` inside the box ``[ox, tx] x [oy, ty]`` (as
-    :meth:`.geometry._Grid.clip`); ``t0 > t1`` where it misses."""
+    :meth:`.base.UniformGrid.clip`); ``t0 > t1`` where it misses."""
     t0, t1 = 0.0, 1.0
     for k in range(2):
         a = ax if k == 0 else ay
@@ -48,7 +49,7 @@ def _clip(ax, ay, dx, dy, ox, oy, tx, ty):
 _clip = _jit(_clip, inline="always")
 
 
-def _blocked(a, b, centers, lim_sq, keys, disk_of, origin, h, ncol, nrow, top, out):
+def _blocked(a, b, centers, lim_sq, keys, ids, origin, h, ncol, nrow, top, out):
     """``out[k]``: whether segment ``a[k] -> b[k]`` enters a registered disk."""
     ox, oy = origin[0], origin[1]
     tx, ty = top[0], top[1]
@@ -81,7 +82,7 @@ def _blocked(a, b, centers, lim_sq, keys, disk_of, origin, h, ncol, nrow, top, o
             lo = np.searchsorted(keys, key, side="left")
             hi = np.searchsorted(keys, key, side="right")
             for j in range(lo, hi):
-                d = disk_of[j]
+                d = ids[j]
                 cx, cy = centers[d, 0], centers[d, 1]
                 if len2 > 0:
                     u = ((cx - ax) * abx + (cy - ay) * aby) / len2
@@ -102,8 +103,8 @@ _blocked = _jit(_blocked)
 
 def segments_blocked(grid, a, b, centers, lim) -> np.ndarray:
     """Whether each segment ``a[k] -> b[k]`` enters a disk of ``grid`` (a
-    :class:`.geometry._Grid` of ``centers``), ``lim`` the disks' limits (see
-    :func:`.geometry._limit`)."""
+    :class:`.base.UniformGrid` of the disks' boxes, :func:`.disks.disk_grid`), ``lim`` the
+    disks' limits (see :func:`.disks.collision_limit`)."""
     a, b, centers = (_writable(x) for x in (a, b, centers))
     a, b = a.reshape(-1, 2), b.reshape(-1, 2)
     out = np.zeros(len(a), dtype=np.bool_)
@@ -111,7 +112,7 @@ def segments_blocked(grid, a, b, centers, lim) -> np.ndarray:
         return out
     lim_sq = np.maximum(np.asarray(lim, dtype=float), 0.0) ** 2
     _blocked(a, b, centers, lim_sq,
-             grid.keys.astype(np.int64, copy=False), grid.disk_of.astype(np.int64, copy=False),
+             grid.keys.astype(np.int64, copy=False), grid.ids.astype(np.int64, copy=False),
              np.asarray(grid.origin, dtype=float), float(grid.h), int(grid.ncol),
              int(grid.nrow), np.asarray(grid.top, dtype=float), out)
     return out
@@ -123,13 +124,3 @@ def _writable(x):
     x = np.ascontiguousarray(x, dtype=float)
     return x if x.flags.writeable else x.copy()
 
-
-def load() -> None:
-    """Import numba and load the kernel (or compile it) for the argument types of every
-    call: one segment against one disk."""
-    from .disks import _Grid
-
-    centers = np.zeros((1, 2))
-    radii = np.ones(1)
-    segments_blocked(_Grid(centers, radii), np.array([[-2.0, 0.0]]), np.array([[2.0, 0.0]]),
-                     centers, radii)

@@ -22,7 +22,7 @@ from functools import cached_property
 import numpy as np
 
 from ..constants import GAP_TOLERANCE, GRAZE_TOLERANCE, TWO_PI
-from .base import BoxIndex, Obstacles
+from .base import BoxIndex, Obstacles, UniformGrid
 
 #: Above this many (segment, disk) pairs, the segment tests go through the grid.
 _DENSE_PAIRS = 200_000
@@ -62,9 +62,9 @@ class Disks(Obstacles):
         return cKDTree(self.centers)
 
     @cached_property
-    def grid(self) -> _Grid:
-        """The uniform grid of the disks (see :class:`_Grid`), built on first use."""
-        return _Grid(self.centers, self.radii)
+    def grid(self) -> UniformGrid:
+        """The uniform grid of the disks (see :func:`disk_grid`), built on first use."""
+        return disk_grid(self.centers, self.radii)
 
     def contains(self, points) -> np.ndarray:
         """Whether each point lies strictly inside a disk (see :func:`points_in_disks`)."""
@@ -73,7 +73,7 @@ class Disks(Obstacles):
             return points_in_disks(p, self.centers, self.radii).any(axis=1)
         pt, disk = self.near_points(p, 0.0)
         d2 = ((p[pt] - self.centers[disk]) ** 2).sum(axis=1)
-        lim = np.maximum(_limit(self.radii[disk]), 0.0)
+        lim = np.maximum(collision_limit(self.radii[disk]), 0.0)
         out = np.zeros(len(p), dtype=bool)
         out[pt[d2 < lim * lim]] = True
         return out
@@ -98,11 +98,11 @@ class Disks(Obstacles):
         b = np.atleast_2d(np.asarray(b, dtype=float))
         a, b = np.broadcast_arrays(a, b)
         if (len(a) * len(self) > _DENSE_PAIRS and len(self) > 16) or len(self) > 2048:
-            kernel = _segment_kernel(len(a))
+            kernel = segment_kernel(len(a))
             if kernel is not None:
                 return kernel.segments_blocked(self.grid, a, b, self.centers,
-                                               _limit(self.radii))
-            return _walk(self.grid, a, b, self.centers, _limit(self.radii))
+                                               collision_limit(self.radii))
+            return walk_blocked(self.grid, a, b, self.centers, collision_limit(self.radii))
         return segments_collide(a, b, self.centers, self.radii)
 
     def entered(self, a, b) -> np.ndarray:
@@ -117,8 +117,8 @@ class Disks(Obstacles):
             return np.empty(0, np.int64)
         pair = np.unique(seg * len(self) + disk)
         seg, disk = pair // len(self), pair % len(self)
-        lim = np.maximum(_limit(self.radii[disk]), 0.0)
-        d2 = _pair_distance_sq(a[seg], b[seg], self.centers[disk])
+        lim = np.maximum(collision_limit(self.radii[disk]), 0.0)
+        d2 = pair_distance_sq(a[seg], b[seg], self.centers[disk])
         return np.unique(disk[d2 < lim * lim])
 
     def tangent_points(self, point):
@@ -152,17 +152,23 @@ class Disks(Obstacles):
         """A :class:`DiskIndex` (k-d tree on the centres)."""
         return DiskIndex(self)
 
+    def preload(self) -> None:
+        """Load the compiled segment test where long segments among many disks will go
+        through it (more than 16 disks, numba installed): see :func:`load_segment_kernel`."""
+        if len(self) > 16:
+            load_segment_kernel()
+
 
 #: Segment tests through the disks' grid: "auto" (compiled where numba is installed, for calls
 #: of :data:`KERNEL_MIN_SEGMENTS` segments or more, or any call once it is loaded), "compiled"
-#: (wherever numba is installed) or "numpy" (:func:`_walk`). The results are the same.
+#: (wherever numba is installed) or "numpy" (:func:`walk_blocked`). The results are the same.
 SEGMENT_KERNEL = "auto"
 #: Segments of a call for which "auto" loads the compiled test (importing numba and loading
 #: the cached kernel take about half a second in a fresh process).
 KERNEL_MIN_SEGMENTS = 2048
 
 
-def _segment_kernel(segments: int):
+def segment_kernel(segments: int):
     """The compiled segment test's module, or None where the numpy walk runs."""
     if SEGMENT_KERNEL == "numpy":
         return None
@@ -182,6 +188,19 @@ def _segment_kernel(segments: int):
     from . import _segments_numba
 
     return _segments_numba if _segments_numba.AVAILABLE else None
+
+
+def load_segment_kernel() -> None:
+    """Import numba and load the compiled segment test (or compile it) for the argument types
+    of every call, one segment against one disk, where the test runs (numba installed, and
+    :data:`SEGMENT_KERNEL` not "numpy")."""
+    kernel = segment_kernel(KERNEL_MIN_SEGMENTS)
+    if kernel is None:
+        return
+    centers = np.zeros((1, 2))
+    radii = np.ones(1)
+    kernel.segments_blocked(disk_grid(centers, radii), np.array([[-2.0, 0.0]]),
+                            np.array([[2.0, 0.0]]), centers, radii)
 
 
 def bridge_gaps(disks: Disks) -> Disks:
@@ -214,7 +233,9 @@ def bridge_gaps(disks: Disks) -> Disks:
                  np.concatenate([disks.index, disks.index[i]]))
 
 
-def _limit(radii):
+def collision_limit(radii):
+    """The squared-distance limit of the collision tests: a point closer to a centre than this
+    enters the disk (the radius less the graze tolerance, relative and absolute) [m]."""
     return radii * (1.0 - GRAZE_TOLERANCE) - 1e-9
 
 
@@ -222,7 +243,7 @@ def points_in_disks(points, centers, radii):
     """Boolean matrix: point ``k`` lies inside disk ``j`` (shape (k, j))."""
     p = np.atleast_2d(points)
     d2 = ((p[:, None, :] - centers[None, :, :]) ** 2).sum(axis=-1)
-    lim = np.maximum(_limit(radii), 0.0)
+    lim = np.maximum(collision_limit(radii), 0.0)
     return d2 < (lim * lim)[None, :]
 
 
@@ -240,7 +261,7 @@ def segment_distances(a, b, centers):
     return np.sqrt(((centers[None, :, :] - closest) ** 2).sum(-1))
 
 
-def _pair_distance_sq(a, b, c):
+def pair_distance_sq(a, b, c):
     """Squared distance from ``c[k]`` to the segment ``a[k] -> b[k]`` (row by row)."""
     ab = b - a
     len2 = (ab * ab).sum(axis=1)
@@ -254,7 +275,7 @@ def segments_collide(a, b, centers, radii, chunk=1_000_000):
     """For each segment ``a[k] -> b[k]``, whether it enters any disk (shape (k,)).
 
     Small problems test every segment against every disk (in chunks of at most ``chunk``
-    pairs); large ones first find candidate pairs on a uniform grid (:class:`_Grid`), then
+    pairs); large ones first find candidate pairs on a uniform grid (:func:`disk_grid`), then
     test only those exactly.
     """
     a = np.atleast_2d(np.asarray(a, dtype=float))
@@ -262,7 +283,7 @@ def segments_collide(a, b, centers, radii, chunk=1_000_000):
     out = np.zeros(len(a), dtype=bool)
     if len(radii) == 0 or len(a) == 0:
         return out
-    lim = _limit(radii)
+    lim = collision_limit(radii)
     if len(a) * len(radii) > _DENSE_PAIRS and len(radii) > 16:
         return _collide_windowed(a, b, centers, radii, lim, chunk)
     step = max(1, chunk // len(radii))
@@ -272,172 +293,33 @@ def segments_collide(a, b, centers, radii, chunk=1_000_000):
     return out
 
 
-class _Grid:
-    """Disks registered in the cells of a uniform grid (cell size ``h``) that meet their
-    bounding boxes widened by ``margin = h/4``.
-
-    The grid covers the disks' boxes with a cell to spare on every side; queries outside it
-    find nothing (no disk is registered there). Cells are keyed ``row * ncol + col`` and the
-    registrations sorted by key, so that a row's run of cells is one slice.
-    """
-
-    def __init__(self, centers, radii, h=None):
-        centers = np.asarray(centers, dtype=float).reshape(-1, 2)
-        radii = np.asarray(radii, dtype=float).reshape(-1)
-        self.n = len(radii)
-        if self.n == 0:
-            lo_corner = hi_corner = np.zeros(2)
-            rmax = 0.0
-        else:
-            lo_corner = (centers - radii[:, None]).min(axis=0)
-            hi_corner = (centers + radii[:, None]).max(axis=0)
+def disk_grid(centers, radii, h=None) -> UniformGrid:
+    """The :class:`~.base.UniformGrid` of the disks' bounding boxes, a cell to spare on every
+    side (queries outside it find nothing), the cell size by default the largest diameter (at
+    least 1/4096 of the span)."""
+    centers = np.asarray(centers, dtype=float).reshape(-1, 2)
+    radii = np.asarray(radii, dtype=float).reshape(-1)
+    boxes = np.concatenate([centers - radii[:, None], centers + radii[:, None]], axis=1)
+    if h is None:
+        if len(radii):
+            span = float(np.max(boxes[:, 2:].max(axis=0) - boxes[:, :2].min(axis=0))) + 1.0
             rmax = float(radii.max())
-        span = float(np.max(hi_corner - lo_corner)) + 1.0
-        self.h = h = float(h) if h is not None else max(2.0 * rmax, span / 4096.0, 1e-9)
-        self.margin = h / 4.0
-        self.origin = lo_corner - h
-        self.ncol = int(np.ceil((hi_corner - self.origin)[0] / h)) + 2
-        self.nrow = int(np.ceil((hi_corner - self.origin)[1] / h)) + 2
-        self.top = self.origin + h * np.array([self.ncol, self.nrow])
-        if self.n == 0:
-            self.keys = self.disk_of = np.empty(0, np.int64)
-            return
-        lo = np.floor((centers - radii[:, None] - self.margin - self.origin) / h).astype(np.int64)
-        hi = np.floor((centers + radii[:, None] + self.margin - self.origin) / h).astype(np.int64)
-        nx = hi[:, 0] - lo[:, 0] + 1
-        count = nx * (hi[:, 1] - lo[:, 1] + 1)
-        disk_of = np.repeat(np.arange(self.n), count)
-        offs = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-        keys = (lo[disk_of, 1] + offs // nx[disk_of]) * self.ncol + lo[disk_of, 0] \
-            + offs % nx[disk_of]
-        order = np.argsort(keys, kind="stable")
-        self.keys, self.disk_of = keys[order], disk_of[order]
-
-    @property
-    def nbytes(self) -> int:
-        """Memory held by the registrations [bytes]."""
-        return int(self.keys.nbytes + self.disk_of.nbytes)
-
-    def clip(self, a, b):
-        """The parameter range ``[t0, t1]`` of each segment inside the grid's box (Liang and
-        Barsky); ``t0 > t1`` where a segment misses it."""
-        d = b - a
-        t0 = np.zeros(len(a))
-        t1 = np.ones(len(a))
-        for k in range(2):
-            lo, hi = self.origin[k], self.top[k]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ta = (lo - a[:, k]) / d[:, k]
-                tb = (hi - a[:, k]) / d[:, k]
-            flat = d[:, k] == 0
-            inside = (a[:, k] >= lo) & (a[:, k] <= hi)
-            t0 = np.where(flat, np.where(inside, t0, 2.0), np.maximum(t0, np.minimum(ta, tb)))
-            t1 = np.where(flat, t1, np.minimum(t1, np.maximum(ta, tb)))
-        return t0, t1
-
-    def candidates(self, a, b):
-        """(segment, disk) pairs, a superset of the colliding ones: every point of a segment is
-        within ``h/4`` of one of its samples (spacing ``h/2``), and a disk is registered in
-        every cell within ``h/4`` of it."""
-        a = np.asarray(a, dtype=float)
-        b = np.asarray(b, dtype=float)
-        empty = np.empty(0, np.int64)
-        if self.n == 0 or len(a) == 0:
-            return empty, empty
-        h = self.h
-        t0, t1 = self.clip(a, b)
-        ok = t0 <= t1
-        if not ok.all():
-            idx = np.nonzero(ok)[0]
-            seg, disk = self.candidates(a[idx] + t0[idx, None] * (b - a)[idx],
-                                        a[idx] + t1[idx, None] * (b - a)[idx])
-            return idx[seg], disk
-        if (t0 > 0).any() or (t1 < 1).any():
-            d = b - a
-            a, b = a + t0[:, None] * d, a + t1[:, None] * d
-        length = np.sqrt(((b - a) ** 2).sum(axis=1))
-        n = np.ceil(length / (h / 2.0)).astype(np.int64) + 1
-        seg_of = np.repeat(np.arange(len(a)), n)
-        k = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
-        t = k / np.maximum(n[seg_of] - 1, 1)
-        pts = a[seg_of] + t[:, None] * (b - a)[seg_of]
-        cells = np.floor((pts - self.origin) / h).astype(np.int64)
-        inside = (cells[:, 0] >= 0) & (cells[:, 0] < self.ncol) & (cells[:, 1] >= 0) & \
-            (cells[:, 1] < self.nrow)
-        keys = np.where(inside, cells[:, 1] * self.ncol + cells[:, 0], -1)
-        # Samples of one segment come in order, so repeated cells are adjacent.
-        new = np.ones(len(keys), dtype=bool)
-        new[1:] = (keys[1:] != keys[:-1]) | (seg_of[1:] != seg_of[:-1])
-        new &= keys >= 0
-        seg_of, keys = seg_of[new], keys[new]
-        return self._lookup(seg_of, keys)
-
-    def _lookup(self, owner, keys):
-        start = np.searchsorted(self.keys, keys, side="left")
-        cnt = np.searchsorted(self.keys, keys, side="right") - start
-        rep = np.repeat(owner, cnt)
-        idx = np.repeat(start - (np.cumsum(cnt) - cnt), cnt) + np.arange(cnt.sum())
-        return rep, self.disk_of[idx]
-
-    def in_convex(self, polygon):
-        """Positions of the disks registered in the cells that meet a convex polygon (its
-        vertices in order), with a cell to spare: a superset of the disks that meet it."""
-        poly = np.atleast_2d(np.asarray(polygon, dtype=float))
-        if self.n == 0:
-            return np.empty(0, np.int64)
-        h = self.h
-        q = (poly - self.origin) / h
-        r0 = max(int(np.floor(q[:, 1].min())) - 1, 0)
-        r1 = min(int(np.floor(q[:, 1].max())) + 1, self.nrow - 1)
-        if r1 < r0:
-            return np.empty(0, np.int64)
-        rows = np.arange(r0, r1 + 1)
-        # x-range of the polygon within each row's band [row, row + 1] (cell units): the
-        # edges clipped to the band, and the vertices inside it.
-        a, b = q, np.roll(q, -1, axis=0)
-        y0 = rows[:, None].astype(float)
-        y1 = y0 + 1.0
-        lo_y = np.minimum(a[:, 1], b[:, 1])[None, :]
-        hi_y = np.maximum(a[:, 1], b[:, 1])[None, :]
-        ya = np.clip(y0, lo_y, hi_y)
-        yb = np.clip(y1, lo_y, hi_y)
-        dy = (b[:, 1] - a[:, 1])[None, :]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xa = np.where(dy != 0, a[:, 0] + (ya - a[:, 1]) / dy * (b[:, 0] - a[:, 0]),
-                          a[:, 0])
-            xb = np.where(dy != 0, a[:, 0] + (yb - a[:, 1]) / dy * (b[:, 0] - a[:, 0]),
-                          b[:, 0])
-        meets = (hi_y >= y0) & (lo_y <= y1)
-        flat = (dy == 0) & meets
-        xa = np.where(flat, np.minimum(a[:, 0], b[:, 0])[None, :], xa)
-        xb = np.where(flat, np.maximum(a[:, 0], b[:, 0])[None, :], xb)
-        xmin = np.where(meets, np.minimum(xa, xb), np.inf).min(axis=1)
-        xmax = np.where(meets, np.maximum(xa, xb), -np.inf).max(axis=1)
-        # A band strictly between two vertices of one edge set still meets the polygon; rows
-        # just outside get the neighbours' ranges (the spare cell).
-        xmin = np.minimum.reduce([xmin, np.roll(xmin, 1), np.roll(xmin, -1)])
-        xmax = np.maximum.reduce([xmax, np.roll(xmax, 1), np.roll(xmax, -1)])
-        ok = np.isfinite(xmin) & np.isfinite(xmax)
-        rows, xmin, xmax = rows[ok], xmin[ok], xmax[ok]
-        c0 = np.clip(np.floor(xmin).astype(np.int64) - 1, 0, self.ncol - 1)
-        c1 = np.clip(np.floor(xmax).astype(np.int64) + 1, 0, self.ncol - 1)
-        start = np.searchsorted(self.keys, rows * self.ncol + c0, side="left")
-        stop = np.searchsorted(self.keys, rows * self.ncol + c1, side="right")
-        cnt = stop - start
-        idx = np.repeat(start - (np.cumsum(cnt) - cnt), cnt) + np.arange(cnt.sum())
-        return np.unique(self.disk_of[idx])
+        else:
+            span, rmax = 1.0, 0.0
+        h = max(2.0 * rmax, span / 4096.0, 1e-9)
+    return UniformGrid(boxes, h, pad=1)
 
 
 def _collide_windowed(a, b, centers, radii, lim, chunk):
-    """Grid broad phase on a grid built for this call (see :func:`_walk`)."""
-    return _walk(_Grid(centers, radii), a, b, centers, lim, chunk)
+    """Grid broad phase on a grid built for this call (see :func:`walk_blocked`)."""
+    return walk_blocked(disk_grid(centers, radii), a, b, centers, lim, chunk)
 
 
 #: Segments walked through a grid at once (bounds the memory of the samples).
 WALK_BATCH = 50_000
 
 
-def _walk(grid: _Grid, a, b, centers, lim, chunk=1_000_000):
+def walk_blocked(grid: UniformGrid, a, b, centers, lim, chunk=1_000_000):
     """Whether each segment enters a disk of ``grid``: all segments walked forward one window
     (eight cells) at a time, each dropped as soon as it is found to collide (most long blocked
     segments stop early) or once it has left the grid's box; at most :data:`WALK_BATCH`
@@ -445,7 +327,7 @@ def _walk(grid: _Grid, a, b, centers, lim, chunk=1_000_000):
     a = np.atleast_2d(np.asarray(a, dtype=float))
     b = np.atleast_2d(np.asarray(b, dtype=float))
     if len(a) > WALK_BATCH:
-        return np.concatenate([_walk(grid, a[k:k + WALK_BATCH], b[k:k + WALK_BATCH], centers,
+        return np.concatenate([walk_blocked(grid, a[k:k + WALK_BATCH], b[k:k + WALK_BATCH], centers,
                                      lim, chunk) for k in range(0, len(a), WALK_BATCH)])
     out = np.zeros(len(a), dtype=bool)
     if grid.n == 0 or len(a) == 0:
@@ -474,7 +356,7 @@ def _walk(grid: _Grid, a, b, centers, lim, chunk=1_000_000):
             if s_.size == 0:
                 continue
             # Exact test on the whole segment (the window only selects the candidates).
-            hit = _pair_distance_sq(a[alive[s_]], b[alive[s_]], centers[d_]) < lim_sq[d_]
+            hit = pair_distance_sq(a[alive[s_]], b[alive[s_]], centers[d_]) < lim_sq[d_]
             hit_any[s_[hit]] = True
         out[alive[hit_any]] = True
         offset = offset + window
@@ -572,7 +454,7 @@ def _disks_near_hull(points, disks: Disks) -> Disks:
     a, b = hull, np.roll(hull, -1, axis=0)
     near = np.zeros(len(cand), dtype=bool)
     for k in range(len(a)):  # one edge at a time: memory in the candidates only
-        d2 = _pair_distance_sq(np.broadcast_to(a[k], c.shape), np.broadcast_to(b[k], c.shape),
+        d2 = pair_distance_sq(np.broadcast_to(a[k], c.shape), np.broadcast_to(b[k], c.shape),
                                c)
         near |= d2 < (r + 1e-6) ** 2
     if len(hull) >= 3:  # centres inside the hull polygon (ray casting)
@@ -618,7 +500,7 @@ class DiskIndex(BoxIndex):
         with np.errstate(invalid="ignore", divide="ignore"):
             t = np.clip(np.where(dd > 0, ud / dd, 0.0), 0.0, 1.0)
         dist2 = (u * u).sum(axis=1)[:, None] - 2.0 * t * ud + t * t * dd
-        lim = np.maximum(_limit(self.disks.radii[idx]), 0.0)
+        lim = np.maximum(collision_limit(self.disks.radii[idx]), 0.0)
         return (dist2 < (lim * lim)[:, None]).any(axis=0)
 
     def segments_collide(self, a, b):

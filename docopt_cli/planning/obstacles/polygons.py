@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import BoxIndex, Obstacles
+from .base import BoxIndex, Obstacles, UniformGrid
 
 #: Absolute tolerance of the polygon tests [m]: a segment that enters a polygon by less is free.
 POLYGON_TOLERANCE = 1e-6
@@ -40,10 +40,10 @@ def _cross(ax, ay, bx, by):
     return ax * by - ay * bx
 
 
-class _BoxGrid:
-    """Axis-aligned boxes registered in the cells of a uniform grid (cell size ``h``) that meet
-    the boxes widened by ``h/4``; boxes larger than ``max_cells`` cells are kept apart and are
-    candidates of every query.
+def box_grid(boxes, h=None, max_cells=1024) -> UniformGrid:
+    """The :class:`~.base.UniformGrid` of axis-aligned boxes (polygons' edges or bounding boxes,
+    triangles of a navigation mesh), two empty cells below them; boxes larger than
+    ``max_cells`` cells are candidates of every query.
 
     Parameters
     ----------
@@ -52,80 +52,16 @@ class _BoxGrid:
     h : float, optional
         Cell size [m]; by default twice the median box side, at least 1/2048 of the span.
     """
-
-    def __init__(self, boxes, h=None, max_cells=1024):
-        boxes = np.asarray(boxes, dtype=float).reshape(-1, 4)
-        self.n = len(boxes)
-        if self.n == 0:
-            self.h, self.keys, self.ids = 1.0, np.empty(0, np.int64), np.empty(0, np.int64)
-            self.big = np.empty(0, np.int64)
-            self.origin, self.ncol = np.zeros(2), 1
-            return
-        lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
-        span = float(np.max(hi - lo)) + 1.0
-        if h is None:
+    boxes = np.asarray(boxes, dtype=float).reshape(-1, 4)
+    if h is None:
+        if len(boxes) == 0:
+            h = 1.0
+        else:
+            lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
+            span = float(np.max(hi - lo)) + 1.0
             side = np.maximum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])
             h = max(2.0 * float(np.median(side)), span / 2048.0, 1e-6)
-        self.h = h = float(h)
-        self.margin = margin = h / 4.0
-        self.origin = lo - 2.0 * h
-        self.ncol = math.ceil((hi[0] - self.origin[0]) / h) + 3
-        c_lo = np.floor((boxes[:, :2] - margin - self.origin) / h).astype(np.int64)
-        c_hi = np.floor((boxes[:, 2:] + margin - self.origin) / h).astype(np.int64)
-        nx = c_hi[:, 0] - c_lo[:, 0] + 1
-        ny = c_hi[:, 1] - c_lo[:, 1] + 1
-        count = nx * ny
-        big = count > max_cells
-        self.big = np.nonzero(big)[0]
-        count = np.where(big, 0, count)
-        box_of = np.repeat(np.arange(self.n), count)
-        offs = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-        keys = (c_lo[box_of, 1] + offs // nx[box_of]) * self.ncol + c_lo[box_of, 0] \
-            + offs % nx[box_of]
-        order = np.argsort(keys, kind="stable")
-        self.keys, self.ids = keys[order], box_of[order]
-
-    def _lookup(self, owner, keys):
-        start = np.searchsorted(self.keys, keys, side="left")
-        cnt = np.searchsorted(self.keys, keys, side="right") - start
-        rep = np.repeat(owner, cnt)
-        idx = np.repeat(start - (np.cumsum(cnt) - cnt), cnt) + np.arange(int(cnt.sum()))
-        first, boxes = rep, self.ids[idx]
-        if self.big.size:
-            owners = np.unique(owner)
-            first = np.concatenate([first, np.repeat(owners, self.big.size)])
-            boxes = np.concatenate([boxes, np.tile(self.big, owners.size)])
-        return first, boxes
-
-    def points(self, p):
-        """``(point, box)`` pairs: every box whose widened cells hold the point."""
-        p = np.atleast_2d(p)
-        if self.n == 0:
-            return np.empty(0, np.int64), np.empty(0, np.int64)
-        cells = np.floor((p - self.origin) / self.h).astype(np.int64)
-        cells[:, 0] = np.clip(cells[:, 0], 0, self.ncol - 1)  # columns 0, ncol-1 are empty
-        keys = cells[:, 1] * self.ncol + cells[:, 0]
-        return self._lookup(np.arange(len(p)), keys)
-
-    def segments(self, a, b):
-        """``(segment, box)`` pairs, a superset of the boxes each segment meets (a pair may
-        repeat): every point of a segment lies within ``h/4`` of one of its samples (spacing
-        at most ``h/2``), and a box is registered in every cell within ``h/4`` of it."""
-        if self.n == 0 or len(a) == 0:
-            return np.empty(0, np.int64), np.empty(0, np.int64)
-        h = self.h
-        length = np.sqrt(((b - a) ** 2).sum(axis=1))
-        n = np.ceil(length / (h / 2.0)).astype(np.int64) + 1
-        seg_of = np.repeat(np.arange(len(a)), n)
-        k = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
-        t = k / np.maximum(n[seg_of] - 1, 1)
-        pts = a[seg_of] + t[:, None] * (b - a)[seg_of]
-        cells = np.floor((pts - self.origin) / h).astype(np.int64)
-        cells[:, 0] = np.clip(cells[:, 0], 0, self.ncol - 1)
-        keys = cells[:, 1] * self.ncol + cells[:, 0]
-        new = np.ones(len(keys), dtype=bool)
-        new[1:] = (keys[1:] != keys[:-1]) | (seg_of[1:] != seg_of[:-1])
-        return self._lookup(seg_of[new], keys[new])
+    return UniformGrid(boxes, h, pad=2, max_cells=max_cells)
 
 
 class Polygons(Obstacles):
@@ -172,8 +108,8 @@ class Polygons(Obstacles):
         scale = np.hypot(*e1.T) * np.hypot(*e2.T)
         #: Whether each vertex is strictly convex (the exact planner's nodes).
         self.convex = turn > 1e-12 * scale
-        self._edge_grid: _BoxGrid | None = None
-        self._poly_grid: _BoxGrid | None = None
+        self._edge_grid: UniformGrid | None = None
+        self._poly_grid: UniformGrid | None = None
         self._bounds: np.ndarray | None = None
         #: The last navigation mesh built for these polygons (see
         #: :func:`~.polyanya.polyanya_path`), reused by later queries.
@@ -438,15 +374,15 @@ class Polygons(Obstacles):
 
     # -- grids ---------------------------------------------------------------------------
 
-    def _edges(self) -> _BoxGrid:
+    def _edges(self) -> UniformGrid:
         if self._edge_grid is None:
             a, b = self.vertices, self.vertices[self.next]
-            self._edge_grid = _BoxGrid(np.column_stack([np.minimum(a, b), np.maximum(a, b)]))
+            self._edge_grid = box_grid(np.column_stack([np.minimum(a, b), np.maximum(a, b)]))
         return self._edge_grid
 
-    def _polygon_grid(self) -> _BoxGrid:
+    def _polygon_grid(self) -> UniformGrid:
         if self._poly_grid is None:
-            self._poly_grid = _BoxGrid(self.bounds())
+            self._poly_grid = box_grid(self.bounds())
         return self._poly_grid
 
     def edges_near(self, a, b):

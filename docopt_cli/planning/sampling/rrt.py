@@ -37,7 +37,6 @@ import time
 import numpy as np
 
 from ..obstacles.base import Obstacles
-from ..obstacles.disks import Disks
 from ..paths import path_length
 from ..result import PlanResult
 from .roadmap import ellipse_axes, roadmap_path
@@ -413,17 +412,6 @@ CONNECT_BATCH = 1
 CONNECT_SCAN = 256
 
 
-def _load_segment_kernel(obstacles: Obstacles) -> None:
-    """Load the compiled segment test (start-up, before a planner's clock) where the
-    roadmap's edges will go through it: many disks and numba installed."""
-    from ..obstacles import disks
-
-    if isinstance(obstacles, Disks) and len(obstacles) > 16:
-        kernel = disks._segment_kernel(disks.KERNEL_MIN_SEGMENTS)
-        if kernel is not None:
-            kernel.load()
-
-
 def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
              rng: np.random.Generator | None = None, sampling: str = "gaussian",
              informed: bool = False, steer: float | None = None, rewire_factor: float = 1.1,
@@ -505,7 +493,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     """
     if informed and initial_path is None and first_path == "roadmap" and (
             edge_cost is None or isinstance(edge_cost, LengthCost)):
-        _load_segment_kernel(obstacles)  # start-up: before the clock
+        obstacles.preload()  # start-up: before the clock
     t0 = time.perf_counter()
     if samples < 1:
         raise ValueError("samples must be at least 1")

@@ -10,7 +10,7 @@ import pytest
 
 from docopt_cli.model import CruiseMission, CruiseProblem, UniformWind
 from docopt_cli.planning.cities import City, random_city
-from docopt_cli.planning.exact.disks import visibility_path
+from docopt_cli.planning.exact import visibility_path
 from docopt_cli.planning.plan import PlannerSettings, plan_route
 from docopt_cli.planning.sampling.rrt import rrt_star
 from docopt_cli.planning.wind import HeadingCost

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from docopt_cli.planning.cities import blocking_disks, containing_disk, random_city
-from docopt_cli.planning.exact.disks import visibility_path
+from docopt_cli.planning.exact import visibility_path
 from tests.brute_planning import brute_force_shortest_length, path_penetration
 from tests.planning.common import GOAL, START, disks
 

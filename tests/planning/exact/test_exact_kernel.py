@@ -11,18 +11,18 @@ import math
 import numpy as np
 import pytest
 
+from docopt_cli.planning import exact
 from docopt_cli.planning.cities import blocking_disks, random_city
-from docopt_cli.planning.exact import _tangent_numba
-from docopt_cli.planning.exact import disks as exact_disks
-from docopt_cli.planning.exact.disks import WALLED_IN, visibility_path
+from docopt_cli.planning.exact import _tangent_numba, tangent, visibility_path
 from docopt_cli.planning.obstacles.disks import Disks
+from docopt_cli.planning.result import WALLED_IN
 from tests.brute_planning import path_penetration
 
 pytestmark = pytest.mark.skipif(not _tangent_numba.AVAILABLE, reason="numba is not installed")
 
 
 def _plan(kernel, monkeypatch, *args, **kwargs):
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", kernel)
+    monkeypatch.setattr(exact, "EXACT_KERNEL", kernel)
     return visibility_path(*args, **kwargs)
 
 
@@ -90,14 +90,14 @@ def test_a_single_disk_in_closed_form(monkeypatch):
 def test_auto_takes_the_compiled_planner_only_on_large_cities(monkeypatch):
     d = _city(3, 600, (3000.0, 1500.0))
     s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", "auto")
+    monkeypatch.setattr(exact, "EXACT_KERNEL", "auto")
     small = visibility_path(s, g, d)
     assert "relaxation rounds" in small.message
-    monkeypatch.setattr(exact_disks, "KERNEL_MIN_DISKS", len(d))
+    monkeypatch.setattr(exact, "KERNEL_MIN_DISKS", len(d))
     large = visibility_path(s, g, d)
     assert "nodes expanded" in large.message
     assert large.optimal_length == pytest.approx(small.optimal_length, rel=1e-9)
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", "no such")
+    monkeypatch.setattr(exact, "EXACT_KERNEL", "no such")
     with pytest.raises(ValueError, match="EXACT_KERNEL"):
         visibility_path(s, g, d)
 
@@ -118,13 +118,13 @@ def test_the_time_limit_leaves_out_the_compiled_codes_load(monkeypatch):
     d = _city(3, 600, (3000.0, 1500.0))
     s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
     calls = []
-    search = _tangent_numba.tangent_search
+    search = tangent.tangent_search
 
     def spy(*args, **kwargs):
         calls.append(kwargs.get("time_limit"))
         return search(*args, **kwargs)
 
-    monkeypatch.setattr(_tangent_numba, "tangent_search", spy)
+    monkeypatch.setattr(tangent, "tangent_search", spy)
     ok = _plan("compiled", monkeypatch, s, g, d, time_limit=60.0)
     assert ok.success
     assert calls[0] is None and 0 < calls[1] <= 60.0  # the load first, without a limit

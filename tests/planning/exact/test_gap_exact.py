@@ -14,9 +14,9 @@ import math
 import numpy as np
 import pytest
 
-from docopt_cli.planning.exact import _tangent_numba
-from docopt_cli.planning.exact import disks as exact_disks
-from docopt_cli.planning.exact.disks import _Costs, _Relaxation, visibility_path
+from docopt_cli.planning import exact
+from docopt_cli.planning.exact import _tangent_numba, tangent, visibility_path
+from docopt_cli.planning.exact.disks import _Costs, _Relaxation
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.sampling.rrt import rrt_star
 
@@ -188,7 +188,7 @@ PLANNERS = ["relaxation", pytest.param("compiled", marks=needs_numba)]
 @pytest.mark.parametrize("kernel", PLANNERS)
 @pytest.mark.parametrize("gap", [0.0, 1e-9, 1e-6, 1e-3, 0.5])
 def test_start_just_off_a_large_disk_matches_the_closed_form(kernel, gap, monkeypatch):
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", kernel)
+    monkeypatch.setattr(exact, "EXACT_KERNEL", kernel)
     r = 2000.0
     d = _disks([(0.0, 0.0, r)])
     ds, dg, between = r + gap, 3500.0, math.radians(170.0)
@@ -236,7 +236,7 @@ def _scene(seed, gap_s, gap_g):
                                                 (3, 0.01, 2.0), (4, 0.0, 0.0), (5, 1e-4, 3.0)])
 def test_ends_close_to_large_disks_match_a_brute_force_tangent_graph(kernel, seed, gap_s, gap_g,
                                                                      monkeypatch):
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", kernel)
+    monkeypatch.setattr(exact, "EXACT_KERNEL", kernel)
     rows, s, g = _scene(seed, gap_s, gap_g)
     d = _disks(rows)
     expected = brute_shortest(s, g, d.centers, d.radii)
@@ -253,7 +253,7 @@ def test_ends_close_to_large_disks_match_a_brute_force_tangent_graph(kernel, see
 def test_round_overlapping_disks_along_the_union(kernel, overlap, monkeypatch):
     # Two large disks overlapping by ``overlap`` [m] and a small one beside them: the path
     # round the union follows its boundary, never the arc of one circle inside the other.
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", kernel)
+    monkeypatch.setattr(exact, "EXACT_KERNEL", kernel)
     r1, r2 = 800.0, 600.0
     rows = [(0.0, 0.0, r1), (r1 + r2 - overlap, 0.0, r2), (700.0, -1250.0, 120.0)]
     d = _disks(rows)
@@ -366,11 +366,11 @@ def test_the_kernel_finds_the_optimum_with_a_bound_just_above_it(seed):
     rows, s, g = _scene(20 + seed, 0.5, 0.5)
     d = _disks(rows)
     best = brute_shortest(s, g, d.centers, d.radii)
-    found = _tangent_numba.tangent_search(s, g, d, bound=best * (1 + 1e-7))
+    found = tangent.tangent_search(s, g, d, bound=best * (1 + 1e-7))
     assert found.success, found.message
     assert found.length == pytest.approx(best, rel=1e-8)
     if best > np.hypot(*(g - s)) * (1 + 1e-6):
-        below = _tangent_numba.tangent_search(s, g, d, bound=best * (1 - 1e-6))
+        below = tangent.tangent_search(s, g, d, bound=best * (1 - 1e-6))
         assert not below.success
 
 
@@ -378,7 +378,7 @@ def test_the_kernel_finds_the_optimum_with_a_bound_just_above_it(seed):
 def test_the_relaxation_widens_its_bound_to_the_optimum(seed, monkeypatch):
     # With the tightest first bound (no slack) the optimum lies outside the first ellipse and
     # the bound must widen until it holds it; the answer is still the brute force's.
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", "relaxation")
+    monkeypatch.setattr(exact, "EXACT_KERNEL", "relaxation")
     rows, s, g = _scene(30 + seed, 1.0, 1.0)
     d = _disks(rows)
     res = visibility_path(s, g, d, initial_slack=0.0, time_limit=20.0)  # not for ever
@@ -412,7 +412,7 @@ def test_no_planner_path_enters_a_disk(seed, planner, monkeypatch):
         if planner == "exact_compiled":
             if not _tangent_numba.AVAILABLE:
                 pytest.skip("numba is not installed")
-            monkeypatch.setattr(exact_disks, "EXACT_KERNEL", "compiled")
+            monkeypatch.setattr(exact, "EXACT_KERNEL", "compiled")
         res = visibility_path(s, g, d)
     else:
         res = rrt_star(s, g, d, area, samples=600, rng=rng,

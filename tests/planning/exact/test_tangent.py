@@ -21,7 +21,7 @@ shapely = pytest.importorskip("shapely")
 
 from docopt_cli.planning.cities import blocking_disks, random_city  # noqa: E402
 from docopt_cli.planning.exact import _tangent_numba as compiled  # noqa: E402
-from docopt_cli.planning.exact.disks import visibility_path  # noqa: E402
+from docopt_cli.planning.exact import tangent, visibility_path  # noqa: E402
 from docopt_cli.planning.obstacles.disks import Disks  # noqa: E402
 from tests.brute_planning import path_penetration  # noqa: E402
 from tests.planning.common import GOAL, START, disks, paper_city  # noqa: E402
@@ -33,9 +33,9 @@ pytestmark = pytest.mark.skipif(not compiled.AVAILABLE, reason="numba is not ins
 def _oracle_is_the_relaxation(monkeypatch):
     """The oracle must stay independent: should visibility_path be able to hand large cities
     to this kernel, keep it on its own relaxation."""
-    from docopt_cli.planning.exact import disks as exact_disks
+    from docopt_cli.planning import exact
 
-    monkeypatch.setattr(exact_disks, "EXACT_KERNEL", "relaxation", raising=False)
+    monkeypatch.setattr(exact, "EXACT_KERNEL", "relaxation", raising=False)
 
 ROOT = Path(__file__).resolve().parents[3]
 TWO_PI = 2.0 * math.pi
@@ -155,18 +155,18 @@ def compare(s, g, d: Disks, *, waypoints=True):
     """The kernel against the oracle, its path checked; returns the kernel's result."""
     s, g = np.asarray(s, float), np.asarray(g, float)
     ref = visibility_path(s, g, d)
-    res = compiled.tangent_search(s, g, d)
+    res = tangent.tangent_search(s, g, d)
     if not ref.success:
         assert "cannot be reached" in ref.message
         assert not res.success and not res.timed_out
-        plan = compiled.tangent_path(s, g, d)
+        plan = tangent.tangent_path(s, g, d)
         assert not plan.success and "cannot be reached" in plan.message
         return res
     assert res.success
     assert res.length == pytest.approx(ref.optimal_length, rel=1e-9, abs=1e-12)
     check_path(res, s, g, d)
     if waypoints:
-        plan = compiled.tangent_path(s, g, d)
+        plan = tangent.tangent_path(s, g, d)
         assert plan.success and plan.optimal_length == res.length
         check_waypoints(plan, s, g, d)
     return res
@@ -239,7 +239,7 @@ def test_straight_line_free():
     d = disks((5, 5, 1), (20, -3, 2))
     res = compare([0, 0], [30, 0], d)
     assert res.length == 30.0 and len(res.circles) == 0
-    plan = compiled.tangent_path([0, 0], [30, 0], d)
+    plan = tangent.tangent_path([0, 0], [30, 0], d)
     assert len(plan.waypoints) == 2 and "straight" in plan.message
 
 
@@ -264,7 +264,7 @@ def test_walled_in(inside):
     res = compare(s, g, disks(*ring))
     assert not res.success and res.bound == math.inf
     # and the search alone (no separation test) exhausts the unbounded graph
-    alone = compiled.tangent_search(s, g, disks(*ring), check_separation=False)
+    alone = tangent.tangent_search(s, g, disks(*ring), check_separation=False)
     assert not alone.success and alone.bound == math.inf and alone.rounds > 1
     assert "cannot be reached" in alone.message
 
@@ -272,7 +272,7 @@ def test_walled_in(inside):
 def test_end_inside_a_disk_is_refused():
     d = disks((0, 0, 2), (10, 0, 2))
     for s, g in (([0.5, 0.5], [20, 0]), ([-5, 0], [10.1, 0.2])):
-        res = compiled.tangent_search(s, g, d)
+        res = tangent.tangent_search(s, g, d)
         assert not res.success and "inside" in res.message
 
 
@@ -285,7 +285,7 @@ def test_ring_with_a_gap_is_left_through_the_gap():
     res = compare([-0.3, 0.1], [-12, 0.5], d)
     assert res.rounds > 1
     assert res.length > 1.2 * math.hypot(11.7, 0.4)
-    assert compiled.tangent_search([-0.3, 0.1], [-12, 0.5], d, bound=math.inf).length == \
+    assert tangent.tangent_search([-0.3, 0.1], [-12, 0.5], d, bound=math.inf).length == \
         pytest.approx(res.length, rel=1e-12)
 
 
@@ -315,7 +315,7 @@ def test_arc_is_not_run_through_an_overlapping_disk():
     res = compare([-20, 2], [20, 2], d)
     assert 1 in {d.index[k] for k in res.circles}
     # the detour really costs: without the small disk the path is shorter
-    assert res.length > compiled.tangent_search([-20, 2], [20, 2], disks((0, 0, 10))).length + 0.1
+    assert res.length > tangent.tangent_search([-20, 2], [20, 2], disks((0, 0, 10))).length + 0.1
 
 
 def test_round_a_bump_and_back_onto_the_circle():
@@ -491,7 +491,7 @@ def brute_departures(s, g, d: Disks, circle):
 
 
 def kernel_departures(s, g, d, circle, bound=math.inf, cost=0.0):
-    dep = compiled.departures(s, g, d, circle, bound=bound, cost=cost)
+    dep = tangent.departures(s, g, d, circle, bound=bound, cost=cost)
     if circle < 0:
         keys = {(int(j), int(sj), round(float(b) % TWO_PI, 7)) for j, sj, b in
                 zip(dep["target"], dep["target_sense"], dep["target_angle"])}
@@ -588,19 +588,19 @@ def test_16k_city_reference_length():
     finally:
         sys.path.remove(str(ROOT / "bench"))
     _city, d, s, g = build(16000, (20000.0, 20000.0), 0)
-    res = compiled.tangent_search(s, g, d)
+    res = tangent.tangent_search(s, g, d)
     assert res.success
     assert res.length == pytest.approx(27600.302432500954, rel=1e-9)
     check_path(res, s, g, d)
     assert res.lists < len(d) / 5  # the work follows the route
-    plan = compiled.tangent_path(s, g, d)
+    plan = tangent.tangent_path(s, g, d)
     assert path_penetration(plan.waypoints, d.centers, d.radii) <= 1e-9 * 80 + 2e-9
 
 
 def test_time_limit(monkeypatch):
     _, d = paper_city(3)
-    monkeypatch.setattr(compiled, "SLICE", 1)
-    plan = compiled.tangent_path(START, GOAL, d, time_limit=0.0)
+    monkeypatch.setattr(tangent, "SLICE", 1)
+    plan = tangent.tangent_path(START, GOAL, d, time_limit=0.0)
     assert not plan.success and "gave up" in plan.message
 
 

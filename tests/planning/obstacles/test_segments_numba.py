@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning.obstacles import disks as disk_geometry
-from docopt_cli.planning.obstacles.disks import Disks, _limit, _walk
+from docopt_cli.planning.obstacles.disks import Disks, collision_limit, walk_blocked
 from tests.brute_planning import _point_segment_distance
 
 pytest.importorskip("numba")
@@ -21,7 +21,7 @@ from docopt_cli.planning.obstacles import _segments_numba as kernel
 
 def brute_blocked(a, b, centers, radii):
     """Whether each segment comes closer to a centre than its disk's limit (every disk)."""
-    lim = np.maximum(_limit(np.asarray(radii)), 0.0)
+    lim = np.maximum(collision_limit(np.asarray(radii)), 0.0)
     out = np.zeros(len(a), dtype=bool)
     for k in range(0, len(a), 100):
         d = _point_segment_distance(centers[None, :, :], a[k:k + 100, None, :],
@@ -46,8 +46,8 @@ def test_compiled_walk_and_brute_force_agree_on_random_cities(seed):
     b[:40] = a[:40]  # zero length
     b[40:80, 1] = a[40:80, 1]  # horizontal
     b[80:120, 0] = a[80:120, 0]  # vertical
-    got = kernel.segments_blocked(d.grid, a, b, d.centers, _limit(d.radii))
-    walk = _walk(d.grid, a, b, d.centers, _limit(d.radii))
+    got = kernel.segments_blocked(d.grid, a, b, d.centers, collision_limit(d.radii))
+    walk = walk_blocked(d.grid, a, b, d.centers, collision_limit(d.radii))
     brute = brute_blocked(a, b, d.centers, d.radii)
     np.testing.assert_array_equal(got, brute)
     np.testing.assert_array_equal(walk, brute)
@@ -59,13 +59,13 @@ def test_segments_outside_crossing_and_grazing():
     # from far away, one ending inside the disk, tangent lines just outside and just inside
     # the limit, and a segment on the grid's edge.
     d = Disks(np.array([[0.0, 0.0]]), np.array([10.0]), np.arange(1))
-    lim = float(_limit(d.radii)[0])
+    lim = float(collision_limit(d.radii)[0])
     a = np.array([[1e5, 1e5], [-1e5, 0.0], [50.0, 0.0], [-50.0, lim + 1e-7],
                   [-50.0, lim - 1e-7], [-40.0, 30.0], [-1e5, -1e5]])
     b = np.array([[2e5, 1e5], [1e5, 0.0], [5.0, 0.0], [50.0, lim + 1e-7],
                   [50.0, lim - 1e-7], [40.0, 30.0], [1e5, 1e5]])
     want = [False, True, True, False, True, False, True]
-    got = kernel.segments_blocked(d.grid, a, b, d.centers, _limit(d.radii))
+    got = kernel.segments_blocked(d.grid, a, b, d.centers, collision_limit(d.radii))
     np.testing.assert_array_equal(got, want)
     np.testing.assert_array_equal(brute_blocked(a, b, d.centers, d.radii), want)
 
@@ -81,7 +81,7 @@ def test_long_segments_past_small_disks_in_cell_corners():
     d = Disks(centers, radii, np.arange(len(radii)))
     a = rng.uniform(0.0, 3000.0, (20000, 2))
     b = a + rng.normal(0.0, 1000.0, (20000, 2))
-    got = kernel.segments_blocked(d.grid, a, b, d.centers, _limit(d.radii))
+    got = kernel.segments_blocked(d.grid, a, b, d.centers, collision_limit(d.radii))
     np.testing.assert_array_equal(got, brute_blocked(a, b, d.centers, d.radii))
 
 
@@ -113,8 +113,8 @@ def test_auto_loads_the_kernel_only_for_large_calls(monkeypatch):
 
     monkeypatch.delitem(sys.modules, "docopt_cli.planning.obstacles._segments_numba")
     monkeypatch.delattr(package, "_segments_numba")
-    assert disk_geometry._segment_kernel(disk_geometry.KERNEL_MIN_SEGMENTS - 1) is None
+    assert disk_geometry.segment_kernel(disk_geometry.KERNEL_MIN_SEGMENTS - 1) is None
     assert "docopt_cli.planning.obstacles._segments_numba" not in sys.modules
-    module = disk_geometry._segment_kernel(disk_geometry.KERNEL_MIN_SEGMENTS)
+    module = disk_geometry.segment_kernel(disk_geometry.KERNEL_MIN_SEGMENTS)
     assert module is not None and module.AVAILABLE
-    assert disk_geometry._segment_kernel(1) is module
+    assert disk_geometry.segment_kernel(1) is module

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning.cities import planning_area
-from docopt_cli.planning.exact.disks import visibility_path
+from docopt_cli.planning.exact import visibility_path
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.paths import path_length
 from docopt_cli.planning.sampling import roadmap, rrt

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning.cities import City, blocking_disks, planning_area
-from docopt_cli.planning.exact.disks import visibility_path
+from docopt_cli.planning.exact import visibility_path
 from docopt_cli.planning.paths import path_length
 from docopt_cli.planning.sampling.rrt import LengthCost, rrt_star
 from docopt_cli.planning.sampling.shortcut import shortcut
