@@ -19,12 +19,13 @@ import numpy as np
 from ..cruise import CruiseSolution, solve_cruise
 from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind, WindField
 from .cities import City, PolygonCity, blocking_disks, containing_disk, planning_area
+from .costs import LengthCost
 from .exact import visibility_path
 from .exact.disks import separated
 from .obstacles.base import Obstacles
 from .obstacles.disks import Disks
 from .result import PlanResult
-from .sampling.rrt import LengthCost, rrt_star
+from .sampling.rrt import rrt_star
 from .wind import FieldCost, HeadingCost
 
 ALGORITHMS = ("rrt_star", "informed_rrt_star", "visibility")
@@ -148,7 +149,8 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
 
     if not isinstance(obstacles, Polygons):
         raise TypeError(f"no exact planner for {type(obstacles).__name__}")
-    directed = edge_cost if isinstance(edge_cost, HeadingCost) and edge_cost.convex else None
+    directed = edge_cost if edge_cost is not None and edge_cost.by_heading \
+        and edge_cost.convex else None
     if directed is None:  # the shortest path: Polyanya on a mesh of the route's ellipse
         from .exact.mesh import route_mesh_path
 

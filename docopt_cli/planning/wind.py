@@ -22,6 +22,7 @@ from ..cruise.envelope import FlightEnvelope, clip
 from ..cruise.optimality import _constants, min_airspeed_for_headway, optimal_airspeed
 from ..model import CruiseProblem, UniformWind, Wind, WindField
 from .constants import TWO_PI
+from .costs import EdgeCost
 
 #: Headings in the table (one degree apart).
 HEADINGS = 360
@@ -33,7 +34,7 @@ def heading(a, b):
     return np.mod(np.arctan2(d[..., 0], d[..., 1]), TWO_PI)
 
 
-class HeadingCost:
+class HeadingCost(EdgeCost):
     """Edge cost ``|b - a| * c(heading(a -> b))`` [USD] in a uniform wind.
 
     Attributes
@@ -48,6 +49,8 @@ class HeadingCost:
         Whether the cost is convex in the displacement (straight lines optimal in free space).
     """
 
+    by_heading = True
+
     def __init__(self, problem: CruiseProblem, wind: UniformWind, weight: float,
                  costate: float, use_limits: bool = True):
         k, envelope = _model(problem, use_limits)
@@ -60,6 +63,12 @@ class HeadingCost:
         self.per_metre_table = table
         self.per_metre = float(table.min())
         self.convex = _convex(self.headings, table)
+
+    @property
+    def per_metre_max(self) -> float:
+        """The largest cost per ground metre over headings [USD/m] (inf where one makes no
+        headway)."""
+        return float(np.max(self.per_metre_table))
 
     def per_metre_at(self, theta):
         """Cost per ground metre at headings ``theta`` [rad] (periodic linear interpolation)."""
@@ -139,7 +148,7 @@ FIELD_MAX_STEPS = 256
 FIELD_MAX_PIECES = 1024
 
 
-class FieldCost:
+class FieldCost(EdgeCost):
     """Edge cost in a wind field: the integral along the edge of the optimal cost per ground
     metre in the local wind, at the edge's heading [USD].
 

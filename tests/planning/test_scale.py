@@ -196,12 +196,13 @@ def test_near_optimal_segments_include_the_rounds_own_path():
     # the costs to and from every node: the round's own path is on such a path (slack 0), so
     # each of its free segments is marked verified and the disks its segments enter are
     # exactly those the path check finds on its segments.
+    from docopt_cli.planning.costs import GraphCosts
     from docopt_cli.planning.exact import disks as v
 
     city = random_city(300, (3000, 1500), (20, 80), (200, 400), np.random.default_rng(1))
     d = blocking_disks(city, 300.0)
     s, g = np.array([30.0, 1470.0]), np.array([2970.0, 30.0])
-    relax = v._Relaxation(s, g, d, v._Costs(None), None, 0)
+    relax = v._Relaxation(s, g, d, GraphCosts(None), None, 0)
     relax.add(d.entered(s[None], g[None]))
     relax.rebuild(1.01 * math.hypot(*(g - s)))
     checked = 0

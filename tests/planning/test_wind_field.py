@@ -19,10 +19,11 @@ import docopt_cli as d
 from docopt_cli.cli import app
 from docopt_cli.model import CruiseMission, CruiseProblem, UniformWind, WindField
 from docopt_cli.planning.cities import City
+from docopt_cli.planning.costs import LengthCost
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.paths import path_length
 from docopt_cli.planning.plan import PlannerSettings, PlanningError, plan_route
-from docopt_cli.planning.sampling.rrt import LengthCost, rrt_star
+from docopt_cli.planning.sampling.rrt import rrt_star
 from docopt_cli.planning.sampling.shortcut import shortcut
 from docopt_cli.planning.wind import FieldCost, HeadingCost
 from tests.problems import E430, E430_COSTS

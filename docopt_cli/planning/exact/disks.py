@@ -45,6 +45,7 @@ import time
 import numpy as np
 
 from ..constants import GAP_TOLERANCE, GRAZE_TOLERANCE, TWO_PI
+from ..costs import GraphCosts
 from ..obstacles.disks import (
     Disks,
     collision_limit,
@@ -84,98 +85,6 @@ WORK_BYTES = 2_000_000
 
 class MemoryLimitExceeded(Exception):
     """The planner would need more memory than its limit (the message says how much)."""
-
-
-# --------------------------------------------------------------------------- edge costs
-
-
-class _Costs:
-    """Edge costs of the graph: lengths (times a constant), or the directed costs of a
-    heading-dependent cost per metre (``per_metre_at(heading)``, heading clockwise from north),
-    with arcs integrated exactly for a cost per metre that is linear between table headings.
-    """
-
-    #: Headings of the cumulative table of the cost per metre (a multiple of 360).
-    TABLE = 5760
-
-    def __init__(self, edge_cost):
-        self.edge_cost = edge_cost
-        self.directed = edge_cost is not None and hasattr(edge_cost, "per_metre_at")
-        self.no_headway = False
-        if edge_cost is None:
-            self.per_metre = 1.0
-        else:  # per_metre: the smallest cost per metre, in the edge cost's units
-            self.per_metre = float(getattr(edge_cost, "per_metre", math.nan))
-            if not (self.per_metre > 0 and math.isfinite(self.per_metre)):
-                raise ValueError("edge_cost must have a positive per_metre (the smallest cost "
-                                 "per metre over headings)")
-        if self.directed:
-            theta = np.arange(self.TABLE + 1) * (TWO_PI / self.TABLE)
-            c = np.asarray(edge_cost.per_metre_at(theta), dtype=float)
-            finite = np.isfinite(c)
-            #: Whether some headings cost infinity (no headway in the wind).
-            self.no_headway = not bool(finite.all())
-            # Headings without headway: a cost no route takes while another way exists.
-            c = np.where(finite, c, 1e6 * float(c[finite].max()))
-            self.table = c
-            bad = ~(finite[1:] & finite[:-1])  # cells with a heading without headway
-            self.bad_cumulative = np.concatenate([[0], np.cumsum(bad)])
-            self.step = TWO_PI / self.TABLE
-            self.cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (c[1:] + c[:-1])
-                                                               * self.step)])
-            self.period = float(self.cumulative[-1])
-        #: The smallest graph weight per metre: graph weights are lengths unless directed.
-        self.unit = self.per_metre if self.directed else 1.0
-
-    def segments(self, p, q, length):
-        """Costs of the segments ``p -> q`` and ``q -> p``."""
-        if not self.directed:
-            return length, length
-        fwd = np.asarray(self.edge_cost(p, q), dtype=float)
-        bwd = np.asarray(self.edge_cost(q, p), dtype=float)
-        return np.where(length > 0, fwd, 0.0), np.where(length > 0, bwd, 0.0)
-
-    def _integral(self, theta):
-        """Antiderivative of the cost per metre over headings [USD/m rad]."""
-        turns = np.floor(theta / TWO_PI)
-        phi = theta - turns * TWO_PI
-        x = phi / self.step
-        k = np.minimum(np.floor(x).astype(np.int64), self.TABLE - 1)
-        t = x - k
-        c0, c1 = self.table[k], self.table[k + 1]
-        return turns * self.period + self.cumulative[k] + self.step * (c0 * t + 0.5 * (c1 - c0)
-                                                                       * t * t)
-
-    def arcs(self, radius, start, width):
-        """Costs of the arcs that run counter-clockwise from angle ``start`` by ``width``
-        [rad] on circles of ``radius``, and of the same arcs run clockwise (back).
-
-        Counter-clockwise at the polar angle ``a`` the aircraft heads ``-a`` (clockwise from
-        north); clockwise it heads ``pi - a``.
-        """
-        if not self.directed:
-            length = radius * width
-            return length, length
-        ccw = radius * (self._integral(-start) - self._integral(-start - width))
-        cw = radius * (self._integral(math.pi - start) - self._integral(math.pi - start
-                                                                        - width))
-        if self.no_headway:  # an arc through a heading without headway cannot be flown
-            ccw = np.where(self._crosses_bad(-start - width, width), np.inf, ccw)
-            cw = np.where(self._crosses_bad(math.pi - start - width, width), np.inf, cw)
-        return ccw, cw
-
-    def _crosses_bad(self, lo, width):
-        """Whether headings ``[lo, lo + width]`` meet a table cell without headway."""
-        def count(theta, side):
-            turns = np.floor(theta / TWO_PI)
-            k = np.floor((theta - turns * TWO_PI) / self.step).astype(np.int64) + side
-            k = np.clip(k, 0, self.TABLE)
-            return turns * self.bad_cumulative[-1] + self.bad_cumulative[k]
-        return count(lo + width, 1) - count(lo, 0) > 0
-
-    def total(self, length: float, cost: float) -> float:
-        """The cost of a path of this length and graph cost, in the edge cost's units."""
-        return cost if self.directed else length * self.per_metre
 
 
 # --------------------------------------------------------------------------- disk geometry
@@ -382,7 +291,7 @@ class _Relaxation:
     ``-2`` the goal), free with respect to the disks of ``S`` (but not necessarily the city).
     """
 
-    def __init__(self, start, goal, city: Disks, costs: _Costs, memory_limit: float | None,
+    def __init__(self, start, goal, city: Disks, costs: GraphCosts, memory_limit: float | None,
                  base_bytes: int):
         self.s, self.g = start, goal
         self.city = city
@@ -873,7 +782,7 @@ def relaxation_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
     t0 = time.perf_counter()
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
-    costs = _Costs(edge_cost)
+    costs = GraphCosts(edge_cost)
     direct = math.hypot(*(g - s))
     straight_cost = float(costs.segments(s[None], g[None], np.array([direct]))[0][0])
 

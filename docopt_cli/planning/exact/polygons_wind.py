@@ -443,7 +443,7 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
 
         def stretch(theta):
             return edge_cost.per_metre_at(theta) / unit
-        widest = float(np.max(edge_cost.per_metre_table)) / unit
+        widest = edge_cost.per_metre_max / unit
     hit = polygons.entered(s[None, :], g[None, :])
     if len(polygons) == 0 or hit.size == 0:
         wp = np.array([s, g])

@@ -36,25 +36,12 @@ import time
 
 import numpy as np
 
+from ..costs import LengthCost
 from ..obstacles.base import Obstacles
 from ..paths import path_length
 from ..result import PlanResult
 from .roadmap import ellipse_axes, roadmap_path
 from .shortcut import shortcut
-
-
-class LengthCost:
-    """Edge cost proportional to length: ``per_metre * |b - a|`` (per_metre 1: metres)."""
-
-    def __init__(self, per_metre: float = 1.0):
-        if not per_metre > 0:
-            raise ValueError("per_metre must be positive")
-        self.per_metre = float(per_metre)
-
-    def __call__(self, a, b):
-        """Cost of the edges ``a -> b`` (arrays of points [m])."""
-        d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
-        return self.per_metre * np.sqrt((d * d).sum(axis=-1))
 
 
 def _line_frame(start, goal, sigma):
@@ -465,8 +452,9 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         a fresh process).
     do_shortcut : bool
         Shorten the final path (and, when informed, each new best path).
-    edge_cost : callable, optional
-        ``edge_cost(a, b)`` for arrays of points; lengths by default.
+    edge_cost : EdgeCost, optional
+        ``edge_cost(a, b)`` for arrays of points (:class:`~..costs.EdgeCost`); lengths by
+        default.
     batch : int
         Samples between entries of ``history`` and ``progress`` calls.
     progress : callable, optional
@@ -492,7 +480,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     PlanResult
     """
     if informed and initial_path is None and first_path == "roadmap" and (
-            edge_cost is None or isinstance(edge_cost, LengthCost)):
+            edge_cost is None or edge_cost.proportional):
         obstacles.preload()  # start-up: before the clock
     t0 = time.perf_counter()
     if samples < 1:
@@ -511,10 +499,10 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             max_nodes = max(fits, 2)
     rng = rng if rng is not None else np.random.default_rng()
     cost_fn = edge_cost if edge_cost is not None else LengthCost()
-    per_metre = getattr(cost_fn, "per_metre", None)
+    per_metre = cost_fn.per_metre
     # Paths are compared by length where the cost is proportional to it, else by cost (in
     # wind, where shortening must not undo a detour that pays).
-    aware = None if isinstance(cost_fn, LengthCost) else cost_fn
+    aware = None if cost_fn.proportional else cost_fn
 
     def measure(w):
         if aware is None:

@@ -10,6 +10,7 @@ import pytest
 
 from docopt_cli.model import CruiseMission, CruiseProblem, UniformWind
 from docopt_cli.planning.cities import City, random_city
+from docopt_cli.planning.costs import EdgeCost
 from docopt_cli.planning.exact import visibility_path
 from docopt_cli.planning.plan import PlannerSettings, plan_route
 from docopt_cli.planning.sampling.rrt import rrt_star
@@ -20,10 +21,12 @@ from tests.planning.common import disks
 from tests.problems import E430, E430_COSTS
 
 
-class ConicCost:
+class ConicCost(EdgeCost):
     """A convex heading cost written here: ``c(theta) = base (1 + e cos(theta - theta0))``
     per metre. Its unit ball ``r = 1 / c`` is an ellipse with a focus at the origin
     (eccentricity ``e``), so the cost is convex in the displacement."""
+
+    by_heading = True
 
     def __init__(self, base=1.0, e=0.35, theta0=math.radians(70.0)):
         self.base, self.e, self.theta0 = base, e, theta0

@@ -15,8 +15,9 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning import exact
+from docopt_cli.planning.costs import GraphCosts
 from docopt_cli.planning.exact import _tangent_numba, tangent, visibility_path
-from docopt_cli.planning.exact.disks import _Costs, _Relaxation
+from docopt_cli.planning.exact.disks import _Relaxation
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.sampling.rrt import rrt_star
 
@@ -306,7 +307,7 @@ def test_the_disk_bound_never_exceeds_the_shortest_visit(seed):
     rows += [(1500.0 + 400 * k, 0.0, 50.0 + 20 * k) for k in range(3)]  # beyond the goal
     rows += [(-300.0, 0.0, 120.0)]  # behind the start
     d = _disks(rows)
-    relax = _Relaxation(s, g, d, _Costs(None), None, 0)
+    relax = _Relaxation(s, g, d, GraphCosts(None), None, 0)
     for k in range(len(d)):
         true_min = _min_sum_over_disk(s, g, d.centers[k], d.radii[k])
         assert relax.lower[k] <= true_min + 1e-6
@@ -341,7 +342,7 @@ def test_the_pruned_graph_keeps_every_segment_within_the_bound(seed, factor, cou
     d = _disks(rows)
     direct = float(np.hypot(*(g - s)))
     bound = direct * factor
-    relax = _Relaxation(s, g, d, _Costs(None), None, 0)
+    relax = _Relaxation(s, g, d, GraphCosts(None), None, 0)
     relax.add(np.arange(len(d)))
     relax.rebuild(bound)
     have = {_key(p, q) for p, q in zip(relax.P, relax.Q)}

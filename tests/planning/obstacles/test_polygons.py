@@ -136,8 +136,8 @@ def test_plan_exact_planner_in_still_air_is_polyanya_at_the_optimum(seed):
     # ellipse (no relaxation rounds), the brute force's length, the cost per metre times it,
     # turning only at the polygons' own vertices; a second query along the route reuses the
     # mesh, and no mesh of the whole city is built.
+    from docopt_cli.planning.costs import LengthCost
     from docopt_cli.planning.plan import exact_path
-    from docopt_cli.planning.sampling.rrt import LengthCost
 
     shapes, s, g, _ = _west_east_case(500 + seed, (40, 70))
     assert any(shapely.LineString([s, g]).crosses(p) for p in shapes)  # a search is needed

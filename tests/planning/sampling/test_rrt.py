@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning.cities import City, blocking_disks, planning_area
+from docopt_cli.planning.costs import LengthCost
 from docopt_cli.planning.exact import visibility_path
 from docopt_cli.planning.paths import path_length
-from docopt_cli.planning.sampling.rrt import LengthCost, rrt_star
+from docopt_cli.planning.sampling.rrt import rrt_star
 from docopt_cli.planning.sampling.shortcut import shortcut
 from tests.brute_planning import path_penetration, segment_penetration
 from tests.planning.common import GOAL, START, disks, paper_city

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from docopt_cli.planning.cities import blocking_disks, planning_area, random_city
+from docopt_cli.planning.costs import EdgeCost
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.paths import path_length
 from docopt_cli.planning.sampling import rrt
@@ -210,7 +211,7 @@ def test_informed_rrt_star_is_never_worse_than_the_phase_path(seed, monkeypatch)
         assert_flyable(r.waypoints, START, GOAL, d)
 
 
-class CrossCost:
+class CrossCost(EdgeCost):
     """A directed edge cost: metres times 1 + 2 (dy / length)^2 (north-south legs dear), at
     least 1 per metre (the informed ellipse's bound); not the length, so that shortening for
     it differs from shortening for the length."""
