@@ -24,7 +24,7 @@ from .exact import visibility_path
 from .exact.disks import separated
 from .obstacles.base import Obstacles
 from .obstacles.disks import Disks
-from .result import PlanResult
+from .result import WALLED_IN, PlanResult, PlanStatus
 from .sampling.rrt import rrt_star
 from .wind import FieldCost, HeadingCost
 
@@ -161,8 +161,7 @@ def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
 
         result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
                                          edge_cost=directed)
-    if not result.success and "gave up" in result.message \
-            and "planner.time_limit" not in result.message:
+    if result.status is PlanStatus.TIME_LIMIT:  # the polygon planners do not name the key
         result = dataclasses.replace(result, message=result.message + " (planner.time_limit)")
     if edge_cost is not None and directed is None and result.success:
         wp = result.waypoints
@@ -193,7 +192,7 @@ def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, 
     except MemoryError:
         return PlanResult(False, f"{settings.algorithm} ran out of memory among {len(disks):,} "
                           "obstacles (lower planner.memory_limit, or plan a smaller area)",
-                          settings.algorithm, np.empty((0, 2)))
+                          settings.algorithm, np.empty((0, 2)), status=PlanStatus.MEMORY_LIMIT)
 
 
 def _describe(city: City, i: int, clearance: float = 0.0) -> str:
@@ -281,8 +280,7 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
         raise PlanningError(f"the walled-in test ran out of memory among {len(disks):,} "
                             "obstacles (lower planner.memory_limit)") from None
     if walled:
-        raise PlanningError("the goal cannot be reached: restricted airspace walls it in (or "
-                            "walls in the start)")
+        raise PlanningError(WALLED_IN)
     return _plan_on(aircraft, costs, mission, s, g, city, disks,
                     planning_area(city, s, g, disks), settings, clearance, solver_options,
                     progress, wind, [])

@@ -1,16 +1,43 @@
-"""The result of a planner, in the manner of scipy's OptimizeResult."""
+"""The result of a planner, in the manner of scipy's OptimizeResult: a path, a status that
+callers branch on, and a message for the user (which no caller parses)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
-#: The planners' sentence for a goal that no path reaches (or a start that none leaves).
-WALLED_IN = "the goal cannot be reached: restricted airspace walls it in (or walls in the start)"
-#: The same in a wind that no heading beats on the way round.
-NO_HEADWAY = ("the goal cannot be reached: in this wind no heading that makes headway leads "
-              "to it round the restricted airspace")
+
+class PlanStatus(Enum):
+    """How a planner ended (:attr:`PlanResult.status`)."""
+
+    #: A collision-free path from start to goal.
+    FOUND = "found"
+    #: No path within the planner's budget of samples or rounds (or its bound).
+    NO_PATH = "no_path"
+    #: Restricted airspace walls the goal in (or the start): no path exists.
+    WALLED_IN = "walled_in"
+    #: In this wind no heading that makes headway leads round the restricted airspace.
+    NO_HEADWAY = "no_headway"
+    #: The planner gave up at its time limit.
+    TIME_LIMIT = "time_limit"
+    #: The planner would need more memory than its limit.
+    MEMORY_LIMIT = "memory_limit"
+    #: The start or the goal lies inside restricted airspace.
+    END_INSIDE = "end_inside"
+
+
+#: The one sentence of each status that has one; the other statuses' messages give the
+#: planner's own figures (samples, seconds, bytes, the obstacle's name).
+MESSAGES = {
+    PlanStatus.WALLED_IN: "the goal cannot be reached: restricted airspace walls it in (or walls "
+                          "in the start)",
+    PlanStatus.NO_HEADWAY: "the goal cannot be reached: in this wind no heading that makes "
+                           "headway leads to it round the restricted airspace",
+}
+WALLED_IN = MESSAGES[PlanStatus.WALLED_IN]
+NO_HEADWAY = MESSAGES[PlanStatus.NO_HEADWAY]
 
 
 @dataclass(frozen=True)
@@ -22,7 +49,7 @@ class PlanResult:
     success : bool
         True when a collision-free path from start to goal was found.
     message : str
-        A sentence for the user.
+        A sentence for the user (callers branch on :attr:`status`, never on this).
     planner : str
         ``"rrt_star"``, ``"informed_rrt_star"`` or ``"visibility"``.
     waypoints : ndarray, shape (k, 2)
@@ -54,6 +81,9 @@ class PlanResult:
     obstacles_considered : int
         Obstacles the exact planner took into account (its relaxation's set: the work
         follows the route, not the city), 0 for the sampling planners.
+    status : PlanStatus
+        How the planner ended; by default :attr:`PlanStatus.FOUND` with a path and
+        :attr:`PlanStatus.NO_PATH` without.
     """
 
     success: bool
@@ -73,3 +103,9 @@ class PlanResult:
                                     repr=False)
     tree_cost: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
     obstacles_considered: int = 0
+    status: PlanStatus | None = None
+
+    def __post_init__(self):
+        if self.status is None:
+            object.__setattr__(self, "status",
+                               PlanStatus.FOUND if self.success else PlanStatus.NO_PATH)

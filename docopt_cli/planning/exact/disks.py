@@ -56,7 +56,7 @@ from ..obstacles.disks import (
     walk_blocked,
 )
 from ..paths import path_length
-from ..result import NO_HEADWAY, WALLED_IN, PlanResult
+from ..result import MESSAGES, PlanResult, PlanStatus
 from .arcs import waypoints
 
 #: Pairs of disks whose bitangents are generated and tested at once (fewer under a tight
@@ -786,14 +786,15 @@ def relaxation_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
     direct = math.hypot(*(g - s))
     straight_cost = float(costs.segments(s[None], g[None], np.array([direct]))[0][0])
 
-    def fail(message, considered=0):
-        return PlanResult(False, message, "visibility", np.empty((0, 2)),
-                          planning_time=time.perf_counter() - t0,
-                          obstacles_considered=considered)
+    def fail(status, message=None, considered=0):
+        return PlanResult(False, MESSAGES[status] if message is None else message, "visibility",
+                          np.empty((0, 2)), planning_time=time.perf_counter() - t0,
+                          obstacles_considered=considered, status=status)
 
     base_bytes = DISK_BYTES * len(disks)
     if memory_limit is not None and base_bytes + WORK_BYTES > memory_limit:
-        return fail(f"the exact planner would need about {_gb(base_bytes + WORK_BYTES)} for "
+        return fail(PlanStatus.MEMORY_LIMIT,
+                    f"the exact planner would need about {_gb(base_bytes + WORK_BYTES)} for "
                     f"the index of the city's {len(disks):,} disks and its working memory, "
                     f"more than planner.memory_limit ({_gb(memory_limit)})")
     first = disks.entered(s[None], g[None]) if len(disks) else np.empty(0, np.int64)
@@ -803,7 +804,7 @@ def relaxation_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
                           costs.total(direct, straight_cost), direct, tree_size=2,
                           planning_time=time.perf_counter() - t0)
     if check_separation and separated(s, g, disks, memory_limit=memory_limit):
-        return fail(WALLED_IN)
+        return fail(PlanStatus.WALLED_IN)
     if compiled is not None:
         found = compiled(s, g, costs, t0)
         if found is not None:
@@ -822,15 +823,16 @@ def relaxation_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
         relax.rebuild(cost_bound / costs.unit)
         while True:
             if time_limit is not None and time.perf_counter() - t0 > time_limit:
-                return fail(f"the exact planner gave up after {time_limit:g} s ({rounds} "
+                return fail(PlanStatus.TIME_LIMIT,
+                            f"the exact planner gave up after {time_limit:g} s ({rounds} "
                             f"relaxation rounds, {len(relax.members):,} of {len(disks):,} "
                             "disks; planner.time_limit)", len(relax.members))
             rounds += 1
             found = relax.solve()
             if found is None:
                 if not math.isfinite(relax.bound):
-                    return fail(NO_HEADWAY if costs.no_headway else WALLED_IN,
-                                len(relax.members))
+                    return fail(PlanStatus.NO_HEADWAY if costs.no_headway
+                                else PlanStatus.WALLED_IN, considered=len(relax.members))
                 # The excess four times larger; from at least 1e-9 of the straight line, so
                 # that a first bound with no slack (initial_slack 0) widens too.
                 cost_bound = base + 4.0 * max(cost_bound - base, 1e-9 * base)
@@ -848,7 +850,7 @@ def relaxation_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
                 hit = np.union1d(hit, relax.near_optimal_entered(cost, near_slack))
             relax.add(_near_path(disks, wp, margin, hit))
     except MemoryLimitExceeded as exc:
-        return fail(str(exc), len(relax.members))
+        return fail(PlanStatus.MEMORY_LIMIT, str(exc), len(relax.members))
     wp = waypoints(steps, nodes, disks, arc_step)
     return PlanResult(True, f"exact {'minimum-cost' if costs.directed else 'shortest'} path "
                       f"({rounds} relaxation rounds, {len(relax.members)} of {len(disks)} disks"

@@ -75,7 +75,7 @@ import numpy as np
 
 from ..obstacles.polygons import POLYGON_TOLERANCE, Polygons, box_grid
 from ..paths import path_length
-from ..result import PlanResult
+from ..result import MESSAGES, PlanResult, PlanStatus
 
 #: Distance [m] below which the search takes a point to be on a line (a vertex on a ray, a
 #: root on an edge's line) and an interval end to be at a vertex.
@@ -136,6 +136,8 @@ class MeshPath:
         Search nodes pushed on it.
     planning_time : float
         Wall time [s].
+    status : PlanStatus
+        How the query ended (by default found with a path, no path without).
     """
 
     success: bool
@@ -146,6 +148,12 @@ class MeshPath:
     expanded: int = 0
     generated: int = 0
     planning_time: float = 0.0
+    status: PlanStatus | None = None
+
+    def __post_init__(self):
+        if self.status is None:
+            object.__setattr__(self, "status",
+                               PlanStatus.FOUND if self.success else PlanStatus.NO_PATH)
 
 
 def numba_available() -> bool:
@@ -820,14 +828,15 @@ class NavMesh:
         compiled = kernel == "numba" or (kernel == "auto" and len(self) >= COMPILED_MIN_TRIANGLES
                                          and numba_available())
 
-        def fail(message):
+        def fail(message, status=PlanStatus.NO_PATH):
             return MeshPath(False, message, np.empty((0, 2)),
-                            planning_time=time.perf_counter() - t0)
+                            planning_time=time.perf_counter() - t0, status=status)
 
         for name, q in (("start", s), ("goal", g)):
             inside = self.polygons.containing(q)
             if inside.size:
-                return fail(f"the {name} lies inside {self.polygons.names[int(inside[0])]}")
+                return fail(f"the {name} lies inside {self.polygons.names[int(inside[0])]}",
+                            PlanStatus.END_INSIDE)
             b, tol = self.box, self.tolerance
             if not (b[0] - tol <= q[0] <= b[2] + tol and b[1] - tol <= q[1] <= b[3] + tol):
                 return fail(f"the {name} lies outside the mesh's box")
@@ -835,20 +844,20 @@ class NavMesh:
         for name, tris in (("start", s_tris), ("goal", g_tris)):
             if tris.size == 0:
                 return fail(f"the {name} is in no triangle of the free space (inside a building "
-                            "by less than the tolerance?)")
+                            "by less than the tolerance?)", PlanStatus.END_INSIDE)
         if np.array_equal(s, g):
             return MeshPath(True, "the start is the goal", np.array([s, g]), 0.0, exact=True,
                             planning_time=time.perf_counter() - t0)
         if not np.intersect1d(self.component[s_tris], self.component[g_tris]).size:
-            return fail("the goal cannot be reached: restricted airspace walls it in (or walls "
-                        "in the start)")
+            return fail(MESSAGES[PlanStatus.WALLED_IN], PlanStatus.WALLED_IN)
         search = self._compiled_search if compiled else self._search
         # The time limit runs from here: choosing the kernel may import numba (0.5 s), and
         # the compiled search leaves out its own first load (see _polyanya_numba.search).
         found = search(s, g, s_tris.tolist(), g_tris.tolist(), time_limit,
                        time.perf_counter())
-        if isinstance(found, str):
-            return fail(found)
+        if isinstance(found, PlanStatus):
+            return fail(f"the navigation-mesh search gave up after {time_limit:g} s"
+                        if found is PlanStatus.TIME_LIMIT else MESSAGES[found], found)
         wp, expanded, generated = found
         length = path_length(wp)
         exact = self.contains_box(ellipse_box(s, g, length))
@@ -859,7 +868,8 @@ class NavMesh:
                         planning_time=time.perf_counter() - t0)
 
     def _search(self, s, g, s_tris, g_tris, time_limit, t0):
-        """Polyanya's search: ``(waypoints, expanded, generated)``, or a message."""
+        """Polyanya's search: ``(waypoints, expanded, generated)``, or the status it ended
+        with (walled in, or the time limit)."""
         return _Search(self, s, g, s_tris, g_tris).run(time_limit, t0)
 
     def _compiled_search(self, s, g, s_tris, g_tris, time_limit, t0):
@@ -874,10 +884,9 @@ class NavMesh:
             deadline=None if time_limit is None else t0 + time_limit,
             clock=time.perf_counter)
         if found is None:
-            return "the goal cannot be reached: restricted airspace walls it in (or walls in " \
-                   "the start)"
+            return PlanStatus.WALLED_IN
         if isinstance(found, str):
-            return f"the navigation-mesh search gave up after {time_limit:g} s"
+            return PlanStatus.TIME_LIMIT
         return found
 
 
@@ -1374,7 +1383,7 @@ class _Search:
     # -- the order -----------------------------------------------------------------------
 
     def run(self, time_limit, t0):
-        """The search: ``(waypoints, expanded, generated)``, or a message."""
+        """The search: ``(waypoints, expanded, generated)``, or the status it ended with."""
         direct = math.hypot(self.tx - self.s[0], self.ty - self.s[1])
         first = np.zeros((_ROWS, len(self.s_tris)))
         first[_T] = self.s_tris
@@ -1398,7 +1407,7 @@ class _Search:
             active = nodes[:, now]
             while active.shape[1]:
                 if time_limit is not None and time.perf_counter() - t0 > time_limit:
-                    return f"the navigation-mesh search gave up after {time_limit:g} s"
+                    return PlanStatus.TIME_LIMIT
                 succ, done = self.step(active)
                 expanded += done
                 generated += succ.shape[1]
@@ -1410,8 +1419,7 @@ class _Search:
                 break  # every node that could lead to a shorter path has been expanded
             slack *= self.growth
         if self.goal_via is None:
-            return "the goal cannot be reached: restricted airspace walls it in (or walls in " \
-                   "the start)"
+            return PlanStatus.WALLED_IN
         ri, vx, vy = self.goal_via
         pts = [(self.tx, self.ty)]
         if vx is not None and vy is not None:
@@ -1476,13 +1484,14 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
 
     def result(found: MeshPath, built: int) -> PlanResult:
         elapsed = time.perf_counter() - t0
-        if not found.success and found.message.startswith("the navigation-mesh search gave up"):
+        if not found.success and found.status is PlanStatus.TIME_LIMIT:
             return PlanResult(False, f"the navigation-mesh search gave up after {time_limit:g} s",
                               "visibility", np.empty((0, 2)), tree_size=found.expanded,
-                              planning_time=elapsed)
+                              planning_time=elapsed, status=found.status)
         if not found.success:
             return PlanResult(False, found.message, "visibility", np.empty((0, 2)),
-                              tree_size=found.expanded, planning_time=elapsed)
+                              tree_size=found.expanded, planning_time=elapsed,
+                              status=found.status)
         extra = f"; {built} mesh{'es' if built > 1 else ''} built" if built else ""
         message = found.message + extra
         if found.expanded:  # a search ran
@@ -1502,7 +1511,8 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
             bad = "start" if polygons.contains(s)[0] else "goal"
             name = polygons.names[int(polygons.containing(s if bad == "start" else g)[0])]
             return PlanResult(False, f"the {bad} lies inside {name}", "visibility",
-                              np.empty((0, 2)), planning_time=time.perf_counter() - t0)
+                              np.empty((0, 2)), planning_time=time.perf_counter() - t0,
+                              status=PlanStatus.END_INSIDE)
         d = float(np.hypot(*(g - s)))
         return PlanResult(True, "the straight line is free", "visibility", np.array([s, g]), d,
                           cost=d, optimal_length=d, tree_size=0,
@@ -1515,7 +1525,8 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         too_big = mesh_too_big(polygons, target, memory_limit)
         if too_big:
             return PlanResult(False, too_big, "visibility", np.empty((0, 2)),
-                              planning_time=time.perf_counter() - t0)
+                              planning_time=time.perf_counter() - t0,
+                              status=PlanStatus.MEMORY_LIMIT)
         mesh = NavMesh(polygons, target)
         polygons.navigation_mesh = mesh
         built += 1
@@ -1527,7 +1538,7 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         if found.success and found.exact:
             return result(found, built)
         if not found.success:
-            walled = found.message.startswith("the goal cannot be reached")
+            walled = found.status is PlanStatus.WALLED_IN
             b = polygons.bounds()
             holds_all = bool(np.all((b[:, 0] > mesh.box[0]) & (b[:, 1] > mesh.box[1])
                                     & (b[:, 2] < mesh.box[2]) & (b[:, 3] < mesh.box[3])))
@@ -1541,7 +1552,8 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
         too_big = mesh_too_big(polygons, wider, memory_limit)
         if too_big:
             return PlanResult(False, too_big, "visibility", np.empty((0, 2)),
-                              planning_time=time.perf_counter() - t0)
+                              planning_time=time.perf_counter() - t0,
+                              status=PlanStatus.MEMORY_LIMIT)
         mesh = NavMesh(polygons, wider)
         polygons.navigation_mesh = mesh
         built += 1

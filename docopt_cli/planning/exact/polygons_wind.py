@@ -35,7 +35,7 @@ import numpy as np
 from ..constants import TWO_PI
 from ..obstacles.polygons import Polygons, tangent_at
 from ..paths import path_length
-from ..result import PlanResult
+from ..result import MESSAGES, PlanResult, PlanStatus
 
 
 class _SegmentCache:
@@ -477,14 +477,15 @@ def polygon_visibility_path(start, goal, polygons: Polygons, *, initial_slack=1e
             return PlanResult(False, f"the exact planner gave up after {time_limit:g} s "
                               f"({relaxations} relaxation rounds, {int(active.sum())} of "
                               f"{len(polygons)} polygons)", "visibility", np.empty((0, 2)),
-                              planning_time=time.perf_counter() - t0)
+                              planning_time=time.perf_counter() - t0,
+                              status=PlanStatus.TIME_LIMIT)
         sub = polygons.subset(active)
         found = _graph(s, g, sub, bound, vertex_ids[np.repeat(active, counts)], cache, stretch)
         if found is None or found[0] > bound * (1 + 1e-12):
             if found is None and bound >= complete_bound:
-                return PlanResult(False, "the goal cannot be reached: restricted airspace walls "
-                                  "it in (or walls in the start)", "visibility",
-                                  np.empty((0, 2)), planning_time=time.perf_counter() - t0)
+                return PlanResult(False, MESSAGES[PlanStatus.WALLED_IN], "visibility",
+                                  np.empty((0, 2)), planning_time=time.perf_counter() - t0,
+                                  status=PlanStatus.WALLED_IN)
             widenings += 1
             if found is not None:
                 bound = found[0]  # a path of this length exists among these polygons

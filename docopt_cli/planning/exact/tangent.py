@@ -25,7 +25,7 @@ import numpy as np
 from ..constants import TWO_PI
 from ..obstacles.disks import Disks
 from ..paths import path_length
-from ..result import WALLED_IN, PlanResult
+from ..result import WALLED_IN, PlanResult, PlanStatus
 from ._tangent_numba import AVAILABLE, FOUND, SLICED, Index, State
 from .arcs import waypoints
 
@@ -69,6 +69,8 @@ class TangentPath:
         Whether the time limit stopped the search.
     message : str
         Why there is no path (empty with one).
+    status : PlanStatus
+        How the search ended (by default found with a path, no path without).
     """
 
     success: bool
@@ -87,6 +89,11 @@ class TangentPath:
     bound: float = math.inf
     timed_out: bool = False
     message: str = ""
+    status: PlanStatus | None = None
+
+    def __post_init__(self):
+        if self.status is None:
+            self.status = PlanStatus.FOUND if self.success else PlanStatus.NO_PATH
 
     def points(self, start, goal, disks: Disks):
         """The path's nodes and steps in the form of :func:`.arcs.waypoints`."""
@@ -172,7 +179,8 @@ def tangent_search(start, goal, disks: Disks, *, initial_slack: float = 3e-3,
     for name, p in (("start", s), ("goal", g)):
         if idx.blocked(p, p, P, stamp):
             return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                               message=f"the {name} lies inside restricted airspace")
+                               message=f"the {name} lies inside restricted airspace",
+                               status=PlanStatus.END_INSIDE)
     if not idx.blocked(s, g, P, stamp):
         return TangentPath(True, direct, empty_i, empty_i, empty_f, empty_f)
     on_s, ang_s = idx.on_circles(s)
@@ -209,11 +217,14 @@ def tangent_search(start, goal, disks: Disks, *, initial_slack: float = 3e-3,
         if timed_out:
             return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
                                timed_out=True, message=f"the exact planner gave up after "
-                               f"{time_limit:g} s (planner.time_limit)", **stats)
+                               f"{time_limit:g} s (planner.time_limit)",
+                               status=PlanStatus.TIME_LIMIT, **stats)
         if ub == math.inf or bound is not None:
+            walled = ub == math.inf
             return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                               message=WALLED_IN if ub == math.inf else
-                               "no path within the bound", **stats)
+                               message=WALLED_IN if walled else "no path within the bound",
+                               status=PlanStatus.WALLED_IN if walled else PlanStatus.NO_PATH,
+                               **stats)
         if check_separation:
             from .disks import separated
 
@@ -221,7 +232,7 @@ def tangent_search(start, goal, disks: Disks, *, initial_slack: float = 3e-3,
             if separated(s, g, disks):
                 stats["bound"] = math.inf
                 return TangentPath(False, math.inf, empty_i, empty_i, empty_f, empty_f,
-                                   message=WALLED_IN, **stats)
+                                   message=WALLED_IN, status=PlanStatus.WALLED_IN, **stats)
         ub = direct + 4.0 * (ub - direct)
 
 
@@ -241,7 +252,8 @@ def tangent_path(start, goal, disks: Disks, *, arc_step: float = math.radians(1.
                          check_separation=check_separation)
     if not res.success:
         return PlanResult(False, res.message, "tangent", np.empty((0, 2)),
-                          planning_time=time.perf_counter() - t0, obstacles_considered=res.lists)
+                          planning_time=time.perf_counter() - t0, obstacles_considered=res.lists,
+                          status=res.status)
     if len(res.circles) == 0:
         wp = np.array([s, g])
         return PlanResult(True, "the straight line is free", "tangent", wp, res.length,

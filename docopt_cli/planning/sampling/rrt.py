@@ -39,7 +39,7 @@ import numpy as np
 from ..costs import LengthCost
 from ..obstacles.base import Obstacles
 from ..paths import path_length
-from ..result import PlanResult
+from ..result import PlanResult, PlanStatus
 from .roadmap import ellipse_axes, roadmap_path
 from .shortcut import shortcut
 
@@ -495,7 +495,8 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                                   f"{(samples + 1) * NODE_BYTES / 1e9:.2f} GB for its tree, more "
                                   f"than planner.memory_limit ({memory_limit / 1e9:.2f} GB): "
                                   "lower planner.samples or set a time_limit", name,
-                                  np.empty((0, 2)), planning_time=time.perf_counter() - t0)
+                                  np.empty((0, 2)), planning_time=time.perf_counter() - t0,
+                                  status=PlanStatus.MEMORY_LIMIT)
             max_nodes = max(fits, 2)
     rng = rng if rng is not None else np.random.default_rng()
     cost_fn = edge_cost if edge_cost is not None else LengthCost()
@@ -534,6 +535,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         sampling_end = deadline - (SHORTCUT_SHARE * time_limit if do_shortcut else 0.0)
     first_samples = 0  # samples of the first-path phase
     first_note = ""
+    first_found = False  # the first-path phase found the initial path
     if first_path not in ("roadmap", "connect"):
         raise ValueError(f"unknown first_path {first_path!r}: 'roadmap' or 'connect'")
     if informed and initial_path is None and len(obstacles) and first_path == "roadmap" \
@@ -547,6 +549,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         first_samples = run.samples
         if run.success:
             initial_path = run.waypoints
+            first_found = True
             first_note = (f"; first path by the informed roadmap ({run.samples} samples in "
                           f"{len(run.history)} batches)")
         else:
@@ -576,6 +579,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                 time.perf_counter() + FIRST_SHORTCUT_SHARE * time_limit
             initial_path = shortcut(best.waypoints, obstacles, edge_cost=aware,
                                     deadline=until)
+            first_found = True
             first_note = (f"; first path by RRT-Connect after {found} samples (the shortest "
                           f"of {runs} runs)")
         else:
@@ -585,7 +589,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
         incumbent_len = measure(incumbent)
         if not math.isfinite(incumbent_len):  # it cannot be flown (against the wind)
             incumbent, incumbent_len = None, math.inf
-            if first_note.startswith("; first"):
+            if first_found:
                 first_note += " (it cannot be flown: not kept)"
     no_headway = 0  # edges that cannot be flown (no airspeed makes headway against the wind)
     best_seen = math.inf
