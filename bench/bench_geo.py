@@ -41,10 +41,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from docopt_cli.planning.exact import exact_path  # noqa: E402
 from docopt_cli.planning.exact import mesh as route_mesh  # noqa: E402
 from docopt_cli.planning.exact.polyanya import NavMesh  # noqa: E402
 from docopt_cli.planning.exact.polygons_wind import polygon_visibility_path  # noqa: E402
-from docopt_cli.planning.plan import exact_path  # noqa: E402
 
 SOURCE = ROOT.parent / "shared" / "data" / "monaco-2016.osm.pbf"
 SHORT = ("centre diagonal 1.1 km", "centre diagonal 2.2 km")

@@ -24,9 +24,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from .obstacles.base import Obstacles
 from .obstacles.disks import Disks, bridge_gaps
 from .obstacles.polygons import Polygons, circumscribed_polygon
 
@@ -34,6 +36,11 @@ from .obstacles.polygons import Polygons, circumscribed_polygon
 @dataclass(frozen=True)
 class City:
     """Vertical cylinders standing on the ground.
+
+    A city, of cylinders or of polygons (:class:`PolygonCity`), answers the planners through
+    four methods: :meth:`blocking` (the obstacles at an altitude), :meth:`containing` (what
+    holds an end point), :meth:`area` (the planning area) and :meth:`where` (a point as the
+    messages name it), and gives :attr:`notes` for the reports.
 
     Attributes
     ----------
@@ -52,9 +59,39 @@ class City:
     radius: np.ndarray
     height: np.ndarray
     extent: tuple[float, float] | None = None
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __len__(self):
         return len(self.x)
+
+    @property
+    def notes(self) -> tuple:
+        """Facts about the input for the reports: none for cylinders."""
+        return ()
+
+    def blocking(self, altitude: float, clearance: float = 0.0) -> Disks:
+        """The disks that block a flight at ``altitude`` [m], widened by ``clearance`` [m]
+        (:func:`blocking_disks`; cached per altitude and clearance)."""
+        key = (float(altitude), float(clearance))
+        if key not in self._cache:
+            self._cache[key] = blocking_disks(self, altitude, clearance)
+        return self._cache[key]
+
+    def containing(self, point, altitude: float, clearance: float = 0.0) -> str | None:
+        """A description of the blocking cylinder (widened by the clearance) that holds
+        ``point`` [m] (:func:`containing_disk`), or None."""
+        inside = containing_disk(self.blocking(altitude, clearance), point)
+        return None if inside is None else describe_cylinder(self, inside, clearance)
+
+    def area(self, start, goal, blocking: Obstacles | None = None):
+        """``(xmin, ymin, xmax, ymax)`` of the planning area [m] (:func:`planning_area`,
+        padded by the largest radius of ``blocking``, the disks of :meth:`blocking`)."""
+        return planning_area(self, start, goal, blocking)
+
+    @staticmethod
+    def where(point) -> str:
+        """``point`` [m] as the messages give it."""
+        return f"({point[0]:g}, {point[1]:g})"
 
 
 def random_city(buildings, extent, radius, height, rng: np.random.Generator) -> City:
@@ -112,23 +149,31 @@ def blocking_disks(city: City, altitude: float, clearance: float = 0.0) -> Disks
     return bridge_gaps(Disks(centers, radii, index))
 
 
-def planning_area(city: City, start, goal, disks: Disks | None = None):
+def planning_area(city: City, start, goal, disks: Obstacles | None = None):
     """``(xmin, ymin, xmax, ymax)``: the city's extent from the origin when given, else the
     bounding box of the cylinders, the start and the goal, padded on every side by the largest
-    blocking radius (of ``disks``; of every cylinder without them) plus a margin of a twentieth
-    of the box's diagonal (at least that radius again), so that a path around a building at
-    the edge of the box, or between the start and the goal, has room.
+    blocking radius (half the largest width of ``disks``, the blocking disks; of every
+    cylinder without them) plus a margin of a twentieth of the box's diagonal (at least that
+    radius again), so that a path around a building at the edge of the box, or between the
+    start and the goal, has room.
     """
     if city.extent is not None:
         return (0.0, 0.0, float(city.extent[0]), float(city.extent[1]))
     xs = np.concatenate([city.x - city.radius, city.x + city.radius, [start[0], goal[0]]])
     ys = np.concatenate([city.y - city.radius, city.y + city.radius, [start[1], goal[1]]])
     lo_x, lo_y, hi_x, hi_y = float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max())
-    radii = disks.radii if disks is not None else city.radius
+    radii = 0.5 * disks.widths() if disks is not None else city.radius
     rmax = float(radii.max()) if len(radii) else 0.0
     margin = max(rmax, 0.05 * math.hypot(hi_x - lo_x, hi_y - lo_y))
     pad = rmax + margin
     return (lo_x - pad, lo_y - pad, hi_x + pad, hi_y + pad)
+
+
+def describe_cylinder(city: City, i: int, clearance: float = 0.0) -> str:
+    """Cylinder ``i`` of the city, as the messages name it."""
+    widened = f" + clearance {clearance:.1f} m" if clearance else ""
+    return (f"obstacle {i} (x={city.x[i]:.1f} m, y={city.y[i]:.1f} m, radius "
+            f"{city.radius[i]:.1f} m{widened}, height {city.height[i]:.1f} m)")
 
 
 def containing_disk(disks: Disks, point):
@@ -255,9 +300,19 @@ class PolygonCity:
                     if len(inside) else "a courtyard (courtyards are not flyable)")
         return None
 
-    def area(self, start, goal):
+    def where(self, point) -> str:
+        """``point`` [m] as the messages give it: longitude and latitude where the input was
+        geographic."""
+        if self.frame is not None:
+            frame: Any = self.frame
+            lon, lat = frame.to_lonlat(point[0], point[1])
+            return f"(lon {float(lon):.6f}, lat {float(lat):.6f})"
+        return f"({point[0]:.1f}, {point[1]:.1f}) m"
+
+    def area(self, start, goal, blocking: Obstacles | None = None):
         """``(xmin, ymin, xmax, ymax)`` of the planning area [m]: the extent if given, else
-        the bounding box of the shapes, cylinders, start and goal, padded by 5 %."""
+        the bounding box of the shapes, cylinders, start and goal, padded by 5 % (the
+        blocking polygons are not needed)."""
         if self.extent is not None:
             return tuple(float(v) for v in self.extent)
         import shapely

@@ -12,18 +12,15 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from ..cruise import CruiseSolution, solve_cruise
 from ..model import Aircraft, Costs, CruiseMission, CruiseProblem, UniformWind, WindField
-from .cities import City, PolygonCity, blocking_disks, containing_disk, planning_area
+from .cities import City, PolygonCity
 from .costs import LengthCost
-from .exact import visibility_path
-from .exact.disks import separated
+from .exact import exact_path, exact_planner, walled_in
 from .obstacles.base import Obstacles
-from .obstacles.disks import Disks
 from .result import WALLED_IN, PlanResult, PlanStatus
 from .sampling.rrt import rrt_star
 from .wind import FieldCost, HeadingCost
@@ -134,41 +131,6 @@ def along_path(waypoints, distance) -> np.ndarray:
     return np.column_stack([np.interp(d, cum, w[:, 0]), np.interp(d, cum, w[:, 1])])
 
 
-def exact_path(start, goal, obstacles: Obstacles, edge_cost=None,
-               memory_limit: float | None = None, check_separation: bool = True,
-               time_limit: float | None = None) -> PlanResult:
-    """The exact planner for these obstacles: the tangent graph among disks; among polygons
-    Polyanya on a navigation mesh for a cost per metre, the visibility graph over convex
-    vertices for a directed cost (a convex :class:`~.wind.HeadingCost`, which the tangent
-    graph takes too). ``time_limit`` [s] bounds the search (not the mesh build)."""
-    if isinstance(obstacles, Disks):
-        return visibility_path(start, goal, obstacles, edge_cost=edge_cost,
-                               memory_limit=memory_limit, check_separation=check_separation,
-                               time_limit=time_limit)
-    from .obstacles.polygons import Polygons
-
-    if not isinstance(obstacles, Polygons):
-        raise TypeError(f"no exact planner for {type(obstacles).__name__}")
-    directed = edge_cost if edge_cost is not None and edge_cost.by_heading \
-        and edge_cost.convex else None
-    if directed is None:  # the shortest path: Polyanya on a mesh of the route's ellipse
-        from .exact.mesh import route_mesh_path
-
-        result = route_mesh_path(start, goal, obstacles, time_limit=time_limit,
-                                 memory_limit=memory_limit)
-    else:  # a directed cost: the visibility graph, relaxed round by round
-        from .exact.polygons_wind import polygon_visibility_path
-
-        result = polygon_visibility_path(start, goal, obstacles, time_limit=time_limit,
-                                         edge_cost=directed)
-    if result.status is PlanStatus.TIME_LIMIT:  # the polygon planners do not name the key
-        result = dataclasses.replace(result, message=result.message + " (planner.time_limit)")
-    if edge_cost is not None and directed is None and result.success:
-        wp = result.waypoints
-        result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))
-    return result
-
-
 def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, edge_cost=None,
                 progress=None, *, check_separation: bool = True,
                 initial_path=None) -> PlanResult:
@@ -193,12 +155,6 @@ def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, 
         return PlanResult(False, f"{settings.algorithm} ran out of memory among {len(disks):,} "
                           "obstacles (lower planner.memory_limit, or plan a smaller area)",
                           settings.algorithm, np.empty((0, 2)), status=PlanStatus.MEMORY_LIMIT)
-
-
-def _describe(city: City, i: int, clearance: float = 0.0) -> str:
-    widened = f" + clearance {clearance:.1f} m" if clearance else ""
-    return (f"obstacle {i} (x={city.x[i]:.1f} m, y={city.y[i]:.1f} m, radius "
-            f"{city.radius[i]:.1f} m{widened}, height {city.height[i]:.1f} m)")
 
 
 def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, goal,
@@ -261,55 +217,31 @@ def plan_route(aircraft: Aircraft, costs: Costs, mission: CruiseMission, start, 
     altitude = mission.altitude if mission.altitude is not None else 0.0
     if settings.memory_limit is None:
         settings = dataclasses.replace(settings, memory_limit=default_memory_limit())
-    if not isinstance(city, City):  # footprints and zones: polygons
-        return _plan_polygon_route(aircraft, costs, mission, s, g, city, settings,
-                                   clearance=clearance, solver_options=solver_options,
-                                   progress=progress, wind=wind)
-    disks = blocking_disks(city, altitude, clearance)
-    for name, point in (("start", s), ("goal", g)):
-        inside = containing_disk(disks, point)
-        if inside is not None:
-            raise PlanningError(f"mission.{name} ({point[0]:g}, {point[1]:g}) lies in the "
-                                f"restricted airspace of {_describe(city, inside, clearance)}")
-    straight = float(math.hypot(*(g - s)))
-    if straight == 0:
-        raise PlanningError("mission.start and mission.goal are the same point")
-    try:
-        walled = separated(s, g, disks, memory_limit=settings.memory_limit)
-    except MemoryError:
-        raise PlanningError(f"the walled-in test ran out of memory among {len(disks):,} "
-                            "obstacles (lower planner.memory_limit)") from None
-    if walled:
-        raise PlanningError(WALLED_IN)
-    return _plan_on(aircraft, costs, mission, s, g, city, disks,
-                    planning_area(city, s, g, disks), settings, clearance, solver_options,
-                    progress, wind, [])
-
-
-def _plan_polygon_route(aircraft, costs, mission, s, g, city: PolygonCity, settings, *,
-                        clearance, solver_options, progress, wind) -> RoutePlan:
-    """:func:`plan_route` in a city of footprints and zones."""
-    altitude = mission.altitude if mission.altitude is not None else 0.0
     for name, point in (("start", s), ("goal", g)):
         inside = city.containing(point, altitude, clearance)
         if inside is not None:
-            where = f"({point[0]:.1f}, {point[1]:.1f}) m"
-            frame: Any = city.frame
-            if frame is not None:
-                lon, lat = frame.to_lonlat(point[0], point[1])
-                where = f"(lon {float(lon):.6f}, lat {float(lat):.6f})"
-            raise PlanningError(f"mission.{name} {where} lies in the restricted airspace of "
-                                f"{inside}")
+            raise PlanningError(f"mission.{name} {city.where(point)} lies in the restricted "
+                                f"airspace of {inside}")
     if float(math.hypot(*(g - s))) == 0:
         raise PlanningError("mission.start and mission.goal are the same point")
     obstacles = city.blocking(altitude, clearance)
-    return _plan_on(aircraft, costs, mission, s, g, city, obstacles, city.area(s, g), settings,
-                    clearance, solver_options, progress, wind, list(city.notes))
+    try:
+        walled = walled_in(s, g, obstacles, memory_limit=settings.memory_limit)
+    except MemoryError:
+        raise PlanningError(f"the walled-in test ran out of memory among {len(obstacles):,} "
+                            "obstacles (lower planner.memory_limit)") from None
+    if walled:
+        raise PlanningError(WALLED_IN)
+    return _plan_on(aircraft, costs, mission, s, g, city, obstacles,
+                    city.area(s, g, obstacles), settings, clearance, solver_options, progress,
+                    wind, list(city.notes), walled_in_checked=walled is not None)
 
 
 def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, clearance,
-             solver_options, progress, wind, notes: list[str]) -> RoutePlan:
-    """Plan among the blocking obstacles and solve the cruise along the path."""
+             solver_options, progress, wind, notes: list[str], *,
+             walled_in_checked: bool) -> RoutePlan:
+    """Plan among the blocking obstacles and solve the cruise along the path (the planners
+    skip the walled-in test when ``plan_route`` ran it)."""
     straight = float(math.hypot(*(g - s)))
     # The DOC rate of the optimal cruise over the straight line: the edge cost per metre.
     leg = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=straight))
@@ -318,7 +250,6 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         raise PlanningError(leg_solution.message, leg_solution.status.value)
     per_metre = leg_solution.doc_usd / straight
     edge_cost: LengthCost | HeadingCost | FieldCost = LengthCost(per_metre)
-    separated_checked = isinstance(disks, Disks)  # plan_route ran separated()
     initial_path = None
     calm_exact = None
     if isinstance(wind, WindField):
@@ -335,7 +266,7 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         # time counts in the planner's budget and its planning time.
         calm_exact = run_planner(s, g, disks, area, dataclasses.replace(
             settings, algorithm="visibility"), LengthCost(per_metre),
-            check_separation=not separated_checked)
+            check_separation=not walled_in_checked)
         if settings.time_limit is not None:
             left = settings.time_limit - calm_exact.planning_time
             if left < 0.1 * settings.time_limit:
@@ -369,13 +300,13 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
                          "displacement (the wind is strong against the airspeed): straight "
                          "segments may not be optimal between obstacles, and no planner's "
                          "path is proven optimal")
-        if settings.algorithm == "visibility" and not isinstance(disks, Disks) \
-                and not edge_cost.convex:
+        if settings.algorithm == "visibility" \
+                and not exact_planner(disks, edge_cost).minimizes_cost:
             notes.append("the exact planner among polygons takes the wind only where its cost "
                          "is convex: its path is the still-air shortest path, costed and "
                          "flown in this wind")
     path = run_planner(s, g, disks, area, settings, edge_cost, progress,
-                       check_separation=not separated_checked, initial_path=initial_path)
+                       check_separation=not walled_in_checked, initial_path=initial_path)
     if calm_exact is not None:
         path = dataclasses.replace(path, planning_time=path.planning_time
                                    + calm_exact.planning_time)
@@ -386,7 +317,7 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         # The optional reference is outside the planner's time budget.
         reference = run_planner(s, g, disks, area, dataclasses.replace(
             settings, algorithm="visibility", time_limit=None),
-            check_separation=not separated_checked)
+            check_separation=not walled_in_checked)
     elif settings.algorithm == "visibility":
         reference = path
     if not path.success:
@@ -405,7 +336,7 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
             calm_path = calm_exact
         else:
             calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre),
-                                    check_separation=not separated_checked)
+                                    check_separation=not walled_in_checked)
         if calm_path.success:
             calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
                 mission, distance=calm_path.length,

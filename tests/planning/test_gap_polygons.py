@@ -19,9 +19,9 @@ import pytest
 
 shapely = pytest.importorskip("shapely")
 
+from docopt_cli.planning.exact import exact_path  # noqa: E402
 from docopt_cli.planning.exact.polygons_wind import polygon_visibility_path  # noqa: E402
 from docopt_cli.planning.obstacles.polygons import Polygons  # noqa: E402
-from docopt_cli.planning.plan import exact_path  # noqa: E402
 from docopt_cli.planning.sampling import roadmap  # noqa: E402
 from docopt_cli.planning.sampling.rrt import rrt_star  # noqa: E402
 from tests.brute_polygons import brute_force_polygon_length, path_penetration  # noqa: E402

@@ -1,12 +1,14 @@
-"""The exact planners, and which one plans.
+"""The exact planners, and which one plans: one table of obstacles x cost -> planner
+(:data:`PLANNERS`, asked by :func:`exact_path` and :func:`walled_in`).
 
 Among disks, the tangent graph: solved on a growing relaxation of the city (:mod:`.disks`,
 any cost per metre that depends on the heading only), or, for lengths in large cities, by the
 compiled A* over lazily generated tangents (:mod:`.tangent`, kernels in
-:mod:`._tangent_numba`). Among polygons, Polyanya on a navigation mesh of the route
-(:mod:`.mesh`, :mod:`.polyanya`) for a cost per metre, or the visibility graph over convex
-vertices for a uniform wind's convex directed cost (:mod:`.polygons_wind`). The choice among
-disks is :func:`visibility_path`'s, under :data:`EXACT_KERNEL`.
+:mod:`._tangent_numba`); the choice is :func:`visibility_path`'s, under :data:`EXACT_KERNEL`.
+Among polygons, Polyanya on a navigation mesh of the route (:mod:`.mesh`, :mod:`.polyanya`) for
+the shortest path, or the visibility graph over convex vertices for a uniform wind's convex
+directed cost (:mod:`.polygons_wind`). An obstacle type without an entry has no exact planner
+(the sampling planners take any :class:`~..obstacles.base.Obstacles`).
 """
 
 from __future__ import annotations
@@ -14,12 +16,17 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
+from ..costs import EdgeCost
+from ..obstacles.base import Obstacles
 from ..obstacles.disks import Disks
-from ..result import PlanResult
-from .disks import NEAR_SLACK, relaxation_path
+from ..obstacles.polygons import Polygons
+from ..result import PlanResult, PlanStatus
+from .disks import NEAR_SLACK, relaxation_path, separated
 
 #: The exact planner among disks for lengths: ``"auto"`` (the compiled lazy tangent-graph A*
 #: of :mod:`.tangent` when numba is installed and the city has at least
@@ -130,3 +137,129 @@ def _kernel_path(s, g, disks: Disks, costs, arc_step, initial_slack, time_limit,
     length = float(found.optimal_length if found.optimal_length is not None else found.length)
     return dataclasses.replace(found, planner="visibility", planning_time=elapsed,
                                cost=costs.total(length, length))
+
+
+# --------------------------------------------------------------------------- the table
+
+
+def _disk_planner(start, goal, disks, edge_cost, memory_limit, check_separation, time_limit):
+    return visibility_path(start, goal, disks, edge_cost=edge_cost, memory_limit=memory_limit,
+                           check_separation=check_separation, time_limit=time_limit)
+
+
+def _mesh_planner(start, goal, polygons, edge_cost, memory_limit, check_separation,
+                  time_limit):
+    """The shortest path (Polyanya on a mesh of the route's ellipse), costed afterwards."""
+    from .mesh import route_mesh_path
+
+    return route_mesh_path(start, goal, polygons, time_limit=time_limit,
+                           memory_limit=memory_limit)
+
+
+def _directed_polygon_planner(start, goal, polygons, edge_cost, memory_limit,
+                              check_separation, time_limit):
+    """A directed cost: the visibility graph over convex vertices, relaxed round by round."""
+    from .polygons_wind import polygon_visibility_path
+
+    return polygon_visibility_path(start, goal, polygons, time_limit=time_limit,
+                                   edge_cost=edge_cost)
+
+
+def _separated(start, goal, disks, memory_limit) -> bool:
+    return separated(start, goal, disks, memory_limit=memory_limit)
+
+
+@dataclass(frozen=True)
+class ExactPlanner:
+    """An entry of :data:`PLANNERS`.
+
+    Attributes
+    ----------
+    plan : callable
+        ``plan(start, goal, obstacles, edge_cost, memory_limit, check_separation,
+        time_limit)`` -> :class:`~..result.PlanResult`.
+    minimizes_cost : bool
+        It minimizes the edge cost it is given; else it plans the shortest path, which is then
+        costed.
+    names_time_limit : bool
+        Its time-limit message names ``planner.time_limit`` (else :func:`exact_path` adds it).
+    walled_in : callable or None
+        ``walled_in(start, goal, obstacles, memory_limit)`` -> bool, a test whether
+        restricted airspace walls the goal in (or the start) that is cheap enough to run
+        before any planner; None where the planner finds out itself.
+    """
+
+    plan: Callable[..., PlanResult]
+    minimizes_cost: bool
+    names_time_limit: bool
+    walled_in: Callable[..., bool] | None = None
+
+
+def directed(edge_cost: EdgeCost | None) -> bool:
+    """Whether a cost is directed for the exact planners: it depends on the heading alone and
+    is convex in the displacement (a uniform wind that the aircraft beats everywhere), so that
+    a graph of straight segments holds its optimum."""
+    return edge_cost is not None and edge_cost.by_heading and edge_cost.convex
+
+
+#: The exact planner for each kind of obstacles, for a cost that is :func:`directed` (True) or
+#: not (False).
+PLANNERS: dict[tuple[type, bool], ExactPlanner] = {
+    (Disks, False): ExactPlanner(_disk_planner, True, True, _separated),
+    (Disks, True): ExactPlanner(_disk_planner, True, True, _separated),
+    (Polygons, False): ExactPlanner(_mesh_planner, False, False),
+    (Polygons, True): ExactPlanner(_directed_polygon_planner, True, False),
+}
+
+
+def _entry(obstacles: Obstacles, edge_cost: EdgeCost | None) -> ExactPlanner | None:
+    for kind in type(obstacles).__mro__:
+        entry = PLANNERS.get((kind, directed(edge_cost)))
+        if entry is not None:
+            return entry
+    return None
+
+
+def exact_planner(obstacles: Obstacles, edge_cost: EdgeCost | None = None) -> ExactPlanner:
+    """The entry of :data:`PLANNERS` for these obstacles and this cost.
+
+    Raises
+    ------
+    TypeError
+        For obstacles no exact planner takes.
+    """
+    entry = _entry(obstacles, edge_cost)
+    if entry is None:
+        raise TypeError(f"no exact planner for {type(obstacles).__name__}")
+    return entry
+
+
+def exact_path(start, goal, obstacles: Obstacles, edge_cost: EdgeCost | None = None,
+               memory_limit: float | None = None, check_separation: bool = True,
+               time_limit: float | None = None) -> PlanResult:
+    """The exact path for these obstacles and this cost (the planner of :data:`PLANNERS`):
+    the tangent graph among disks, which takes any cost by heading (directed, exact where
+    it is convex); among polygons Polyanya on a navigation mesh for the shortest path, the
+    visibility graph over convex vertices for a directed cost. ``time_limit`` [s] bounds the
+    search (not the mesh build). A shortest path is costed with ``edge_cost`` when given."""
+    entry = exact_planner(obstacles, edge_cost)
+    result = entry.plan(start, goal, obstacles, edge_cost, memory_limit, check_separation,
+                        time_limit)
+    if result.status is PlanStatus.TIME_LIMIT and not entry.names_time_limit:
+        result = dataclasses.replace(result, message=result.message + " (planner.time_limit)")
+    if edge_cost is not None and not entry.minimizes_cost and result.success:
+        wp = result.waypoints
+        result = dataclasses.replace(result, cost=float(np.sum(edge_cost(wp[:-1], wp[1:]))))
+    return result
+
+
+def walled_in(start, goal, obstacles: Obstacles, memory_limit: float | None = None
+              ) -> bool | None:
+    """Whether restricted airspace walls the goal in (or the start), by the test of the
+    obstacles' entry in :data:`PLANNERS`; None where there is none to run up front (their
+    exact planner finds out itself, and the sampling planners run out of budget). May raise
+    MemoryError."""
+    entry = _entry(obstacles, None)
+    if entry is None or entry.walled_in is None:
+        return None
+    return entry.walled_in(start, goal, obstacles, memory_limit)

@@ -137,7 +137,7 @@ def test_plan_exact_planner_in_still_air_is_polyanya_at_the_optimum(seed):
     # turning only at the polygons' own vertices; a second query along the route reuses the
     # mesh, and no mesh of the whole city is built.
     from docopt_cli.planning.costs import LengthCost
-    from docopt_cli.planning.plan import exact_path
+    from docopt_cli.planning.exact import exact_path
 
     shapes, s, g, _ = _west_east_case(500 + seed, (40, 70))
     assert any(shapely.LineString([s, g]).crosses(p) for p in shapes)  # a search is needed
@@ -167,7 +167,7 @@ def test_exact_path_in_a_uniform_wind_matches_a_directed_brute_force(seed):
     import math
 
     from docopt_cli.model import UniformWind
-    from docopt_cli.planning.plan import exact_path
+    from docopt_cli.planning.exact import exact_path
     from docopt_cli.planning.wind import HeadingCost
     from tests.planning.test_wind_field import leg
 
