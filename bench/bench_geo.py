@@ -125,7 +125,7 @@ def warm_up(obstacles, routes):
     compile (or load from numba's cache) is not a planning cost of any route."""
     t0 = time.perf_counter()
     exact_path(*routes["centre diagonal 1.1 km"], obstacles)
-    route_mesh._FRAMES.clear()
+    route_mesh.forget_frames()
     print(f"warm-up query (kernel compile or cache load): {time.perf_counter() - t0:.2f} s")
 
 
@@ -181,9 +181,9 @@ def main():
     for label, (s, g) in routes.items():
         builds, searches = [], []
         for _ in range(max(args.repeat, 1)):
-            route_mesh._FRAMES.clear()
+            route_mesh.forget_frames()
             t1 = time.perf_counter()
-            turned = route_mesh._frame(obstacles, s, g).turned
+            turned = route_mesh.route_polygons(obstacles, s, g)
             length = float(np.hypot(*(g - s)))
             turned.navigation_mesh = NavMesh(turned, route_mesh.route_box(length))
             t2 = time.perf_counter()

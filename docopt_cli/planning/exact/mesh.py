@@ -93,6 +93,18 @@ def _frame(polygons: Polygons, start, goal) -> _Frame:
     return frame
 
 
+def route_polygons(polygons: Polygons, start, goal) -> Polygons:
+    """The polygons turned into the route's frame (:func:`route_frame`), kept with them for
+    the last route planned: their ``navigation_mesh`` is the mesh :func:`route_mesh_path`
+    searches (a benchmark times its build so)."""
+    return _frame(polygons, start, goal).turned
+
+
+def forget_frames() -> None:
+    """Drop the kept routes' frames and meshes (a benchmark's fresh start)."""
+    _FRAMES.clear()
+
+
 def route_box(length: float, slack: float = ROUTE_SLACK) -> np.ndarray:
     """The first mesh box in the route's frame, for ends ``(0, 0)`` and ``(length, 0)``: the
     bounding box of the ellipse of paths up to ``1 + slack`` times the straight line, widened

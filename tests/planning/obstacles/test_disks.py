@@ -16,8 +16,8 @@ from tests.planning.common import GOAL, START, disks, paper_city
 
 
 class GenericDisks(Obstacles):
-    """Disks seen only through the abstract methods of Obstacles, as a new obstacle type
-    (polygons) would be: widths, near_hull and spatial_index are the generic defaults."""
+    """Disks seen only through the five abstract methods of Obstacles, as a new obstacle type
+    would be: widths, near_hull, entered and spatial_index are the generic defaults."""
 
     def __init__(self, d: Disks):
         self.d = d
@@ -31,12 +31,6 @@ class GenericDisks(Obstacles):
 
     def segments_blocked(self, a, b):
         return self.d.segments_blocked(a, b)
-
-    def tangent_points(self, point):
-        return self.d.tangent_points(point)
-
-    def bitangents(self):
-        return self.d.bitangents()
 
     def subset(self, mask):
         return GenericDisks(self.d.subset(mask))
