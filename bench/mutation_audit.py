@@ -17,24 +17,24 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = sys.executable
-T_EXACT = "tests/planning/test_gap_exact.py tests/planning/test_visibility.py tests/planning/test_geometry.py"
+T_EXACT = "tests/planning/exact/test_gap_exact.py tests/planning/exact/test_disks.py tests/planning/obstacles/test_disks.py"
 T_UNITS = "tests/config/test_gap_units.py tests/config/test_quantities.py"
 T_GEO = "tests/geo/test_gap_geo.py tests/geo/test_projection.py tests/geo/test_features.py tests/geo/test_city_cache.py"
 T_REP = "tests/cli/test_gap_reports.py tests/cli/test_reports.py"
-T_POLY = "tests/planning/test_gap_polygons.py tests/planning/test_polygons.py tests/planning/test_polygon_search.py"
-T_ROAD = "tests/planning/test_gap_polygons.py tests/planning/test_roadmap.py"
+T_POLY = "tests/planning/test_gap_polygons.py tests/planning/obstacles/test_polygons.py tests/planning/exact/test_polygons_wind.py"
+T_ROAD = "tests/planning/test_gap_polygons.py tests/planning/sampling/test_roadmap.py"
 T_SWEEP = "tests/sweep/test_gap_retries.py tests/sweep/test_run.py"
 M = [
- ("visibility.py disk bound", "docopt_cli/planning/visibility.py", "                      - 2.0 * city.radii)", "                      - 1.0 * city.radii)", T_EXACT),
- ("visibility.py segment bound min->max", "docopt_cli/planning/visibility.py", "keep = np.nonzero(np.minimum(via_p, via_q) <= self.bound", "keep = np.nonzero(np.maximum(via_p, via_q) <= self.bound", T_EXACT),
- ("visibility.py pair bound 2(ri+rj)->(ri+rj)", "docopt_cli/planning/visibility.py", "+ r_g[k0:k1, None]) - 2.0 * (rr[k0:k1, None] + cr[None, :])", "+ r_g[k0:k1, None]) - (rr[k0:k1, None] + cr[None, :])", T_EXACT),
- ("visibility.py A* heuristic to start", "docopt_cli/planning/visibility.py", "h = costs.unit * np.hypot(*(xy - self.g).T)", "h = costs.unit * np.hypot(*(xy - self.s).T)", T_EXACT),
- ("visibility.py widening x4 -> x1", "docopt_cli/planning/visibility.py", "cost_bound = base + 4.0 * max(cost_bound - base, 1e-9 * base)", "cost_bound = base + 1.5 * max(cost_bound - base, 1e-9 * base)", T_EXACT),
- ("visibility.py on-circle tol dropped +1e-9", "docopt_cli/planning/visibility.py", "    tol = radii * GRAZE_TOLERANCE + 1e-9\n", "    tol = radii * GRAZE_TOLERANCE * 0.0\n", T_EXACT),
- ("geometry.py point tangents both +half", "docopt_cli/planning/geometry.py", "ang = np.concatenate([base[ids] + half[ids], base[ids] - half[ids]])", "ang = np.concatenate([base[ids] + half[ids], base[ids] + half[ids]])", T_EXACT),
- ("geometry.py inner bitangent aj without pi", "docopt_cli/planning/geometry.py", "        out_aj.append(a + math.pi)", "        out_aj.append(a)", T_EXACT),
- ("geometry.py inner tangents where outer exist", "docopt_cli/planning/geometry.py", "    ok = d > ri + rj + GAP_TOLERANCE\n", "    ok = d > np.abs(ri - rj) + GAP_TOLERANCE\n", T_EXACT),
- ("_tangent_numba.py arc cover cos_half sign", "docopt_cli/planning/_tangent_numba.py", "cos_half = (rk * rk + d * d - rj * rj)", "cos_half = (rk * rk + d * d + rj * rj)", "tests/planning/test_gap_exact.py tests/planning/test_exact_kernel.py tests/planning/test_tangent_numba.py"),
+ ("visibility.py disk bound", "docopt_cli/planning/exact/disks.py", "                      - 2.0 * city.radii)", "                      - 1.0 * city.radii)", T_EXACT),
+ ("visibility.py segment bound min->max", "docopt_cli/planning/exact/disks.py", "keep = np.nonzero(np.minimum(via_p, via_q) <= self.bound", "keep = np.nonzero(np.maximum(via_p, via_q) <= self.bound", T_EXACT),
+ ("visibility.py pair bound 2(ri+rj)->(ri+rj)", "docopt_cli/planning/exact/disks.py", "+ r_g[k0:k1, None]) - 2.0 * (rr[k0:k1, None] + cr[None, :])", "+ r_g[k0:k1, None]) - (rr[k0:k1, None] + cr[None, :])", T_EXACT),
+ ("visibility.py A* heuristic to start", "docopt_cli/planning/exact/disks.py", "h = costs.unit * np.hypot(*(xy - self.g).T)", "h = costs.unit * np.hypot(*(xy - self.s).T)", T_EXACT),
+ ("visibility.py widening x4 -> x1", "docopt_cli/planning/exact/disks.py", "cost_bound = base + 4.0 * max(cost_bound - base, 1e-9 * base)", "cost_bound = base + 1.5 * max(cost_bound - base, 1e-9 * base)", T_EXACT),
+ ("visibility.py on-circle tol dropped +1e-9", "docopt_cli/planning/exact/disks.py", "    tol = radii * GRAZE_TOLERANCE + 1e-9\n", "    tol = radii * GRAZE_TOLERANCE * 0.0\n", T_EXACT),
+ ("geometry.py point tangents both +half", "docopt_cli/planning/obstacles/disks.py", "ang = np.concatenate([base[ids] + half[ids], base[ids] - half[ids]])", "ang = np.concatenate([base[ids] + half[ids], base[ids] + half[ids]])", T_EXACT),
+ ("geometry.py inner bitangent aj without pi", "docopt_cli/planning/obstacles/disks.py", "        out_aj.append(a + math.pi)", "        out_aj.append(a)", T_EXACT),
+ ("geometry.py inner tangents where outer exist", "docopt_cli/planning/obstacles/disks.py", "    ok = d > ri + rj + GAP_TOLERANCE\n", "    ok = d > np.abs(ri - rj) + GAP_TOLERANCE\n", T_EXACT),
+ ("_tangent_numba.py arc cover cos_half sign", "docopt_cli/planning/exact/_tangent_numba.py", "cos_half = (rk * rk + d * d - rj * rj)", "cos_half = (rk * rk + d * d + rj * rj)", "tests/planning/exact/test_gap_exact.py tests/planning/exact/test_exact_kernel.py tests/planning/exact/test_tangent.py"),
  ("quantities.py power: ** -> *", "docopt_cli/config/quantities.py", "result = (factor ** int(value), tuple(d * int(value) for d in dims))", "result = (factor * int(value), tuple(d * int(value) for d in dims))", T_UNITS),
  ("quantities.py exponent limit on positive powers only", "docopt_cli/config/quantities.py", "if abs(int(value)) > MAX_EXPONENT:", "if int(value) > MAX_EXPONENT:", T_UNITS),
  ("quantities.py reciprocal keeps factor", "docopt_cli/config/quantities.py", "factor, dims = 1.0 / factor, tuple(-d for d in dims)", "factor, dims = factor, tuple(-d for d in dims)", T_UNITS),
@@ -54,13 +54,13 @@ M = [
  ("reports.py shared lock", "docopt_cli/cli/reports.py", "fcntl.flock(fd, fcntl.LOCK_EX)", "fcntl.flock(fd, fcntl.LOCK_SH)", T_REP),
  ("reports.py fuel shadow price / g", "docopt_cli/cli/reports.py", "solution.fuel_shadow_price * m.gravity", "solution.fuel_shadow_price / m.gravity", T_REP + " tests/cli/test_render.py"),
  ("reports.py fuel DOC first point", "docopt_cli/cli/reports.py", '"doc_fuel_usd": float(solution.doc_fuel[-1]),', '"doc_fuel_usd": float(solution.doc_fuel[0]),', T_REP),
- ("polygons.py end-on-edge inward sign", "docopt_cli/planning/polygons.py", "& (s_q < 1 - eps_e) & (-inward > eta)", "& (s_q < 1 - eps_e) & (inward > eta)", T_POLY),
- ("polygons.py start-on-edge test dropped", "docopt_cli/planning/polygons.py", "    return proper | vertex | p_in | q_in", "    return proper | vertex | q_in", T_POLY),
- ("polygons.py convexity test flipped", "docopt_cli/planning/polygons.py", "convex = _cross(e2x, e2y, e1x, e1y) >= 0", "convex = _cross(e2x, e2y, e1x, e1y) <= 0", T_POLY),
- ("roadmap.py knn drops last neighbour", "docopt_cli/planning/roadmap.py", "near[:, 1:].ravel()", "near[:, :-1].ravel()", T_ROAD),
- ("roadmap.py knn queries k not k+1", "docopt_cli/planning/roadmap.py", "_, near = cKDTree(points).query(points, k + 1)", "_, near = cKDTree(points).query(points, k + 1)\n    near = near[:, :k]", T_ROAD),
- ("roadmap.py unique edges not deduped", "docopt_cli/planning/roadmap.py", "key = key[np.concatenate([[True], key[1:] != key[:-1]])]", "key = key[np.concatenate([[True], key[1:] >= key[:-1]])]", T_ROAD),
- ("roadmap.py NEIGHBOURS 12", "docopt_cli/planning/roadmap.py", "NEIGHBOURS = 16\n", "NEIGHBOURS = 12\n", T_ROAD),
+ ("polygons.py end-on-edge inward sign", "docopt_cli/planning/obstacles/polygons.py", "& (s_q < 1 - eps_e) & (-inward > eta)", "& (s_q < 1 - eps_e) & (inward > eta)", T_POLY),
+ ("polygons.py start-on-edge test dropped", "docopt_cli/planning/obstacles/polygons.py", "    return proper | vertex | p_in | q_in", "    return proper | vertex | q_in", T_POLY),
+ ("polygons.py convexity test flipped", "docopt_cli/planning/obstacles/polygons.py", "convex = _cross(e2x, e2y, e1x, e1y) >= 0", "convex = _cross(e2x, e2y, e1x, e1y) <= 0", T_POLY),
+ ("roadmap.py knn drops last neighbour", "docopt_cli/planning/sampling/roadmap.py", "near[:, 1:].ravel()", "near[:, :-1].ravel()", T_ROAD),
+ ("roadmap.py knn queries k not k+1", "docopt_cli/planning/sampling/roadmap.py", "_, near = cKDTree(points).query(points, k + 1)", "_, near = cKDTree(points).query(points, k + 1)\n    near = near[:, :k]", T_ROAD),
+ ("roadmap.py unique edges not deduped", "docopt_cli/planning/sampling/roadmap.py", "key = key[np.concatenate([[True], key[1:] != key[:-1]])]", "key = key[np.concatenate([[True], key[1:] >= key[:-1]])]", T_ROAD),
+ ("roadmap.py NEIGHBOURS 12", "docopt_cli/planning/sampling/roadmap.py", "NEIGHBOURS = 16\n", "NEIGHBOURS = 12\n", T_ROAD),
  ("execute.py attempt <=", "docopt_cli/sweep/execute.py", "    if attempt < MAX_ATTEMPTS:", "    if attempt <= MAX_ATTEMPTS:", T_SWEEP),
  ("execute.py cases start at attempt 2", "docopt_cli/sweep/execute.py", "queue.extend(([case], 1) for case in task)", "queue.extend(([case], 2) for case in task)", T_SWEEP),
  ("execute.py MAX_ATTEMPTS 2", "docopt_cli/sweep/execute.py", "MAX_ATTEMPTS = 3\n", "MAX_ATTEMPTS = 2\n", T_SWEEP),

@@ -27,7 +27,7 @@ import weakref
 import numpy as np
 
 from ..obstacles.polygons import Polygons
-from ..paths import path_length
+from ..paths import ellipse_axes, ellipse_box, path_length
 from ..result import PlanResult
 
 #: The first box holds the ellipse of paths up to this fraction longer than the straight line.
@@ -110,7 +110,7 @@ def route_box(length: float, slack: float = ROUTE_SLACK) -> np.ndarray:
     bounding box of the ellipse of paths up to ``1 + slack`` times the straight line, widened
     by 5 % of its half-width plus 50 m."""
     major = length * (1.0 + slack)
-    half = 0.5 * math.sqrt(max(major * major - length * length, 0.0))
+    _, _, _, half = ellipse_axes(np.zeros(2), np.array([length, 0.0]), major)
     over = 0.5 * (major - length)
     pad = 0.05 * half + 50.0
     return np.array([-over - pad, -half - pad, length + over + pad, half + pad])
@@ -129,14 +129,7 @@ def route_mesh_path(start, goal, polygons: Polygons, *, time_limit: float | None
     it fits ``memory_limit`` [bytes]; every mesh build is estimated first, and one that would
     need more is not started: ``success`` False, with the estimate in the message).
     """
-    from .polyanya import (
-        NavMesh,
-        default_box,
-        ellipse_box,
-        mesh_too_big,
-        polyanya_path,
-        preload_kernel,
-    )
+    from .polyanya import NavMesh, default_box, mesh_too_big, polyanya_path, preload_kernel
 
     s = np.asarray(start, dtype=float).reshape(2)
     g = np.asarray(goal, dtype=float).reshape(2)

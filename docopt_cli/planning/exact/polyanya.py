@@ -74,7 +74,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..obstacles.polygons import POLYGON_TOLERANCE, Polygons, box_grid
-from ..paths import path_length
+from ..paths import ellipse_box, path_length
 from ..result import MESSAGES, PlanResult, PlanStatus
 
 #: Distance [m] below which the search takes a point to be on a line (a vertex on a ray, a
@@ -248,23 +248,6 @@ def mesh_too_big(polygons: Polygons, box, memory_limit: float | None) -> str | N
     return (f"the exact planner would need about {gb(need)} for its navigation mesh ({n:,} "
             f"polygon vertices in the mesh's box, of the city's {len(polygons.vertices):,}), "
             f"more than planner.memory_limit ({gb(memory_limit)})")
-
-
-def ellipse_box(start, goal, length: float) -> np.ndarray:
-    """Bounding box ``(xmin, ymin, xmax, ymax)`` [m] of the ellipse with foci ``start``,
-    ``goal`` and major axis ``length`` [m]: every path that long or shorter lies in it."""
-    s, g = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    c = 0.5 * (s + g)
-    a = 0.5 * length
-    focal = 0.5 * math.hypot(*(g - s))
-    b = math.sqrt(max(a * a - focal * focal, 0.0))
-    if focal > 0:
-        ux, uy = (g - s) / (2.0 * focal)
-    else:
-        ux, uy = 1.0, 0.0
-    hx = math.sqrt((a * ux) ** 2 + (b * uy) ** 2)
-    hy = math.sqrt((a * uy) ** 2 + (b * ux) ** 2)
-    return np.array([c[0] - hx, c[1] - hy, c[0] + hx, c[1] + hy])
 
 
 # -- building the mesh -----------------------------------------------------------------------

@@ -40,6 +40,7 @@ import numpy as np
 from ..obstacles.base import Obstacles
 from ..paths import path_length
 from ..result import PlanResult
+from .informed import ellipse_points
 
 #: Samples drawn a batch.
 BATCH = 12000
@@ -61,49 +62,6 @@ EDGE_CHUNK = 16384
 #: Memory of a roadmap node with its edges, tested and untested, a neighbour [bytes] (peak
 #: measured by tracemalloc: about 1,560 bytes a node with 16 neighbours).
 NODE_BYTES = 100
-
-
-def ellipse_axes(start, goal, c):
-    """The ellipse ``|x - start| + |x - goal| <= c``: its centre, the unit vector of its
-    major axis (start to goal) and its semi-axes ``a`` and ``b`` [m]."""
-    c_min = math.hypot(*(goal - start))
-    u = (goal - start) / c_min if c_min > 0 else np.array([1.0, 0.0])
-    return 0.5 * (start + goal), u, c / 2.0, math.sqrt(max(c * c - c_min * c_min, 0.0)) / 2.0
-
-
-def ellipse_points(start, goal, c, area, m, rng):
-    """Up to ``m`` uniform samples of the ellipse ``|x - start| + |x - goal| <= c`` within
-    the planning area ``(xmin, ymin, xmax, ymax)`` (fewer only where the two barely meet).
-
-    The ellipse is sampled directly (a uniform point of the unit disk, scaled and turned)
-    when it is smaller than the area, else the area is sampled and points outside the
-    ellipse dropped; points outside the area (or the ellipse) are drawn again, up to eight
-    rounds.
-    """
-    s = np.asarray(start, dtype=float)
-    g = np.asarray(goal, dtype=float)
-    xmin, ymin, xmax, ymax = area
-    centre, u, a, b = ellipse_axes(s, g, c)
-    v = np.array([-u[1], u[0]])
-    direct = math.pi * a * b <= (xmax - xmin) * (ymax - ymin)
-    out = []
-    need = m
-    for _ in range(8):
-        k = max(int(1.2 * need), 16)
-        if direct:
-            r = np.sqrt(rng.uniform(size=k))
-            th = rng.uniform(0.0, 2.0 * math.pi, k)
-            p = centre + (a * r * np.cos(th))[:, None] * u + (b * r * np.sin(th))[:, None] * v
-            ok = (p[:, 0] >= xmin) & (p[:, 0] <= xmax) & (p[:, 1] >= ymin) & (p[:, 1] <= ymax)
-        else:
-            p = np.column_stack([rng.uniform(xmin, xmax, k), rng.uniform(ymin, ymax, k)])
-            ok = np.hypot(*(p - s).T) + np.hypot(*(p - g).T) <= c
-        p = p[ok][:need]
-        out.append(p)
-        need -= len(p)
-        if need <= 0:
-            break
-    return np.concatenate(out)
 
 
 def _dijkstra(points, ea, eb, m):

@@ -40,7 +40,8 @@ from ..costs import LengthCost
 from ..obstacles.base import Obstacles
 from ..paths import path_length
 from ..result import PlanResult, PlanStatus
-from .roadmap import ellipse_axes, roadmap_path
+from .informed import ellipse_sample
+from .roadmap import roadmap_path
 from .shortcut import shortcut
 
 
@@ -96,20 +97,6 @@ def _batch_sampler(kind, start, goal, area, rng, sigma):
         out[todo] = rng.uniform(lo, hi, (len(todo), 2))
         return out
     return draw
-
-
-def _ellipse_sample(start, goal, c_best, area, rng):
-    """A uniform sample of the ellipse ``|x - s| + |x - g| <= c_best`` within the area."""
-    centre, u, a, b = ellipse_axes(start, goal, c_best)
-    rot = np.array([[u[0], -u[1]], [u[1], u[0]]])
-    xmin, ymin, xmax, ymax = area
-    for _ in range(100):
-        r = math.sqrt(rng.uniform())
-        th = rng.uniform(0.0, 2.0 * math.pi)
-        p = centre + rot @ np.array([a * r * math.cos(th), b * r * math.sin(th)])
-        if xmin <= p[0] <= xmax and ymin <= p[1] <= ymax:
-            return p
-    return None
 
 
 def default_steer(obstacles: Obstacles, area) -> float:
@@ -626,7 +613,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             break
         c_best = min(best_seen, incumbent_len)
         if informed and c_best < math.inf and per_metre is not None:
-            x_rand = _ellipse_sample(s, g, c_best / per_metre, area, rng)
+            x_rand = ellipse_sample(s, g, c_best / per_metre, area, rng)
             if x_rand is None:
                 continue
         elif rng.uniform() < goal_bias:

@@ -19,11 +19,11 @@ from docopt_cli.planning.exact.polyanya import (  # noqa: E402
     NavMesh,
     _adjacency,
     _flip_slivers,
-    ellipse_box,
     polyanya_path,
 )
 from docopt_cli.planning.exact.polygons_wind import polygon_visibility_path  # noqa: E402
 from docopt_cli.planning.obstacles.polygons import Polygons  # noqa: E402
+from docopt_cli.planning.paths import ellipse_box  # noqa: E402
 from tests.brute_polygons import (  # noqa: E402
     brute_force_polygon_length as _brute_force_polygon_length,
 )

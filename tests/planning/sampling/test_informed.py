@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from docopt_cli.planning.sampling.rrt import _ellipse_sample
+from docopt_cli.planning.sampling.informed import ellipse_sample
 
 
 def draws(start, goal, c_best, area, n=4000, seed=3):
     rng = np.random.default_rng(seed)
-    pts = [_ellipse_sample(np.asarray(start, float), np.asarray(goal, float), c_best, area, rng)
+    pts = [ellipse_sample(np.asarray(start, float), np.asarray(goal, float), c_best, area, rng)
            for _ in range(n)]
     return np.array([p for p in pts if p is not None])
 
@@ -50,7 +50,7 @@ def test_samples_stay_in_the_planning_area_or_give_up():
     assert np.all((pts[:, 0] >= 0) & (pts[:, 0] <= 1000) & (pts[:, 1] >= 0))
     # An area that the ellipse does not meet: no sample, after a bounded number of tries.
     rng = np.random.default_rng(0)
-    assert _ellipse_sample(np.array(s), np.array(g), 1200.0, (5e3, 5e3, 6e3, 6e3), rng) is None
+    assert ellipse_sample(np.array(s), np.array(g), 1200.0, (5e3, 5e3, 6e3, 6e3), rng) is None
 
 
 def test_a_tight_bound_collapses_the_ellipse_onto_the_segment():

@@ -16,7 +16,8 @@ from docopt_cli.planning.exact import visibility_path
 from docopt_cli.planning.obstacles.disks import Disks
 from docopt_cli.planning.paths import path_length
 from docopt_cli.planning.sampling import roadmap, rrt
-from docopt_cli.planning.sampling.roadmap import _unique_edges, ellipse_points, roadmap_path
+from docopt_cli.planning.sampling.informed import ellipse_points
+from docopt_cli.planning.sampling.roadmap import _unique_edges, roadmap_path
 from docopt_cli.planning.sampling.rrt import rrt_star
 from docopt_cli.planning.sampling.shortcut import shortcut
 from tests.planning.common import GOAL, START, paper_city
