@@ -1,8 +1,12 @@
-"""Minimum-DOC path planning through restricted airspace modelled as vertical cylinders.
+"""Minimum-DOC path planning through restricted airspace: cylinders (disks at the flight
+altitude), building footprints and no-fly zones (polygons).
 
-At constant altitude a cylinder is a disk; a path is a polyline in the horizontal plane.
-``city`` builds the disks, ``geometry`` defines the ``Obstacles`` interface the planners use
-(``Disks`` is its implementation) and tests segments against disks, ``visibility`` is the exact
-shortest-path planner (tangent visibility graph), ``rrt`` the sampling planners (RRT* and
-informed RRT*), ``plan`` ties a planner to the cruise solver.
+``cities`` holds the cities and gives the obstacles at an altitude; ``obstacles`` defines the
+``Obstacles`` interface the sampling planners use (``obstacles.base``) and its
+implementations, disks and polygons, with their exact segment tests; ``exact`` holds the exact
+planners (the tangent graph among disks, Polyanya and the visibility graph among polygons) and
+the table that picks one; ``sampling`` the sampling planners (RRT*, informed RRT*,
+RRT-Connect, the informed batch roadmap, shortcutting), for any obstacles; ``costs`` and
+``wind`` the edge costs; ``result`` what a planner returns; ``plan`` ties a planner to the
+cruise solver. The import rules among them are a test (tests/test_import_rules.py).
 """

@@ -1,6 +1,7 @@
 """numba, optional (the ``fast`` extra, also in ``geo``, ``osm`` and ``test``), and the jit
-options of the package's compiled planners (:mod:`._polyanya_numba`, :mod:`._tangent_numba`):
-compiled code cached on disk, numpy's error model, the GIL released. Without numba,
+options of the package's compiled kernels (:mod:`.exact._polyanya_numba`,
+:mod:`.exact._tangent_numba`, :mod:`.obstacles._segments_numba`): compiled code cached on
+disk, numpy's error model, the GIL released. Without numba,
 :func:`jit` returns the function as it is and :data:`AVAILABLE` is False."""
 
 from __future__ import annotations

@@ -117,9 +117,10 @@ def random_city(buildings, extent, radius, height, rng: np.random.Generator) -> 
 def blocking_disks(city: City, altitude: float, clearance: float = 0.0) -> Disks:
     """The disks that block a flight at ``altitude``: cylinders at least that tall, widened by
     ``clearance`` [m]. Disks inside another disk are dropped (they change nothing; of identical
-    disks the first is kept), and disks that touch are bridged (:func:`~.geometry.bridge_gaps`:
+    disks the first is kept), and disks that touch are bridged
+    (:func:`~.obstacles.disks.bridge_gaps`:
     the passage between them is closed). The planners see them through the
-    :class:`~.geometry.Obstacles` interface.
+    :class:`~.obstacles.base.Obstacles` interface.
 
     A disk can only lie inside a larger one whose centre is closer than the difference of the
     radii, so the candidates are the pairs of a k-d tree closer than the spread of the radii:

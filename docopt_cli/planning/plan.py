@@ -136,7 +136,7 @@ def run_planner(start, goal, disks: Obstacles, area, settings: PlannerSettings, 
                 initial_path=None) -> PlanResult:
     """Run the chosen planner (no cruise solve). A planner that runs out of memory reports it
     (``success`` False) rather than raising. ``initial_path`` seeds the sampling planners'
-    incumbent (see :func:`~.rrt.rrt_star`)."""
+    incumbent (see :func:`~.sampling.rrt.rrt_star`)."""
     limit = settings.memory_limit
     try:
         if settings.algorithm == "visibility":

@@ -56,7 +56,7 @@ def visibility_path(start, goal, disks: Disks, *, edge_cost=None, arc_step=math.
         Blocking disks.
     edge_cost : EdgeCost, optional
         None for lengths; a cost proportional to length with the attribute ``per_metre``
-        (:class:`~..sampling.rrt.LengthCost`); or a heading-dependent cost with
+        (:class:`~..costs.LengthCost`); or a heading-dependent cost with
         ``per_metre_at(heading)`` and ``per_metre`` (the smallest over headings), such as
         :class:`~..wind.HeadingCost`: then the graph is directed and the path is the exact
         minimum-cost one where that cost is convex in the displacement.

@@ -1,18 +1,19 @@
-"""The exact shortest path among disks as an A* over the tangent graph of *all* the city's
-disks, its edges generated lazily, compiled with numba: the work follows the route, not the
-city.
+"""The kernels of the exact shortest path among disks as an A* over the tangent graph of *all*
+the city's disks, its edges generated lazily, compiled with numba: the work follows the route,
+not the city. The search's driver (bounds, time limit, walled-in test, results) is
+:mod:`.tangent`; this module holds the compiled code and the arrays it shares (:class:`Index`,
+:class:`State`), and imports only the package's jit options and constants.
 
-**Graph** (that of :mod:`.visibility`, tolerance for tolerance). A shortest path among disks is
-made of tangent segments joined by arcs: the start's two tangents to each circle, the two outer
-bitangents of each pair of circles and the two inner ones where the disks are apart by more than
-:data:`~.geometry.GAP_TOLERANCE`, each circle's two tangents to the goal, the straight line, and
-an end point lying on a circle (within the graze tolerance) as a node of that circle. A segment
-is blocked by a disk whose centre comes closer than ``collision_limit(r) = r (1 - 1e-9) -
-1e-9`` (grazing is free), tested with the formula of ``obstacles.disks.pair_distance_sq``; an
-arc by an interval of its circle covered by another disk (``exact.disks._covered`` and
-``_arc_blocked``,
-mirrored to the comparison: disks apart by less than the gap tolerance touch and close the
-circle there).
+**Graph** (that of the relaxation, :mod:`.disks`, tolerance for tolerance). A shortest path
+among disks is made of tangent segments joined by arcs: the start's two tangents to each
+circle, the two outer bitangents of each pair of circles and the two inner ones where the disks
+are apart by more than :data:`~..constants.GAP_TOLERANCE`, each circle's two tangents to the
+goal, the straight line, and an end point lying on a circle (within the graze tolerance) as a
+node of that circle. A segment is blocked by a disk whose centre comes closer than
+``collision_limit(r) = r (1 - 1e-9) - 1e-9`` (grazing is free), tested with the formula of
+``obstacles.disks.pair_distance_sq``; an arc by an interval of its circle covered by another
+disk (``exact.disks._covered`` and ``_arc_blocked``, mirrored to the comparison: disks apart by
+less than the gap tolerance touch and close the circle there).
 
 **Search.** A node is a point where the path *arrives* on a circle along a tangent, travelling
 round it in a sense (counter-clockwise or clockwise): ``(circle, sense, angle, g)``. Expanding
@@ -67,21 +68,19 @@ goal's, ``cos w = (A - (A^2 - F^2) / (2 K)) / F``; a ray from a contact point, o
 across it, gets there only within ``atan(r_i / K)`` more). A circle's list is made for the cost
 ``g - 2 r_i``: every arrival popped later on that circle has ``f`` no smaller, hence ``g`` no
 smaller than that (``|h(p) - h(p')| <= 2 r_i``), so the list serves it (it is remade, exactly,
-should one come cheaper). :func:`tangent_search` starts with ``U`` the straight line times ``1 +
-initial_slack``; if that finds nothing it may ask :func:`.visibility.separated` whether the goal
-is walled in, then widens ``U`` (the excess four times larger) and searches again, and past a
-bound where nothing is left out searches unbounded, where an exhausted open list means that the
-goal cannot be reached.
+should one come cheaper). How ``U`` is chosen and widened is
+:func:`.tangent.tangent_search`'s.
 
-**Kernel.** The search runs in slices of :data:`SLICE` expansions, its state in arrays handed
-back and forth (they grow by doubling inside the kernel), so that the caller keeps a time
-limit. The small helpers are leaves that use every array argument on every path to their one
-exit, which lets numba prune the reference counting it would otherwise do on each call. The
-first call in a fresh environment compiles the kernel (about 25-35 s on the 2-core machine of
-the benchmarks, once per installation and whenever this file changes); numba caches it on disk
-(``cache=True``) and a later process loads it in about 0.4 s on its first query. Without numba
-the module imports (:data:`AVAILABLE` is False) and the planner raises. Lengths only: the
-heading-dependent costs of :mod:`.visibility` are not implemented here.
+**Kernel.** The search runs in slices of a given number of expansions (:meth:`State.run`), its
+state in arrays handed back and forth (they grow by doubling inside the kernel), so that the
+caller keeps a time limit. The small helpers are leaves that use every array argument on every
+path to their one exit, which lets numba prune the reference counting it would otherwise do on
+each call. The first call in a fresh environment compiles the kernel (about 25-35 s on the
+2-core machine of the benchmarks, once per installation and whenever this file changes); numba
+caches it on disk (``cache=True``) and a later process loads it in about 0.4 s on its first
+query. Without numba the module imports (:data:`AVAILABLE` is False) and the planner raises.
+Lengths only: the heading-dependent costs of the relaxation (:mod:`.disks`) are not implemented
+here.
 """
 
 from __future__ import annotations
@@ -232,7 +231,7 @@ def _seg_blocked(ax, ay, bx, by, cx, cy, lim2, P, Q, reg_start, reg_idx, stamp):
     """Whether the segment ``a -> b`` comes closer than ``collision_limit(r)`` to some disk's
     centre:
     the grid's cells walked along it (Amanatides and Woo), each disk tested once, exactly as
-    ``geometry.pair_distance_sq`` does; stops at the first."""
+    ``obstacles.disks.pair_distance_sq`` does; stops at the first."""
     n = Q[_N]
     ox, oy, h = P[_OX], P[_OY], P[_H]
     ncol, nrow = Q[_NCOL], Q[_NROW]
@@ -324,7 +323,7 @@ def _seg_blocked(ax, ay, bx, by, cx, cy, lim2, P, Q, reg_start, reg_idx, stamp):
 @_jit
 def _cover(c, cx, cy, r, P, Q, cen_start, cen_idx, cvf, cvl, st):
     """The intervals ``(lo, width)`` of circle ``c`` covered by other disks (as
-    ``visibility._covered``), stored once; the grid's cell is at least the largest diameter
+    ``exact.disks._covered``), stored once; the grid's cell is at least the largest diameter
     plus the gap tolerance, so the 3 x 3 cells about its centre hold every disk that meets
     it."""
     ox, oy, h = P[_OX], P[_OY], P[_H]
@@ -406,7 +405,7 @@ def _delta(a, b, sense):
 @_jit
 def _arc_blocked(c, a, b, sense, cvf, cvl):
     """Whether the arc of circle ``c`` from angle ``a`` to ``b`` in the sense meets a covered
-    interval (``visibility._arc_blocked`` on the same arc written counter-clockwise)."""
+    interval (``exact.disks._arc_blocked`` on the same arc written counter-clockwise)."""
     if sense == 0:
         start = a
         width = _wrap(b - a)
@@ -695,7 +694,7 @@ def _disk_events(k, point, px, py, ri, gbase, gx, gy, ub, finite, cx, cy, r, lim
     ey = ky - gy
     dkg = math.sqrt(ex * ex + ey * ey)  # (bounds need no correct rounding)
     if point:
-        # tangents from the start (as geometry.disk_point_tangents)
+        # tangents from the start (as obstacles.disks.disk_point_tangents)
         dv = d  # hypot(px - kx, py - ky), as disk_point_tangents computes it
         if not (finite and d - rk + dkg - rk > ub) and \
                 dv > rk * (1.0 + _GRAZE) + 1e-9:
@@ -718,7 +717,7 @@ def _disk_events(k, point, px, py, ri, gbase, gx, gy, ub, finite, cx, cy, r, lim
                                    qx, qy, one, zero, k, t)
                     evf[ne - 1, _EH] = hq
     elif not (finite and gbase + (d - ri - rk) + (dkg - rk) > ub):
-        # bitangents (as geometry.pair_bitangents from this circle)
+        # bitangents (as obstacles.disks.pair_bitangents from this circle)
         for inner in range(2):
             if inner == 0:
                 if not (d > abs(ri - rk)):

@@ -32,9 +32,12 @@ Each round's graph is solved by scipy's Dijkstra on reduced costs ``w(u, v) - h(
 with the consistent heuristic ``h(x) = c |x - goal|``, which is A* (it settles only nodes
 whose ``g + h`` is within the bound).
 
-The graph's segments come through the disks' exact tests (:class:`~.geometry.Disks`); the arcs,
-the ellipse bound of a disk and the overlap graph of :func:`separated` are disk geometry;
-polygons bring their own planner (:mod:`.polygon_visibility`).
+The graph's segments come through the disks' exact tests
+(:class:`~..obstacles.disks.Disks`); the arcs, the ellipse bound of a disk and the overlap graph
+of :func:`separated` are disk geometry; polygons bring their own planners (:mod:`.mesh`,
+:mod:`.polygons_wind`). :func:`docopt_cli.planning.exact.visibility_path` plans through
+:func:`relaxation_path`, or through the compiled tangent graph of :mod:`.tangent` for lengths in
+a large city.
 """
 
 from __future__ import annotations

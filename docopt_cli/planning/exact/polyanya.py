@@ -56,7 +56,7 @@ are triangulated on :data:`MESH_THREADS` threads (GEOS releases the GIL). Adjace
 corners, pockets and the point-location grid (:func:`~..obstacles.polygons.box_grid` on the
 triangles' boxes) are numpy.
 
-Tolerances. ``tolerance`` (default :data:`~.polygons.POLYGON_TOLERANCE`, 1e-6 m) is the
+Tolerances. ``tolerance`` (default :data:`~..obstacles.polygons.POLYGON_TOLERANCE`, 1e-6 m) is the
 package's boundary tolerance: an end within it of a building counts as on its boundary. The
 search's geometric decisions (is a vertex on a ray, is a root on an edge's line) use
 :data:`GEOMETRIC_TOLERANCE`, 1e-9 m, about a thousand times the rounding error of the cross
@@ -589,7 +589,7 @@ class NavMesh:
     ----------
     polygons : Polygons
         Blocking polygons: disjoint simple polygons without holes (as
-        :meth:`~.polygon_city.PolygonCity.blocking` makes them). Overlapping or nested ones
+        :meth:`~..cities.PolygonCity.blocking` makes them). Overlapping or nested ones
         are merged first (their union, slower).
         Polygons that touch should be merged first: the mesh takes the point where they
         touch as closed, so no path passes between them there (the visibility planner
@@ -1420,7 +1420,7 @@ def polyanya_path(start, goal, polygons: Polygons, *, box=None, time_limit: floa
                   ) -> PlanResult:
     """Exact shortest path from ``start`` to ``goal`` among disjoint simple polygons, on a
     navigation mesh (Polyanya): the same contract as
-    :func:`~.polygon_visibility.polygon_visibility_path`.
+    :func:`~.polygons_wind.polygon_visibility_path`.
 
     Parameters
     ----------

@@ -1,8 +1,8 @@
 """Polygonal obstacles at the flight altitude (building footprints, no-fly zones), with exact
 segment tests through a uniform-grid index, in numpy.
 
-:class:`Polygons` implements the :class:`~.geometry.Obstacles` interface for simple polygons
-without holes (courtyards are filled before, see :mod:`.polygon_city`), stored as one array of
+:class:`Polygons` implements the :class:`~.base.Obstacles` interface for simple polygons
+without holes (courtyards are filled before, see :mod:`..cities`), stored as one array of
 vertices, counter-clockwise, ring after ring. Like the disks, a polygon's boundary is free: a
 point on it, or a segment that runs along an edge or grazes a vertex, is outside, within
 :data:`POLYGON_TOLERANCE` (absolute, in metres).

@@ -25,8 +25,8 @@ Before the first path, ``c`` is the straight distance times ``1 + slack``, the s
 multiplied by :data:`WIDEN` after each batch without a path (until the ellipse holds the
 whole area): narrow ellipses first, where samples are dense. It is a sampling planner
 throughout (only samples, their edges and shortening; nothing of the exact planner), for
-any :class:`~docopt_cli.planning.geometry.Obstacles` (disks or polygons), for costs
-proportional to length.
+any :class:`~docopt_cli.planning.obstacles.base.Obstacles` (disks, polygons or another
+kind), for costs proportional to length.
 """
 
 from __future__ import annotations
@@ -159,7 +159,7 @@ def roadmap_path(start, goal, obstacles: Obstacles, area, *, rng: np.random.Gene
         it. One of ``samples`` and ``deadline`` is needed.
     shorten : callable, optional
         ``shorten(waypoints, deadline)``: a shorter collision-free path (for instance
-        :func:`~docopt_cli.planning.rrt.shortcut`); none by default.
+        :func:`~docopt_cli.planning.sampling.shortcut.shortcut`); none by default.
     batch, neighbours, rounds, levels, slack : optional
         :data:`BATCH`, :data:`NEIGHBOURS`, :data:`ROUNDS`, :data:`LEVELS` and :data:`SLACK`
         by default.

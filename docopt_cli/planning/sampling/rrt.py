@@ -1,4 +1,6 @@
-"""RRT* and informed RRT* in the plane among obstacles (disks), and path shortcutting.
+"""RRT*, informed RRT* and RRT-Connect in the plane among any obstacles (through the
+:class:`~..obstacles.base.Obstacles` interface; shortcutting is :mod:`.shortcut`, the informed
+samplers :mod:`.informed`).
 
 RRT* (Karaman & Frazzoli 2011): each sample is steered from its nearest tree node by at most
 ``steer`` metres, joined to the cheapest collision-free neighbour within the shrinking radius
@@ -458,7 +460,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     first_path : {"roadmap", "connect"}
         Informed, without an ``initial_path``: where the first path comes from. "roadmap"
         (for costs proportional to length; in wind RRT-Connect runs): the informed batch
-        roadmap (:func:`~docopt_cli.planning.roadmap.roadmap_path`) in
+        roadmap (:func:`~docopt_cli.planning.sampling.roadmap.roadmap_path`) in
         :data:`ROADMAP_SHARE` of the time budget and :data:`CONNECT_SHARE` of the samples,
         whichever ends first, its paths shortened. "connect": RRT-Connect.
 
