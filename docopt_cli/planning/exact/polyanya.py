@@ -137,7 +137,7 @@ class MeshPath:
     planning_time : float
         Wall time [s].
     status : PlanStatus
-        How the query ended (by default found with a path, no path without).
+        How the query ended (every failure gives its own).
     """
 
     success: bool
@@ -148,12 +148,7 @@ class MeshPath:
     expanded: int = 0
     generated: int = 0
     planning_time: float = 0.0
-    status: PlanStatus | None = None
-
-    def __post_init__(self):
-        if self.status is None:
-            object.__setattr__(self, "status",
-                               PlanStatus.FOUND if self.success else PlanStatus.NO_PATH)
+    status: PlanStatus = PlanStatus.FOUND
 
 
 def numba_available() -> bool:

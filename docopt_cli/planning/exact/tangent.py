@@ -70,7 +70,7 @@ class TangentPath:
     message : str
         Why there is no path (empty with one).
     status : PlanStatus
-        How the search ended (by default found with a path, no path without).
+        How the search ended (every failure gives its own).
     """
 
     success: bool
@@ -89,11 +89,7 @@ class TangentPath:
     bound: float = math.inf
     timed_out: bool = False
     message: str = ""
-    status: PlanStatus | None = None
-
-    def __post_init__(self):
-        if self.status is None:
-            self.status = PlanStatus.FOUND if self.success else PlanStatus.NO_PATH
+    status: PlanStatus = PlanStatus.FOUND
 
     def points(self, start, goal, disks: Disks):
         """The path's nodes and steps in the form of :func:`.arcs.waypoints`."""
