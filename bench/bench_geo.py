@@ -41,10 +41,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from docopt_cli.planning import route_mesh  # noqa: E402
-from docopt_cli.planning.plan import exact_path  # noqa: E402
-from docopt_cli.planning.polyanya import NavMesh  # noqa: E402
-from docopt_cli.planning.polygon_visibility import polygon_visibility_path  # noqa: E402
+from docopt_cli.planning.exact import exact_path  # noqa: E402
+from docopt_cli.planning.exact import mesh as route_mesh  # noqa: E402
+from docopt_cli.planning.exact.polyanya import NavMesh  # noqa: E402
+from docopt_cli.planning.exact.polygons_wind import polygon_visibility_path  # noqa: E402
 
 SOURCE = ROOT.parent / "shared" / "data" / "monaco-2016.osm.pbf"
 SHORT = ("centre diagonal 1.1 km", "centre diagonal 2.2 km")
@@ -84,8 +84,7 @@ def load_city(default_height):
     from docopt_cli.geo.load import footprints
     from docopt_cli.geo.osm import read_osm_buildings
     from docopt_cli.geo.projection import LocalFrame
-    from docopt_cli.planning.city import City
-    from docopt_cli.planning.polygon_city import PolygonCity
+    from docopt_cli.planning.cities import City, PolygonCity
 
     feats = read_osm_buildings(SOURCE)
     allc = np.concatenate(feats.rings)
@@ -126,7 +125,7 @@ def warm_up(obstacles, routes):
     compile (or load from numba's cache) is not a planning cost of any route."""
     t0 = time.perf_counter()
     exact_path(*routes["centre diagonal 1.1 km"], obstacles)
-    route_mesh._FRAMES.clear()
+    route_mesh.forget_frames()
     print(f"warm-up query (kernel compile or cache load): {time.perf_counter() - t0:.2f} s")
 
 
@@ -148,7 +147,7 @@ def main():
                     help="Polyanya's search kernel (polyanya.KERNEL)")
     ap.add_argument("--trace", action="store_true")
     args = ap.parse_args()
-    from docopt_cli.planning import polyanya
+    from docopt_cli.planning.exact import polyanya
 
     polyanya.KERNEL = args.kernel
     global TRACE
@@ -182,9 +181,9 @@ def main():
     for label, (s, g) in routes.items():
         builds, searches = [], []
         for _ in range(max(args.repeat, 1)):
-            route_mesh._FRAMES.clear()
+            route_mesh.forget_frames()
             t1 = time.perf_counter()
-            turned = route_mesh._frame(obstacles, s, g).turned
+            turned = route_mesh.route_polygons(obstacles, s, g)
             length = float(np.hypot(*(g - s)))
             turned.navigation_mesh = NavMesh(turned, route_mesh.route_box(length))
             t2 = time.perf_counter()
@@ -211,7 +210,7 @@ def main():
     if args.whole:
         # One mesh of the whole city, built once, then every route on it (for many queries
         # in one city; the box of the polygons and every route's ends, padded).
-        from docopt_cli.planning.polyanya import default_box
+        from docopt_cli.planning.exact.polyanya import default_box
 
         ends = np.array([p for pair in routes.values() for p in pair])
         mesh, _ = phase("\nmesh of the whole city", lambda: NavMesh(obstacles, default_box(
