@@ -122,6 +122,12 @@ def warnings_for(solution, problem) -> list[str]:
         out.append(f"the {run['limit']} limit binds from {run['from_m'] / KILOMETRE:.1f} km to "
                    f"{run['to_m'] / KILOMETRE:.1f} km")
     table = getattr(solution, "altitudes", ())
+    unsettled = [a["altitude_m"] for a in table if a["status"] == "shooting_failed"]
+    if unsettled:
+        out.append("no verdict at the cruise altitudes " + ", ".join(f"{h:.0f}" for h in
+                                                                       unsettled)
+                   + " m (the solver did not settle there): the cheapest of the others is "
+                   "flown, and one of those might have been cheaper")
     feasible = [a["altitude_m"] for a in table if a["doc_usd"] is not None]
     if len(feasible) > 1 and solution.cruise_altitude in (min(feasible), max(feasible)):
         edge = "highest" if solution.cruise_altitude == max(feasible) else "lowest"

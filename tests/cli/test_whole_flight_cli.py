@@ -165,3 +165,19 @@ def test_plan_refuses_a_whole_flight_in_wind(tmp_path):
     result = runner.invoke(app, ["plan", str(path), "--out", str(tmp_path / "out")])
     assert result.exit_code == 2
     assert "a whole flight along a planned route is flown in still air" in result.stderr
+
+
+def test_a_candidate_altitude_without_a_verdict_is_said_in_a_warning():
+    from docopt_cli.cli.reports import warnings_for
+    from docopt_cli.config import SolveConfig, load_config
+    from docopt_cli.runs import run_solve
+
+    run = run_solve(load_config(CONFIGS / "air-taxi-whole.yaml", SolveConfig))
+    table = [dict(a) for a in run.solution.altitudes]
+    table[-1].update(status="shooting_failed", doc_usd=None)
+    import dataclasses
+
+    flagged = dataclasses.replace(run.solution, altitudes=tuple(table))
+    warnings = warnings_for(flagged, run.problem)
+    assert any(w.startswith(f"no verdict at the cruise altitudes {table[-1]['altitude_m']:.0f}")
+               for w in warnings)
