@@ -8,6 +8,8 @@
 # maximum lift coefficient of 1.5 with the usual 1.2 margin over the stall (an estimate), and
 # a propulsive power of at most 9 MW: four 31 kN engines (Lycoming ALF 502R, the BAe 146-100's)
 # at a climb speed of about 75 m/s give 9.3 MW. Climb and descent at most 3,000 ft/min.
+# The model's max_power does not lapse with altitude and has no ceiling, so the cheapest
+# candidate is the top of the range (solve warns); a BAe 146's ceiling is lower.
 aircraft:
   name: Airbus E-Fan X (whole flight)
   wing_area: 77.3 m^2
