@@ -225,6 +225,18 @@ def hover_phase(problem: CruiseProblem, name: str, elevation: float, duration: f
         two([weight]), two([current]), two([voc]), two([r]), ("",))
 
 
+def cost_rate(time_cost, mu, jbar_s, share, voltage, resistance, thrust, airspeed):
+    """``(N, I, disc)``: the cost rate ``N = C_t + mu I + (c_w - J_W) s T`` [USD/s] of the
+    general cruise (``mu`` the price of a coulomb, ``jbar_s = (c_w - J_W) s``) at ``thrust``
+    and ``airspeed``, the battery current ``I`` that delivers the electric ``share`` of the
+    power ``T v`` (the smaller root, as :func:`~docopt_cli.battery.discharge_current`), and
+    the root's discriminant (negative past the pack's maximum power). Floats or arrays."""
+    pe = share * thrust * airspeed
+    disc = voltage * voltage - 4.0 * resistance * pe
+    current = 2.0 * pe / (voltage + np.sqrt(np.maximum(disc, 0.0)))
+    return time_cost + mu * current + jbar_s * thrust, current, disc
+
+
 def _drag(ac, korn, v, lift, rho, sound):
     """Drag [N] at airspeed ``v`` and lift ``lift`` (arrays), with the Korn rise if any."""
     qs = 0.5 * rho * ac.wing_area * v * v
@@ -359,14 +371,12 @@ class _Layers:
         cos = np.sqrt(1.0 - sin * sin)
         d = self.drag(v, self.w * cos)
         t = d + self.w * sin if self.climb else np.maximum(d - self.w * sin, 0.0)
-        p = t * v
-        pe = ac.hybridization * p / ac.electrical_efficiency
-        disc = self.voc * self.voc - 4.0 * self.r * pe
+        n, current, disc = cost_rate(self.time_cost, self.mu, self.jbar_s,
+                                     ac.hybridization / ac.electrical_efficiency, self.voc,
+                                     self.r, t, v)
         ok = ok & (disc >= 0.0)
         if not self.climb:  # the climb's range keeps within the power bound by construction
-            ok = ok & (p <= self.pb * (1 + 1e-12))
-        current = 2.0 * pe / (self.voc + np.sqrt(np.maximum(disc, 0.0)))
-        n = self.time_cost + self.mu * current + self.jbar_s * t
+            ok = ok & (t * v <= self.pb * (1 + 1e-12))
         horizontal = v * cos
         if self.cw:
             ok = ok & (horizontal > abs(self.cw))

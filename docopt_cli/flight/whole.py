@@ -32,6 +32,7 @@ from .vertical import (
     Prices,
     _drag,
     battery_of,
+    cost_rate,
     hover_phase,
     vertical_phase,
 )
@@ -138,13 +139,11 @@ def _prices(problem: CruiseProblem, sol: CruiseSolution, end: bool) -> Prices:
         ac.wave_drag.sweep, ac.wave_drag.thickness_ratio, ac.wave_drag.airfoil_factor)
     sound = speed_of_sound(m.altitude) if m.altitude is not None else math.nan
     d = float(_drag(ac, korn, v, w, m.air_density, sound))
-    pe = ac.hybridization * d * v / ac.electrical_efficiency
-    disc = max(voc * voc - 4.0 * r * pe, 0.0)
-    current = 2.0 * pe / (voc + math.sqrt(disc)) if pe > 0 else 0.0
     s = fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, m.gravity)
     c_w = fuel_weight_price(costs.fuel, ac.fuel_heating_value, m.gravity)
     mu = (costs.electricity + costs.battery_wear) * voc - jq
-    n = costs.time + mu * current + (c_w - jw) * s * d
+    n = float(cost_rate(costs.time, mu, (c_w - jw) * s,
+                        ac.hybridization / ac.electrical_efficiency, voc, r, d, v)[0])
     return Prices(jw, jq, n / float(sol.ground_speed[k]))
 
 
@@ -569,15 +568,8 @@ def _woehler_rows(problem: CruiseProblem, charge) -> np.ndarray:
 
 
 def _cycle(problem: CruiseProblem, final_charge: float) -> float:
-    wo = problem.costs.woehler
-    if wo is None:
-        return 0.0
-    from ..cost import woehler_wear
-
-    depth = (problem.mission.initial_charge - final_charge) / \
-        battery_of(problem).charge_capacity
-    return float(woehler_wear(depth, wo.pack_price, wo.cycle_life, wo.at_depth,
-                              wo.exponent)[0])
+    """The Woehler wear of the whole flight's depth of discharge [USD]."""
+    return float(_woehler_rows(problem, final_charge)[0])
 
 
 def _jq(sol: CruiseSolution, problem: CruiseProblem, k: int) -> float:
