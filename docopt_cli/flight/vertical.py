@@ -56,6 +56,9 @@ WARM_SPAN, WARM_ZOOMS = 4e-3, 10
 #: 500 ft/min, the least vertical speed of a climb or descent unless the mission says otherwise
 #: (the rate air traffic control expects; AIM 4-4-10).
 MIN_VERTICAL_RATE = 500 * 0.3048 / 60
+#: The most passes of a phase's search; those that meet an inadmissible layer move the state
+#: the layers above it start from up to it (three more passes refine a feasible phase).
+INFEASIBLE_PASSES = 40
 #: The steepest flight path the search allows, as sin(gamma) (the quasi-steady model's reach).
 MAX_SIN_GAMMA = 0.5
 
@@ -422,8 +425,6 @@ def _search(layers: _Layers, warm=None):
                 | ((j == 0) & (ub > 0.0)) | ((j == ZOOM_POINTS - 1) & (ub < 1.0))
             if edge.any() or not np.isfinite(best).all():
                 return _search(layers)
-        if zoom == 0 and not np.isfinite(best).all():
-            return None, None, best
         if zoom == zooms:
             break
         v = np.clip(vb[:, None] + dv[:, None] * offsets, lo, hi)
@@ -460,25 +461,34 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         w_mid = weight - (warm.weight[0] - 0.5 * (warm.weight[1:] + warm.weight[:-1]))
         q_mid = charge - (warm.charge[0] - 0.5 * (warm.charge[1:] + warm.charge[:-1]))
         start_at = (warm.airspeed, warm.fraction)
-    for _ in range(3):  # the layers' weight and charge from the last pass (midpoint rule)
+    passes, blocked = 0, -1
+    for _ in range(INFEASIBLE_PASSES):  # the layers' weight and charge from the last pass
         layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind)
         v, u, best = _search(layers, start_at)
-        if v is None:
-            k = int(np.flatnonzero(~np.isfinite(best))[0])
-            raise PhaseInfeasible(name, float(edges[k]), _why(layers, climb, k))
+        bad = np.flatnonzero(~np.isfinite(best))
+        k = int(bad[0]) if bad.size else count  # the first layer with no admissible point
         out = layers.cost(v.reshape(-1, 1, 1), u.reshape(-1, 1, 1), detail=True)
-        vz = out["vz"].ravel()
-        dt = dh / vz
-        dq = out["current"].ravel() * dt
-        dw = layers.s * out["thrust"].ravel() * dt
-        w_new = weight - (np.cumsum(dw) - 0.5 * dw)
-        q_new = charge - (np.cumsum(dq) - 0.5 * dq)
-        done = np.allclose(w_new, w_mid, rtol=1e-11, atol=0) and \
+        below = np.arange(count) < k
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            vz = out["vz"].ravel()
+            dt = np.where(below, dh / vz, 0.0)
+            dq = np.where(below, out["current"].ravel() * dt, 0.0)
+            dw = np.where(below, layers.s * out["thrust"].ravel() * dt, 0.0)
+        # the midpoint rule; the layers from the blocked one on, at the state it starts in
+        w_new = weight - np.where(below, np.cumsum(dw) - 0.5 * dw, np.sum(dw))
+        q_new = charge - np.where(below, np.cumsum(dq) - 0.5 * dq, np.sum(dq))
+        same = np.allclose(w_new, w_mid, rtol=1e-11, atol=0) and \
             np.allclose(q_new, q_mid, rtol=1e-11, atol=1e-9)
-        w_mid, q_mid = w_new, q_new
-        if done:
-            break
-        start_at = (v, u)
+        if bad.size and (same or k == blocked):
+            # blocked at the weight and charge the layers below it leave: the verdict, at the
+            # state the aircraft really reaches that layer in, not the take-off one
+            raise PhaseInfeasible(name, float(edges[k]), _why(layers, climb, k))
+        w_mid, q_mid, blocked = w_new, q_new, k
+        start_at = None if bad.size else (v, u)
+        if not bad.size:
+            passes += 1
+            if same or passes == 3:
+                break
     costs = problem.costs
     voc = layers.voc.ravel()
     energy = voc * dq

@@ -335,3 +335,37 @@ def test_a_hover_that_drains_the_battery_is_infeasible_not_a_crash():
     sol = solve_flight(low, FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
     assert str(sol.status) == "battery_depleted"
     assert "the take-off hover alone draws" in sol.message
+
+
+def _can_climb(h, w, max_power, min_rate=MIN_VERTICAL_RATE):
+    """Whether some airspeed within the stall speed (cl_max 1.5, margin 1.2) and Mach 0.73
+    climbs at min_rate within max_power at altitude h and weight w: a brute force from the
+    definitions (lift W cos(g), T = D + W sin(g))."""
+    rho, a = isa(h)
+    v = np.linspace(1.2 * math.sqrt(2 * w / (rho * 77.3 * 1.5)), 0.73 * a, 20001)
+    sin = min_rate / v
+    cos = np.sqrt(1 - sin * sin)
+    q = 0.5 * rho * v * v * 77.3
+    thrust = q * 0.028 + 0.026 * (w * cos) ** 2 / q + w * sin
+    return bool(np.any(thrust * v <= max_power))
+
+
+def test_the_climbs_infeasible_verdict_sits_at_the_brute_forces_frontier():
+    # The "cannot climb" verdict names the layer where no airspeed climbs at the least rate at
+    # the weight the climb reaches there (the climb's own fuel integration, which the direct
+    # transcription checks elsewhere): a brute force over the airspeed agrees that none climbs
+    # in that layer, and that one does in the layer below. (The search once judged every layer
+    # at the take-off weight, and put this verdict 1,000 m too low.)
+    weak = dataclasses.replace(EFANX_CLIMB, max_power=4e6)
+    problem = dataclasses.replace(efanx(altitude=11000.0), aircraft=weak)
+    sol = solve_flight(problem, FlightPlan())
+    assert str(sol.status) == "phase_infeasible"
+    at = float(sol.message.split("cannot be flown at ")[1].split(" m")[0])
+    layer = 200.0  # the layers of an 11 km climb from sea level (at most 200 m)
+    reached = vertical_phase(problem, "climb", 0.0, at, 430000.0, 1516000.0,
+                             Prices(2.4e-4, 0.0, 6.5e-3))
+    w = float(reached.weight[-1])
+    assert not _can_climb(at + 0.5 * layer, w, 4e6)
+    assert _can_climb(at - 0.5 * layer, w, 4e6)
+    assert at > 6000.0  # well above where the take-off weight stops climbing
+    assert not _can_climb(5900.0, 430000.0, 4e6)
