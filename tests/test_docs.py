@@ -255,3 +255,93 @@ def test_console_block_runs_and_prints_what_the_page_says(opts, body, tmp_path):
         for a, b in zip(want, got):
             assert abs(a - b) <= max(1e-3 * abs(a), 1e-9), \
                 f"{command}: {b} where the page says {a}\n{result.stdout}"
+
+
+# --- every other command the pages show ------------------------------------------------------
+
+USAGE = re.compile(r"```text\n(doc-aero (\w+) [^`]*?)```", re.S)
+
+
+def _usages():
+    return [pytest.param(m.group(2), m.group(1), id=f"{page.name}-{m.group(2)}")
+            for page in PAGES for m in USAGE.finditer(page.read_text())]
+
+
+@pytest.mark.parametrize(("command", "usage"), _usages())
+def test_each_command_page_shows_the_options_the_command_has(command, usage):
+    import typer.main
+
+    from docopt_cli.cli import app
+
+    cmd = typer.main.get_command(app).commands[command]  # type: ignore[attr-defined]
+    options = {name for p in cmd.params if p.param_type_name == "option" for name in p.opts
+               if name.startswith("--") and name != "--help"}
+    shown = set(re.findall(r"\[(--[\w-]+)", usage))
+    # the page's usage line names every long option of the command, and no other
+    assert shown == {o for o in options if not _is_alias(cmd, o)}, (shown, options)
+
+
+def _is_alias(cmd, name: str) -> bool:
+    # "--no-x" of a boolean "--x/--no-x" flag is not shown separately
+    return any(name in p.secondary_opts for p in cmd.params if hasattr(p, "secondary_opts"))
+
+
+INLINE = re.compile(r"`(doc-aero(?: [^`]*)?)`")
+
+
+def _inline_commands():
+    seen: dict[str, str] = {}
+    for page in PAGES:
+        if page.name in ("changelog.md", "mutation-audit.md"):
+            continue  # history: commands of earlier versions, as they were
+        text = re.sub(r"```.*?```", "", page.read_text(), flags=re.S)
+        for command in INLINE.findall(text):
+            # runnable as written: no placeholder (CONFIG, SWEEP.yaml, DIR) and, when it names
+            # a config, one that is shipped
+            if re.search(r"\b[A-Z]{3,}\b|[\[\n]", command) or command == "doc-aero":
+                continue
+            words = command.split()
+            if len(words) < 2 or (len(words) == 2 and words[1] in ("plan", "solve", "sweep",
+                                                                   "validate")):
+                continue
+            seen.setdefault(command, page.name)
+    return [pytest.param(c, id=f"{p}: {c}") for c, p in seen.items()]
+
+
+def test_the_inline_commands_are_found():
+    commands = {p.values[0] for p in _inline_commands()}
+    assert "doc-aero plan configs/city.yaml" in commands
+    assert "doc-aero schema solve > solve.schema.json" in commands
+
+
+@pytest.mark.parametrize("command", _inline_commands())
+def test_each_command_written_in_a_page_runs_as_written(command, tmp_path):
+    shutil.copytree(ROOT / "configs", tmp_path / "configs")
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}"
+           f"{os.environ.get('PATH', '')}"}
+    result = subprocess.run(["bash", "-c", command], cwd=tmp_path, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            timeout=300)
+    assert result.returncode == 0, f"{command}: exit {result.returncode}\n{result.stdout}"
+
+
+def test_the_scripting_example_of_the_solve_page_runs(tmp_path):
+    if shutil.which("jq") is None:
+        pytest.skip("jq is not installed (the solve page's shell example uses it)")
+    text = (DOCS / "solve.md").read_text()
+    script = re.search(r"```sh\n(if summary=.*?)```", text, re.S)
+    assert script, "the solve page's scripting example"
+    shutil.copytree(ROOT / "configs", tmp_path / "configs")
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}"
+           f"{os.environ.get('PATH', '')}"}
+    result = subprocess.run(["bash", "-c", script.group(1)], cwd=tmp_path, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            timeout=300)
+    from docopt_cli.config import load_config
+    from docopt_cli.runs import run_solve
+
+    ours = run_solve(load_config(ROOT / "configs" / "e430.yaml")).solution
+    m = re.fullmatch(r"DOC: (\S+) USD in (\S+) s\n", result.stdout)
+    assert m, result.stdout
+    assert float(m.group(1)) == pytest.approx(ours.doc_usd, rel=1e-9)
+    assert float(m.group(2)) == pytest.approx(ours.flight_time, rel=1e-9)

@@ -98,24 +98,33 @@ def _with_progress(run, spec, folder, kwargs):
         TimeRemainingColumn,
     )
 
-    started = time.perf_counter()
+    started = [time.perf_counter()]
     first: list[int] = []
     # No refresh thread (auto_refresh=False): the local pool forks its workers, and a fork
     # must not copy a thread that may hold the console's lock. The bar redraws as tasks end.
-    with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TextColumn("{task.fields[rate]}"), TimeRemainingColumn(),
                   transient=True, auto_refresh=False) as bar:
-        task = bar.add_task("sweep", total=len(spec.cases), rate="")
+        task = bar.add_task("validating", total=len(spec.cases), rate="")
+
+        def validating(done, total):
+            bar.update(task, completed=done, total=total, rate="cases checked")
+            bar.refresh()
 
         def progress(done, total):
             if not first:
-                first.append(done)  # cases from the checkpoint do not count in the rate
-            elapsed = time.perf_counter() - started
+                # The run starts: a fresh bar (its speed and ETA from the run's cases only;
+                # cases from the checkpoint do not count in the rate).
+                first.append(done)
+                started[0] = time.perf_counter()
+                bar.reset(task, total=total, completed=done, description="sweep", rate="")
+            elapsed = time.perf_counter() - started[0]
             rate = (done - first[0]) / elapsed if elapsed > 0 else 0.0
             bar.update(task, completed=done, total=total, rate=f"{rate:,.0f} cases/s")
             bar.refresh()
 
-        return run(spec, folder, progress=progress, **kwargs)
+        bar.refresh()
+        return run(spec, folder, progress=progress, validating=validating, **kwargs)
 
 
 def _render(result) -> str:

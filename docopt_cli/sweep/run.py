@@ -34,6 +34,8 @@ SWEEP_FILES = ("results.csv", "results.parquet", "sweep.json", "sweep.png", "doc
 MAX_SOLVE_TASK = 1024
 #: Cases validated in the parent below this count (else in the workers).
 LOCAL_VALIDATION = 5000
+#: Validation tasks per worker slot for large sweeps (enough for the progress to move).
+VALIDATION_TASKS = 16
 #: Lines of invalid cases shown before the rest are counted.
 MAX_PROBLEMS_SHOWN = 10
 
@@ -103,19 +105,30 @@ FIRST_TASK = 32
 
 
 def _ramped(items: list, size: int, slots: int) -> list[list]:
-    """:func:`_chunks` whose first ``2 * slots`` tasks hold at most :data:`FIRST_TASK` cases
-    (the results do not depend on the tasks)."""
+    """:func:`_chunks` whose first ``2 * slots`` tasks hold at most :data:`FIRST_TASK` cases,
+    the tasks after them twice as many each round of ``slots`` tasks up to ``size`` (the
+    progress bar moves from the first seconds, in steps that grow smoothly; the results do
+    not depend on the tasks)."""
     small = min(size, FIRST_TASK)
     if small >= size:
         return _chunks(items, size)
-    head = items[:2 * slots * small]
-    return _chunks(head, small) + _chunks(items[len(head):], size)
+    tasks: list[list] = []
+    at, n, rounds = 0, small, 0
+    while at < len(items):
+        take = size if n >= size else n
+        tasks.append(items[at:at + take])
+        at += take
+        if len(tasks) % slots == 0:
+            rounds += 1
+            if rounds >= 2:
+                n = min(size, 2 * n)
+    return tasks
 
 
 def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False, skip_invalid: bool = False,
               cases_per_task: int | None = None, plot: bool = False,
-              progress=None) -> SweepResult:
+              progress=None, validating=None) -> SweepResult:
     """Run a loaded sweep and write its results.
 
     Parameters
@@ -138,6 +151,9 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         Also write the figures (needs matplotlib).
     progress : callable, optional
         ``progress(cases_done, cases)``, called in this process.
+    validating : callable, optional
+        ``validating(cases_checked, cases)`` while the cases are validated, before the first
+        is run (called in this process: at the start and as each batch of cases is checked).
 
     Raises
     ------
@@ -192,7 +208,7 @@ def run_sweep(sweep: Sweep, out=None, *, workers: int | None = None,
         problems: dict[int, list[str]] = {}
         if remaining:
             assert pool is not None
-            problems = _validate(pool, ctx, remaining)
+            problems = _validate(pool, ctx, remaining, validating)
         if problems and not skip_invalid:
             lines = [line for i in sorted(problems)[:MAX_PROBLEMS_SHOWN] for line in problems[i]]
             if len(problems) > MAX_PROBLEMS_SHOWN:
@@ -289,21 +305,32 @@ def _cpu_times() -> tuple[float, float]:
     return me.ru_utime + me.ru_stime, children.ru_utime + children.ru_stime
 
 
-def _validate(pool: Pool, ctx: Context, cases) -> dict[int, list[str]]:
-    """Problems of the invalid cases, by case (in the workers for large sweeps)."""
+def _validate(pool: Pool, ctx: Context, cases, validating=None) -> dict[int, list[str]]:
+    """Problems of the invalid cases, by case (in the workers for large sweeps), reporting
+    ``validating(checked, cases)`` as batches are checked."""
     problems: dict[int, list[str]] = {}
-    if len(cases) <= LOCAL_VALIDATION or pool.slots == 1:
-        results = validate_cases(ctx, cases)
+    total = len(cases)
+    if validating is not None:
+        validating(0, total)
+    if total <= LOCAL_VALIDATION or pool.slots == 1:
+        results = []
+        size = max(LOCAL_VALIDATION // 10, 1)
+        for batch in _chunks(cases, size):
+            results.extend(validate_cases(ctx, batch))
+            if validating is not None:
+                validating(len(results), total)
     else:
         results = []
 
         def on_done(task, result):
             results.extend(result)
+            if validating is not None:
+                validating(len(results), total)
 
         def on_failed(task, exc):
             raise exc
 
-        size = math.ceil(len(cases) / (4 * pool.slots))
+        size = math.ceil(total / (VALIDATION_TASKS * pool.slots))
         run_tasks(pool, validate_cases, ctx, _chunks(cases, size), on_done, on_failed)
     for index, lines in results:
         if lines:

@@ -371,3 +371,66 @@ def test_the_first_tasks_are_small_so_progress_starts_early():
     assert max(len(t) for t in tasks) == 1024
     few = items[:10]
     assert _ramped(few, 8, 2) == [few[:8], few[8:]]  # small tasks: as they were
+
+
+def test_the_tasks_after_the_first_grow_smoothly_to_their_size():
+    from docopt_cli.sweep.run import FIRST_TASK, _ramped
+
+    items = list(range(50_000))
+    for slots in (1, 2, 3, 8):
+        tasks = _ramped(items, 1024, slots)
+        sizes = [len(t) for t in tasks]
+        assert [c for t in tasks for c in t] == items
+        assert sizes[:2 * slots] == [FIRST_TASK] * (2 * slots)
+        # each task at most twice the one before it (the bar's steps grow smoothly), and the
+        # full size reached after a few rounds
+        assert all(b <= 2 * a for a, b in zip(sizes[:-2], sizes[1:-1]))
+        assert sizes.index(1024) <= 2 * slots + 5 * slots
+
+
+@pytest.mark.parametrize("in_workers", [False, True])
+def test_validation_reports_its_progress_before_the_first_case_runs(tmp_path, monkeypatch,
+                                                                      in_workers):
+    import docopt_cli.sweep.run as run
+
+    if in_workers:  # the large-sweep branch: the cases are validated by the workers
+        monkeypatch.setattr(run, "LOCAL_VALIDATION", 2)
+    path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                 "  mission.distance: [100 km, 150 km, 200 km, 250 km, 300 km, "
+                                 "350 km]\n")
+    events: list[tuple] = []
+    run_sweep(load_sweep(path), tmp_path / "out", workers=2 if in_workers else 0,
+              progress=lambda d, t: events.append(("run", d, t)),
+              validating=lambda d, t: events.append(("check", d, t)))
+    checks = [e for e in events if e[0] == "check"]
+    assert checks[0] == ("check", 0, 6) and checks[-1] == ("check", 6, 6)
+    assert [e[1] for e in checks] == sorted(e[1] for e in checks)
+    assert events.index(checks[-1]) < events.index(next(e for e in events if e[0] == "run"))
+    if in_workers:
+        assert len(checks) > 2  # batch by batch, not one jump
+
+
+def test_the_sweep_bar_on_a_terminal_says_it_is_validating_then_running(tmp_path):
+    import pty
+
+    path = write_sweep(tmp_path, f"base: {CONFIGS / 'efanx.yaml'}\nvary:\n"
+                                 "  mission.distance: [100 km, 200 km]\n")
+    leader, follower = pty.openpty()
+    proc = subprocess.Popen([sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out",
+                             str(tmp_path / "out"), "--workers", "0"], stdout=follower,
+                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    os.close(follower)
+    chunks = []
+    while True:
+        try:
+            data = os.read(leader, 65536)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    assert proc.wait(timeout=120) == 0
+    os.close(leader)
+    text = b"".join(chunks).decode(errors="replace")
+    assert "validating" in text and "sweep" in text
+    assert text.index("validating") < text.rindex("cases/s")
