@@ -8,8 +8,10 @@
 # maximum lift coefficient of 1.5 with the usual 1.2 margin over the stall (an estimate), and
 # a propulsive power of at most 9 MW: four 31 kN engines (Lycoming ALF 502R, the BAe 146-100's)
 # at a climb speed of about 75 m/s give 9.3 MW. Climb and descent at most 3,000 ft/min.
-# The model's max_power does not lapse with altitude and has no ceiling, so the cheapest
-# candidate is the top of the range (solve warns); a BAe 146's ceiling is lower.
+# The model's max_power does not lapse with altitude, so without a ceiling the cheapest
+# candidate would be the top of the range: the ceiling is the BAe 146's published service
+# ceiling, 31,000 ft (FL310, 9,449 m); the candidates above it are listed, not flown, and the
+# cheapest is the highest under it (solve says so).
 aircraft:
   name: Airbus E-Fan X (whole flight)
   wing_area: 77.3 m^2
@@ -29,6 +31,7 @@ aircraft:
   max_power: 9 MW
   max_climb_rate: 3000 ft/min
   max_descent_rate: 3000 ft/min
+  ceiling: FL310
 costs:
   time: 1800 USD/h
   electricity: 0.06 USD/kWh

@@ -68,6 +68,11 @@ class Aircraft:
         Largest vertical speed up and down in a whole flight's climb and descent [m/s].
     vtol : Vtol or None
         Rotors for vertical take-off and landing (hover phases of a whole flight).
+    ceiling : float or None
+        Highest altitude the aircraft may fly at [m] (its service ceiling or maximum
+        operating altitude): a whole flight's candidate cruise altitudes above it are not
+        flown. ``max_power`` does not lapse with altitude, so without a ceiling the thin air
+        high up looks cheaper than it is.
     """
 
     name: str
@@ -93,6 +98,7 @@ class Aircraft:
     max_climb_rate: float | None = None
     max_descent_rate: float | None = None
     vtol: Vtol | None = None
+    ceiling: float | None = None
 
     @property
     def battery_charge_capacity(self) -> float:

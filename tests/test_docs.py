@@ -172,6 +172,12 @@ def test_quick_start_commands_match_ci():
     assert run in README and run in (DOCS / "getting-started.md").read_text()
 
 
+def test_the_suite_prints_why_each_skipped_test_was_skipped():
+    pyproject = (ROOT / "pyproject.toml").read_text()
+    addopts = re.search(r"^addopts = (.*)$", pyproject, re.M)
+    assert addopts and "-rs" in addopts.group(1).split()
+
+
 def test_docs_extra_installs_what_the_build_needs():
     pyproject = (ROOT / "pyproject.toml").read_text()
     docs = re.search(r"^docs = \[(.*)\]$", pyproject, re.M)

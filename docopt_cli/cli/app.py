@@ -242,7 +242,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             whole = bool(getattr(solution, "phases", ()))
             if getattr(solution, "altitudes", ()):
                 files["altitude.png"] = altitude_png(solution, f"{problem.aircraft.name}: "
-                                                     "DOC against the cruise altitude")
+                                                     "DOC against the cruise altitude",
+                                                     ceiling=problem.aircraft.ceiling)
             files["profile.png"] = profile_png(solution, f"{problem.aircraft.name}: "
                                                "minimum-DOC " + ("flight" if whole else
                                                                  "cruise"),

@@ -180,14 +180,17 @@ def _altitude_panel(ax, solution) -> None:
     ax.legend(loc="best", fontsize=8)
 
 
-def altitude_png(solution, title) -> bytes:
+def altitude_png(solution, title, ceiling: float | None = None) -> bytes:
     """The whole flight's DOC [USD] against the candidate cruise altitudes [m], the chosen one
-    marked and the infeasible ones shown along the bottom."""
+    marked, the infeasible ones shown along the bottom and the candidates above the
+    ``ceiling`` [m] shaded."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     rows = solution.altitudes
     ok = [(a["altitude_m"], a["doc_usd"]) for a in rows if a["doc_usd"] is not None]
-    bad = [a["altitude_m"] for a in rows if a["doc_usd"] is None]
+    bad = [a["altitude_m"] for a in rows if a["doc_usd"] is None and
+           a["status"] != "above_ceiling"]
+    high = [a["altitude_m"] for a in rows if a["status"] == "above_ceiling"]
     if ok:
         h, doc = np.array(ok).T
         ax.plot(h, doc, "o-", color="tab:red", lw=1.5, ms=4, label="DOC of the whole flight")
@@ -197,6 +200,10 @@ def altitude_png(solution, title) -> bytes:
     if bad:
         low = ax.get_ylim()[0]
         ax.plot(bad, [low] * len(bad), "x", color="tab:gray", label="infeasible")
+    if high:
+        top = min(high) if ceiling is None else ceiling
+        ax.axvspan(top, max(high), color="0.85", alpha=0.6, lw=0,
+                   label=f"above the aircraft's ceiling ({top:,.0f} m): not flown")
     ax.set_xlabel("cruise altitude [m]")
     ax.set_ylabel("DOC [USD]")
     ax.grid(alpha=0.3)

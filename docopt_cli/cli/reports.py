@@ -129,7 +129,11 @@ def warnings_for(solution, problem) -> list[str]:
                    + " m (the solver did not settle there): the cheapest of the others is "
                    "flown, and one of those might have been cheaper")
     feasible = [a["altitude_m"] for a in table if a["doc_usd"] is not None]
-    if len(feasible) > 1 and solution.cruise_altitude in (min(feasible), max(feasible)):
+    capped = any(a["status"] == "above_ceiling" for a in table)
+    if len(feasible) > 1 and capped and solution.cruise_altitude == max(feasible):
+        out.append(f"the cheapest cruise altitude is the highest candidate under the "
+                   f"aircraft's ceiling ({solution.cruise_altitude:.0f} m)")
+    elif len(feasible) > 1 and solution.cruise_altitude in (min(feasible), max(feasible)):
         edge = "highest" if solution.cruise_altitude == max(feasible) else "lowest"
         out.append(f"the cheapest cruise altitude is the {edge} feasible candidate "
                    f"({solution.cruise_altitude:.0f} m): the optimum may lie beyond the range")

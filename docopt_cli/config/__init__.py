@@ -110,6 +110,8 @@ def resolved(cfg) -> dict:
                 data["aircraft"].pop(key, None)
     elif "profile" in mission:  # a whole flight: the ISA's density at each altitude
         mission.pop("air_density", None)
+    if data["aircraft"].get("ceiling", 0) is None:  # as before the key existed
+        data["aircraft"].pop("ceiling")
     return data
 
 

@@ -19,6 +19,7 @@ from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfi
 from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig, check_profile
 from .quantities import (
     Acceleration,
+    Altitude,
     Angle,
     Area,
     Charge,
@@ -104,6 +105,10 @@ class AircraftConfig(_Model):
         "no steeper than the idle glide)."))
     vtol: VtolConfig | None = Field(None, description="Rotors for hover {disk_area, "
                                     "figure_of_merit} (a whole flight's hover phases).")
+    ceiling: Altitude | None = Field(None, gt=0, description=(
+        "Highest altitude the aircraft may fly at [m] (service ceiling or maximum operating "
+        "altitude; a length or a flight level such as FL310): a cruise altitude above it is "
+        "refused, and a whole flight's candidates above it are not flown."))
 
     @model_validator(mode="after")
     def _masses(self):
@@ -612,9 +617,23 @@ class _MissionConfig(_Model):
         return dataclasses.replace(self.aircraft.to_core(),
                                    zero_fuel_mass=self._zero_fuel_mass(self.mission))
 
+    def _check_ceiling(self):
+        """The cruise altitude (or some candidate) at or under the aircraft's ceiling."""
+        m, ceiling = self.mission, self.aircraft.ceiling
+        if ceiling is None:
+            return
+        heights = m.altitude_candidates if m.profile == "whole" else \
+            (m.cruise_altitude,) if m.cruise_altitude is not None else ()
+        if heights and min(heights) > ceiling:
+            what = "every candidate cruise altitude is" if len(heights) > 1 else \
+                f"the cruise altitude ({heights[0]:,.0f} m) is"
+            raise ValueError(f"mission.altitude: {what} above aircraft.ceiling "
+                             f"({ceiling:,.0f} m)")
+
     def _check_whole(self):
         """The whole flight's keys against the aircraft (profile: whole)."""
         m, ac = self.mission, self.aircraft
+        self._check_ceiling()
         if m.profile != "whole":
             return
         if m.hover is not None and ac.vtol is None:

@@ -183,6 +183,9 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
     if hc < max(h_a, h_b):
         raise ValueError(f"the cruise altitude ({hc:g} m) is below the departure or "
                          "destination (with the hover height)")
+    if ac.ceiling is not None and hc > ac.ceiling:
+        raise ValueError(f"the cruise altitude ({hc:g} m) is above the aircraft's ceiling "
+                         f"({ac.ceiling:g} m)")
     x_total = m.distance
     w0, q0 = m.initial_weight, m.initial_charge
     phases_before: list[Phase] = []
@@ -590,6 +593,11 @@ def _energy(sol: CruiseSolution, problem: CruiseProblem) -> float:
     return float(np.trapezoid([battery.state(q)[0] for q in qs], qs))
 
 
+#: The status of a candidate cruise altitude above the aircraft's ceiling, in the table of
+#: :func:`choose_altitude` (not flown, so not a solve's :class:`Status`).
+ABOVE_CEILING = "above_ceiling"
+
+
 def isa_mission(problem: CruiseProblem, altitude: float) -> CruiseProblem:
     """``problem`` cruising at ``altitude`` [m] in the ISA."""
     mission = dataclasses.replace(problem.mission, altitude=altitude,
@@ -604,7 +612,13 @@ def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates,
     table."""
     table, best, first = [], None, None
     guess, last_h = None, None
+    ceiling = problem.aircraft.ceiling
     for h in candidates:
+        if ceiling is not None and float(h) > ceiling:
+            table.append({"altitude_m": float(h), "doc_usd": None, "status": ABOVE_CEILING,
+                          "message": f"above the aircraft's ceiling ({ceiling:,.0f} m): not "
+                                     "flown"})
+            continue
         if guess is not None and last_h:  # the last candidate's phases, scaled by the height
             rise = (float(h) - plan.departure_elevation) / max(last_h - plan.departure_elevation,
                                                               1.0)
@@ -622,5 +636,7 @@ def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates,
         if sol.success and (best is None or sol.doc_usd < best.doc_usd):
             best = sol
     chosen = best if best is not None else first
-    assert chosen is not None
+    if chosen is None:
+        raise ValueError(f"every candidate cruise altitude is above the aircraft's ceiling "
+                         f"({ceiling:g} m)")
     return dataclasses.replace(chosen, altitudes=tuple(table))

@@ -181,3 +181,35 @@ def test_a_candidate_altitude_without_a_verdict_is_said_in_a_warning():
     warnings = warnings_for(flagged, run.problem)
     assert any(w.startswith(f"no verdict at the cruise altitudes {table[-1]['altitude_m']:.0f}")
                for w in warnings)
+
+
+def test_the_ceiling_caps_the_choice_and_the_warning_says_so(tmp_path):
+    data = copy.deepcopy(BASE)
+    candidates = data["mission"]["altitude"]
+    data["aircraft"]["ceiling"] = "FL020"  # 609.6 m
+    result = _solve(tmp_path, "--json", data=data)
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)
+    high = [a for a in summary["altitudes"] if a["status"] == "above_ceiling"]
+    assert high and all(a["altitude_m"] > 609.6 for a in high)
+    assert all(a["altitude_m"] <= 609.6 for a in summary["altitudes"]
+               if a["status"] != "above_ceiling")
+    assert summary["cruise_altitude_m"] <= 609.6, candidates
+
+
+@pytest.mark.parametrize("profile, altitude, says", [
+    ("cruise", "2000 m", "the cruise altitude (2,000 m) is above aircraft.ceiling (1,500 m)"),
+    ("whole", {"choose": ["1600 m", "3000 m"], "step": "200 m"},
+     "every candidate cruise altitude is above aircraft.ceiling (1,500 m)")])
+def test_an_altitude_above_the_ceiling_is_one_line_exit_2(tmp_path, profile, altitude, says):
+    data = yaml.safe_load((CONFIGS / "e430-whole.yaml").read_text())
+    data["aircraft"]["ceiling"] = "1500 m"
+    data["mission"]["altitude"] = altitude
+    if profile == "cruise":
+        data["mission"] = {k: v for k, v in data["mission"].items()
+                           if k in ("distance", "altitude", "initial_weight", "initial_mass",
+                                    "initial_charge", "initial_soc", "gravity")}
+    result = _solve(tmp_path, data=data)
+    assert result.exit_code == 2, result.output
+    assert says in result.output
+    assert "Traceback" not in result.output

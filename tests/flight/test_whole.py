@@ -369,3 +369,32 @@ def test_the_climbs_infeasible_verdict_sits_at_the_brute_forces_frontier():
     assert _can_climb(at - 0.5 * layer, w, 4e6)
     assert at > 6000.0  # well above where the take-off weight stops climbing
     assert not _can_climb(5900.0, 430000.0, 4e6)
+
+
+# --- the aircraft's ceiling ------------------------------------------------------------------
+
+def test_candidates_above_the_ceiling_are_listed_not_flown_and_the_rest_unchanged():
+    problem = e430(altitude=300.0, distance=40e3)
+    free = fly(problem, FlightPlan(), (300.0, 900.0, 1500.0))
+    capped = dataclasses.replace(problem,
+                                 aircraft=dataclasses.replace(problem.aircraft, ceiling=1000.0))
+    sol = fly(capped, FlightPlan(), (300.0, 900.0, 1500.0))
+    rows = {a["altitude_m"]: a for a in sol.altitudes}
+    assert rows[1500.0]["status"] == "above_ceiling" and rows[1500.0]["doc_usd"] is None
+    assert "ceiling (1,000 m)" in rows[1500.0]["message"]
+    for h in (300.0, 900.0):  # the candidates under it: the same flights as without a ceiling
+        assert rows[h]["doc_usd"] == next(a["doc_usd"] for a in free.altitudes
+                                          if a["altitude_m"] == h)
+    assert sol.cruise_altitude <= 1000.0
+    best = min((h for h in (300.0, 900.0)), key=lambda h: rows[h]["doc_usd"])
+    assert sol.cruise_altitude == best
+
+
+def test_a_cruise_altitude_above_the_ceiling_is_refused_by_the_api():
+    problem = e430(altitude=1500.0, distance=40e3)
+    capped = dataclasses.replace(problem,
+                                 aircraft=dataclasses.replace(problem.aircraft, ceiling=1000.0))
+    with pytest.raises(ValueError, match="above the aircraft's ceiling"):
+        solve_flight(capped, FlightPlan())
+    with pytest.raises(ValueError, match="every candidate cruise altitude is above"):
+        fly(capped, FlightPlan(), (1500.0, 2000.0))
