@@ -622,8 +622,9 @@ class _MissionConfig(_Model):
         m, ceiling = self.mission, self.aircraft.ceiling
         if ceiling is None:
             return
-        heights = m.altitude_candidates if m.profile == "whole" else \
-            (m.cruise_altitude,) if m.cruise_altitude is not None else ()
+        heights: tuple[float, ...] = (m.cruise_altitude,)
+        if m.profile == "whole":  # SolveMission's and PlanMission's candidates
+            heights = m.altitude_candidates  # type: ignore[attr-defined]
         if heights and min(heights) > ceiling:
             what = "every candidate cruise altitude is" if len(heights) > 1 else \
                 f"the cruise altitude ({heights[0]:,.0f} m) is"
