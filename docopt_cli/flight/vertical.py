@@ -194,14 +194,16 @@ def hover_power(weight, air_density, disk_area, figure_of_merit):
 
 
 def hover_phase(problem: CruiseProblem, name: str, elevation: float, duration: float,
-                rise: float, weight: float, charge: float) -> Phase:
+                rise: float, weight: float, charge: float,
+                density: float | None = None) -> Phase:
     """A hover of ``duration`` [s] at ``elevation`` [m], rising ``rise`` [m] (take-off), from
     ``weight`` and ``charge``: the power of :func:`hover_power` plus ``W rise / duration``,
-    shared between battery and fuel as in flight (thrust ``W`` for the fuel flow)."""
+    shared between battery and fuel as in flight (thrust ``W`` for the fuel flow), in the air
+    of ``density`` [kg/m^3] (the ISA's at the elevation by default)."""
     ac, costs, g = problem.aircraft, problem.costs, problem.mission.gravity
     assert ac.vtol is not None
     battery = battery_of(problem)
-    rho = air_density(elevation)
+    rho = air_density(elevation) if density is None else density
     power = float(hover_power(weight, rho, ac.vtol.disk_area, ac.vtol.figure_of_merit))
     if duration > 0:
         power += weight * rise / duration
@@ -255,14 +257,21 @@ class _Layers:
     """The constants of every layer of a phase, shaped ``(L, 1, 1)`` to broadcast over a grid
     of airspeeds and vertical-speed fractions."""
 
-    def __init__(self, problem, climb, altitude, weight, charge, prices, min_rate, wind):
+    def __init__(self, problem, climb, altitude, weight, charge, prices, min_rate, wind,
+                 air=None):
         ac, costs, g = problem.aircraft, problem.costs, problem.mission.gravity
         self.ac, self.climb, self.min_rate = ac, climb, min_rate
         self.korn = None if ac.wave_drag is None else korn_constants(
             ac.wave_drag.sweep, ac.wave_drag.thickness_ratio, ac.wave_drag.airfoil_factor)
         col = lambda x: np.asarray(x, dtype=float).reshape(-1, 1, 1)  # noqa: E731
-        self.rho = col(air_density(altitude))
-        self.sound = col(speed_of_sound(altitude))
+        if air is None:  # the ISA, in a constant wind
+            rho, sound = air_density(altitude), speed_of_sound(altitude)
+            hw, cw = wind
+        else:  # the air at each layer's altitude
+            rho, sound, hw, cw = (np.broadcast_to(np.asarray(a, dtype=float),
+                                                  np.shape(altitude)) for a in air(altitude))
+        self.rho = col(rho)
+        self.sound = col(sound)
         self.w = col(weight)
         battery = battery_of(problem)
         states = [battery.state(q) for q in np.atleast_1d(charge)]
@@ -287,7 +296,10 @@ class _Layers:
         self.mu = (costs.electricity + costs.battery_wear) * self.voc - prices.charge
         self.jbar_s = (self.c_w - prices.weight) * self.s
         self.metre = prices.metre
-        self.hw, self.cw = wind
+        if air is None:
+            self.hw, self.cw = wind
+        else:
+            self.hw, self.cw = col(hw), col(cw)
         # Airspeed range: the stall (with its margin) to the cap; without them, wide brackets
         # of the minimum-drag airspeed (the cost per metre rises steeply on both sides).
         v_md = (2.0 * self.w / (self.rho * ac.wing_area)) ** 0.5 * \
@@ -381,8 +393,8 @@ class _Layers:
         if not self.climb:  # the climb's range keeps within the power bound by construction
             ok = ok & (t * v <= self.pb * (1 + 1e-12))
         horizontal = v * cos
-        if self.cw:
-            ok = ok & (horizontal > abs(self.cw))
+        if np.any(self.cw):
+            ok = ok & (horizontal > np.abs(self.cw))
             vg = np.sqrt(np.maximum(horizontal ** 2 - self.cw ** 2, 0.0)) - self.hw
         else:
             vg = horizontal - self.hw
@@ -436,11 +448,13 @@ def _search(layers: _Layers, warm=None):
 def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
                    weight: float, charge: float, prices: Prices,
                    min_rate: float = MIN_VERTICAL_RATE, wind=(0.0, 0.0),
-                   warm: Phase | None = None) -> Phase:
+                   warm: Phase | None = None, air=None) -> Phase:
     """The minimum-DOC climb (``end > start``) or descent from altitude ``start`` to ``end``
     [m], from ``weight`` [N] and ``charge`` [C], at the cruise's ``prices``, in a constant
-    ``wind`` ``(headwind, crosswind)`` [m/s]; ``warm``, the same phase at nearby prices
-    (a warm start).
+    ``wind`` ``(headwind, crosswind)`` [m/s] and the ISA; ``warm``, the same phase at nearby
+    prices (a warm start). ``air``, when given, replaces both: ``air(altitudes)`` returns
+    ``(density, speed_of_sound, headwind, crosswind)`` [kg/m^3, m/s, m/s, m/s] at an array of
+    altitudes [m] (each layer flies the air at its middle altitude).
 
     Raises
     ------
@@ -463,7 +477,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         start_at = (warm.airspeed, warm.fraction)
     passes, blocked = 0, -1
     for _ in range(INFEASIBLE_PASSES):  # the layers' weight and charge from the last pass
-        layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind)
+        layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind, air)
         v, u, best = _search(layers, start_at)
         bad = np.flatnonzero(~np.isfinite(best))
         k = int(bad[0]) if bad.size else count  # the first layer with no admissible point

@@ -117,7 +117,7 @@ def test_hover_phases_draw_momentum_theorys_power():
 
 # --- each layer's optimum ---------------------------------------------------------------------
 
-def _phi_brute(problem, climb, h, w, prices, min_rate):
+def _phi_brute(problem, climb, h, w, prices, min_rate, hw=0.0, cw=0.0):
     """The least cost per metre of altitude at one altitude by a fine grid over the airspeed
     and the vertical speed directly (not the solver's fraction of the range), from the
     definitions: lift W cos(g), T = D + W sin(g) >= 0, P = T v <= max_power, I = beta P /
@@ -138,7 +138,9 @@ def _phi_brute(problem, climb, h, w, prices, min_rate):
     c_w = c.fuel * ac.fuel_heating_value / g
     s = g * ac.tsfc * (1 - ac.hybridization)
     n = c.time + mu * current + (c_w - prices.weight) * s * t
-    phi = np.where(ok, (n - prices.metre * v * cos) / vz, np.inf)
+    vg = np.sqrt(np.maximum((v * cos) ** 2 - cw * cw, 0.0)) - hw
+    ok = ok & (v * cos > abs(cw)) & (vg > 0)
+    phi = np.where(ok, (n - prices.metre * vg) / vz, np.inf)
     return float(phi.min())
 
 
@@ -398,3 +400,63 @@ def test_a_cruise_altitude_above_the_ceiling_is_refused_by_the_api():
         solve_flight(capped, FlightPlan())
     with pytest.raises(ValueError, match="every candidate cruise altitude is above"):
         fly(capped, FlightPlan(), (1500.0, 2000.0))
+
+
+# --- the air by altitude (weather) -----------------------------------------------------------
+
+def _isa_air(head, cross=0.0):
+    from docopt_cli.atmosphere import air_density, speed_of_sound
+
+    def at(h, f):
+        return np.broadcast_to(f(h) if callable(f) else f, np.shape(h))
+
+    return lambda h: (air_density(h), speed_of_sound(h), at(h, head), at(h, cross))
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_the_isa_given_as_air_flies_as_the_default_bit_for_bit(climb):
+    problem = e430()
+    prices = Prices(weight=0.0, charge=-1e-5, metre=4e-4)
+    a, b = (0.0, 1500.0) if climb else (1500.0, 0.0)
+    name = "climb" if climb else "descent"
+    plain = vertical_phase(problem, name, a, b, 4600.0, 3.4e5, prices, wind=(5.0, 3.0))
+    aired = vertical_phase(problem, name, a, b, 4600.0, 3.4e5, prices, air=_isa_air(5.0, 3.0))
+    for f in ("airspeed", "vertical_speed", "distance", "time", "charge", "doc"):
+        assert np.array_equal(getattr(plain, f), getattr(aired, f)), f
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_each_layer_in_wind_shear_is_no_worse_than_a_brute_force_in_its_wind(climb):
+    # A headwind and a crosswind that grow with height (a jet-stream shear), each layer
+    # against a brute force of its cost at its own altitude, weight and wind.
+    problem = dataclasses.replace(efanx(), aircraft=dataclasses.replace(
+        EFANX_CLIMB, cl_max=1.5))
+    prices = Prices(weight=2.4e-4, charge=0.0, metre=6.5e-3)
+    head = lambda h: 5.0 + 0.004 * np.asarray(h)  # noqa: E731
+    cross = lambda h: 2.0 + 0.003 * np.asarray(h)  # noqa: E731
+    start, end = (0.0, 8000.0) if climb else (8000.0, 0.0)
+    name = "climb" if climb else "descent"
+    phase = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices,
+                           air=_isa_air(head, cross))
+    calm = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices)
+    mid = 0.5 * (phase.altitude[1:] + phase.altitude[:-1])
+    w_mid = 0.5 * (phase.weight[1:] + phase.weight[:-1])
+    for k in (0, len(mid) // 2, len(mid) - 1):
+        hw, cw = float(head(mid[k])), float(cross(mid[k]))
+        brute = _phi_brute(problem, climb, mid[k], w_mid[k], prices, MIN_VERTICAL_RATE, hw, cw)
+        rho = isa(mid[k])[0]
+        v, vz = phase.airspeed[k], abs(phase.vertical_speed[k])
+        sin = vz / v
+        cos = math.sqrt(1 - sin * sin)
+        q = 0.5 * rho * v * v * 77.3
+        drag = q * 0.028 + 0.026 * (w_mid[k] * cos) ** 2 / q
+        t = drag + w_mid[k] * sin if climb else max(drag - w_mid[k] * sin, 0.0)
+        n = 0.5 + 0.06 / KWH * 0.25 * t * v / 0.9 + (0.115 / KWH * 11.94 * KWH / 9.8 - 2.4e-4) * \
+            9.8 * 2.55e-5 * 0.75 * t
+        vg = math.sqrt((v * cos) ** 2 - cw * cw) - hw
+        phi = (n - 6.5e-3 * vg) / vz
+        assert phi <= brute + 1e-9 * abs(brute)
+        assert phi == pytest.approx(brute, rel=2e-4)
+        # the ground it covers is the wind's
+        assert np.diff(phase.distance)[k] == pytest.approx(vg * abs(mid[1] - mid[0]) / vz, rel=1e-9)
+    assert not np.allclose(phase.airspeed, calm.airspeed, rtol=1e-4)  # the wind matters
