@@ -28,7 +28,14 @@ from ..model import CruiseProblem
 from ..units import HOUR, KILOWATT_HOUR
 from .reserve import RULES, Reserve, fly_reserve
 from .roots import illinois
-from .whole import FlightPlan, FlightSolution, choose_altitude, isa_mission, solve_flight
+from .whole import (
+    FlightAir,
+    FlightPlan,
+    FlightSolution,
+    choose_altitude,
+    isa_mission,
+    solve_flight,
+)
 
 #: Rounds of the reserve's fixed point and its tolerance relative to the charge capacity.
 RESERVE_ROUNDS, RESERVE_RTOL = 8, 1e-10
@@ -65,20 +72,22 @@ def _hms(seconds: float) -> str:
 
 
 def fly(problem: CruiseProblem, plan: FlightPlan, candidates, *, arrival: Arrival | None = None,
-        reserve: Reserve | None = None, **options) -> FlightSolution:
+        reserve: Reserve | None = None, air: FlightAir | None = None,
+        **options) -> FlightSolution:
     """The minimum-DOC whole flight of ``problem`` at the cheapest of the ``candidates`` cruise
     altitudes [m], with ``reserve`` on board at landing, meeting ``arrival``.
 
     ``problem.mission.reserve_charge`` and ``fuel_reserve`` are floors the reserve flight ends
-    at (the battery's own reserve, a fuel floor). ``options`` go to
-    :func:`~docopt_cli.cruise.solve_cruise`.
+    at (the battery's own reserve, a fuel floor); ``air``, the air by altitude (the ISA and
+    the mission's wind by default). ``options`` go to :func:`~docopt_cli.cruise.solve_cruise`.
     """
     candidates = tuple(float(h) for h in candidates)
 
     def at_altitude(prob: CruiseProblem) -> FlightSolution:
         if len(candidates) == 1:
-            return solve_flight(isa_mission(prob, candidates[0]), plan, **options)
-        return choose_altitude(prob, plan, candidates, **options)
+            at = isa_mission if air is None else air.cruise
+            return solve_flight(at(prob, candidates[0]), plan, air=air, **options)
+        return choose_altitude(prob, plan, candidates, air=air, **options)
 
     def with_reserve(prob: CruiseProblem) -> FlightSolution:
         if reserve is None:

@@ -120,6 +120,9 @@ class Phase:
     fraction : ndarray
         In each layer, the vertical speed's fraction of its admissible range (the search's
         coordinate; a warm start of the next search).
+    headwind, crosswind : ndarray
+        In each layer [m/s], when the phase flew the air by altitude (empty: the constant wind
+        it was given).
     """
 
     name: str
@@ -141,6 +144,8 @@ class Phase:
     resistance: np.ndarray
     limit: tuple[str, ...]
     fraction: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    headwind: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    crosswind: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
 
     @property
     def doc(self) -> np.ndarray:
@@ -514,7 +519,8 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         charge - cum(dq), cum(energy), cum(costs.time * dt), cum(costs.electricity * energy),
         cum(layers.c_w * dw), cum(costs.battery_wear * energy), v,
         vz if climb else -vz, out["thrust"].ravel(), out["current"].ravel(), voc,
-        layers.r.ravel(), limits, u)
+        layers.r.ravel(), limits, u,
+        *((np.ravel(layers.hw), np.ravel(layers.cw)) if air is not None else ()))
 
 
 def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -147,6 +148,32 @@ def _prices(problem: CruiseProblem, sol: CruiseSolution, end: bool) -> Prices:
     return Prices(jw, jq, n / float(sol.ground_speed[k]))
 
 
+@dataclass(frozen=True)
+class FlightAir:
+    """The air a whole flight flies through, by altitude, instead of the ISA in the mission's
+    constant wind (weather from a forecast file, say).
+
+    Attributes
+    ----------
+    departure, destination : callable
+        ``f(altitudes)`` -> ``(density, speed_of_sound, headwind, crosswind)`` [kg/m^3, m/s,
+        m/s, m/s] over the departure (the take-off hover and the climb) and the destination
+        (the descent and the landing hover), for an array of altitudes [m].
+    cruise : callable
+        ``f(problem, altitude)`` -> the problem cruising at ``altitude`` [m] in this air (its
+        mission's density, speed of sound and wind along the route); :func:`isa_mission` is
+        the ISA's.
+    """
+
+    departure: Callable
+    destination: Callable
+    cruise: Callable
+
+
+def _density(air: Callable | None, elevation: float) -> float | None:
+    return None if air is None else float(np.ravel(air(np.array([elevation]))[0])[0])
+
+
 def _astuple(p: Prices) -> tuple[float, float, float]:
     return (p.weight, p.charge, p.metre)
 
@@ -164,14 +191,16 @@ def _wind_at(wind: Wind | None, x: float):
 
 
 def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
-                 **options) -> FlightSolution:
+                 air: FlightAir | None = None, **options) -> FlightSolution:
     """The minimum-DOC whole flight of ``problem`` (its mission's distance is the ground
     distance and its altitude the cruise altitude; its reserves are what must remain at
     landing) with the ends and hover of ``plan``.
 
     ``options`` go to :func:`~docopt_cli.cruise.solve_cruise`; ``guess``, the ground
-    distances ``(climb, descent)`` [m] of a similar flight, starts the fixed point there.
-    Infeasible flights are results (``success`` False, with a message), not exceptions.
+    distances ``(climb, descent)`` [m] of a similar flight, starts the fixed point there;
+    ``air``, the air by altitude over the departure and destination (the cruise's is
+    ``problem``'s mission: see :attr:`FlightAir.cruise`). Infeasible flights are results
+    (``success`` False, with a message), not exceptions.
     """
     ac, m = problem.aircraft, problem.mission
     hc = m.altitude
@@ -180,6 +209,7 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
     hover = plan.hover if ac.vtol is not None else None
     rise = hover.height if hover is not None else 0.0
     h_a, h_b = plan.departure_elevation + rise, plan.destination_elevation + rise
+    up, down = (None, None) if air is None else (air.departure, air.destination)
     if hc < max(h_a, h_b):
         raise ValueError(f"the cruise altitude ({hc:g} m) is below the departure or "
                          "destination (with the hover height)")
@@ -191,9 +221,9 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
     phases_before: list[Phase] = []
     try:
         if hover is not None:
-            phases_before.append(hover_phase(problem, "hover_takeoff",
-                                             plan.departure_elevation, hover.takeoff, rise,
-                                             w0, q0))
+            phases_before.append(hover_phase(
+                problem, "hover_takeoff", plan.departure_elevation, hover.takeoff, rise, w0, q0,
+                _density(up, plan.departure_elevation)))
     except PhaseInfeasible as exc:
         return _infeasible(exc)
     w1 = phases_before[-1].weight[-1] if phases_before else w0
@@ -246,15 +276,19 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         try:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1, start,
                                    plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1),
-                                   warm=climb) if hc > h_a else None
+                                   warm=climb, air=up) \
+                if hc > h_a else None
             descent = vertical_phase(problem, "descent", hc, h_b, float(sol.weight[-1]),
                                      float(sol.charge[-1]), end, plan.min_vertical_rate,
                                      _wind_at(m.wind, x_total - 0.5 * x3),
-                                     warm=descent) if hc > h_b else None
+                                     warm=descent, air=down) \
+                if hc > h_b else None
             w_d = descent.weight[-1] if descent else sol.weight[-1]
             q_d = descent.charge[-1] if descent else sol.charge[-1]
-            landing = hover_phase(problem, "hover_landing", plan.destination_elevation,
-                                  hover.landing, 0.0, float(w_d), float(q_d)) \
+            landing = hover_phase(
+                problem, "hover_landing", plan.destination_elevation, hover.landing, 0.0,
+                float(w_d), float(q_d), _density(down,
+                                                 plan.destination_elevation)) \
                 if hover is not None else None
         except PhaseInfeasible as exc:
             return _infeasible(exc)
@@ -266,7 +300,7 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         length = x_total - new_x1 - new_x3
         if length <= 0.0:  # no room to cruise: the climb and descent meet at the top
             return _without_cruise(problem, plan, phases_before, (h_a, hc, h_b), (w1, q1),
-                                   start, end, hover, rounds)
+                                   start, end, hover, rounds, air)
         w2 = climb.weight[-1] if climb else w1
         q2 = climb.charge[-1] if climb else q1
         reserve = m.reserve_charge + need_q
@@ -298,7 +332,8 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
 
 
 def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heights, state,
-                    start: Prices, end: Prices, hover, rounds: int) -> FlightSolution:
+                    start: Prices, end: Prices, hover, rounds: int,
+                    air: FlightAir | None = None) -> FlightSolution:
     """The flight whose climb and descent meet at the cruise altitude with no cruise between:
     the price of a ground metre is no longer the cruise's but what makes the two phases cover
     the route exactly (the multiplier of the distance constraint); the ground they cover rises
@@ -306,6 +341,7 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
     m = problem.mission
     h_a, hc, h_b = heights
     w1, q1 = state
+    up, down = (None, None) if air is None else (air.departure, air.destination)
     x_total = m.distance
     cache: dict[float, tuple] = {}
 
@@ -313,13 +349,15 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
         if metre not in cache:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1,
                                    Prices(start.weight, start.charge, metre),
-                                   plan.min_vertical_rate, _wind_at(m.wind, 0.0)) \
+                                   plan.min_vertical_rate, _wind_at(m.wind, 0.0),
+                                   air=up) \
                 if hc > h_a else None
             w2 = float(climb.weight[-1]) if climb else w1
             q2 = float(climb.charge[-1]) if climb else q1
             descent = vertical_phase(problem, "descent", hc, h_b, w2, q2,
                                      Prices(end.weight, end.charge, metre),
-                                     plan.min_vertical_rate, _wind_at(m.wind, x_total)) \
+                                     plan.min_vertical_rate, _wind_at(m.wind, x_total),
+                                     air=down) \
                 if hc > h_b else None
             covered = sum(p.ground_distance for p in (climb, descent) if p is not None)
             cache[metre] = (covered - x_total, climb, descent)
@@ -348,7 +386,9 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
         w_d = float(descent.weight[-1]) if descent else float(top.weight[-1]) if top else w1
         q_d = float(descent.charge[-1]) if descent else float(top.charge[-1]) if top else q1
         landing = hover_phase(problem, "hover_landing", plan.destination_elevation,
-                              hover.landing, 0.0, w_d, q_d) if hover is not None else None
+                              hover.landing, 0.0, w_d, q_d,
+                              _density(down, plan.destination_elevation)) \
+            if hover is not None else None
     except PhaseInfeasible as exc:
         return _infeasible(exc)
     q_land = float(landing.charge[-1]) if landing else q_d
@@ -430,7 +470,7 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
         else:
             at = lambda x: np.full(n, x[0])  # noqa: E731
         layer = np.minimum(np.arange(n), len(p.limit) - 1)
-        hw, cw = wind
+        hw, cw = (at(p.headwind), at(p.crosswind)) if p.headwind.size else wind
         v, vz = at(p.airspeed), at(p.vertical_speed)
         hover = p.name.startswith("hover")
         rows["distance"].append(offset["distance"] + p.distance)
@@ -448,8 +488,8 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
         ground = np.zeros(n) if hover else \
             np.sqrt(np.maximum(horizontal ** 2 - cw ** 2, 0.0)) - hw
         rows["ground"].append(ground)
-        rows["head"].append(np.full(n, hw))
-        rows["cross"].append(np.full(n, cw))
+        rows["head"].append(np.broadcast_to(hw, (n,)).astype(float))
+        rows["cross"].append(np.broadcast_to(cw, (n,)).astype(float))
         cur, voc, r = at(p.current), at(p.voltage), at(p.resistance)
         rows["current"].append(cur)
         rows["voltage"].append(voc - cur * r)
@@ -605,11 +645,11 @@ def isa_mission(problem: CruiseProblem, altitude: float) -> CruiseProblem:
     return dataclasses.replace(problem, mission=mission)
 
 
-def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates,
-                    **options) -> FlightSolution:
+def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates, *,
+                    air: FlightAir | None = None, **options) -> FlightSolution:
     """The whole flight at each candidate cruise altitude [m], and the cheapest of them (with
-    the table of all in ``altitudes``). None of them feasible: the lowest's failure, with the
-    table."""
+    the table of all in ``altitudes``), in the ISA or in ``air``. None of them feasible: the
+    lowest's failure, with the table."""
     table, best, first = [], None, None
     guess, last_h = None, None
     ceiling = problem.aircraft.ceiling
@@ -625,7 +665,8 @@ def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates,
             fall = (float(h) - plan.destination_elevation) / \
                 max(last_h - plan.destination_elevation, 1.0)
             guess = (guess[0] * rise, guess[1] * fall)
-        sol = solve_flight(isa_mission(problem, float(h)), plan, guess=guess, **options)
+        at = isa_mission if air is None else air.cruise
+        sol = solve_flight(at(problem, float(h)), plan, guess=guess, air=air, **options)
         if sol.success and sol.phases:
             names = {p["name"]: p["distance_m"] for p in sol.phases}
             guess, last_h = (names.get("climb", 0.0), names.get("descent", 0.0)), float(h)

@@ -460,3 +460,36 @@ def test_each_layer_in_wind_shear_is_no_worse_than_a_brute_force_in_its_wind(cli
         # the ground it covers is the wind's
         assert np.diff(phase.distance)[k] == pytest.approx(vg * abs(mid[1] - mid[0]) / vz, rel=1e-9)
     assert not np.allclose(phase.airspeed, calm.airspeed, rtol=1e-4)  # the wind matters
+
+
+@pytest.mark.parametrize("make, plan", [
+    (lambda: taxi(distance=60e3), FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))),
+    (lambda: e430(altitude=900.0, distance=40e3), FlightPlan(100.0, 20.0))])
+def test_a_flight_through_the_isa_given_as_air_is_the_default_flight(make, plan):
+    from docopt_cli.flight import FlightAir
+
+    problem = make()
+    isa_air = FlightAir(_isa_air(0.0), _isa_air(0.0), isa_mission)
+    candidates = (problem.mission.altitude, problem.mission.altitude + 300.0)
+    plain = fly(problem, plan, candidates)
+    aired = fly(problem, plan, candidates, air=isa_air)
+    assert aired.doc_usd == plain.doc_usd
+    assert np.array_equal(aired.airspeed, plain.airspeed)
+    assert aired.altitudes == plain.altitudes
+
+
+def test_a_headwind_aloft_over_the_departure_slows_the_climbs_ground_and_costs_more():
+    from docopt_cli.flight import FlightAir
+
+    problem = e430(altitude=900.0, distance=40e3)
+    plan = FlightPlan()
+    calm = solve_flight(isa_mission(problem, 900.0), plan)
+    windy = FlightAir(_isa_air(lambda h: 0.01 * np.asarray(h)), _isa_air(0.0), isa_mission)
+    sol = solve_flight(isa_mission(problem, 900.0), plan, air=windy)
+    climb = {p["name"]: p for p in sol.phases}["climb"]
+    calm_climb = {p["name"]: p for p in calm.phases}["climb"]
+    assert climb["distance_m"] < calm_climb["distance_m"]
+    assert sol.doc_usd > calm.doc_usd
+    rows = sol.phase == "climb"
+    assert sol.headwind[rows].max() > 5.0  # the profile reports the wind of each layer
+    assert np.all(np.diff(sol.headwind[rows]) >= 0)
