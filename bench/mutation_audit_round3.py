@@ -11,7 +11,7 @@ planted alone, the test files that import its module run (``pytest -x -q -p no:r
 failing test; ``hang`` where the timeout ended the run, which is counted as caught only if the
 suite itself fails on it: see the docs).
 
-    python bench/mutation_audit_round3.py          # all mutants (about 45 minutes on 2 busy cores)
+    python bench/mutation_audit_round3.py          # all mutants (about an hour on 2 busy cores)
     python bench/mutation_audit_round3.py 3 10     # some of them, by number
     python bench/mutation_audit_round3.py --new 3  # with the round's new audit tests only
 
