@@ -61,9 +61,13 @@ def test_in_wind_each_climb_layer_is_the_brute_force_optimum_at_the_cruises_grou
     v0, w = float(cr.airspeed[0]), 4600.0
     price = _e430_rate(_e430_drag(v0, w, isa(900.0)[0]), v0) / (v0 - headwind)
     climb = sol.phase == "climb"
-    alt, v_c, vz_c = sol.altitude[climb], sol.airspeed[climb], sol.vertical_speed[climb]
+    alt, x, t = sol.altitude[climb], sol.distance[climb], sol.time[climb]
     assert alt[0] == 0.0 and alt[-1] == 900.0
-    for h in (alt[1] + alt[0]) / 2, 450.0, (alt[-1] + alt[-2]) / 2:
+    # each layer's controls from its own rise, run and time (the profile's edges)
+    vz_l = np.diff(alt) / np.diff(t)
+    horizontal = np.diff(x) / np.diff(t) + headwind
+    v_l = np.hypot(horizontal, vz_l)
+    for k, h in enumerate(0.5 * (alt[1:] + alt[:-1])):
         rho = isa(h)[0]
         v = np.linspace(1.2 * math.sqrt(2 * w / (rho * 11.37 * 1.5)), 90.0, 2001)[:, None]
         vz = np.linspace(2.54, 4.0, 1501)[None, :]
@@ -73,13 +77,12 @@ def test_in_wind_each_climb_layer_is_the_brute_force_optimum_at_the_cruises_grou
         ok = thrust * v <= 40e3
         phi = np.where(ok, (_e430_rate(thrust, v) - price * (v * cos - headwind)) / vz, np.inf)
         brute = float(phi.min())
-        # the solver's layer there (its controls interpolated to the layer's middle)
-        vs, vzs = float(np.interp(h, alt, v_c)), float(np.interp(h, alt, vz_c))
-        sin_s = vzs / vs
+        sin_s = vz_l[k] / v_l[k]
         cos_s = math.sqrt(1 - sin_s * sin_s)
-        t_s = _e430_drag(vs, w * cos_s, rho) + w * sin_s
-        mine = (_e430_rate(t_s, vs) - price * (vs * cos_s - headwind)) / vzs
-        assert mine == pytest.approx(brute, rel=3e-4), (h, vs, vzs)
+        t_s = _e430_drag(v_l[k], w * cos_s, rho) + w * sin_s
+        mine = (_e430_rate(t_s, v_l[k]) - price * (v_l[k] * cos_s - headwind)) / vz_l[k]
+        assert mine <= brute + 1e-9 * abs(brute)  # no worse than the grid's best
+        assert mine == pytest.approx(brute, rel=1e-5), (h, v_l[k], vz_l[k])
 
 
 # --- the take-off hover's verdict -------------------------------------------------------------
