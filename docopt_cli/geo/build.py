@@ -32,10 +32,44 @@ _CITIES: OrderedDict = OrderedDict()
 CITY_CACHE_SIZE = 2
 
 
+#: Bytes read from each end of a file for its fingerprint in :func:`_city_key`.
+FINGERPRINT_BYTES = 64 * 1024
+
+
+def _file_key(path: Path, st=None) -> tuple:
+    """What identifies a file's content without reading it all: its device and inode, size,
+    modification and status-change times, and a hash of its first and last
+    :data:`FINGERPRINT_BYTES` (the whole file when it is smaller than twice that).
+
+    Why both. Size and mtime alone missed a same-size edit with the mtime put back (``cp -p``,
+    ``touch -r``, ``rsync -t``): the stale city came back. On POSIX any write, ``cp -p`` and
+    ``touch -r`` included, sets the status-change time (ctime) to now, and no user tool can
+    set it back; a file replaced by a rename (editors, ``rsync``) also has another inode. So
+    ``st_ino`` and ``st_ctime_ns`` catch every edit there, wherever in the file, at the cost
+    of the stat already made. They are not enough everywhere: on Windows ``st_ctime`` is the
+    creation time, and some network and FUSE filesystems report coarse or invented times.
+    The fingerprint covers those for small files (the example cities, a test's files: hashed
+    whole) and for edits near either end of large ones, at the cost of reading 128 KiB (from
+    the page cache, well under a millisecond; see docs/performance.md) instead of hashing a
+    500 MB file on every hit. An edit in the middle of a large file on such a filesystem with
+    its times restored is the case left uncaught."""
+    import hashlib
+
+    st = path.stat() if st is None else st
+    digest = hashlib.blake2b(digest_size=16)
+    with open(path, "rb") as f:
+        digest.update(f.read(FINGERPRINT_BYTES))
+        if st.st_size > 2 * FINGERPRINT_BYTES:
+            f.seek(-FINGERPRINT_BYTES, 2)
+        digest.update(f.read(FINGERPRINT_BYTES))
+    return (str(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns,
+            digest.hexdigest())
+
+
 def _city_key(cfg, base: Path, origin) -> tuple | None:
     """What the city read from a config depends on: the frame's origin, the city section
-    (but its clearance, applied later) and each file it names, by resolved path, size and
-    modification time; None when a named file cannot be read (the reading reports it)."""
+    (but its clearance, applied later) and each file it names, by resolved path and
+    :func:`_file_key`; None when a named file cannot be read (the reading reports it)."""
     c = cfg.city
     files = []
     for spec in (c.buildings, c.osm, c.no_fly_zones):
@@ -43,10 +77,9 @@ def _city_key(cfg, base: Path, origin) -> tuple | None:
             continue
         path = (base / (spec if isinstance(spec, str) else spec.file)).resolve()
         try:
-            st = path.stat()
+            files.append(_file_key(path))
         except OSError:
             return None
-        files.append((str(path), st.st_size, st.st_mtime_ns))
     cylinders = c._obstacles_from_file
     return (tuple(origin), c.model_dump_json(exclude={"clearance"}), tuple(files),
             None if cylinders is None else np.asarray(cylinders).tobytes())

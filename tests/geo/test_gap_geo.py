@@ -195,16 +195,67 @@ def test_the_cache_keys_on_every_file_it_reads(tmp_path):
     assert len(b.core_city().shapes) == n_a + 1
 
 
-@pytest.mark.xfail(strict=True, reason="known limit: the city cache keys on each file's path, "
-                   "size and modification time (docopt_cli/geo/build.py _city_key), not its "
-                   "content; an edit of the same size with the modification time put back "
-                   "(cp -p, rsync -t, a clock tick too coarse) returns the stale city")
+def _edit_keeping_size_and_times(path: Path, old: str, new: str):
+    """Rewrite ``path`` in place (the same inode) with ``old`` replaced by ``new`` (of the same
+    length), then put its access and modification times back, as ``cp -p`` or ``touch -r``
+    would. The edit lands at least 50 ms after the file's last status change, so that a
+    filesystem's coarse clock (a few ms) gives it another ctime."""
+    import time
+
+    before = path.stat()
+    text = path.read_text()
+    assert len(old) == len(new) and text.count(old) == 1
+    while time.time_ns() < before.st_ctime_ns + 50_000_000:
+        time.sleep(0.01)
+    with open(path, "r+") as f:  # in place: the inode stays
+        f.write(text.replace(old, new))
+    os.utime(path, ns=(before.st_atime_ns, before.st_mtime_ns))
+    after = path.stat()
+    assert (after.st_size, after.st_mtime_ns, after.st_ino) == \
+        (before.st_size, before.st_mtime_ns, before.st_ino)
+
+
 def test_an_edit_with_size_and_mtime_restored_is_read_again(tmp_path):
+    # Once a known limit (a strict xfail): the cache keyed on path, size and mtime only.
     build._CITIES.clear()
     path, _ = _tokyo(tmp_path)
-    load_config(path)
-    geo = tmp_path / "tokyo.geojson"
-    before = geo.stat()
-    geo.write_text(geo.read_text().replace('"30 m"', '"45 m"'))
-    os.utime(geo, ns=(before.st_atime_ns, before.st_mtime_ns))
+    first = load_config(path)
+    assert load_config(path).core_city() is first.core_city()  # unchanged: a hit
+    _edit_keeping_size_and_times(tmp_path / "tokyo.geojson", '"30 m"', '"45 m"')
     assert _heights(load_config(path)) == pytest.approx([18.288, 30.48, 45.0])
+
+
+def test_an_edit_in_the_middle_of_a_large_file_is_read_again(tmp_path):
+    # A file larger than the fingerprint's two ends, edited between them with its size and
+    # times kept: only the status-change time (or the inode) tells.
+    build._CITIES.clear()
+    path, _ = _tokyo(tmp_path)
+    geo = tmp_path / "tokyo.geojson"
+    doc = json.loads(geo.read_text())
+    pad = "x" * (2 * build.FINGERPRINT_BYTES)
+    geo.write_text(json.dumps({"type": doc["type"], "description": pad,
+                               "features": doc["features"], "source": pad}))
+    assert geo.stat().st_size > 4 * build.FINGERPRINT_BYTES
+    first = load_config(path)
+    assert load_config(path).core_city() is first.core_city()
+    _edit_keeping_size_and_times(geo, '"30 m"', '"45 m"')
+    assert _heights(load_config(path)) == pytest.approx([18.288, 30.48, 45.0])
+
+
+def test_the_fingerprint_sees_both_ends_of_a_large_file(tmp_path):
+    # Where times cannot be trusted (Windows' st_ctime is the creation time): the same stat,
+    # an edit near either end changes the key; one in the middle is the case left to ctime.
+    path = tmp_path / "big.bin"
+    size = 5 * build.FINGERPRINT_BYTES
+    path.write_bytes(b"a" * size)
+    st = path.stat()
+    key = build._file_key(path, st)
+    for where in (0, build.FINGERPRINT_BYTES - 1, size - build.FINGERPRINT_BYTES, size - 1):
+        data = bytearray(b"a" * size)
+        data[where] = ord("b")
+        path.write_bytes(bytes(data))
+        assert build._file_key(path, st) != key, where
+    data = bytearray(b"a" * size)
+    data[size // 2] = ord("b")
+    path.write_bytes(bytes(data))
+    assert build._file_key(path, st) == key
