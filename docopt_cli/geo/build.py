@@ -25,6 +25,12 @@ def _missing_extra(exc: ImportError) -> ValueError:
                       "missing): pip install 'doc-aero[geo]'")
 
 
+#: The properties kept of each footprint (besides its height property) and of each no-fly zone:
+#: what :func:`~.load.footprints` and :func:`~.load.zones` read (the rest is dropped as the
+#: file is read).
+BUILDING_PROPERTIES = ("building:levels", "name")
+ZONE_PROPERTIES = ("floor", "ceiling", "name")
+
 #: The cities read last in this process (see :func:`_city_key`): the cases of a sweep that
 #: share a city and a frame read its files once per worker.
 _CITIES: OrderedDict = OrderedDict()
@@ -143,11 +149,12 @@ def build_city(cfg, base: Path) -> GeoSetup:
             field = f"city.{field_name}"
             file = spec if isinstance(spec, str) else spec.file
             path = base / file
-            feats = read_osm_buildings(path) if field_name == "osm" else \
-                read_geojson(path, default_crs=default_crs)
             opts = {} if isinstance(spec, str) else dict(
                 height_property=spec.height_property, level_height=spec.level_height,
                 default_height=spec.default_height)
+            feats = read_osm_buildings(path) if field_name == "osm" else \
+                read_geojson(path, default_crs=default_crs, keep=BUILDING_PROPERTIES + (
+                    opts.get("height_property", "height"),))
             notes += [f"{field}: {note}" for note in feats.notes]
             polys, heights, labels, more = footprints(feats, frame, what=field, **opts)
             shapes += polys
@@ -160,7 +167,8 @@ def build_city(cfg, base: Path) -> GeoSetup:
                 attribution.append(feats.attribution)
         if c.no_fly_zones is not None:
             field = "city.no_fly_zones"
-            feats = read_geojson(base / c.no_fly_zones, default_crs=default_crs)
+            feats = read_geojson(base / c.no_fly_zones, default_crs=default_crs,
+                                 keep=ZONE_PROPERTIES)
             polys, lo, hi, labels, more = zones(feats, frame, what=field)
             shapes += polys
             floor += list(lo)

@@ -127,3 +127,111 @@ def test_not_json(tmp_path):
     path.write_text("x,y\n1,2\n")
     with pytest.raises(GeoError, match="is not GeoJSON"):
         read_geojson(path)
+
+
+# ------------------------------------------------- the streamed reader against json.loads
+
+SEED = json.dumps({
+    "type": "FeatureCollection", "name": "seed", "attribution": "test data",
+    "features": [
+        _feature([_square(24.94, 60.17)], {"height": "30 m", "name": "A", "x": [1, 2]},
+                 fid="way/1"),
+        _feature([[_square(24.941, 60.17)], [_square(24.943, 60.17), _square(24.9431, 60.1701,
+                                                                            0.0001)]],
+                 {"building:levels": "5"}, kind="MultiPolygon"),
+        _feature([_square(24.945, 60.17)], {"@id": "relation/9", "ceiling": "120 m"}),
+    ],
+    "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:OGC:1.3:CRS84"}},
+}, indent=1).encode()
+
+
+def _reference(path, keep):
+    """The reading as it was before it streamed: the whole document by ``json.loads``, then
+    :func:`parse_feature_collection` (an independent path through the standard parser)."""
+    from docopt_cli.geo.features import _no_constant
+
+    try:
+        text = path.read_bytes().decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return "not UTF-8"
+    try:
+        doc = json.loads(text, parse_constant=_no_constant)
+    except (json.JSONDecodeError, ValueError) as exc:
+        msg = exc.msg if isinstance(exc, json.JSONDecodeError) else str(exc)
+        return f"{path}: is not GeoJSON (invalid JSON: {msg[:80]})"
+    except RecursionError:
+        return f"{path}: is not GeoJSON (nested too deeply)"
+    try:
+        return parse_feature_collection(doc, keep=keep)
+    except GeoError as exc:
+        return f"{path}: {exc}"
+
+
+def _same(got, expected):
+    if isinstance(expected, str):
+        assert isinstance(got, str) and (got == expected or expected == "not UTF-8"), \
+            (got, expected)
+        return
+    assert not isinstance(got, str), got
+    assert got.ids == expected.ids and got.feature == expected.feature
+    assert got.properties == expected.properties and got.attribution == expected.attribution
+    assert got.crs == expected.crs
+    assert len(got.rings) == len(expected.rings)
+    for a, b in zip(got.rings, expected.rings):
+        np.testing.assert_array_equal(a, b)
+
+
+def _streamed(path, keep):
+    try:
+        return read_geojson(path, keep=keep)
+    except GeoError as exc:
+        return str(exc)
+
+
+def test_the_streamed_reader_reads_what_json_loads_reads(tmp_path):
+    # Documents built to exercise the scanner's own paths: the members around the features,
+    # an empty object and array, whitespace everywhere, a second features array (the last
+    # wins, as in json.loads), top levels that are not objects, broken punctuation.
+    fc = json.loads(SEED)
+    cases = [SEED, b" \n" + SEED + b"\r\n\t", b"\xef\xbb\xbf" + SEED,
+             json.dumps(fc, separators=(",", ":")).encode(),
+             b'{"features": [], "type": "FeatureCollection"}', b"{}", b"[]", b"[1, {}]",
+             b'"FeatureCollection"', b"3", b"null", b"", b"  ", b"{", b"[", b'{"a"}',
+             b'{"a": 1,}', b'{"a": 1 "b": 2}', b'{"features": [1 2]}', b'{"features": [1,]}',
+             b'{"features": [}', b'{"type": "FeatureCollection", "features": []} x',
+             b'{"type": "FeatureCollection", "features": {}}', b'{1: 2}',
+             b'{"type": "FeatureCollection", "features": [' + json.dumps(
+                 fc["features"][0]).encode() + b'], "features": [' + json.dumps(
+                 fc["features"][2]).encode() + b"]}",
+             b'{"type": "FeatureCollection", "features": [{"type": "Feature"}], '
+             b'"features": []}',
+             b'{"type": "FeatureCollection", "features": [NaN]}',
+             b'{"features": [' + b"[" * 100_000 + b"]" * 100_000 + b"]}"]
+    for k, data in enumerate(cases):
+        path = tmp_path / f"c{k}.geojson"
+        path.write_bytes(data)
+        for keep in (None, ("height", "name")):
+            _same(_streamed(path, keep), _reference(path, keep))
+
+
+def test_the_streamed_reader_agrees_with_json_loads_on_mutations(tmp_path):
+    # Random mutations of a valid file (tests/cli/test_reader_properties.py's), each read both
+    # ways: the same features, or the same message.
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from tests.cli.test_reader_properties import mutated
+
+    count = []
+
+    @settings(max_examples=300, deadline=None, derandomize=True)
+    @given(data=st.one_of(mutated(SEED), mutated(json.dumps(json.loads(SEED)).encode())))
+    def check(data):
+        path = tmp_path / "m.geojson"
+        path.write_bytes(data)
+        expected = _reference(path, None)
+        _same(_streamed(path, None), expected)
+        count.append(isinstance(expected, str))
+
+    check()
+    assert 0 < sum(count) < len(count)  # both outcomes were drawn
