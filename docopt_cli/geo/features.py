@@ -183,16 +183,17 @@ class _Reader:
         """The features, once the collection's ``doc`` members (all but its features) are
         known."""
         out = self.out
-        out.crs = _crs_of(doc, parse_crs(default_crs) if isinstance(default_crs, str)
-                          else default_crs)
+        crs = _crs_of(doc, parse_crs(default_crs) if isinstance(default_crs, str)
+                      else default_crs)
+        out.crs = crs
         attribution = doc.get("attribution") or doc.get("license")
         out.attribution = str(attribution)[:500] if attribution else None
-        if out.crs.is_geographic:
+        if crs.is_geographic:
             for ring, k in zip(out.rings, out.feature):
                 check_lonlat(ring[:, 0], ring[:, 1], out.ids[k])
         if self.failed is not None:
             rings, name, exc = self.failed
-            if out.crs.is_geographic:
+            if crs.is_geographic:
                 for ring in rings:
                     check_lonlat(ring[:, 0], ring[:, 1], name)
             raise exc
