@@ -94,8 +94,9 @@ def read_osm_buildings(path: Path) -> Features:
         raise GeoError(f"{p}: cannot be read as an OpenStreetMap extract ({text})") from None
     if not out.ids:
         raise GeoError(f"{p}: holds no buildings (ways or multipolygons tagged building=*)")
+    kept = set(out.ids)  # once: a set per building made this quadratic (172 s for 30,000)
     lost = [fid for fid in expected if fid not in made and fid not in members] + \
-        [fid for fid in made if fid not in set(out.ids)]
+        [fid for fid in made if fid not in kept]
     if lost:
         head = ", ".join(lost[:5]) + (f", ... ({len(lost) - 5} more)" if len(lost) > 5 else "")
         out.notes.append(f"{len(lost)} building(s) of the extract could not be assembled into "
