@@ -110,6 +110,7 @@ def run_guarded(body, debug: bool):
     import signal
 
     from ..config.errors import ConfigError
+    from ..geo.memory import MemoryLimitError
     from .plots import PlotUnavailable
     from .reports import ReportError
 
@@ -124,6 +125,8 @@ def run_guarded(body, debug: bool):
         raise typer.Exit(EXIT_INVALID) from None
     except (ReportError, PlotUnavailable) as exc:
         _fail(str(exc), EXIT_INVALID)
+    except MemoryLimitError as exc:  # a city too large to read under planner.memory_limit
+        _fail(str(exc), EXIT_INFEASIBLE)
     except OutputError as exc:
         _fail(f"cannot write to standard output ({exc})", EXIT_INVALID)
     except KeyboardInterrupt:

@@ -91,6 +91,17 @@ def _city_key(cfg, base: Path, origin) -> tuple | None:
             None if cylinders is None else np.asarray(cylinders).tobytes())
 
 
+def _city_files(c, base: Path) -> list[tuple[str, Path, str]]:
+    """``(field, path, kind)`` of each file the city section names, in reading order."""
+    out = []
+    for name, kind in (("buildings", "geojson"), ("osm", "osm"), ("no_fly_zones", "geojson")):
+        spec = getattr(c, name)
+        if spec is not None:
+            out.append((f"city.{name}", base / (spec if isinstance(spec, str) else spec.file),
+                        kind))
+    return out
+
+
 def build_city(cfg, base: Path) -> GeoSetup:
     """Read and project everything geographic in a plan config. The city is read once for
     configs that differ only outside it (another start or goal with ``city.origin`` given,
@@ -100,6 +111,9 @@ def build_city(cfg, base: Path) -> GeoSetup:
     ------
     ValueError
         With a message naming the field (``city.buildings: ...``), for pydantic to report.
+    MemoryLimitError
+        When reading the files would need more than ``planner.memory_limit`` (estimated
+        before they are read; :mod:`docopt_cli.geo.memory`).
     """
     try:
         import pyproj  # noqa: F401
@@ -107,8 +121,10 @@ def build_city(cfg, base: Path) -> GeoSetup:
     except ImportError as exc:
         raise _missing_extra(exc) from None
     from ..planning.cities import PolygonCity
+    from ..planning.plan import default_memory_limit
     from .features import read_geojson
     from .load import footprints, zones
+    from .memory import check_reading
     from .osm import read_osm_buildings
     from .projection import GeoError, LocalFrame, parse_crs
 
@@ -140,6 +156,10 @@ def build_city(cfg, base: Path) -> GeoSetup:
             _CITIES.move_to_end(key)
             return GeoSetup(_CITIES[key], ends[0], ends[1])
 
+        # planner.memory_limit bounds the reading too: estimated from the files' sizes and
+        # counts, refused before any is read (MemoryLimitError passes through pydantic).
+        check_reading(_city_files(c, base), default_memory_limit()
+                      if cfg.planner.memory_limit is None else float(cfg.planner.memory_limit))
         shapes, floor, ceiling, names, kinds, notes = [], [], [], [], [], []
         attribution = []
         for field_name in ("buildings", "osm"):

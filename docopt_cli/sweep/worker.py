@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..geo.memory import MemoryLimitError
 from .cases import CaseInvalid, case_id, case_inputs, validate_case
 from .spec import Case, files_of
 
@@ -91,6 +92,8 @@ def validate_cases(ctx: Context, cases: list[Case]) -> list[tuple[int, list[str]
             out.append((case.index, None))
         except CaseInvalid as exc:
             out.append((case.index, exc.problems))
+        except MemoryLimitError:  # valid, but its city is too large: the run's row says so
+            out.append((case.index, None))
     return out
 
 
@@ -124,6 +127,12 @@ def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], di
             cfg = validate_case(ctx.kind, ctx.base, ctx.base_dirs, case)
         except CaseInvalid as exc:
             rows[case.index] = invalid_row(ctx, case, exc.problems)
+            continue
+        except MemoryLimitError as exc:
+            row = _head(ctx, case, None, _raw_inputs(case))
+            row.update({"exit_class": INFEASIBLE, "success": False, "status": exc.status,
+                        "message": str(exc)})
+            rows[case.index] = row
             continue
         try:
             ready.append((case, cfg, case_id(cfg, ctx.file_hash(case)),
