@@ -116,18 +116,30 @@ def _to_pbf(source: Path, target: Path) -> None:
         writer.close()
 
 
-def write_config(folder: Path, city: dict, limit: str | None, altitude: str = "25 m") -> Path:
-    """A plan config over the generated city (the drone, from one corner to the other)."""
+def _lonlat(x: float, y: float) -> dict:
+    """The point ``x`` east and ``y`` north of :data:`ORIGIN` [m], as a config gives it."""
+    m_per_deg_lon = M_PER_DEG_LAT * np.cos(np.radians(ORIGIN[1]))
+    return {"lon": round(float(ORIGIN[0] + x / m_per_deg_lon), 7),
+            "lat": round(float(ORIGIN[1] + y / M_PER_DEG_LAT), 7)}
+
+
+def write_config(folder: Path, city: dict, limit: str | None, altitude: str = "25 m",
+                 buildings: int = 1) -> Path:
+    """A plan config over the generated city of ``buildings`` footprints (the drone, across
+    five by three grid steps, between footprints)."""
     import yaml
 
+    side = int(np.ceil(np.sqrt(buildings)))
+    mid = (side // 2 + 0.5 - side / 2) * SPACING  # between the centres (j - side / 2) SPACING
     planner: dict = {"algorithm": "visibility"}
     if limit is not None:
         planner["memory_limit"] = limit
     data = {
         "aircraft": str(ROOT / "configs" / "aircraft" / "drone.yaml"),
         "costs": {"time": "5 USD/h", "electricity": "0.2 USD/kWh", "fuel": 0},
-        "mission": {"start": {"lon": ORIGIN[0], "lat": ORIGIN[1]},
-                    "goal": {"lon": ORIGIN[0] + 0.001, "lat": ORIGIN[1] + 0.0005},
+        # Ends half a grid step off the footprints' centres: always between footprints.
+        "mission": {"start": _lonlat(mid, mid), "goal": _lonlat(mid + 5 * SPACING,
+                                                                mid + 3 * SPACING),
                     "altitude": altitude, "initial_mass": "25 kg", "initial_soc": 1.0},
         "city": {**city, "origin": {"lon": ORIGIN[0], "lat": ORIGIN[1]}},
         "planner": planner,
@@ -254,7 +266,7 @@ def main(argv=None):
             else:
                 write_geojson(folder / "city.geojson", n, corners=corners)
                 city = {"buildings": "city.geojson"}
-            config = write_config(folder, city, args.limit, args.altitude)
+            config = write_config(folder, city, args.limit, args.altitude, n)
             cmd = [sys.executable, __file__, "--child", str(config)] + \
                 (["--trace"] if args.trace else [])
             r = subprocess.run(cmd, capture_output=True, text=True, check=False)

@@ -31,8 +31,9 @@ def _missing_extra(exc: ImportError) -> ValueError:
 BUILDING_PROPERTIES = ("building:levels", "name")
 ZONE_PROPERTIES = ("floor", "ceiling", "name")
 
-#: The cities read last in this process (see :func:`_city_key`): the cases of a sweep that
-#: share a city and a frame read its files once per worker.
+#: The cities read last in this process (see :func:`_city_key`), each with the estimate of its
+#: reading (:func:`~.memory.reading_bytes`): the cases of a sweep that share a city and a frame
+#: read its files once per worker.
 _CITIES: OrderedDict = OrderedDict()
 #: How many cities :data:`_CITIES` keeps.
 CITY_CACHE_SIZE = 2
@@ -151,15 +152,20 @@ def build_city(cfg, base: Path) -> GeoSetup:
                 x, y = frame.to_local(p.lon, p.lat)
                 ends.append(np.array([float(x), float(y)]))
 
+        # planner.memory_limit bounds the reading too: estimated from the files' sizes and
+        # counts, refused before any is read (MemoryLimitError passes through pydantic). A
+        # city from the cache is judged by the estimate it was read with, so that a case of a
+        # sweep gets the same verdict whichever case read the city first.
+        limit = default_memory_limit() if cfg.planner.memory_limit is None else \
+            float(cfg.planner.memory_limit)
         key = _city_key(cfg, base, origin)
         if key is not None and key in _CITIES:
             _CITIES.move_to_end(key)
-            return GeoSetup(_CITIES[key], ends[0], ends[1])
+            city, estimate = _CITIES[key]
+            check_reading([], limit, estimate)
+            return GeoSetup(city, ends[0], ends[1])
+        estimate = check_reading(_city_files(c, base), limit)
 
-        # planner.memory_limit bounds the reading too: estimated from the files' sizes and
-        # counts, refused before any is read (MemoryLimitError passes through pydantic).
-        check_reading(_city_files(c, base), default_memory_limit()
-                      if cfg.planner.memory_limit is None else float(cfg.planner.memory_limit))
         shapes, floor, ceiling, names, kinds, notes = [], [], [], [], [], []
         attribution = []
         for field_name in ("buildings", "osm"):
@@ -214,7 +220,7 @@ def build_city(cfg, base: Path) -> GeoSetup:
                        frame, extent, tuple(notes),
                        "; ".join(dict.fromkeys(attribution)) or None)
     if key is not None:
-        _CITIES[key] = city
+        _CITIES[key] = (city, estimate)
         while len(_CITIES) > CITY_CACHE_SIZE:
             _CITIES.popitem(last=False)
     return GeoSetup(city, ends[0], ends[1])

@@ -164,19 +164,22 @@ def _size(x: float) -> str:
     return f"{x / 1e9:.2f} GB" if x >= 1e8 else f"{x / 1e6:.3g} MB"
 
 
-def check_reading(files: list[tuple[str, Path, str]], memory_limit: float) -> None:
+def check_reading(files: list[tuple[str, Path, str]], memory_limit: float,
+                  estimate: tuple[float, list[tuple[float, str]]] | None = None
+                  ) -> tuple[float, list[tuple[float, str]]]:
     """Refuse, before anything is read, to read city files whose reading and merging (see
-    :func:`reading_bytes`) would need more memory than ``memory_limit`` [bytes].
+    :func:`reading_bytes`, or ``estimate`` if given: that of a city read before) would need
+    more memory than ``memory_limit`` [bytes]. Returns the estimate.
 
     Raises
     ------
     MemoryLimitError
         With the estimate, what it counted and the limit, in one line.
     """
-    total, parts = reading_bytes(files)
+    total, parts = reading_bytes(files) if estimate is None else estimate
     if total <= memory_limit:
-        return
-    parts.sort(key=lambda p: -p[0])
+        return total, parts
+    parts = sorted(parts, key=lambda p: -p[0])
     raise MemoryLimitError(
         f"city: reading and merging its files would need about {_size(total)} "
         f"({'; '.join(p[1] for p in parts)}), more than planner.memory_limit "

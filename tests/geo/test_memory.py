@@ -46,7 +46,7 @@ def _city(folder: Path, n: int, limit: str | None):
     config, under ``limit``."""
     bench = _bench()
     bench.write_geojson(folder / "city.geojson", n)
-    return bench.write_config(folder, {"buildings": "city.geojson"}, limit), \
+    return bench.write_config(folder, {"buildings": "city.geojson"}, limit, buildings=n), \
         folder / "city.geojson"
 
 
@@ -154,3 +154,16 @@ def test_the_estimate_follows_the_traced_reading(tmp_path, n):
         tracemalloc.stop()
     grows = estimate - memory.MERGE_BASE_BYTES
     assert traced <= grows <= TRACED_FACTOR * traced, (n, grows / traced)
+
+
+def test_a_cached_city_gets_the_verdict_it_was_read_with(tmp_path):
+    # The cache keys on the city, not the planner: a config of the same city under a lower
+    # limit is refused as it would have been had it read the city first.
+    build._CITIES.clear()
+    config, _ = _city(tmp_path, 1000, "200 MB")
+    first = load_config(config)
+    low = tmp_path / "low.yaml"
+    low.write_text(config.read_text().replace("200 MB", "12 MB"))
+    with pytest.raises(MemoryLimitError, match=r"more than planner\.memory_limit \(12 MB\)"):
+        load_config(low)
+    assert load_config(config).core_city() is first.core_city()  # still a hit

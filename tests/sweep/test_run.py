@@ -242,3 +242,27 @@ def test_registering_sweep_keeps_help_light():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_a_case_whose_city_is_over_the_memory_limit_is_an_infeasible_row(tmp_path):
+    # planner.memory_limit bounds the reading of the city (issue 25): a case whose files would
+    # need more is a row of its own (infeasible, status memory_limit, the one-line message),
+    # not a crash of the task nor an invalid case; the next case reads the city.
+    pytest.importorskip("shapely")
+    import sys
+
+    sys.path.insert(0, str(CONFIGS.parent / "bench"))
+    try:
+        from bench_city_memory import write_config, write_geojson
+    finally:
+        sys.path.remove(str(CONFIGS.parent / "bench"))
+    write_geojson(tmp_path / "city.geojson", 1000)
+    write_config(tmp_path, {"buildings": "city.geojson"}, None, buildings=1000)
+    sweep = load_sweep(write_sweep(tmp_path, "base: city.yaml\nvary:\n  planner.memory_limit: "
+                                   "[\"12 MB\", \"200 MB\"]\n"))
+    result = run_sweep(sweep, tmp_path / "out", workers=0)
+    refused, read = result.rows
+    assert refused["exit_class"] == "infeasible" and refused["status"] == "memory_limit"
+    assert refused["message"].startswith("city: reading and merging its files would need")
+    assert "more than planner.memory_limit (12 MB)" in refused["message"]
+    assert read["exit_class"] == "ok", read.get("message")
