@@ -259,7 +259,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
 @app.command()
 def validate(config: Path = ConfigArg, json_out: bool = JsonOpt, quiet: bool = QuietOpt,
              debug: bool = DebugOpt):
-    """Validate a config and print it resolved, in SI units (exit 0, or 2 when invalid)."""
+    """Validate a config and print it resolved, in SI units (exit 0; 2 when invalid; 3 when
+    its city is too large to read under planner.memory_limit)."""
 
     def body():
         import json
