@@ -25,17 +25,58 @@ def _missing_extra(exc: ImportError) -> ValueError:
                       "missing): pip install 'doc-aero[geo]'")
 
 
-#: The cities read last in this process (see :func:`_city_key`): the cases of a sweep that
-#: share a city and a frame read its files once per worker.
+#: The properties kept of each footprint (besides its height property) and of each no-fly zone:
+#: what :func:`~.load.footprints` and :func:`~.load.zones` read (the rest is dropped as the
+#: file is read).
+BUILDING_PROPERTIES = ("building:levels", "name")
+ZONE_PROPERTIES = ("floor", "ceiling", "name")
+
+#: The cities read last in this process (see :func:`_city_key`), each with the estimate of its
+#: reading (:func:`~.memory.reading_bytes`): the cases of a sweep that share a city and a frame
+#: read its files once per worker.
 _CITIES: OrderedDict = OrderedDict()
 #: How many cities :data:`_CITIES` keeps.
 CITY_CACHE_SIZE = 2
 
 
+#: Bytes read from each end of a file for its fingerprint in :func:`_city_key`.
+FINGERPRINT_BYTES = 64 * 1024
+
+
+def _file_key(path: Path, st=None) -> tuple:
+    """What identifies a file's content without reading it all: its device and inode, size,
+    modification and status-change times, and a hash of its first and last
+    :data:`FINGERPRINT_BYTES` (the whole file when it is smaller than twice that).
+
+    Why both. Size and mtime alone missed a same-size edit with the mtime put back (``cp -p``,
+    ``touch -r``, ``rsync -t``): the stale city came back. On POSIX any write, ``cp -p`` and
+    ``touch -r`` included, sets the status-change time (ctime) to now, and no user tool can
+    set it back; a file replaced by a rename (editors, ``rsync``) also has another inode. So
+    ``st_ino`` and ``st_ctime_ns`` catch every edit there, wherever in the file, at the cost
+    of the stat already made. They are not enough everywhere: on Windows ``st_ctime`` is the
+    creation time, and some network and FUSE filesystems report coarse or invented times.
+    The fingerprint covers those for small files (the example cities, a test's files: hashed
+    whole) and for edits near either end of large ones, at the cost of reading 128 KiB (from
+    the page cache, well under a millisecond; see docs/performance.md) instead of hashing a
+    500 MB file on every hit. An edit in the middle of a large file on such a filesystem with
+    its times restored is the case left uncaught."""
+    import hashlib
+
+    st = path.stat() if st is None else st
+    digest = hashlib.blake2b(digest_size=16)
+    with open(path, "rb") as f:
+        digest.update(f.read(FINGERPRINT_BYTES))
+        if st.st_size > 2 * FINGERPRINT_BYTES:
+            f.seek(-FINGERPRINT_BYTES, 2)
+        digest.update(f.read(FINGERPRINT_BYTES))
+    return (str(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns,
+            digest.hexdigest())
+
+
 def _city_key(cfg, base: Path, origin) -> tuple | None:
     """What the city read from a config depends on: the frame's origin, the city section
-    (but its clearance, applied later) and each file it names, by resolved path, size and
-    modification time; None when a named file cannot be read (the reading reports it)."""
+    (but its clearance, applied later) and each file it names, by resolved path and
+    :func:`_file_key`; None when a named file cannot be read (the reading reports it)."""
     c = cfg.city
     files = []
     for spec in (c.buildings, c.osm, c.no_fly_zones):
@@ -43,13 +84,23 @@ def _city_key(cfg, base: Path, origin) -> tuple | None:
             continue
         path = (base / (spec if isinstance(spec, str) else spec.file)).resolve()
         try:
-            st = path.stat()
+            files.append(_file_key(path))
         except OSError:
             return None
-        files.append((str(path), st.st_size, st.st_mtime_ns))
     cylinders = c._obstacles_from_file
     return (tuple(origin), c.model_dump_json(exclude={"clearance"}), tuple(files),
             None if cylinders is None else np.asarray(cylinders).tobytes())
+
+
+def _city_files(c, base: Path) -> list[tuple[str, Path, str]]:
+    """``(field, path, kind)`` of each file the city section names, in reading order."""
+    out = []
+    for name, kind in (("buildings", "geojson"), ("osm", "osm"), ("no_fly_zones", "geojson")):
+        spec = getattr(c, name)
+        if spec is not None:
+            out.append((f"city.{name}", base / (spec if isinstance(spec, str) else spec.file),
+                        kind))
+    return out
 
 
 def build_city(cfg, base: Path) -> GeoSetup:
@@ -61,6 +112,9 @@ def build_city(cfg, base: Path) -> GeoSetup:
     ------
     ValueError
         With a message naming the field (``city.buildings: ...``), for pydantic to report.
+    MemoryLimitError
+        When reading the files would need more than ``planner.memory_limit`` (estimated
+        before they are read; :mod:`docopt_cli.geo.memory`).
     """
     try:
         import pyproj  # noqa: F401
@@ -68,8 +122,10 @@ def build_city(cfg, base: Path) -> GeoSetup:
     except ImportError as exc:
         raise _missing_extra(exc) from None
     from ..planning.cities import PolygonCity
+    from ..planning.plan import default_memory_limit
     from .features import read_geojson
     from .load import footprints, zones
+    from .memory import check_reading
     from .osm import read_osm_buildings
     from .projection import GeoError, LocalFrame, parse_crs
 
@@ -96,10 +152,19 @@ def build_city(cfg, base: Path) -> GeoSetup:
                 x, y = frame.to_local(p.lon, p.lat)
                 ends.append(np.array([float(x), float(y)]))
 
+        # planner.memory_limit bounds the reading too: estimated from the files' sizes and
+        # counts, refused before any is read (MemoryLimitError passes through pydantic). A
+        # city from the cache is judged by the estimate it was read with, so that a case of a
+        # sweep gets the same verdict whichever case read the city first.
+        limit = default_memory_limit() if cfg.planner.memory_limit is None else \
+            float(cfg.planner.memory_limit)
         key = _city_key(cfg, base, origin)
         if key is not None and key in _CITIES:
             _CITIES.move_to_end(key)
-            return GeoSetup(_CITIES[key], ends[0], ends[1])
+            city, estimate = _CITIES[key]
+            check_reading([], limit, estimate)
+            return GeoSetup(city, ends[0], ends[1])
+        estimate = check_reading(_city_files(c, base), limit)
 
         shapes, floor, ceiling, names, kinds, notes = [], [], [], [], [], []
         attribution = []
@@ -110,11 +175,12 @@ def build_city(cfg, base: Path) -> GeoSetup:
             field = f"city.{field_name}"
             file = spec if isinstance(spec, str) else spec.file
             path = base / file
-            feats = read_osm_buildings(path) if field_name == "osm" else \
-                read_geojson(path, default_crs=default_crs)
             opts = {} if isinstance(spec, str) else dict(
                 height_property=spec.height_property, level_height=spec.level_height,
                 default_height=spec.default_height)
+            feats = read_osm_buildings(path) if field_name == "osm" else \
+                read_geojson(path, default_crs=default_crs, keep=BUILDING_PROPERTIES + (
+                    opts.get("height_property", "height"),))
             notes += [f"{field}: {note}" for note in feats.notes]
             polys, heights, labels, more = footprints(feats, frame, what=field, **opts)
             shapes += polys
@@ -127,7 +193,8 @@ def build_city(cfg, base: Path) -> GeoSetup:
                 attribution.append(feats.attribution)
         if c.no_fly_zones is not None:
             field = "city.no_fly_zones"
-            feats = read_geojson(base / c.no_fly_zones, default_crs=default_crs)
+            feats = read_geojson(base / c.no_fly_zones, default_crs=default_crs,
+                                 keep=ZONE_PROPERTIES)
             polys, lo, hi, labels, more = zones(feats, frame, what=field)
             shapes += polys
             floor += list(lo)
@@ -153,7 +220,7 @@ def build_city(cfg, base: Path) -> GeoSetup:
                        frame, extent, tuple(notes),
                        "; ".join(dict.fromkeys(attribution)) or None)
     if key is not None:
-        _CITIES[key] = city
+        _CITIES[key] = (city, estimate)
         while len(_CITIES) > CITY_CACHE_SIZE:
             _CITIES.popitem(last=False)
     return GeoSetup(city, ends[0], ends[1])
