@@ -20,7 +20,7 @@ PY = sys.executable
 T_EXACT = "tests/planning/exact/test_gap_exact.py tests/planning/exact/test_disks.py tests/planning/obstacles/test_disks.py"
 T_UNITS = "tests/config/test_gap_units.py tests/config/test_quantities.py"
 T_GEO = "tests/geo/test_gap_geo.py tests/geo/test_projection.py tests/geo/test_features.py tests/geo/test_city_cache.py"
-T_REP = "tests/cli/test_gap_reports.py tests/cli/test_reports.py"
+T_REP = "tests/reports/test_gap_reports.py tests/reports/test_reports.py"
 T_POLY = "tests/planning/test_gap_polygons.py tests/planning/obstacles/test_polygons.py tests/planning/exact/test_polygons_wind.py"
 T_ROAD = "tests/planning/test_gap_polygons.py tests/planning/sampling/test_roadmap.py"
 T_SWEEP = "tests/sweep/test_gap_retries.py tests/sweep/test_run.py"
@@ -50,10 +50,10 @@ M = [
  ("build.py key without zones", "docopt_cli/geo/build.py", "for spec in (c.buildings, c.osm, c.no_fly_zones):", "for spec in (c.buildings, c.osm):", T_GEO),
  ("projection.py longitude limit 90", "docopt_cli/geo/projection.py", "(np.abs(lon) <= 180)", "(np.abs(lon) <= 90)", T_GEO),
  ("projection.py inverse not always_xy", 'docopt_cli/geo/projection.py', 'self._inv = Transformer.from_crs(self.crs, "EPSG:4326", always_xy=True)', 'self._inv = Transformer.from_crs(self.crs, "EPSG:4326", always_xy=False)', T_GEO),
- ("reports.py summary.json not last", "docopt_cli/cli/reports.py", 'order = sorted(self._temps, key=lambda pair: pair[1].name == "summary.json")', "order = list(self._temps)", T_REP),
- ("reports.py shared lock", "docopt_cli/cli/reports.py", "fcntl.flock(fd, fcntl.LOCK_EX)", "fcntl.flock(fd, fcntl.LOCK_SH)", T_REP),
- ("reports.py fuel shadow price / g", "docopt_cli/cli/reports.py", "solution.fuel_shadow_price * m.gravity", "solution.fuel_shadow_price / m.gravity", T_REP + " tests/cli/test_render.py"),
- ("reports.py fuel DOC first point", "docopt_cli/cli/reports.py", '"doc_fuel_usd": float(solution.doc_fuel[-1]),', '"doc_fuel_usd": float(solution.doc_fuel[0]),', T_REP),
+ ("reports.py summary.json not last", "docopt_cli/reports/folder.py", 'order = sorted(self._temps, key=lambda pair: pair[1].name == "summary.json")', "order = list(self._temps)", T_REP),
+ ("reports.py shared lock", "docopt_cli/reports/folder.py", "fcntl.flock(fd, fcntl.LOCK_EX)", "fcntl.flock(fd, fcntl.LOCK_SH)", T_REP),
+ ("reports.py fuel shadow price / g", "docopt_cli/reports/summary.py", "solution.fuel_shadow_price * m.gravity", "solution.fuel_shadow_price / m.gravity", T_REP + " tests/cli/test_render.py"),
+ ("reports.py fuel DOC first point", "docopt_cli/reports/summary.py", '"doc_fuel_usd": float(solution.doc_fuel[-1]),', '"doc_fuel_usd": float(solution.doc_fuel[0]),', T_REP),
  ("polygons.py end-on-edge inward sign", "docopt_cli/planning/obstacles/polygons.py", "& (s_q < 1 - eps_e) & (-inward > eta)", "& (s_q < 1 - eps_e) & (inward > eta)", T_POLY),
  ("polygons.py start-on-edge test dropped", "docopt_cli/planning/obstacles/polygons.py", "    return proper | vertex | p_in | q_in", "    return proper | vertex | q_in", T_POLY),
  ("polygons.py convexity test flipped", "docopt_cli/planning/obstacles/polygons.py", "convex = _cross(e2x, e2y, e1x, e1y) >= 0", "convex = _cross(e2x, e2y, e1x, e1y) <= 0", T_POLY),

@@ -1,5 +1,5 @@
-"""The presentation layer: the typer commands (``app``), reports, terminal rendering and
-figures."""
+"""The presentation layer: the typer commands (``app``), terminal rendering, figures and the
+map (the reports they write are :mod:`docopt_cli.reports`)."""
 
 from .app import app
 from .sweep_cmd import sweep

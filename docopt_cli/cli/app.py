@@ -110,8 +110,8 @@ def run_guarded(body, debug: bool):
     import signal
 
     from ..config.errors import ConfigError
-    from .plots import PlotUnavailable
-    from .reports import ReportError
+    from ..reports.figures import PlotUnavailable
+    from ..reports.folder import ReportError
 
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
@@ -170,7 +170,8 @@ def _plan(cfg, show: bool, run_plan):
 def _finish(folder, files, summary, json_out, quiet, printer):
     """Render the summary (JSON, a table, or nothing), write the reports as one run, then
     print: everything that can fail runs before anything is written."""
-    from .reports import ReportWriter, summary_json
+    from ..reports.folder import ReportWriter
+    from ..reports.formats import summary_json
 
     folder = Path(folder)
     if json_out:
@@ -209,13 +210,15 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
 
     def body():
         from ..config import SolveConfig, load_config
+        from ..reports.folder import new_run_id
+        from ..reports.formats import profile_csv, summary_json
+        from ..reports.summary import solve_summary
         from ..runs import run_solve
-        from .reports import new_run_id, profile_csv, solve_summary, summary_json
 
         if plot:
-            from .plots import _pyplot
+            from ..reports.figures import pyplot
 
-            _pyplot()  # fail early, before any work, when matplotlib is missing
+            pyplot()  # fail early, before any work, when matplotlib is missing
         with step(f"reading {config}"):
             cfg = load_config(config, SolveConfig)
         with step("solving the whole flight" if getattr(cfg, "whole", False) else
@@ -316,22 +319,22 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
     def body():
         from ..config import PlanConfig, load_config
         from ..planning.plan import PlanningError
-        from ..runs import run_plan
-        from .reports import (
+        from ..reports.folder import new_run_id
+        from ..reports.formats import (
             lonlat_columns,
-            new_run_id,
             path_csv,
             path_geojson,
-            plan_summary,
             profile_csv,
             route_frame,
             summary_json,
         )
+        from ..reports.summary import plan_summary
+        from ..runs import run_plan
 
         if plot:
-            from .plots import _pyplot
+            from ..reports.figures import pyplot
 
-            _pyplot()
+            pyplot()
         if tiles is not None and not map_out and not quiet:
             _echo_warnings(["--tiles does nothing without --map (no map is written)"])
         with step(f"reading {config}"):

@@ -4,29 +4,13 @@ convergence. Each function returns PNG bytes, so that reports are written atomic
 
 from __future__ import annotations
 
-import io
 import math
 from typing import Any
 
 import numpy as np
 
+from ..reports.figures import png, pyplot
 from ..units import AMPERE_HOUR, KILOMETRE, KILOMETRE_PER_HOUR
-
-
-class PlotUnavailable(Exception):
-    """matplotlib is not installed."""
-
-
-def _pyplot():
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise PlotUnavailable("--plot needs matplotlib: pip install 'doc-aero[plot]' "
-                              "(or pip install matplotlib)") from None
-    return plt
 
 
 def _battery_panel(ax, r, solution, battery) -> None:
@@ -68,16 +52,6 @@ def _least_span(ax, values) -> None:
             va="bottom", transform=ax.transAxes, fontsize=7, color="0.4")
 
 
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    fig.clf()
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return buf.getvalue()
-
-
 #: Least span of a profile panel's y-axis, relative to its mean value: a change of 1 % must
 #: not fill the panel (926 to 935 km/h looked like a steep fall).
 MIN_SPAN = 0.10
@@ -90,7 +64,7 @@ def profile_png(solution, title, waypoint_distances=None, battery=None,
     the panel when widened); the battery reserve [C] as a line; with a ``battery`` model
     (:class:`~docopt_cli.battery.Battery`), a fourth panel of its terminal voltage and
     current, with its limits and where they bind."""
-    plt = _pyplot()
+    plt = pyplot()
     altitude = getattr(solution, "altitude", np.empty(0))
     whole = altitude.size == solution.distance.size and altitude.size > 0
     panels = (3 if battery is None else 4) + whole
@@ -130,7 +104,7 @@ def profile_png(solution, title, waypoint_distances=None, battery=None,
         _battery_panel(axes[3], r, solution, battery)
     axes[-1].set_xlabel("distance travelled [km]")
     (fig.axes[0]).set_title(title)
-    return _png(fig)
+    return png(fig)
 
 
 #: Colours of the bands where a limit binds, by limit (others take the next of LIMIT_CYCLE).
@@ -144,7 +118,7 @@ LIMIT_CYCLE = ("tab:pink", "tab:green", "tab:olive", "tab:cyan")
 def _limit_bands(ax, solution) -> None:
     """Faint bands over the distances where each limit binds (one legend entry a limit; a
     sample where two bind counts for both)."""
-    from .reports import limits_active
+    from ..reports.summary import limits_active
 
     runs = limits_active(solution)
     if not runs:
@@ -183,7 +157,7 @@ def _altitude_panel(ax, solution) -> None:
 def altitude_png(solution, title) -> bytes:
     """The whole flight's DOC [USD] against the candidate cruise altitudes [m], the chosen one
     marked and the infeasible ones shown along the bottom."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     rows = solution.altitudes
     ok = [(a["altitude_m"], a["doc_usd"]) for a in rows if a["doc_usd"] is not None]
@@ -202,7 +176,7 @@ def altitude_png(solution, title) -> bytes:
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(title)
-    return _png(fig)
+    return png(fig)
 
 
 def _draw_route(ax, waypoints, start, goal, tree, optimal, color, width) -> None:
@@ -286,7 +260,7 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
     if hasattr(city, "shapes"):  # footprints and zones
         return polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree,
                                 optimal, title, wind)
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle
 
@@ -320,7 +294,7 @@ def path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optim
     ax.set_ylabel("y [m]")
     ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8)
-    return _png(fig)
+    return png(fig)
 
 
 def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=None, optimal=None,
@@ -328,7 +302,7 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
     """Top view to scale of a city of footprints and zones: blocking footprints dark, low ones
     faint, zones red, the blocking outline with its clearance dashed, cylinders as disks, the
     tree faint, the path, start and goal, and the data attribution."""
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.collections import LineCollection, PatchCollection
     from matplotlib.patches import Circle
     from matplotlib.patches import Polygon as Patch
@@ -372,13 +346,13 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
     if city.attribution:
         ax.text(0.995, 0.005, city.attribution, transform=ax.transAxes, ha="right",
                 va="bottom", fontsize=7, color="0.3")
-    return _png(fig)
+    return png(fig)
 
 
 def convergence_png(history, optimal_cost=None, unit="USD", title="", samples=None) -> bytes:
     """Best path cost against samples drawn, held to the last sample (``samples``, the
     planner's total) rather than ending at the last improvement."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4))
     h = np.asarray(history)
     ok = np.isfinite(h[:, 1]) if len(h) else np.zeros(0, bool)
@@ -394,4 +368,4 @@ def convergence_png(history, optimal_cost=None, unit="USD", title="", samples=No
     ax.grid(alpha=0.3)
     ax.legend(loc="best")
     ax.set_title(title)
-    return _png(fig)
+    return png(fig)

@@ -47,9 +47,9 @@ def sweep(config: Path = SweepArg, out: Optional[Path] = SweepOutOpt,
         from ..sweep import default_folder, load_sweep, run_sweep
 
         if plot:
-            from .plots import _pyplot
+            from ..reports.figures import pyplot
 
-            _pyplot()  # fail early when matplotlib is missing
+            pyplot()  # fail early when matplotlib is missing
         with step(f"reading {config}"):
             spec = load_sweep(config)
         folder = out if out is not None else default_folder(spec)
@@ -73,7 +73,7 @@ def sweep(config: Path = SweepArg, out: Optional[Path] = SweepOutOpt,
                            err=True)
             raise
         if json_out:
-            from .reports import summary_json
+            from ..reports.formats import summary_json
 
             emit(summary_json(result.summary))
         elif not quiet:

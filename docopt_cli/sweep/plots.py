@@ -48,9 +48,9 @@ def _axis(path: str):
 
 def sweep_png(sweep: Sweep, rows: list[dict[str, Any]]) -> bytes:
     """DOC [USD] and flight time [min] against the first varied field."""
-    from ..cli.plots import _png, _pyplot
+    from ..reports.figures import png, pyplot
 
-    plt = _pyplot()
+    plt = pyplot()
     varied = [p for p in sweep.varied if f"input.{p}" in rows[0]] if rows else []
     ok = [r for r in rows if r.get("exit_class") == "ok"]
     if not varied:
@@ -58,7 +58,7 @@ def sweep_png(sweep: Sweep, rows: list[dict[str, Any]]) -> bytes:
         ax.text(0.5, 0.5, f"{len(ok)} of {len(rows)} cases feasible; nothing varied to plot",
                 ha="center", va="center")
         ax.set_axis_off()
-        return _png(fig)
+        return png(fig)
     first = varied[0]
     fx, xlabel = _axis(first)
     second = varied[1] if len(varied) > 1 else None
@@ -72,7 +72,7 @@ def sweep_png(sweep: Sweep, rows: list[dict[str, Any]]) -> bytes:
     xs_all = sorted({fx(r[f"input.{first}"]) for r in rows
                      if _number(r.get(f"input.{first}")) is not None})
     if second is not None and len(groups) > MAX_LINES and xs_all:
-        return _heatmap(plt, _png, sweep, rows, first, second, title)
+        return _heatmap(plt, png, sweep, rows, first, second, title)
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
     fs, slabel = _axis(second) if second else (None, "")
     for key in sorted(groups, key=lambda k: (k is None, _number(k) if _number(k) is not None
@@ -96,7 +96,7 @@ def sweep_png(sweep: Sweep, rows: list[dict[str, Any]]) -> bytes:
     if second is not None:
         axes[0].legend(fontsize=8, title=slabel, title_fontsize=8)
     axes[0].set_title(title, fontsize=10)
-    return _png(fig)
+    return png(fig)
 
 
 def _heatmap(plt, png, sweep, rows, first, second, title) -> bytes:
@@ -127,9 +127,9 @@ def doc_matrix_png(sweep: Sweep, rows: list[dict[str, Any]]) -> bytes:
     with other fields varied too, the first case of each pair."""
     import numpy as np
 
-    from ..cli.plots import _png, _pyplot
+    from ..reports.figures import png, pyplot
 
-    plt = _pyplot()
+    plt = pyplot()
     names: list[str] = []
     for r in rows:
         for n in (r.get("origin"), r.get("destination")):
@@ -164,4 +164,4 @@ def doc_matrix_png(sweep: Sweep, rows: list[dict[str, Any]]) -> bytes:
                         color="white" if np.isfinite(grid[i, j]) and grid[i, j] < mid
                         else "black")
     ax.set_title(f"{sweep.name}: DOC between vertiports [USD]", fontsize=10)
-    return _png(fig)
+    return png(fig)

@@ -313,7 +313,7 @@ def _validate(pool: Pool, ctx: Context, cases) -> dict[int, list[str]]:
 
 def _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats, per_task):
     from .. import __version__
-    from ..cli.reports import new_run_id
+    from ..reports.folder import new_run_id
 
     counts = {OK: 0, INFEASIBLE: 0, INVALID: 0, ERROR: 0}
     statuses: dict[str, int] = {}
@@ -348,7 +348,8 @@ def _summary(sweep, rows, inputs_hash, wall, ran, from_checkpoint, pool, stats, 
 def write_results(folder: Path, sweep: Sweep, rows, summary, plot: bool) -> list[Path]:
     """Write ``results.csv`` (and ``.parquet``), ``sweep.json`` and the figures as one run:
     all rendered first, then renamed into place together."""
-    from ..cli.reports import ReportWriter, summary_json
+    from ..reports.folder import ReportWriter
+    from ..reports.formats import summary_json
 
     names = columns(rows)
     summary["columns"] = names
@@ -371,9 +372,9 @@ def write_results(folder: Path, sweep: Sweep, rows, summary, plot: bool) -> list
 
 
 def _jsonable(summary):
-    from ..cli.reports import _clean
+    from ..reports.formats import json_safe
 
-    return _clean(summary)
+    return json_safe(summary)
 
 
 __all__ = ["CHECKPOINT_NAME", "SweepResult", "default_folder", "run_sweep", "write_results"]

@@ -139,8 +139,8 @@ def run_cases(ctx: Context, cases: list[Case]) -> tuple[list[dict[str, Any]], di
 
 
 def _plan_row(ctx, case, cfg, cid, inputs) -> dict[str, Any]:
-    from ..cli.reports import plan_summary
     from ..planning.plan import PlanningError
+    from ..reports.summary import plan_summary
     from ..runs import run_plan
 
     row = _head(ctx, case, cid, inputs)
@@ -159,8 +159,8 @@ def _plan_row(ctx, case, cfg, cid, inputs) -> dict[str, Any]:
 
 
 def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
-    from ..cli.reports import solve_summary
     from ..cruise.batch import batchable, solve_batch
+    from ..reports.summary import solve_summary
     from ..runs import run_solve, solver_options
 
     results: dict[int, tuple] = {}

@@ -16,7 +16,7 @@ import yaml
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
-from docopt_cli.cli import reports as reports_module
+from docopt_cli.reports import folder as reports_folder
 from tests.problems import CONFIGS, ROOT
 
 runner = CliRunner()
@@ -216,7 +216,7 @@ def test_interrupt_during_the_write_leaves_the_folder_as_it_was(tmp_path, monkey
             os.kill(os.getpid(), signal.SIGTERM)
         return real_fdopen(fd, *args, **kwargs)
 
-    monkeypatch.setattr(reports_module.os, "fdopen", interrupting_fdopen)
+    monkeypatch.setattr(reports_folder.os, "fdopen", interrupting_fdopen)
     second = runner.invoke(app, ["solve", str(_config(tmp_path, **{"costs.time": "900 USD/h"})),
                                  "--out", str(out)])
     assert second.exit_code == code, second.output

@@ -61,7 +61,7 @@ def test_profile_panels_do_not_exaggerate_and_show_ground_speed_and_reserve(monk
         seen["axes"] = fig.axes
         return b""
 
-    monkeypatch.setattr(plots, "_png", keep)
+    monkeypatch.setattr(plots, "png", keep)
     plots.profile_png(s, "t", reserve_charge=p.mission.reserve_charge)
     speed, weight, charge = seen["axes"][:3]
     for ax, values in ((speed, s.airspeed * 3.6), (weight, s.weight)):
@@ -80,7 +80,7 @@ def test_convergence_is_drawn_to_the_last_sample(monkeypatch):
     from docopt_cli.cli import plots
 
     seen = {}
-    monkeypatch.setattr(plots, "_png", lambda fig: seen.setdefault("ax", fig.axes[0]) and b"")
+    monkeypatch.setattr(plots, "png", lambda fig: seen.setdefault("ax", fig.axes[0]) and b"")
     history = np.array([[10.0, 5.0, 0.1], [40.0, 4.0, 0.2], [90.0, 3.5, 0.3]])
     plots.convergence_png(history, 3.0, samples=250)
     (line,) = [ln for ln in seen["ax"].get_lines() if ln.get_label() == "best path"]
@@ -92,16 +92,16 @@ def test_binding_limits_are_bands_over_where_they_bind(monkeypatch):
     # limits_active reports, with one legend entry per limit
     pytest.importorskip("matplotlib")
     from docopt_cli.cli import plots
-    from docopt_cli.cli.reports import limits_active
     from docopt_cli.config import SolveConfig, load_config
     from docopt_cli.cruise import solve_cruise
+    from docopt_cli.reports.summary import limits_active
     from tests.problems import CONFIGS
 
     s = solve_cruise(load_config(CONFIGS / "efanx-limits.yaml", SolveConfig).problem())
     runs = limits_active(s)
     assert runs
     seen = {}
-    monkeypatch.setattr(plots, "_png", lambda fig: seen.setdefault("axes", fig.axes) and b"")
+    monkeypatch.setattr(plots, "png", lambda fig: seen.setdefault("axes", fig.axes) and b"")
     plots.profile_png(s, "t")
     speed = seen["axes"][0]
     bands = [p for p in speed.patches if p.get_label().endswith("binds")]

@@ -168,8 +168,8 @@ def test_plan_refuses_a_whole_flight_in_wind(tmp_path):
 
 
 def test_a_candidate_altitude_without_a_verdict_is_said_in_a_warning():
-    from docopt_cli.cli.reports import warnings_for
     from docopt_cli.config import SolveConfig, load_config
+    from docopt_cli.reports.summary import warnings_for
     from docopt_cli.runs import run_solve
 
     run = run_solve(load_config(CONFIGS / "air-taxi-whole.yaml", SolveConfig))

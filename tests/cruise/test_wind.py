@@ -377,7 +377,7 @@ def test_a_crosswind_raises_the_doc_alike_from_either_side(make):
 def test_flight_time_is_the_integral_of_the_inverse_ground_speed():
     # The ground speed recomputed here from the returned airspeed and the wind
     # (sqrt(v^2 - w_c^2) - w_h), not read from the solver's quadrature.
-    from docopt_cli.cli.reports import solve_summary
+    from docopt_cli.reports.summary import solve_summary
 
     hw, cw = 15.0, -20.0
     p = in_wind(efanx_roomy(), hw, cw)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from docopt_cli.cli.reports import ReportError, write_reports
+from docopt_cli.reports.folder import ReportError, write_reports
 
 _REAL_OPEN = io.open
 

@@ -1,4 +1,5 @@
-"""Reports: the profile CSV and the summary JSON, built from core results and written atomically.
+"""The summaries of ``summary.json``: a solve's totals, DOC breakdown, airspeed range, warnings
+and diagnostics, and a plan's path and planner, built from core results.
 
 Nothing here computes physics beyond unit changes for display (C -> Ah, N -> kg, m/s -> Mach);
 totals come from the solution object.
@@ -6,42 +7,12 @@ totals come from the solution object.
 
 from __future__ import annotations
 
-import io
-import json
-import math
-import os
-import tempfile
-from pathlib import Path
-
 import numpy as np
 
 from .. import __version__
 from ..aerodynamics import KORN_OFFSET
 from ..units import AMPERE_HOUR, HOUR, KILOMETRE, KILOWATT_HOUR
-
-PROFILE_COLUMNS = ("distance_m", "time_s", "airspeed_mps", "weight_n", "charge_c",
-                   "costate_jw", "doc_usd", "doc_time_usd", "doc_electricity_usd",
-                   "doc_fuel_usd", "ground_speed_mps", "headwind_mps", "crosswind_mps",
-                   "voltage_v", "current_a", "state_of_charge", "battery_loss_w",
-                   "wave_drag_n", "doc_battery_wear_usd")
-
-
-class ReportError(Exception):
-    """The reports could not be written."""
-
-
-def _clean(x):
-    """JSON-safe floats: NaN and infinities become None."""
-    if isinstance(x, dict):
-        return {k: _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    if isinstance(x, (float, np.floating)):
-        x = float(x)
-        return x if math.isfinite(x) else None
-    if isinstance(x, np.integer):
-        return int(x)
-    return x
+from .formats import json_safe, route_frame
 
 
 def mach_numbers(airspeed, altitude):
@@ -257,7 +228,7 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
                                    f"in this wind ({wind_unaware_note or 'see the profile'}): "
                                    "wind_unaware_doc_usd is null")
     summary["solver"] = solver_diagnostics(solution)
-    return _clean(summary)
+    return json_safe(summary)
 
 
 def flight_summary(solution) -> dict:
@@ -274,233 +245,6 @@ def flight_summary(solution) -> dict:
     if getattr(solution, "arrival", None):
         out.update(solution.arrival)
     return out
-
-
-def _with_run_id(text: str, run_id: str | None) -> str:
-    """CSV text with a last column ``run_id`` (the same value in every row)."""
-    if run_id is None:
-        return text
-    lines = text.splitlines()
-    out = [lines[0] + ",run_id"] + [f"{line},{run_id}" for line in lines[1:]]
-    return "\n".join(out) + "\n"
-
-
-def profile_csv(solution, extra_columns=None, run_id: str | None = None) -> str:
-    """The profile as CSV text, one row per sample along the route (with ``run_id``, a last
-    column naming the run)."""
-    n = solution.distance.size
-
-    def column(values):  # the battery's columns are empty for a solution made elsewhere
-        return values if values.size == n else np.full(n, np.nan)
-
-    wear = solution.doc_battery_wear if solution.doc_battery_wear.size else np.zeros(n)
-    columns = dict(zip(PROFILE_COLUMNS, (
-        solution.distance, solution.time, solution.airspeed, solution.weight, solution.charge,
-        solution.costate, solution.doc, solution.doc_time, solution.doc_electricity,
-        solution.doc_fuel, solution.ground_speed, solution.headwind, solution.crosswind,
-        column(solution.terminal_voltage), column(solution.current),
-        column(solution.state_of_charge), column(solution.battery_loss),
-        column(solution.wave_drag), wear)))
-    phase = getattr(solution, "phase", None)
-    whole = phase is not None and phase.size == n
-    if whole:
-        columns["altitude_m"] = solution.altitude
-        columns["vertical_speed_mps"] = solution.vertical_speed
-    if extra_columns:
-        columns.update(extra_columns)
-    data = np.column_stack(list(columns.values()))
-    buf = io.StringIO()
-    np.savetxt(buf, data, delimiter=",", fmt="%.12g")
-    rows = buf.getvalue().splitlines()
-    header = ",".join(columns)
-    if whole:  # the phase names, a text column
-        assert phase is not None
-        header += ",phase"
-        rows = [f"{row},{name}" for row, name in zip(rows, phase)]
-    return _with_run_id("\n".join([header, *rows]) + "\n", run_id)
-
-
-def summary_json(summary: dict) -> str:
-    """The summary as indented JSON text."""
-    return json.dumps(summary, indent=2, allow_nan=False) + "\n"
-
-
-#: The report files doc-aero writes. A run removes those of an earlier run that it does not
-#: write itself (a plan's path.csv, figures without --plot), so that a folder never mixes runs;
-#: other files in the folder are never touched.
-REPORT_NAMES = ("summary.json", "profile.csv", "path.csv", "profile.png", "path.png",
-                "convergence.png", "path.geojson", "map.html", "altitude.png")
-
-
-def new_run_id() -> str:
-    """A short random identifier shared by every file of one run."""
-    import uuid
-
-    return uuid.uuid4().hex[:12]
-
-
-class ReportWriter:
-    """Writes one run's reports into a folder, all or nothing.
-
-    :meth:`stage` writes every file to a temporary file in the folder (creating the folder if
-    needed); :meth:`commit` then takes an exclusive lock on the folder, removes the reports of
-    an earlier run that this run does not write, and renames each temporary file into place,
-    with SIGINT and SIGTERM held back until it is done. Leaving the ``with`` block without a
-    commit (an error, Ctrl-C, SIGTERM) removes the temporary files and any folder that
-    :meth:`stage` created, so a failed run leaves the folder as it was.
-    """
-
-    def __init__(self, folder):
-        self.folder = Path(folder)
-        self._temps: list[tuple[Path, Path]] = []
-        self._created: list[Path] = []
-        self._committed = False
-
-    def __enter__(self) -> ReportWriter:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        if not self._committed:
-            self.abort()
-
-    def _make_folder(self) -> None:
-        missing = []
-        p = self.folder
-        while not p.exists() and p != p.parent:
-            missing.append(p)
-            p = p.parent
-        try:
-            self.folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise ReportError(f"cannot create output folder {self.folder}: "
-                              f"{exc.strerror or exc}") from None
-        self._created = missing  # deepest first
-        if not self.folder.is_dir():
-            raise ReportError(f"output path {self.folder} exists and is not a folder")
-
-    def stage(self, files: dict[str, str | bytes]) -> None:
-        """Write every file to a temporary file in the folder."""
-        self._make_folder()
-        mask = os.umask(0)
-        os.umask(mask)
-        try:
-            for name, content in files.items():
-                fd, tmp_name = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp",
-                                                dir=self.folder)
-                self._temps.append((Path(tmp_name), self.folder / name))
-                with os.fdopen(fd, "wb") as fh:
-                    fh.write(content if isinstance(content, bytes) else content.encode("utf-8"))
-                os.chmod(tmp_name, 0o666 & ~mask)  # mkstemp makes 0600; reports are ordinary
-        except OSError as exc:
-            self.abort()
-            raise ReportError(f"cannot write reports to {self.folder}: "
-                              f"{exc.strerror or exc}") from None
-
-    def commit(self) -> list[Path]:
-        """Rename the staged files into place under the folder's lock; returns their paths."""
-        import signal
-
-        held = {signal.SIGINT, signal.SIGTERM}
-        old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-        lock = None
-        backups: list[tuple[Path, Path]] = []  # (hard link of an earlier report, its name)
-        try:
-            lock = _lock_folder(self.folder)
-            # Keep the earlier run's reports as hard links, so that a failure part-way through
-            # the renames can put the folder back as it was.
-            for name in REPORT_NAMES:
-                final = self.folder / name
-                if final.exists():
-                    backup = self.folder / f".{name}.{os.getpid()}.bak"
-                    os.link(final, backup)
-                    backups.append((backup, final))
-            written = {final.name for _, final in self._temps}
-            for name in REPORT_NAMES:  # reports of an earlier run that this one does not write
-                if name not in written:
-                    (self.folder / name).unlink(missing_ok=True)
-            # summary.json last: once it is there, every file it describes is too.
-            order = sorted(self._temps, key=lambda pair: pair[1].name == "summary.json")
-            for tmp, final in order:
-                os.replace(tmp, final)
-            self._committed = True
-        except OSError as exc:
-            _restore(backups, [final for _, final in self._temps])
-            backups = []
-            raise ReportError(f"cannot write reports to {self.folder}: "
-                              f"{exc.strerror or exc}") from None
-        finally:
-            for backup, _ in backups:
-                backup.unlink(missing_ok=True)
-            if lock is not None:
-                os.close(lock)  # releases the lock
-            if not self._committed:
-                self.abort()
-            signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
-        return [final for _, final in self._temps]
-
-    def abort(self) -> None:
-        """Remove the temporary files, and the folders that :meth:`stage` created if empty."""
-        for tmp, _ in self._temps:
-            try:
-                tmp.unlink(missing_ok=True)
-            except OSError:
-                pass
-        self._temps = [] if not self._committed else self._temps
-        for folder in self._created:
-            try:
-                folder.rmdir()
-            except OSError:
-                break
-        self._created = []
-
-
-def _restore(backups: list[tuple[Path, Path]], new_names: list[Path]) -> None:
-    """Put the earlier run's reports back after a failed commit: remove what this run renamed
-    into place, then move each hard-linked earlier report back to its name."""
-    kept = {final for _, final in backups}
-    for final in new_names:
-        if final not in kept:
-            try:
-                final.unlink(missing_ok=True)
-            except OSError:
-                pass
-    for backup, final in backups:
-        try:
-            if final.exists() and os.path.samefile(backup, final):
-                backup.unlink()  # never replaced: rename() between two links does nothing
-            else:
-                os.replace(backup, final)
-        except OSError:
-            pass
-
-
-def _lock_folder(folder: Path) -> int:
-    """An exclusive lock on the folder itself (never a lock file in it), as an open fd."""
-    fd = os.open(folder, os.O_RDONLY)
-    try:
-        import fcntl
-
-        fcntl.flock(fd, fcntl.LOCK_EX)
-    except ImportError:  # no flock on this platform: renames are still atomic one by one
-        pass
-    except OSError:
-        os.close(fd)
-        raise
-    return fd
-
-
-def write_reports(folder, files: dict[str, str | bytes]) -> list[Path]:
-    """Write text (or PNG bytes) into ``folder`` as one run's reports, all or nothing (see
-    :class:`ReportWriter`).
-
-    Raises
-    ------
-    ReportError
-        When the folder cannot be created or written.
-    """
-    with ReportWriter(folder) as writer:
-        writer.stage(files)
-        return writer.commit()
 
 
 def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
@@ -541,55 +285,4 @@ def plan_summary(route, *, config_path=None, run_id: str | None = None) -> dict:
         opt = route.reference.optimal_length
         summary["optimal_length_m"] = opt
         summary["suboptimality"] = p.length / opt - 1.0
-    return _clean(summary)
-
-
-def path_csv(waypoints, run_id: str | None = None, frame=None) -> str:
-    """Waypoints as CSV text (``x_m, y_m``, with a local frame also ``lon, lat`` in degrees,
-    and ``run_id``)."""
-    buf = io.StringIO()
-    w = np.asarray(waypoints, dtype=float)
-    if frame is None:
-        buf.write("x_m,y_m\n")
-        np.savetxt(buf, w, delimiter=",", fmt="%.12g")
-    else:
-        lon, lat = frame.to_lonlat(w[:, 0], w[:, 1])
-        buf.write("x_m,y_m,lon,lat\n")
-        np.savetxt(buf, np.column_stack([w, lon, lat]), delimiter=",",
-                   fmt=["%.12g", "%.12g", "%.9f", "%.9f"])
-    return _with_run_id(buf.getvalue(), run_id)
-
-
-def route_frame(route):
-    """The local frame of a route's city (longitude/latitude in reports), or None."""
-    return getattr(route.city, "frame", None)
-
-
-def lonlat_columns(route, xy) -> dict:
-    """``{"lon": ..., "lat": ...}`` of points of the route [deg], or {} without a frame."""
-    frame = route_frame(route)
-    if frame is None:
-        return {}
-    lon, lat = frame.to_lonlat(xy[:, 0], xy[:, 1])
-    return {"lon": lon, "lat": lat}
-
-
-def path_geojson(route, summary: dict) -> str:
-    """The route as a GeoJSON Feature (a LineString in longitude/latitude, RFC 7946) with its
-    length, DOC and planner as properties; needs a local frame."""
-    frame = route_frame(route)
-    wp = route.path.waypoints
-    lon, lat = frame.to_lonlat(wp[:, 0], wp[:, 1])
-    props = {"length_m": route.path.length, "doc_usd": summary.get("doc_usd"),
-             "planner": route.path.planner, "flight_time_s": summary.get("flight_time_s"),
-             "altitude_m": summary.get("altitude_m"), "run_id": summary.get("run_id"),
-             "tool": summary.get("tool")}
-    attribution = getattr(route.city, "attribution", None)
-    if attribution:
-        props["data_attribution"] = attribution
-    doc = {"type": "FeatureCollection", "features": [{
-        "type": "Feature", "properties": _clean(props),
-        "geometry": {"type": "LineString",
-                     "coordinates": [[round(float(a), 9), round(float(b), 9)]
-                                     for a, b in zip(lon, lat)]}}]}
-    return json.dumps(doc, indent=1, allow_nan=False) + "\n"
+    return json_safe(summary)

@@ -23,7 +23,7 @@ import pytest
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
-from docopt_cli.cli.reports import ReportWriter, write_reports
+from docopt_cli.reports.folder import ReportWriter, write_reports
 
 fcntl = pytest.importorskip("fcntl")
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
@@ -135,8 +135,8 @@ def test_a_writer_in_another_process_waits_for_the_lock(tmp_path):
     write_reports(tmp_path, _files("old"))
     fd = os.open(tmp_path, os.O_RDONLY)
     fcntl.flock(fd, fcntl.LOCK_SH)
-    code = ("import sys, json; from docopt_cli.cli.reports import write_reports; "
-            "from tests.cli.test_gap_reports import _files; "
+    code = ("import sys, json; from docopt_cli.reports.folder import write_reports; "
+            "from tests.reports.test_gap_reports import _files; "
             "write_reports(sys.argv[1], _files('other')); print('done')")
     proc = subprocess.Popen([sys.executable, "-c", code, str(tmp_path)], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
