@@ -77,14 +77,14 @@ def _section(name: str) -> str:
 
 def test_generated_reference_covers_every_model_of_the_config_modules():
     # Every model defined in the four modules is a section of its own, but the private
-    # helpers and MissionBase and FlightMission, whose fields are rows of SolveMission and
-    # PlanMission.
+    # helpers, MissionBase and FlightMission, whose fields are rows of SolveMission and
+    # PlanMission, and MissionConfig, whose fields are rows of SolveConfig and PlanConfig.
     modules = ["docopt_cli.config.solve", "docopt_cli.config.plan", "docopt_cli.config.battery",
                "docopt_cli.sweep.spec"]
     expected = {n for m in modules for n, c in vars(importlib.import_module(m)).items()
                 if isinstance(c, type) and issubclass(c, pydantic.BaseModel)
                 and c.__module__ == m and not n.startswith("_")
-                and n not in ("MissionBase", "FlightMission")}
+                and n not in ("MissionBase", "FlightMission", "MissionConfig")}
     assert {"SolveConfig", "PlanConfig", "SweepFile", "AircraftConfig", "WoehlerConfig",
             "Range", "Routes"} <= expected
     missing = sorted(n for n in expected if f"### {n}\n" not in GENERATED)

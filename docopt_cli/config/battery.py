@@ -10,7 +10,6 @@ from typing import Annotated, Any, Union
 from pydantic import (
     BaseModel,
     BeforeValidator,
-    ConfigDict,
     Discriminator,
     Field,
     Tag,
@@ -21,6 +20,7 @@ from pydantic import (
 
 from ..battery import Table
 from ..model import WaveDrag, Woehler
+from .base import Model as _Model
 from .quantities import (
     Angle,
     EnergyPrice,
@@ -34,10 +34,6 @@ from .quantities import (
 
 #: Most breakpoints of a voltage or resistance table.
 MAX_TABLE_POINTS = 1000
-
-
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 def _check_soc(soc: list[float], values: list[float], what: str) -> None:

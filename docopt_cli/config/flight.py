@@ -6,17 +6,14 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
+from .base import Model as _Model
 from .quantities import Altitude, Area, Duration, Fraction, Length, UnitError, Velocity, to_altitude
 
 #: Most candidate altitudes an altitude choice may have.
 MAX_CANDIDATES = 200
-
-
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class VtolConfig(_Model):

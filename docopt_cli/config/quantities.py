@@ -277,6 +277,15 @@ def _finite(value: int | float) -> float:
     return number
 
 
+def split_number(text: str) -> tuple[str, str] | None:
+    """The number that ``text`` starts with, in the syntax of quantity strings (a point for
+    decimals, an optional sign and exponent: ``-1.5e3``), and the rest of ``text``; or None
+    when it does not start with one. The one reading of a number's digits that the parsers of
+    quantities, plain numbers and memory sizes share."""
+    m = _NUMBER.match(text)
+    return None if m is None else (m.group(0), text[m.end():])
+
+
 def parse_number(value) -> float:
     """One finite number in the syntax of quantity strings: a point for decimals, no thousands
     separators, no spaces inside, an optional exponent (``-1.5e3``); or an int or float (a JSON
@@ -300,14 +309,14 @@ def parse_number(value) -> float:
         raise UnitError(f"number is too long (over {MAX_QUANTITY_LENGTH} characters)")
     if text.lower().lstrip("+-") in ("inf", "infinity", "nan", ".inf", ".nan"):
         raise UnitError(f"must be a finite number, not {text!r}")
-    m = _NUMBER.match(text)
-    if m is None:
+    split = split_number(text)
+    if split is None:
         raise UnitError(f"cannot read {text[:40]!r} as a number")
-    rest = text[m.end():]
+    digits, rest = split
     if rest:
         _check_number_end(text, rest, "")
         raise UnitError(f"cannot read {text[:40]!r} as a number")
-    number = float(m.group(0))
+    number = float(digits)
     if not math.isfinite(number):
         raise UnitError(f"{text!r} is not a finite number")
     return number
@@ -315,12 +324,12 @@ def parse_number(value) -> float:
 
 @lru_cache(maxsize=512)
 def _parse(text: str, kind: str) -> float:
-    m = _NUMBER.match(text)
-    if m is None:
+    split = split_number(text)
+    if split is None:
         raise UnitError(f"cannot read {text!r} as a quantity: it must start with a number")
-    rest = text[m.end():]
+    digits, rest = split
     _check_number_end(text, rest, ", then its unit")
-    number = float(m.group(0))
+    number = float(digits)
     if not rest.strip():  # a plain number in a string: already SI, like a YAML number
         if not math.isfinite(number):
             raise UnitError(f"{text!r} is not a finite number")
@@ -492,3 +501,57 @@ def to_altitude(value) -> float:
 Altitude = Annotated[float, BeforeValidator(to_altitude), WithJsonSchema({
     "anyOf": [{"type": "number"}, {"type": "string"}],
     "description": "number in m, a string with units, or a flight level (FL100)"})]
+
+
+#: Units of a memory size [bytes], by name in lower case (any case is read: ``GB``, ``MiB``).
+BYTE_UNITS = {"b": 1.0, "kb": 1e3, "mb": 1e6, "gb": 1e9, "tb": 1e12, "kib": 2.0 ** 10,
+              "mib": 2.0 ** 20, "gib": 2.0 ** 30, "tib": 2.0 ** 40}
+#: Most digits of a memory size's exponent (``1e15`` is read, ``1e100`` is not).
+MEMORY_EXPONENT_DIGITS = 2
+
+
+def to_memory_size(value) -> float | None:
+    """A memory size in bytes from a number (bytes) or a string ``"<number> <unit>"`` (a unit
+    of :data:`BYTE_UNITS` or none, for bytes: ``"8 GB"``, ``"512 MiB"``, ``"1.5e9"``); None
+    stays None. The number is read by :func:`split_number`, without a sign and with an
+    exponent of at most :data:`MEMORY_EXPONENT_DIGITS` digits.
+
+    Raises
+    ------
+    ValueError
+        For anything else: a boolean, a number that is not finite, a string that is not a
+        memory size (one message for all of them), another type.
+    """
+    if value is None:
+        return value
+    if isinstance(value, bool):
+        raise ValueError("expected a number of bytes or a string such as \"8 GB\", not a "
+                         "boolean")
+    if isinstance(value, (int, float)):
+        if not math.isfinite(float(value)):
+            raise ValueError("must be a finite number of bytes")
+        return float(value)
+    if isinstance(value, str):
+        size = _memory_size(value)
+        if size is None:
+            raise ValueError(f"cannot read {value[:40]!r} as a memory size (write e.g. "
+                             "\"8 GB\" or \"512 MiB\")")
+        return size
+    raise ValueError(f"expected a number of bytes or a string such as \"8 GB\", got "
+                     f"{type(value).__name__}")
+
+
+def _memory_size(text: str) -> float | None:
+    """The bytes of a memory size string, or None when it is not one."""
+    split = split_number(text.strip())
+    if split is None:
+        return None
+    digits, rest = split
+    mantissa, _, exponent = digits.lower().partition("e")
+    unit = rest.strip()
+    if digits[0] in "+-" or len(exponent.lstrip("+-")) > MEMORY_EXPONENT_DIGITS or \
+            not unit.isascii() or (unit != "" and unit.lower() not in BYTE_UNITS):
+        return None
+    # mantissa times a power of ten, as memory sizes have always been read (to the last bit)
+    number = float(mantissa) * (10.0 ** int(exponent) if exponent else 1.0)
+    return number * BYTE_UNITS.get(unit.lower(), 1.0)

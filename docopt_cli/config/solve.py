@@ -8,13 +8,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
+from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
 from ..battery import Battery, Table, charge_capacity_from_energy
 from ..model import Aircraft, Costs, CruiseMission, Vtol, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
+from .base import Model as _Model
 from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
 from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig, check_profile
 from .quantities import (
@@ -34,19 +35,15 @@ from .quantities import (
     SpecificEnergy,
     TimeCost,
     Tsfc,
-    UnitError,
     Velocity,
     Voltage,
 )
+from .readers import read_wind_file
 
 #: Energy prices doc-aero solves, when not zero [USD/J]: 1e-6 to 1e4 USD/kWh.
 ENERGY_PRICE_RANGE = (1e-6 / KILOWATT_HOUR, 1e4 / KILOWATT_HOUR)
 #: Largest time cost [USD/s]: 1e8 USD/h.
 MAX_TIME_COST = 1e8 / HOUR
-
-
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class AircraftConfig(_Model):
@@ -315,143 +312,6 @@ class WindConfig(_Model):
         return self
 
 
-#: Units of the columns of a wind file, by header suffix (``speed_kn``, ``distance_km``).
-WIND_FILE_SUFFIXES = {
-    "m": ("length", 1.0), "km": ("length", 1000.0), "nmi": ("length", 1852.0),
-    "mps": ("velocity", 1.0), "ms": ("velocity", 1.0), "kmh": ("velocity", 1.0 / 3.6),
-    "kn": ("velocity", 1852.0 / 3600.0), "kt": ("velocity", 1852.0 / 3600.0),
-    "mph": ("velocity", 0.44704), "deg": ("angle", math.pi / 180.0), "rad": ("angle", 1.0),
-}
-_WIND_COLUMNS = {"distance": "length", "headwind": "velocity", "crosswind": "velocity",
-                 "speed": "velocity", "direction": "angle"}
-
-
-def count_rows(text: str) -> int:
-    """An upper bound on the number of CSV rows in ``text`` (lines ended by a line feed, a
-    carriage return and line feed, or a lone carriage return, which the csv module also takes
-    for a line end), counted without parsing."""
-    return max(text.count("\n"), text.count("\r")) + 1
-
-
-#: Most rows of a wind file along the route, or of a wind field's grid (counted before parsing).
-MAX_WIND_ROWS = 4_000_000
-
-
-def read_unit_csv(path: Path, label: str, kinds: dict[str, str], expected: str,
-                  limit: int = 100_000_000, max_rows: int | None = MAX_WIND_ROWS
-                  ) -> dict[str, np.ndarray]:
-    """A CSV file of numbers whose header names columns of ``kinds`` (name -> ``"length"``,
-    ``"velocity"`` or ``"angle"``), each with an optional unit suffix of
-    :data:`WIND_FILE_SUFFIXES` (``distance_km``, ``u_kn``; without one: m, m/s, and degrees for
-    angles). Every row must give every column a finite number, written as quantity strings
-    write it (:func:`~docopt_cli.config.quantities.parse_number`), that stays finite in SI.
-    At most ``max_rows`` rows, counted (with any line ending) before a row is parsed; the rows
-    are parsed one at a time into compact arrays. Returns SI arrays by column.
-
-    Raises
-    ------
-    ValueError
-        With a message that starts with ``label:`` and names the file (and the line).
-    """
-    import csv
-    import io
-    from array import array
-
-    from .files import FileProblem, read_limited
-    from .quantities import parse_number
-
-    def problem(text):
-        return ValueError(f"{label}: {path}{'' if text.startswith(':') else ' '}{text}")
-
-    try:
-        text = read_limited(path, limit, f"{label.replace('_', ' ')}s").decode("utf-8-sig")
-    except FileProblem as exc:
-        raise problem("not found" if str(exc) == "no such file" else f": {exc}") from None
-    except UnicodeDecodeError:
-        raise problem("is not UTF-8 text") from None
-    if max_rows is not None and count_rows(text) > max_rows + 2:  # before parsing them all
-        raise problem(f"has more than {max_rows:,} rows")
-    if "\x00" in text:
-        raise problem("is not a text file (it holds NUL characters)")
-    reader = csv.reader(io.StringIO(text, newline=""))
-    try:
-        header = next((r for r in reader if r and any(c.strip() for c in r)), None)
-        if header is None:
-            raise problem("needs a header and at least one row")
-        columns: dict[str, tuple[int, float]] = {}
-        for i, raw in enumerate(header):
-            name = raw.strip().lower()
-            base, _, suffix = name.partition("_") if name not in kinds else (name, "", "")
-            if base not in kinds:
-                raise problem(f"has a column doc-aero does not use: {raw.strip()[:40]!r} "
-                              f"(expected {expected})")
-            if base in columns:
-                raise problem(f"has the column {base} twice")
-            kind = kinds[base]
-            if suffix:
-                if suffix not in WIND_FILE_SUFFIXES or WIND_FILE_SUFFIXES[suffix][0] != kind:
-                    raise problem(f"column {raw.strip()[:40]!r}: unknown unit suffix "
-                                  f"{suffix[:20]!r} for a {kind}")
-                factor = WIND_FILE_SUFFIXES[suffix][1]
-            else:
-                factor = math.pi / 180.0 if kind == "angle" else 1.0
-            columns[base] = (i, factor)
-        values = {name: array("d") for name in columns}
-        for row in reader:
-            if not row or not any(c.strip() for c in row):
-                continue
-            line = reader.line_num
-            if len(row) != len(header):
-                raise problem(f"line {line} has {len(row)} values, expected {len(header)}")
-            for name, (i, factor) in columns.items():
-                try:
-                    value = parse_number(row[i]) * factor
-                except UnitError as exc:
-                    raise problem(f"line {line}: {name}: {exc}") from None
-                if not math.isfinite(value):
-                    raise problem(f"line {line}: {name}: {row[i].strip()[:30]!r} is too large "
-                                  "(not a finite number in SI units)")
-                values[name].append(value)
-    except csv.Error as exc:
-        raise problem(f"is not a valid CSV file ({exc})") from None
-    if not values or not len(next(iter(values.values()))):
-        raise problem("needs a header and at least one row")
-    return {name: np.frombuffer(arr, dtype=float).copy() for name, arr in values.items()}
-
-
-def read_wind_file(path: Path, limit: int = 100_000_000) -> dict[str, np.ndarray]:
-    """A wind profile along the route from a CSV file: a column ``distance`` and either
-    ``headwind`` (and optionally ``crosswind``) or ``speed`` and ``direction``, each name with an
-    optional unit suffix (``distance_km``, ``headwind_kn``, ``direction_deg``; without one: m,
-    m/s, and degrees for directions). Distances must increase. Returns SI arrays by column.
-
-    Raises
-    ------
-    ValueError
-        With a message that starts with ``wind_file:``.
-    """
-    def problem(text):
-        return ValueError(f"wind_file: {path} {text}")
-
-    data = read_unit_csv(path, "wind_file", _WIND_COLUMNS, "distance and headwind[, "
-                         "crosswind] or speed and direction", limit, max_rows=MAX_WIND_ROWS)
-    names = set(data)
-    if "distance" not in names or not ({"headwind"} <= names or {"speed", "direction"} <= names):
-        raise problem("needs the columns distance and headwind (crosswind optional), or "
-                      "distance, speed and direction")
-    if "headwind" in names and ({"speed", "direction"} & names):
-        raise problem("gives both headwind and speed/direction columns: choose one form")
-    d = data["distance"]
-    if np.any(np.diff(d) <= 0) or d[0] < 0:
-        raise problem("distances must start at 0 or more and increase from row to row")
-    if "speed" in data and np.any(data["speed"] < 0):
-        raise problem("wind speeds must be >= 0")
-    for name in ("headwind", "crosswind", "speed"):
-        if name in data and np.any(np.abs(data[name]) > 200):
-            raise problem(f"{name} values must be within 200 m/s")
-    return data
-
-
 class FlightMission(MissionBase, FlightFields):
     """A mission with the whole flight's keys (``profile: whole``): a solve's or a plan's."""
 
@@ -532,7 +392,10 @@ class SolverConfig(_Model):
     maxiter: int = Field(50, ge=2, le=1000, description="Largest number of shooting iterations.")
 
 
-class _MissionConfig(_Model):
+class MissionConfig(_Model):
+    """What a solve and a plan config share: the aircraft, its costs, the mission and the
+    solver's settings, and the checks of the mission against the aircraft."""
+
     aircraft: AircraftConfig
     mission: FlightMission
     costs: CostsConfig
@@ -597,6 +460,7 @@ class _MissionConfig(_Model):
             raise ValueError("\n".join(problems))
 
     def cruise_mission(self, distance: float) -> CruiseMission:
+        """The core's cruise mission over ``distance`` [m], in SI."""
         m = self.mission
         q0, reserve = self._charges(m)
         wind = m.core_wind() if isinstance(m, SolveMission) else None
@@ -675,7 +539,7 @@ class _MissionConfig(_Model):
             m.fuel_reserve > 0
 
 
-class SolveConfig(_MissionConfig):
+class SolveConfig(MissionConfig):
     """``doc-aero solve``: an aircraft, its costs and a cruise of given length."""
 
     mission: SolveMission

@@ -122,12 +122,11 @@ def test_a_coordinate_that_overflows_in_si_is_refused(tmp_path):
 @pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
 def test_row_limits_hold_in_every_path_and_for_every_line_ending(tmp_path, monkeypatch,
                                                                  newline):
-    from docopt_cli.config import plan as plan_config
-    from docopt_cli.config import solve as solve_config
+    from docopt_cli.config import readers
 
-    monkeypatch.setattr(solve_config, "MAX_WIND_ROWS", 10)
-    monkeypatch.setattr(plan_config, "MAX_FIELD_POINTS", 10)
-    monkeypatch.setattr(plan_config, "MAX_OBSTACLE_ROWS", 10)
+    monkeypatch.setattr(readers, "MAX_WIND_ROWS", 10)
+    monkeypatch.setattr(readers, "MAX_FIELD_POINTS", 10)
+    monkeypatch.setattr(readers, "MAX_OBSTACLE_ROWS", 10)
     parsed = []
     from docopt_cli.config import quantities
 
@@ -153,12 +152,12 @@ def test_row_limits_hold_in_every_path_and_for_every_line_ending(tmp_path, monke
 def test_a_sparse_grid_is_refused_before_it_is_allocated(tmp_path, monkeypatch):
     # 3 rows on a diagonal name 3 x 3 = 9 grid points; with the limit at 4 the reader must not
     # allocate the grid (with 4,000,000 rows on a diagonal it was 16e12 points).
-    from docopt_cli.config import plan as plan_config
+    from docopt_cli.config import readers
 
-    monkeypatch.setattr(plan_config, "MAX_FIELD_POINTS", 4)
+    monkeypatch.setattr(readers, "MAX_FIELD_POINTS", 4)
     field = _wind_csv(tmp_path, ["0,0,1,0", "1000,1000,1,0", "2000,2000,1,0"])
     with pytest.raises(ValueError, match=r"3 x values times 3 y values need 9 rows, it has 3"):
-        plan_config.read_wind_field(field)
+        readers.read_wind_field(field)
 
 
 # -------------------------------------------------------------------------------- NetCDF

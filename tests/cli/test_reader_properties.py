@@ -85,7 +85,7 @@ OBSTACLES = "x,y,radius,height\n1500,0,100,400\n2 km,300 m,50 m,200 ft\n-10,5,1,
 @SETTINGS
 @given(data=_contents(FIELD_CSV.encode()))
 def test_the_wind_field_csv_reader(tmp_path, data):
-    from docopt_cli.config.plan import read_wind_field
+    from docopt_cli.config.readers import read_wind_field
 
     field = _check(read_wind_field, tmp_path / "w.csv", data, "wind_field: ")
     if field is not None:
@@ -98,7 +98,7 @@ def test_the_wind_field_csv_reader(tmp_path, data):
 @SETTINGS
 @given(data=_contents(WIND_FILE.encode()))
 def test_the_wind_file_reader(tmp_path, data):
-    from docopt_cli.config.solve import read_wind_file
+    from docopt_cli.config.readers import read_wind_file
 
     table = _check(read_wind_file, tmp_path / "w.csv", data, "wind_file: ")
     if table is not None:
@@ -109,7 +109,7 @@ def test_the_wind_file_reader(tmp_path, data):
 @SETTINGS
 @given(data=_contents(OBSTACLES.encode()))
 def test_the_obstacles_reader(tmp_path, data):
-    from docopt_cli.config.plan import read_obstacles_csv
+    from docopt_cli.config.readers import read_obstacles_csv
 
     rows = _check(read_obstacles_csv, tmp_path / "o.csv", data, "obstacles_file: ")
     if rows is not None:
@@ -133,7 +133,7 @@ def _classic_bytes() -> bytes:
 @SETTINGS
 @given(data=st.data())
 def test_the_netcdf_reader_on_classic_files(tmp_path, data):
-    from docopt_cli.config.plan import read_wind_field_netcdf
+    from docopt_cli.config.readers import read_wind_field_netcdf
 
     content = data.draw(_contents(bytes(_classic_bytes())))
     field = _check(read_wind_field_netcdf, tmp_path / "w.nc", content, "wind_field: ")
@@ -149,7 +149,7 @@ def test_the_netcdf_reader_on_netcdf4_headers(tmp_path, data):
     # Mutations of a NetCDF4 (HDF5) file confined to its first bytes (the superblock and the
     # header), where the reader's checks run; random bytes after the HDF5 signature.
     netCDF4 = pytest.importorskip("netCDF4")
-    from docopt_cli.config.plan import read_wind_field_netcdf
+    from docopt_cli.config.readers import read_wind_field_netcdf
 
     valid = tmp_path / "valid.nc"
     if not valid.exists():
@@ -245,8 +245,12 @@ def test_the_osm_reader(tmp_path, data, suffix):
 
 def test_the_valid_seeds_are_read(tmp_path):
     # The mutations start from valid files (else they would test one error path only).
-    from docopt_cli.config.plan import read_obstacles_csv, read_wind_field, read_wind_field_netcdf
-    from docopt_cli.config.solve import read_wind_file
+    from docopt_cli.config.readers import (
+        read_obstacles_csv,
+        read_wind_field,
+        read_wind_field_netcdf,
+        read_wind_file,
+    )
 
     for name, text, read in (("f.csv", FIELD_CSV, read_wind_field),
                              ("w.csv", WIND_FILE, read_wind_file),

@@ -13,7 +13,7 @@ import yaml
 xarray = pytest.importorskip("xarray")
 
 from docopt_cli.config import ConfigError, load_config  # noqa: E402
-from docopt_cli.config.plan import read_wind_field, read_wind_field_netcdf  # noqa: E402
+from docopt_cli.config.readers import read_wind_field, read_wind_field_netcdf  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 X = np.array([0.0, 500.0, 1500.0, 3000.0])
@@ -114,7 +114,7 @@ def test_a_plan_config_takes_a_netcdf_field_and_without_xarray_says_what_to_inst
 
 
 def test_coordinates_that_are_not_monotonic_a_folder_and_a_huge_file(tmp_path, monkeypatch):
-    from docopt_cli.config import plan as plan_config
+    from docopt_cli.config import readers
 
     with pytest.raises(ValueError, match="finite and strictly monotonic"):
         read_wind_field_netcdf(_write(tmp_path / "z.nc", x=X[[0, 2, 1, 3]]))
@@ -123,6 +123,6 @@ def test_coordinates_that_are_not_monotonic_a_folder_and_a_huge_file(tmp_path, m
         read_wind_field_netcdf(tmp_path / "dir.nc")
     with pytest.raises(ValueError, match="not found"):
         read_wind_field_netcdf(tmp_path / "missing.nc")
-    monkeypatch.setattr(plan_config, "MAX_NETCDF_BYTES", 100)
+    monkeypatch.setattr(readers, "MAX_NETCDF_BYTES", 100)
     with pytest.raises(ValueError, match="MB, more than"):
         read_wind_field_netcdf(_write(tmp_path / "w.nc"))

@@ -205,14 +205,14 @@ def test_length_cost_never_takes_the_cost_aware_path():
 
 
 def test_a_wind_file_too_long_is_refused_before_it_is_parsed(tmp_path, monkeypatch):
-    from docopt_cli.config import solve as solve_config
+    from docopt_cli.config import readers
 
     path = tmp_path / "w.csv"
     path.write_text("x,y,u,v\n" + "0,0,1,0\n" * 50)
     parsed = []
     monkeypatch.setattr("csv.reader", lambda *a, **k: parsed.append(1) or iter(()))
     with pytest.raises(ValueError, match="has more than 10 rows"):
-        solve_config.read_unit_csv(path, "wind_field", {"x": "length"}, "x", max_rows=10)
+        readers.read_unit_csv(path, "wind_field", {"x": "length"}, "x", max_rows=10)
     assert not parsed
 
 
