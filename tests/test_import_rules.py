@@ -13,8 +13,14 @@ module is imported, so the rules hold whatever is installed.
   as an attribute of an imported module; bench/ included): but for :data:`KNOWN_PRIVATE`, names
   of cruise/ that planning/wind.py reads. A private module (``_jit``, ``_*_numba``) is imported
   only from within its own package.
+- No private name crosses from one top-level part of the package to another (``cli``,
+  ``config``, ``reports``, ``planning``, ``cruise``, a top-level module such as ``runs``), nor
+  a module boundary within the edge packages (``cli``, ``config``, ``reports``, ``sweep``):
+  but for :data:`KNOWN_PRIVATE` (the cruise/ names above) and :data:`KNOWN_PRIVATE_EDGE`.
+- reports/ imports nothing of the CLI or the sweep (both use it); sweep/ imports nothing of the
+  CLI (the CLI's ``sweep`` command drives it).
 - The old flat layout is gone: no shim module re-exports the moved names (a monkeypatch
-  through a re-export would patch the wrong module).
+  through a re-export would patch the wrong module); nor is ``cli/reports.py`` back.
 
 Each known exception must still occur (a stale entry fails, so that the lists only shrink).
 """
@@ -46,6 +52,14 @@ KNOWN_PRIVATE = {
     ("docopt_cli.planning.wind", "docopt_cli.cruise.optimality", "_constants"):
         "the solver's constants that optimal_airspeed takes; no public name yet",
 }
+#: Private names that cross a module boundary within an edge package: (importer, module,
+#: name) -> why.
+KNOWN_PRIVATE_EDGE = {
+    ("docopt_cli.cli.sweep_cmd", "docopt_cli.cli.app", "_fail"):
+        "the sweep command reports a failure as the other commands do (cli/ alone)",
+}
+#: Edge packages: no private name crosses a module boundary within them.
+EDGE = ("cli", "config", "reports", "sweep")
 #: The flat modules of planning/ before issue 27: none may come back (as a shim or otherwise).
 OLD_MODULES = ("geometry", "visibility", "polygons", "polygon_city", "city",
                "polygon_visibility", "polyanya", "route_mesh", "rrt", "roadmap",
@@ -343,3 +357,71 @@ def test_the_old_flat_modules_are_gone(old):
     base = ROOT / PACKAGE / "planning"
     assert not (base / f"{old}.py").exists() and not (base / old).is_dir()
     assert f"{PLANNING}.{old}" not in MODULES
+
+
+def _part(name: str) -> str:
+    """The top-level part of the package that a module belongs to: ``cli`` for
+    ``docopt_cli.cli.app``, ``runs`` for ``docopt_cli.runs`` (the package itself for its
+    ``__init__``)."""
+    parts = name.split(".")
+    return parts[1] if len(parts) > 1 else parts[0]
+
+
+def _private_crossings(uses: list[Use]) -> set[tuple[str, str, str]]:
+    """``(importer, module, name)`` of each private name read across a module boundary."""
+    return {(u.source, u.target, u.name) for u in uses
+            if u.target != u.source and _private(u.name) and u.name is not None}
+
+
+def test_no_private_name_crosses_between_top_level_packages():
+    crossing = {c for c in _private_crossings(USES) if _part(c[0]) != _part(c[1])}
+    unexpected = crossing - set(KNOWN_PRIVATE)
+    assert not unexpected, sorted(unexpected)
+    stale = set(KNOWN_PRIVATE) - crossing
+    assert not stale, f"no longer used, remove from KNOWN_PRIVATE: {sorted(stale)}"
+
+
+def test_no_private_name_crosses_a_module_boundary_within_the_edge():
+    crossing = {c for c in _private_crossings(USES)
+                if _part(c[0]) == _part(c[1]) and _part(c[0]) in EDGE}
+    unexpected = crossing - set(KNOWN_PRIVATE_EDGE)
+    assert not unexpected, sorted(unexpected)
+    stale = set(KNOWN_PRIVATE_EDGE) - crossing
+    assert not stale, f"no longer used, remove from KNOWN_PRIVATE_EDGE: {sorted(stale)}"
+
+
+def test_the_private_name_rules_see_a_planted_crossing(tmp_path):
+    # The two rules above are vacuous if a crossing is not seen: a sweep module that reads a
+    # private name of cli/ (as sweep/run.py read cli.reports._clean) and one of config/ that
+    # reads another config module's private name (as config/plan.py read solve._Model).
+    sweep = tmp_path / "sweep_fake.py"
+    sweep.write_text("def f():\n    from ..cli.plots import _draw_wind\n    return _draw_wind\n")
+    config = tmp_path / "config_fake.py"
+    config.write_text("from . import quantities\nX = quantities._parse\n")
+    found = _private_crossings(uses(f"{PACKAGE}.sweep.fake", sweep, False)
+                               + uses(f"{PACKAGE}.config.fake", config, False))
+    assert found == {(f"{PACKAGE}.sweep.fake", f"{PACKAGE}.cli.plots", "_draw_wind"),
+                     (f"{PACKAGE}.config.fake", f"{PACKAGE}.config.quantities", "_parse")}
+    assert _part(f"{PACKAGE}.sweep.fake") != _part(f"{PACKAGE}.cli.plots")
+    assert _part(f"{PACKAGE}.config.fake") == _part(f"{PACKAGE}.config.quantities") == "config"
+
+
+def test_reports_import_nothing_of_the_cli_or_the_sweep():
+    reports = _targets(f"{PACKAGE}.reports")
+    assert f"{PACKAGE}.reports.formats" in reports[f"{PACKAGE}.reports.summary"]  # it sees them
+    for name, targets in reports.items():
+        assert not {t for t in targets if _within(t, f"{PACKAGE}.cli")
+                    or _within(t, f"{PACKAGE}.sweep")}, name
+
+
+def test_the_sweep_imports_nothing_of_the_cli():
+    sweep = _targets(f"{PACKAGE}.sweep")
+    assert any(f"{PACKAGE}.reports.folder" in t for t in sweep.values())  # it uses reports/
+    for name, targets in sweep.items():
+        assert not {t for t in targets if _within(t, f"{PACKAGE}.cli")}, name
+
+
+def test_cli_reports_is_gone():
+    # Split into reports/ (issue 27): no shim left at the old path.
+    assert not (ROOT / PACKAGE / "cli" / "reports.py").exists()
+    assert f"{PACKAGE}.cli.reports" not in MODULES
