@@ -241,75 +241,132 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
              solver_options, progress, wind, notes: list[str], *,
              walled_in_checked: bool) -> RoutePlan:
     """Plan among the blocking obstacles and solve the cruise along the path (the planners
-    skip the walled-in test when ``plan_route`` ran it)."""
+    skip the walled-in test when ``plan_route`` ran it): the edge cost of the wind (a field,
+    a uniform wind, or still air), the path, the exact reference, and the cruise along it."""
+    check = not walled_in_checked
     straight = float(math.hypot(*(g - s)))
-    # The DOC rate of the optimal cruise over the straight line: the edge cost per metre.
-    leg = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=straight))
-    leg_solution = solve_cruise(leg, **solver_options)
-    if not leg_solution.has_profile:
-        raise PlanningError(leg_solution.message, leg_solution.status.value)
+    leg, leg_solution = _straight_leg(aircraft, costs, mission, straight, solver_options)
     per_metre = leg_solution.doc_usd / straight
     edge_cost: LengthCost | HeadingCost | FieldCost = LengthCost(per_metre)
     initial_path = None
     calm_exact = None
     if isinstance(wind, WindField):
-        if settings.algorithm == "visibility":
-            raise PlanningError("the exact planner does not take a wind field: plan with "
-                                "informed_rrt_star or rrt_star")
-        edge_cost = FieldCost(leg, wind, float(leg_solution.weight[0]),
-                              float(leg_solution.costate[0]))
-        outside = [name for name, p in (("start", s), ("goal", g)) if not wind.covers(p)]
-        if outside:
-            notes.append(f"the wind field's grid does not cover the {' and the '.join(outside)}"
-                         ": its edge values hold there")
-        # The exact still-air route: informed RRT*'s first incumbent, and the comparison. Its
-        # time counts in the planner's budget and its planning time.
-        calm_exact = run_planner(s, g, disks, area, dataclasses.replace(
-            settings, algorithm="visibility"), LengthCost(per_metre),
-            check_separation=not walled_in_checked)
-        if settings.time_limit is not None:
-            left = settings.time_limit - calm_exact.planning_time
-            if left < 0.1 * settings.time_limit:
-                notes.append(f"the exact still-air route took {calm_exact.planning_time:.2f} s "
-                             f"of the {settings.time_limit:g} s budget: little or none was "
-                             "left for sampling")
-            settings = dataclasses.replace(settings, time_limit=max(left, 1e-3))
-        flyable = calm_exact.success and bool(np.isfinite(np.sum(edge_cost(
-            calm_exact.waypoints[:-1], calm_exact.waypoints[1:]))))
-        if calm_exact.success and not flyable:
-            notes.append("the exact still-air route cannot be flown in this wind field (no "
-                         "airspeed makes headway on part of it)")
-        if not calm_exact.success:
-            notes.append(f"no exact still-air route ({calm_exact.message}): "
-                         f"{settings.algorithm} samples from scratch, and there is no "
-                         "still-air route to compare with")
-        elif settings.algorithm == "informed_rrt_star" and flyable:
-            initial_path = calm_exact.waypoints
-            notes.append("in a wind field informed RRT* starts from the exact still-air route "
-                         "(costed in the field) and keeps it unless it finds a cheaper one; no "
-                         "planner's path is proven optimal")
-        else:
-            notes.append("in a wind field no planner's path is proven optimal (rrt_star "
-                         "samples from scratch; informed_rrt_star would start from the exact "
-                         "still-air route)")
+        edge_cost, calm_exact, initial_path, settings = _in_a_wind_field(
+            leg, leg_solution, per_metre, wind, s, g, disks, area, settings, notes, check)
     elif wind is not None and wind.speed > 0:
-        edge_cost = HeadingCost(leg, wind, float(leg_solution.weight[0]),
-                                float(leg_solution.costate[0]))
-        if not edge_cost.convex:
-            notes.append("in this wind the cost per metre is not a convex function of the "
-                         "displacement (the wind is strong against the airspeed): straight "
-                         "segments may not be optimal between obstacles, and no planner's "
-                         "path is proven optimal")
-        if settings.algorithm == "visibility" \
-                and not exact_planner(disks, edge_cost).minimizes_cost:
-            notes.append("the exact planner among polygons takes the wind only where its cost "
-                         "is convex: its path is the still-air shortest path, costed and "
-                         "flown in this wind")
+        edge_cost = _in_a_uniform_wind(leg, leg_solution, wind, disks, settings, notes)
     path = run_planner(s, g, disks, area, settings, edge_cost, progress,
-                       check_separation=not walled_in_checked, initial_path=initial_path)
+                       check_separation=check, initial_path=initial_path)
     if calm_exact is not None:
         path = dataclasses.replace(path, planning_time=path.planning_time
                                    + calm_exact.planning_time)
+    reference = _reference(path, s, g, disks, area, settings, wind, notes, check)
+    still_air_route_doc = None
+    if isinstance(edge_cost, (HeadingCost, FieldCost)):
+        flown = dataclasses.replace(mission, distance=path.length,
+                                    wind=edge_cost.path_wind(path.waypoints))
+        still_air_route_doc = _still_air_route_doc(
+            aircraft, costs, mission, edge_cost, calm_exact, per_metre, s, g, disks, area,
+            settings, solver_options, check)
+    else:
+        flown = dataclasses.replace(mission, distance=path.length)
+    problem = CruiseProblem(aircraft, costs, flown)
+    cruise = solve_cruise(problem, **solver_options)
+    return RoutePlan(path, cruise, problem, straight, disks, reference, per_metre, city,
+                     clearance, wind, tuple(notes), still_air_route_doc)
+
+
+def _straight_leg(aircraft, costs, mission, straight, solver_options):
+    """The optimal cruise over the straight line (its DOC rate is the edge cost per metre),
+    as ``(problem, solution)``.
+
+    Raises
+    ------
+    PlanningError
+        When that cruise has no profile.
+    """
+    leg = CruiseProblem(aircraft, costs, dataclasses.replace(mission, distance=straight))
+    leg_solution = solve_cruise(leg, **solver_options)
+    if not leg_solution.has_profile:
+        raise PlanningError(leg_solution.message, leg_solution.status.value)
+    return leg, leg_solution
+
+
+def _in_a_wind_field(leg, leg_solution, per_metre, wind, s, g, disks, area, settings,
+                     notes: list[str], check: bool):
+    """The edge cost in a wind field, and the exact still-air route planned first (informed
+    RRT*'s first incumbent, and the comparison; its time counts in the planner's budget), as
+    ``(edge_cost, calm_exact, initial_path, settings)`` with what is left of the budget."""
+    if settings.algorithm == "visibility":
+        raise PlanningError("the exact planner does not take a wind field: plan with "
+                            "informed_rrt_star or rrt_star")
+    edge_cost = FieldCost(leg, wind, float(leg_solution.weight[0]),
+                          float(leg_solution.costate[0]))
+    outside = [name for name, p in (("start", s), ("goal", g)) if not wind.covers(p)]
+    if outside:
+        notes.append(f"the wind field's grid does not cover the {' and the '.join(outside)}"
+                     ": its edge values hold there")
+    # The exact still-air route: informed RRT*'s first incumbent, and the comparison. Its
+    # time counts in the planner's budget and its planning time.
+    calm_exact = run_planner(s, g, disks, area, dataclasses.replace(
+        settings, algorithm="visibility"), LengthCost(per_metre),
+        check_separation=check)
+    if settings.time_limit is not None:
+        left = settings.time_limit - calm_exact.planning_time
+        if left < 0.1 * settings.time_limit:
+            notes.append(f"the exact still-air route took {calm_exact.planning_time:.2f} s "
+                         f"of the {settings.time_limit:g} s budget: little or none was "
+                         "left for sampling")
+        settings = dataclasses.replace(settings, time_limit=max(left, 1e-3))
+    flyable = calm_exact.success and bool(np.isfinite(np.sum(edge_cost(
+        calm_exact.waypoints[:-1], calm_exact.waypoints[1:]))))
+    initial_path = None
+    if calm_exact.success and not flyable:
+        notes.append("the exact still-air route cannot be flown in this wind field (no "
+                     "airspeed makes headway on part of it)")
+    if not calm_exact.success:
+        notes.append(f"no exact still-air route ({calm_exact.message}): "
+                     f"{settings.algorithm} samples from scratch, and there is no "
+                     "still-air route to compare with")
+    elif settings.algorithm == "informed_rrt_star" and flyable:
+        initial_path = calm_exact.waypoints
+        notes.append("in a wind field informed RRT* starts from the exact still-air route "
+                     "(costed in the field) and keeps it unless it finds a cheaper one; no "
+                     "planner's path is proven optimal")
+    else:
+        notes.append("in a wind field no planner's path is proven optimal (rrt_star "
+                     "samples from scratch; informed_rrt_star would start from the exact "
+                     "still-air route)")
+    return edge_cost, calm_exact, initial_path, settings
+
+
+def _in_a_uniform_wind(leg, leg_solution, wind, disks, settings, notes: list[str]):
+    """The edge cost in a uniform wind, by heading, with notes on what it does to the
+    planners' optimality."""
+    edge_cost = HeadingCost(leg, wind, float(leg_solution.weight[0]),
+                            float(leg_solution.costate[0]))
+    if not edge_cost.convex:
+        notes.append("in this wind the cost per metre is not a convex function of the "
+                     "displacement (the wind is strong against the airspeed): straight "
+                     "segments may not be optimal between obstacles, and no planner's "
+                     "path is proven optimal")
+    if settings.algorithm == "visibility" \
+            and not exact_planner(disks, edge_cost).minimizes_cost:
+        notes.append("the exact planner among polygons takes the wind only where its cost "
+                     "is convex: its path is the still-air shortest path, costed and "
+                     "flown in this wind")
+    return edge_cost
+
+
+def _reference(path, s, g, disks, area, settings, wind, notes: list[str], check: bool):
+    """The exact reference of ``settings.reference`` (the path itself for the exact planner),
+    or None.
+
+    Raises
+    ------
+    PlanningError
+        When the path was not found (with the reference's message when it failed too).
+    """
     reference = None
     if settings.reference and isinstance(wind, WindField):
         notes.append("no exact reference in a wind field (the exact planner does not take it)")
@@ -317,7 +374,7 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         # The optional reference is outside the planner's time budget.
         reference = run_planner(s, g, disks, area, dataclasses.replace(
             settings, algorithm="visibility", time_limit=None),
-            check_separation=not walled_in_checked)
+            check_separation=check)
     elif settings.algorithm == "visibility":
         reference = path
     if not path.success:
@@ -326,26 +383,23 @@ def _plan_on(aircraft, costs, mission, s, g, city, disks, area, settings, cleara
         raise PlanningError(path.message)
     if reference is not None and not reference.success:
         notes.append(f"no exact reference: {reference.message}")
-    still_air_route_doc = None
-    if isinstance(edge_cost, (HeadingCost, FieldCost)):
-        flown = dataclasses.replace(mission, distance=path.length,
-                                    wind=edge_cost.path_wind(path.waypoints))
-        # What planning with the wind saves: the still-air route, flown in this wind at its
-        # own optimal airspeeds (in a wind field the exact one, else the same planner's).
-        if calm_exact is not None:  # a wind field: the exact still-air route, if found
-            calm_path = calm_exact
-        else:
-            calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre),
-                                    check_separation=not walled_in_checked)
-        if calm_path.success:
-            calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
-                mission, distance=calm_path.length,
-                wind=edge_cost.path_wind(calm_path.waypoints)))
-            calm_cruise = solve_cruise(calm_problem, **solver_options)
-            still_air_route_doc = calm_cruise.doc_usd if calm_cruise.success else None
+    return reference
+
+
+def _still_air_route_doc(aircraft, costs, mission, edge_cost, calm_exact, per_metre, s, g,
+                         disks, area, settings, solver_options, check: bool):
+    """What planning with the wind saves: the DOC of the still-air route flown in this wind
+    at its own optimal airspeeds (in a wind field the exact one, else the same planner's), or
+    None when there is no such route or its cruise fails."""
+    if calm_exact is not None:  # a wind field: the exact still-air route, if found
+        calm_path = calm_exact
     else:
-        flown = dataclasses.replace(mission, distance=path.length)
-    problem = CruiseProblem(aircraft, costs, flown)
-    cruise = solve_cruise(problem, **solver_options)
-    return RoutePlan(path, cruise, problem, straight, disks, reference, per_metre, city,
-                     clearance, wind, tuple(notes), still_air_route_doc)
+        calm_path = run_planner(s, g, disks, area, settings, LengthCost(per_metre),
+                                check_separation=check)
+    if not calm_path.success:
+        return None
+    calm_problem = CruiseProblem(aircraft, costs, dataclasses.replace(
+        mission, distance=calm_path.length,
+        wind=edge_cost.path_wind(calm_path.waypoints)))
+    calm_cruise = solve_cruise(calm_problem, **solver_options)
+    return calm_cruise.doc_usd if calm_cruise.success else None
