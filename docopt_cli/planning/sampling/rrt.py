@@ -388,6 +388,95 @@ CONNECT_BATCH = 1
 CONNECT_SCAN = 256
 
 
+def _measure(w, aware, per_metre) -> float:
+    """What a path costs for comparing paths: its length (times the cost per metre) where
+    the cost is proportional to length (``aware`` None), else its cost (in wind, where
+    shortening must not undo a detour that pays)."""
+    if aware is None:
+        return path_length(w) * (per_metre or 1.0)
+    return float(np.sum(aware(w[:-1], w[1:])))
+
+
+def _best_goal(goal_links: dict[int, float], cost) -> tuple[int | None, float]:
+    """The tree node whose path to the goal is cheapest, and that path's cost; ``(None,
+    inf)`` before any node links to the goal."""
+    if not goal_links:
+        return None, math.inf
+    ids = np.fromiter(goal_links.keys(), dtype=np.int64)
+    tot = cost[ids] + np.fromiter(goal_links.values(), dtype=float)
+    k = int(np.argmin(tot))
+    return int(ids[k]), float(tot[k])
+
+
+def _tree_path(node: int, nodes, parent, g):
+    """The waypoints from the root through the tree to ``node``, then the goal ``g``."""
+    out = [g]
+    while node >= 0:
+        out.append(nodes[node])
+        node = int(parent[node])
+    return np.array(out[::-1])
+
+
+def _first_path(s, g, obstacles: Obstacles, area, rng, samples: int, time_limit, t0: float,
+                first_path: str, aware, per_metre, sampling: str, steer: float, sigma,
+                memory_limit, index):
+    """Informed RRT*'s first path, before the tree samples its ellipse: by the informed batch
+    roadmap (``first_path`` "roadmap", for costs proportional to length) or by RRT-Connect,
+    each in its share of the budgets (see :func:`rrt_star`). Returns ``(initial_path,
+    first_samples, first_note, first_found)``: the path (shortened) or None, the samples it
+    took, the note for the result's message, and whether a path was found."""
+    initial_path = None
+    first_samples = 0
+    first_note = ""
+    first_found = False
+    if first_path == "roadmap" and aware is None and per_metre is not None:
+        # The informed batch roadmap finds the first path (shortened) in a share of the budget.
+        phase_end = None if time_limit is None else t0 + ROADMAP_SHARE * time_limit
+        run = roadmap_path(s, g, obstacles, area, rng=rng, deadline=phase_end,
+                           samples=math.ceil(CONNECT_SHARE * samples),
+                           shorten=lambda w, until: shortcut(w, obstacles, deadline=until),
+                           memory_limit=memory_limit)
+        first_samples = run.samples
+        if run.success:
+            initial_path = run.waypoints
+            first_found = True
+            first_note = (f"; first path by the informed roadmap ({run.samples} samples in "
+                          f"{len(run.history)} batches)")
+        else:
+            first_note = f"; the informed roadmap found no first path in {run.samples} samples"
+    else:
+        # Informed RRT* needs a first path: RRT-Connect finds one in a share of the budget, and
+        # it is shortened in another (the tree then samples its ellipse).
+        share = math.ceil(CONNECT_SHARE * samples)
+        phase_end = None if time_limit is None else t0 + CONNECT_SHARE * time_limit
+        best, found, runs = None, 0, 0
+        while first_samples < share and runs < CONNECT_RUNS:
+            left = None if phase_end is None else phase_end - time.perf_counter()
+            if left is not None and left <= 0:
+                break
+            run = rrt_connect(s, g, obstacles, area, rng=rng, sampling=sampling,
+                              samples=min(share - first_samples, CONNECT_CAP << runs),
+                              steer=CONNECT_STEP * steer, sigma=sigma, time_limit=left,
+                              memory_limit=memory_limit, index=index)
+            runs += 1
+            if run.success and best is None:
+                found = first_samples + run.samples
+            if run.success and (best is None or run.length < best.length):
+                best = run
+            first_samples += run.samples
+        if best is not None:
+            until = None if time_limit is None else \
+                time.perf_counter() + FIRST_SHORTCUT_SHARE * time_limit
+            initial_path = shortcut(best.waypoints, obstacles, edge_cost=aware,
+                                    deadline=until)
+            first_found = True
+            first_note = (f"; first path by RRT-Connect after {found} samples (the shortest "
+                          f"of {runs} runs)")
+        else:
+            first_note = f"; RRT-Connect found no first path in {first_samples} samples"
+    return initial_path, first_samples, first_note, first_found
+
+
 def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
              rng: np.random.Generator | None = None, sampling: str = "gaussian",
              informed: bool = False, steer: float | None = None, rewire_factor: float = 1.1,
@@ -493,11 +582,6 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     # Paths are compared by length where the cost is proportional to it, else by cost (in
     # wind, where shortening must not undo a detour that pays).
     aware = None if cost_fn.proportional else cost_fn
-
-    def measure(w):
-        if aware is None:
-            return path_length(w) * (per_metre or 1.0)
-        return float(np.sum(aware(w[:-1], w[1:])))
     s = np.asarray(start, dtype=float)
     g = np.asarray(goal, dtype=float)
     xmin, ymin, xmax, ymax = area
@@ -527,76 +611,19 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     first_found = False  # the first-path phase found the initial path
     if first_path not in ("roadmap", "connect"):
         raise ValueError(f"unknown first_path {first_path!r}: 'roadmap' or 'connect'")
-    if informed and initial_path is None and len(obstacles) and first_path == "roadmap" \
-            and aware is None and per_metre is not None:
-        # The informed batch roadmap finds the first path (shortened) in a share of the budget.
-        phase_end = None if time_limit is None else t0 + ROADMAP_SHARE * time_limit
-        run = roadmap_path(s, g, obstacles, area, rng=rng, deadline=phase_end,
-                           samples=math.ceil(CONNECT_SHARE * samples),
-                           shorten=lambda w, until: shortcut(w, obstacles, deadline=until),
-                           memory_limit=memory_limit)
-        first_samples = run.samples
-        if run.success:
-            initial_path = run.waypoints
-            first_found = True
-            first_note = (f"; first path by the informed roadmap ({run.samples} samples in "
-                          f"{len(run.history)} batches)")
-        else:
-            first_note = f"; the informed roadmap found no first path in {run.samples} samples"
-    elif informed and initial_path is None and len(obstacles):
-        # Informed RRT* needs a first path: RRT-Connect finds one in a share of the budget, and
-        # it is shortened in another (the tree then samples its ellipse).
-        share = math.ceil(CONNECT_SHARE * samples)
-        phase_end = None if time_limit is None else t0 + CONNECT_SHARE * time_limit
-        best, found, runs = None, 0, 0
-        while first_samples < share and runs < CONNECT_RUNS:
-            left = None if phase_end is None else phase_end - time.perf_counter()
-            if left is not None and left <= 0:
-                break
-            run = rrt_connect(s, g, obstacles, area, rng=rng, sampling=sampling,
-                              samples=min(share - first_samples, CONNECT_CAP << runs),
-                              steer=CONNECT_STEP * steer, sigma=sigma, time_limit=left,
-                              memory_limit=memory_limit, index=index)
-            runs += 1
-            if run.success and best is None:
-                found = first_samples + run.samples
-            if run.success and (best is None or run.length < best.length):
-                best = run
-            first_samples += run.samples
-        if best is not None:
-            until = None if time_limit is None else \
-                time.perf_counter() + FIRST_SHORTCUT_SHARE * time_limit
-            initial_path = shortcut(best.waypoints, obstacles, edge_cost=aware,
-                                    deadline=until)
-            first_found = True
-            first_note = (f"; first path by RRT-Connect after {found} samples (the shortest "
-                          f"of {runs} runs)")
-        else:
-            first_note = f"; RRT-Connect found no first path in {first_samples} samples"
+    if informed and initial_path is None and len(obstacles):
+        initial_path, first_samples, first_note, first_found = _first_path(
+            s, g, obstacles, area, rng, samples, time_limit, t0, first_path, aware, per_metre,
+            sampling, steer, sigma, memory_limit, index)
     if initial_path is not None:
         incumbent = np.asarray(initial_path, dtype=float)
-        incumbent_len = measure(incumbent)
+        incumbent_len = _measure(incumbent, aware, per_metre)
         if not math.isfinite(incumbent_len):  # it cannot be flown (against the wind)
             incumbent, incumbent_len = None, math.inf
             if first_found:
                 first_note += " (it cannot be flown: not kept)"
     no_headway = 0  # edges that cannot be flown (no airspeed makes headway against the wind)
     best_seen = math.inf
-
-    def best_goal():
-        if not goal_links:
-            return None, math.inf
-        ids = np.fromiter(goal_links.keys(), dtype=np.int64)
-        tot = cost[ids] + np.fromiter(goal_links.values(), dtype=float)
-        k = int(np.argmin(tot))
-        return int(ids[k]), float(tot[k])
-
-    def path_to(node):
-        out = [g]
-        while node >= 0:
-            out.append(nodes[node])
-            node = int(parent[node])
-        return np.array(out[::-1])
 
     incumbent_time = 0.0  # spent shortening new best paths while sampling
     full = False
@@ -696,17 +723,19 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             else:
                 no_headway += 1
         if goal_links:
-            node, c = best_goal()
+            node, c = _best_goal(goal_links, cost)
             if c < best_seen - 1e-9 * c:
                 best_seen = c
                 now = time.perf_counter()
                 # With a time budget, shortening while sampling is capped (samples first).
                 may = time_limit is None or incumbent_time <= INCUMBENT_SHARE * (now - t0)
                 if informed and do_shortcut and per_metre is not None and may:
-                    sc = shortcut(path_to(node), obstacles, rounds=2, subdivide_rounds=0,
+                    assert node is not None  # goal_links is not empty
+                    sc = shortcut(_tree_path(node, nodes, parent, g), obstacles, rounds=2,
+                                  subdivide_rounds=0,
                                   deadline=None if time_limit is None else sampling_end,
                                   edge_cost=aware)
-                    sc_len = measure(sc)
+                    sc_len = _measure(sc, aware, per_metre)
                     if sc_len < incumbent_len:
                         incumbent, incumbent_len = sc, sc_len
                     incumbent_time += time.perf_counter() - now
@@ -721,7 +750,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
     tree = np.stack([nodes[1:n], nodes[parent[1:n]]], axis=1) if n > 1 else np.empty((0, 2, 2))
     tree_arrays = dict(tree=tree, tree_nodes=nodes[:n].copy(), tree_parent=parent[:n].copy(),
                        tree_cost=cost[:n].copy())
-    node, c = best_goal()
+    node, c = _best_goal(goal_links, cost)
     if node is None and incumbent is None:
         closest = float(np.sqrt(((nodes[:n] - g) ** 2).sum(axis=1)).min())
         why = f"; the tree stopped at {max_nodes:,} nodes (planner.memory_limit)" if full \
@@ -744,7 +773,7 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
             ids = np.fromiter(goal_links.keys(), dtype=np.int64)
             tot = cost[ids] + np.fromiter(goal_links.values(), dtype=float)
             for k in ids[np.argsort(tot)[:shortcut_candidates]]:
-                candidates.append(path_to(int(k)))
+                candidates.append(_tree_path(int(k), nodes, parent, g))
         short = []
         for k, w in enumerate(candidates):
             until = None
@@ -752,13 +781,14 @@ def rrt_star(start, goal, obstacles: Obstacles, area, *, samples: int = 1000,
                 now = time.perf_counter()
                 until = now + max(deadline - now, 0.0) / (len(candidates) - k)
             short.append(shortcut(w, obstacles, deadline=until, edge_cost=aware))
-        wp = min(short, key=measure)
+        wp = min(short, key=lambda w: _measure(w, aware, per_metre))
     elif node is None:
         assert incumbent is not None
         wp = incumbent
     else:
-        wp = path_to(node)
-        if incumbent is not None and measure(incumbent) < measure(wp):
+        wp = _tree_path(node, nodes, parent, g)
+        if incumbent is not None and _measure(incumbent, aware, per_metre) < \
+                _measure(wp, aware, per_metre):
             wp = incumbent
     total = float(np.sum(cost_fn(wp[:-1], wp[1:])))
     if progress is not None:
