@@ -8,7 +8,7 @@ import dataclasses
 
 import pytest
 
-from docopt_cli.cli.reports import warnings_for
+from docopt_cli.reports.summary import warnings_for
 from docopt_cli.flight import FlightPlan, solve_flight
 from docopt_cli.flight.whole import isa_mission
 from docopt_cli.model import CruiseMission, CruiseProblem
