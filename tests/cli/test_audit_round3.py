@@ -8,10 +8,10 @@ import dataclasses
 
 import pytest
 
-from docopt_cli.reports.summary import warnings_for
 from docopt_cli.flight import FlightPlan, solve_flight
 from docopt_cli.flight.whole import isa_mission
 from docopt_cli.model import CruiseMission, CruiseProblem
+from docopt_cli.reports.summary import warnings_for
 from tests.problems import E430, E430_COSTS
 
 E430_CLIMB = dataclasses.replace(E430, cl_max=1.5, max_power=40e3, max_climb_rate=4.0,
