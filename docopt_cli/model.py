@@ -247,14 +247,15 @@ class Wind:
     @classmethod
     def from_components(cls, distance, east, north, course) -> Wind:
         """From the east and north components of the wind velocity [m/s] at ``distance`` on a
-        route flown on ``course`` [rad]; kept as (east, north) for interpolation."""
+        route flown on ``course`` [rad] (one course, or the local course at each distance);
+        kept as (east, north) for interpolation."""
         distance = np.atleast_1d(np.asarray(distance, dtype=float))
         east = np.atleast_1d(np.asarray(east, dtype=float))
         north = np.atleast_1d(np.asarray(north, dtype=float))
         # Components along the track (course) and to its right: linear in (east, north), so
         # interpolating them is interpolating the vector.
-        along = east * math.sin(course) + north * math.cos(course)
-        right = east * math.cos(course) - north * math.sin(course)
+        along = east * np.sin(course) + north * np.cos(course)
+        right = east * np.cos(course) - north * np.sin(course)
         # Rounding of sin and cos leaves ~1e-16 of the speed where a component is zero.
         tiny = 1e-12 * np.hypot(east, north)
         along = np.where(np.abs(along) <= tiny, 0.0, along)
@@ -420,6 +421,9 @@ class CruiseMission:
     depth_from : float or None
         The charge the Woehler depth of discharge counts from [C]: the flight's first charge
         where this cruise is one phase of a whole flight (None: ``initial_charge``).
+    speed_of_sound : float or None
+        Speed of sound for the Mach limit and the wave drag [m/s] (a weather file's
+        temperature); None: ISA's at ``altitude``.
     """
 
     distance: float
@@ -432,6 +436,18 @@ class CruiseMission:
     fuel_reserve: float = 0.0
     wind: Wind | None = field(default=None, compare=False)
     depth_from: float | None = None
+    speed_of_sound: float | None = None
+
+    @property
+    def sound_speed(self) -> float | None:
+        """The speed of sound [m/s]: given, or ISA's at the altitude (None without one)."""
+        if self.speed_of_sound is not None:
+            return self.speed_of_sound
+        if self.altitude is None:
+            return None
+        from .atmosphere import speed_of_sound
+
+        return float(speed_of_sound(self.altitude))
 
     @property
     def depth_origin(self) -> float:

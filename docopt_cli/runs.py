@@ -39,6 +39,8 @@ class SolveRun:
     wear_unaware_doc : float or None
         With battery wear priced, the DOC [USD] of flying the optimum that ignores wear, costed
         with it: what ignoring wear costs. None without wear.
+    weather : dict or None
+        With a weather file, what was used (the ``weather`` block of ``summary.json``).
     """
 
     problem: CruiseProblem
@@ -48,6 +50,7 @@ class SolveRun:
     wind_unaware_doc: float | None = None
     wind_unaware_note: str | None = None
     wear_unaware_doc: float | None = None
+    weather: dict | None = None
 
     @property
     def success(self) -> bool:
@@ -95,7 +98,14 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
     options = solver_options(cfg)
     if cfg.whole:
         return _run_whole(cfg, problem, options)
-    solution = solve_cruise(problem, **options)
+    weather = None
+    if cfg.weather is not None:  # the wind and air met along the route, by a fixed point
+        from .weather.run import solve_weather
+
+        through, weather = solve_weather(cfg, problem, options)
+        problem, solution = through.problem, through.solution
+    else:
+        solution = solve_cruise(problem, **options)
     unconstrained = None
     if cfg.constrained:  # what the limits and reserves cost against the paper's optimum
         unconstrained = solve_cruise(unconstrained_problem(problem), limits=False, **options)
@@ -129,7 +139,8 @@ def run_solve(cfg: SolveConfig) -> SolveRun:
         if ignored.has_profile:
             flown = fly_profile(problem, ignored.distance, ignored.airspeed)
             wear_unaware = None if flown is None else flown["doc_usd"]
-    return SolveRun(problem, solution, unconstrained, still_air, unaware, note, wear_unaware)
+    return SolveRun(problem, solution, unconstrained, still_air, unaware, note, wear_unaware,
+                    weather)
 
 
 def _run_whole(cfg: SolveConfig, problem: CruiseProblem, options: dict) -> SolveRun:

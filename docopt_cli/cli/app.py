@@ -229,6 +229,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
                                 unconstrained=unconstrained,
                                 wear_unaware_doc=run.wear_unaware_doc)
         summary["warnings"] = cfg.warnings + summary.get("warnings", [])
+        if run.weather is not None:
+            summary["weather"] = run.weather
         if not solution.success:
             if json_out:
                 emit(summary_json(summary))

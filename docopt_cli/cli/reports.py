@@ -44,9 +44,11 @@ def _clean(x):
     return x
 
 
-def mach_numbers(airspeed, altitude):
+def mach_numbers(airspeed, altitude, sound=None):
     """Mach number of each airspeed at the altitude (ISA; one or one per airspeed), or None
-    outside the ISA range."""
+    outside the ISA range; with ``sound`` [m/s] (a weather file's), against that."""
+    if sound is not None:
+        return np.asarray(airspeed) / sound
     if altitude is None:
         return None
     from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE, speed_of_sound
@@ -95,7 +97,7 @@ def warnings_for(solution, problem) -> list[str]:
     if not solution.has_profile:
         return out
     airspeed, weight, density, altitude = flight_samples(solution, problem)
-    mach = mach_numbers(airspeed, altitude)
+    mach = mach_numbers(airspeed, altitude, problem.mission.speed_of_sound)
     rise = max_mach_drag_rise(solution, problem)
     if rise is not None and rise > KORN_OFFSET:
         out.append(f"the optimum flies {rise:.3f} past the critical Mach number: beyond drag "
@@ -162,7 +164,7 @@ def max_mach_drag_rise(solution, problem) -> float | None:
     (negative below it), with wave drag; None without."""
     wd = problem.aircraft.wave_drag
     airspeed, weight, density, altitude = flight_samples(solution, problem)
-    mach = mach_numbers(airspeed, altitude)
+    mach = mach_numbers(airspeed, altitude, problem.mission.speed_of_sound)
     if wd is None or mach is None:
         return None
     from ..aerodynamics import critical_mach, lift_coefficient
@@ -211,7 +213,7 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
         flight_time = solution.flight_time
         doc = solution.total_doc
         airspeed, _, _, altitude = flight_samples(solution, problem)
-        mach = mach_numbers(airspeed, altitude)
+        mach = mach_numbers(airspeed, altitude, problem.mission.speed_of_sound)
         summary.update({
             "distance_m": float(solution.distance[-1]),
             "flight_time_s": flight_time,

@@ -8,13 +8,22 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationInfo, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    ValidationInfo,
+    model_validator,
+)
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
 from ..battery import Battery, Table, charge_capacity_from_energy
 from ..model import Aircraft, Costs, CruiseMission, Vtol, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
+from ..weather.config import RouteConfig, WeatherConfig, check_weather
 from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
 from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig, check_profile
 from .quantities import (
@@ -465,14 +474,32 @@ class SolveMission(FlightMission):
         "profile: whole also a list of candidates or {choose: [low, high], step}: the "
         "cheapest is flown."))
     distance: Length = Field(gt=0, le=40_075_000, description="Route length [m] (the ground "
-                             "distance of a whole flight).")
+                             "distance of a whole flight); from mission.route when given.")
     wind: WindConfig | None = Field(None, description="A constant wind: {headwind, crosswind} "
                                     "or {speed, direction} (with course).")
     wind_file: str | None = Field(None, description="CSV of the wind along the route: distance "
                                   "and headwind[, crosswind] or speed and direction.")
     course: Angle | None = Field(None, description="True course of the route, degrees "
                                  "clockwise from north (for winds given by direction).")
+    route: RouteConfig | None = Field(None, description="{from: {lon, lat}, to: {lon, lat}} "
+                                      "[deg]: the great circle sets the distance (then not "
+                                      "given) and, with weather, the local course.")
     _wind_table: Any = PrivateAttr(None)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _route_distance(cls, data):
+        """The distance of ``route``, which may not be given as well."""
+        if not isinstance(data, dict) or data.get("route") is None:
+            return data
+        if "distance" in data:
+            raise ValueError("give mission.distance or mission.route, not both (the route's "
+                             "great circle sets the distance)")
+        try:
+            distance = RouteConfig.model_validate(data["route"]).distance
+        except ValidationError:  # reported by the field itself, with its path
+            distance = 1.0
+        return {**data, "distance": distance}
 
     @model_validator(mode="after")
     def _wind(self, info: ValidationInfo):
@@ -679,11 +706,16 @@ class SolveConfig(_MissionConfig):
     """``doc-aero solve``: an aircraft, its costs and a cruise of given length."""
 
     mission: SolveMission
+    weather: WeatherConfig | None = Field(None, description=(
+        "Winds and temperatures from a GRIB or NetCDF file along mission.route: {file, "
+        "departure, member | members: all, hold_edges}."))
 
     @model_validator(mode="after")
     def _consistent(self):
         self._check_mission(self.mission)
         self._check_whole()
+        if self.weather is not None:
+            check_weather(self)
         if self.whole and self.mission.wind_file is not None:
             raise ValueError("mission.wind_file: a whole flight takes a constant wind "
                              "(mission.wind) for now")

@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 
 from ..aerodynamics import stall_speed
-from ..atmosphere import speed_of_sound
 from ..model import CruiseProblem
 from .optimality import NoOptimum, _Constants, bounded_airspeed, optimal_airspeed
 
@@ -28,9 +27,10 @@ class FlightEnvelope:
         if ac.max_airspeed is not None:
             cap, cap_name = ac.max_airspeed, "max_airspeed"
         if ac.max_mach is not None:
-            if m.altitude is None:
+            sound = m.sound_speed
+            if sound is None:
                 raise ValueError("max_mach needs the mission altitude (speed of sound)")
-            v_mach = ac.max_mach * speed_of_sound(m.altitude)
+            v_mach = ac.max_mach * sound
             if v_mach < cap:
                 cap, cap_name = v_mach, "max_mach"
         self.cap, self.cap_name = cap, cap_name

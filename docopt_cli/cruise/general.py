@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..aerodynamics import korn_constants, korn_drag_partials, stall_speed
-from ..atmosphere import speed_of_sound
 from ..battery import Battery, Table, current_partials, discharge_current, power_limit
 from ..cost import fuel_weight_price, woehler_wear
 from ..model import CruiseProblem, WaveDrag
@@ -169,7 +168,7 @@ def model_of(problem: CruiseProblem, use_limits: bool = True) -> Model:
     """The general model's constants for ``problem``."""
     ac, c, m = problem.aircraft, problem.costs, problem.mission
     rho, area = m.air_density, ac.wing_area
-    sound = speed_of_sound(m.altitude) if m.altitude is not None else math.nan
+    sound = m.sound_speed if m.sound_speed is not None else math.nan
     if ac.wave_drag is not None and not math.isfinite(sound):
         raise ValueError("wave_drag needs the mission altitude (speed of sound)")
     battery = ac.battery if ac.battery is not None else ideal_battery(problem)

@@ -1,0 +1,84 @@
+"""A solve config's weather: the level cruise solved through the file along its route, and
+what the reports say about the weather used. Called by :func:`docopt_cli.runs.run_solve`."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .grid import OutsideError, format_time
+
+
+def solve_weather(cfg, problem, options: dict, member: int | None = None):
+    """The cruise of a validated solve config with ``weather``, solved through the file.
+
+    Returns
+    -------
+    (WeatherSolve, dict)
+        The fixed point's result and the ``weather`` block of ``summary.json``.
+
+    Raises
+    ------
+    ConfigError
+        ``weather: <file>: <problem>`` when the flight leaves the file's levels, times or area
+        (unless ``hold_edges``), or when the arrival times do not settle.
+    """
+    from ..config.errors import ConfigError
+    from .route import solve_through_weather
+
+    w = cfg.weather
+    source = w.source
+    member = w.member if member is None else member
+    grid = source.grid(member)
+    route = cfg.mission.route.core()
+    try:
+        result = solve_through_weather(problem, grid, route, w.departure_seconds,
+                                       hold_edges=w.hold_edges, solver_options=options)
+    except OutsideError as exc:
+        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
+            from None
+    if not result.success and result.solution.has_profile:
+        raise ConfigError(f"weather: {source.path}: {result.message}")
+    return result, summary_block(cfg, result, member)
+
+
+def summary_block(cfg, result, member: int) -> dict:
+    """The ``weather`` block of ``summary.json``."""
+    w = cfg.weather
+    source = w.source
+    grid = source.grid(member)
+    c = result.along.conditions
+    t0, t1 = float(c.time.min()), float(c.time.max())
+    # the file's valid times that bracket the flight's
+    first = max(int(np.searchsorted(grid.time, t0, side="right")) - 1, 0)
+    last = min(int(np.searchsorted(grid.time, t1, side="left")), len(grid.time) - 1)
+    used = grid.time[first:last + 1]
+    dlon, dlat = grid.spacing
+    block = {
+        "file": str(source.path),
+        "format": source.format,
+        "variables": dict(source.names),
+        "member": member,
+        "members_in_file": len(source.members),
+        "departure": format_time(w.departure_seconds),
+        "arrival": format_time(t1),
+        "valid_times_used": [format_time(t) for t in used],
+        "grid_spacing_deg": [dlon, dlat],
+        "hold_edges": w.hold_edges,
+        "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
+        "pressure_hpa_range": [float(c.pressure.min()) / 100, float(c.pressure.max()) / 100],
+        "rounds": result.rounds,
+        "time_change_s": result.time_change,
+        "samples": len(result.along.distance),
+    }
+    if c.temperature is not None:
+        m = result.problem.mission
+        block["temperature_k_range"] = [float(c.temperature.min()), float(c.temperature.max())]
+        block["air_density_kg_m3"] = m.air_density
+        block["speed_of_sound_mps"] = m.speed_of_sound
+        block["air"] = ("the file's temperature: the route's mean density and speed of sound "
+                        "(the level cruise takes one of each)")
+    else:
+        block["air"] = "ISA (the file has no temperature)"
+    if c.east is None:
+        block["wind"] = "still air (the file has no wind)"
+    return block
