@@ -236,7 +236,13 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
                 emit(summary_json(summary))
             _fail(f"infeasible mission: {solution.message}", EXIT_INFEASIBLE, cfg.warnings)
         folder = out if out is not None else _default_out(config)
-        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, run_id=run_id),
+        extra = None
+        if run.weather is not None:  # lon, lat and the weather met at each sample
+            from ..weather.run import profile_columns
+
+            extra = profile_columns(cfg, solution)
+        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, extra,
+                                                                    run_id=run_id),
                                          "summary.json": summary_json(summary)}
         if plot:
             from .plots import altitude_png, profile_png

@@ -712,10 +712,10 @@ class SolveConfig(_MissionConfig):
 
     @model_validator(mode="after")
     def _consistent(self):
-        self._check_mission(self.mission)
-        self._check_whole()
         if self.weather is not None:
             check_weather(self)
+        self._check_mission(self.mission)
+        self._check_whole()
         if self.whole and self.mission.wind_file is not None:
             raise ValueError("mission.wind_file: a whole flight takes a constant wind "
                              "(mission.wind) for now")

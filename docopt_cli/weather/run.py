@@ -82,3 +82,27 @@ def summary_block(cfg, result, member: int) -> dict:
     if c.east is None:
         block["wind"] = "still air (the file has no wind)"
     return block
+
+
+def profile_columns(cfg, solution, member: int | None = None) -> dict:
+    """The weather's columns of ``profile.csv`` at the solution's samples, at the times the
+    aircraft is there: ``lon, lat, wind_east_mps, wind_north_mps, temperature_k,
+    density_kg_m3, pressure_hpa`` (temperature and density ISA's where the file has no
+    temperature; winds 0 where it has no wind)."""
+    from ..atmosphere import air_density, temperature
+
+    w = cfg.weather
+    grid = w.source.grid(w.member if member is None else member)
+    route = cfg.mission.route.core()
+    altitude = cfg.mission.cruise_altitude
+    lon, lat, _ = route.points(solution.distance)
+    c = grid.conditions(lon, lat, altitude, w.departure_seconds + solution.time,
+                        hold_edges=True)  # inside by the fixed point; held at the very ends
+    n = solution.distance.size
+    zero = np.zeros(n)
+    temp = c.temperature if c.temperature is not None else np.full(n, temperature(altitude))
+    rho = c.density if c.density is not None else np.full(n, air_density(altitude))
+    return {"lon": ((lon + 180.0) % 360.0) - 180.0, "lat": lat,
+            "wind_east_mps": c.east if c.east is not None else zero,
+            "wind_north_mps": c.north if c.north is not None else zero,
+            "temperature_k": temp, "density_kg_m3": rho, "pressure_hpa": c.pressure / 100.0}

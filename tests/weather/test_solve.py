@@ -1,0 +1,212 @@
+"""Solve through weather: a uniform-wind file reproduces mission.wind, a still file still air;
+the wind of the converged solve equals the wind recomputed independently (scipy on the raw
+file, pyproj's course, the times integrated from the profile's ground speed); bad inputs exit
+2 with one line."""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from scipy.interpolate import RegularGridInterpolator
+from typer.testing import CliRunner
+
+from docopt_cli.cli import app
+from docopt_cli.config import SolveConfig, load_config
+from docopt_cli.runs import run_solve
+
+from .conftest import UV
+
+ROOT = Path(__file__).resolve().parents[2]
+runner = CliRunner()
+
+BASE = {
+    "aircraft": str(ROOT / "configs" / "aircraft" / "efanx.yaml"),
+    "costs": {"time": "1800 USD/h", "electricity": "0.06 USD/kWh", "fuel": "0.115 USD/kWh"},
+    "mission": {"altitude": "5000 m", "initial_weight": "430000 N",
+                "initial_charge": "1516000 C", "gravity": 9.8},
+}
+
+
+def _uniform_file(path, east, north, temperature=None, lon=(0.0, 30.0), lat=(30.0, 60.0)):
+    lons = np.arange(lon[0], lon[1] + 0.1, 5.0)
+    lats = np.arange(lat[0], lat[1] + 0.1, 5.0)
+    hpa = np.array([1000.0, 700.0, 400.0])
+    times = np.datetime64("2017-01-01T00:00", "ns") + np.array([0, 12], "timedelta64[h]")
+    shape = (2, 3, len(lats), len(lons))
+    dims = ("time", "level", "lat", "lon")
+    data = {"u": (dims, np.full(shape, east), {"units": "m s-1"}),
+            "v": (dims, np.full(shape, north), {"units": "m s-1"})}
+    if temperature is not None:
+        data["t"] = (dims, np.full(shape, temperature), {"units": "K"})
+    ds = xr.Dataset(data, coords={"time": times, "level": ("level", hpa, {"units": "hPa"}),
+                                  "lat": lats, "lon": lons})
+    ds.to_netcdf(path, engine="netcdf4")
+
+
+def _config(tmp_path, weather=None, **mission):
+    data = {**BASE, "mission": {**BASE["mission"], **mission}}
+    if weather is not None:
+        data["weather"] = weather
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _solve(path):
+    return run_solve(load_config(path, SolveConfig))
+
+
+# Along a meridian the course is 0 everywhere: the wind's north component is a headwind of
+# -north, its east component a crosswind (from the left) of +east.
+MERIDIAN = {"from": {"lon": 10.0, "lat": 40.0}, "to": {"lon": 10.0, "lat": 43.0}}
+
+
+def test_uniform_wind_file_reproduces_mission_wind(tmp_path):
+    _uniform_file(tmp_path / "w.nc", east=6.0, north=-15.0)
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z"}
+    got = _solve(_config(tmp_path, weather, route=MERIDIAN))
+    distance = got.problem.mission.distance
+    # pyproj: the meridian arc from 40 to 43 deg N on WGS 84 (an independent closed form to
+    # 1e-6: the meridian arc length by numerical quadrature of M(phi))
+    a, f = 6378137.0, 1 / 298.257223563
+    e2 = f * (2 - f)
+    phi = np.linspace(math.radians(40), math.radians(43), 20001)
+    m = a * (1 - e2) / (1 - e2 * np.sin(phi) ** 2) ** 1.5
+    assert distance == pytest.approx(np.trapezoid(m, phi), rel=1e-8)
+    ref = _solve(_config(tmp_path, None, distance=f"{distance} m",
+                         wind={"headwind": "15 m/s", "crosswind": "6 m/s"}))
+    assert got.solution.doc_usd == pytest.approx(ref.solution.doc_usd, rel=1e-9)
+    assert got.solution.flight_time == pytest.approx(ref.solution.flight_time, rel=1e-9)
+    assert got.still_air.doc_usd == pytest.approx(ref.still_air.doc_usd, rel=1e-9)
+    assert got.weather["rounds"] >= 1
+
+
+def test_still_file_reproduces_still_air(tmp_path):
+    _uniform_file(tmp_path / "w.nc", east=0.0, north=0.0)
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z"}
+    got = _solve(_config(tmp_path, weather, route=MERIDIAN))
+    ref = _solve(_config(tmp_path, None, distance=f"{got.problem.mission.distance} m"))
+    assert got.solution.doc_usd == pytest.approx(ref.solution.doc_usd, rel=1e-12)
+
+
+def test_temperature_sets_density_and_speed_of_sound(tmp_path):
+    _uniform_file(tmp_path / "w.nc", east=0.0, north=0.0, temperature=250.0)
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z"}
+    got = _solve(_config(tmp_path, weather, route=MERIDIAN))
+    from docopt_cli.atmosphere import pressure
+
+    p = pressure(5000.0)  # no geopotential in the file: ISA pressure altitude
+    rho = p / (287.05287 * 250.0)
+    assert got.problem.mission.air_density == pytest.approx(rho, rel=1e-12)
+    assert got.problem.mission.speed_of_sound == pytest.approx(
+        math.sqrt(1.4 * 287.05287 * 250.0), rel=1e-12)
+    ref = _solve(_config(tmp_path, None, distance=f"{got.problem.mission.distance} m",
+                         air_density=f"{rho} kg/m^3"))
+    assert got.solution.doc_usd == pytest.approx(ref.solution.doc_usd, rel=1e-12)
+
+
+def test_shipped_example_wind_recomputed_independently(tmp_path):
+    """The example's converged wind against an independent computation: the times at each
+    sample integrated (trapezoid) from the profile's ground speed, the course from pyproj's
+    inverse problem point by point, u and v from scipy's RegularGridInterpolator on the raw
+    GRIB (cfgrib directly)."""
+    from pyproj import Geod
+
+    cfg = load_config(ROOT / "configs" / "efanx-weather.yaml", SolveConfig)
+    run = run_solve(cfg)
+    s = run.solution
+    assert run.weather["rounds"] <= 5
+    # times from ground speed (not the solver's own time array)
+    t = np.concatenate([[0.0], np.cumsum(np.diff(s.distance) * 0.5 *
+                                         (1 / s.ground_speed[1:] + 1 / s.ground_speed[:-1]))])
+    assert t[-1] == pytest.approx(s.flight_time, rel=1e-4)
+    departure = cfg.weather.departure_seconds
+    geod = Geod(ellps="WGS84")
+    r = cfg.mission.route
+    lon1, lat1, lon2, lat2 = r.from_.lon, r.from_.lat, r.to.lon, r.to.lat
+    az, _, total = geod.inv(lon1, lat1, lon2, lat2)
+    d = np.linspace(0, total, 15)
+    lon, lat, _ = geod.fwd(np.full(15, lon1), np.full(15, lat1), np.full(15, az), d)
+    course = np.radians(np.array([geod.inv(lo, la, lon2, lat2)[0] if k < 14 else
+                                  geod.inv(lon1, lat1, lo, la)[1] + 180
+                                  for k, (lo, la) in enumerate(zip(lon, lat))]))
+    times = departure + np.interp(d, s.distance, t)
+    p = 54048.26223756017  # ISA at 5,000 m [Pa] (docs/weather.md's example; atmosphere.py)
+    comp = {}
+    for short in ("u", "v"):
+        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
+            "filter_by_keys": {"shortName": short}, "indexpath": ""})
+        var = ds[short].transpose("step", "isobaricInhPa", "latitude", "longitude")
+        vt = ds["valid_time"].values.astype("datetime64[s]").astype(np.int64).astype(float)
+        hpa = ds["isobaricInhPa"].values
+        la_, lo_ = ds["latitude"].values[::-1], ds["longitude"].values
+        vals = np.asarray(var.values, dtype=float)[:, ::-1][:, :, ::-1]
+        vals = np.concatenate([vals, vals[..., :1]], axis=-1)
+        f = RegularGridInterpolator((vt, np.log(hpa[::-1] * 100), la_,
+                                     np.append(lo_, 360.0)), vals)
+        comp[short] = f(np.column_stack([times, np.full(15, math.log(p)), lat,
+                                         np.mod(lon, 360.0)]))
+    head = -(comp["u"] * np.sin(course) + comp["v"] * np.cos(course))
+    cross = comp["u"] * np.cos(course) - comp["v"] * np.sin(course)
+    got_head, got_cross = run.problem.mission.wind.at(d)
+    # the table is linear between its samples (33 over 347 km) and its times are the last
+    # round's (within 1 s): agreement to a few cm/s
+    np.testing.assert_allclose(got_head, head, atol=0.05)
+    np.testing.assert_allclose(got_cross, cross, atol=0.05)
+    assert np.ptp(head) > 1.0  # the wind does vary along the route
+
+
+def _invoke(path):
+    result = runner.invoke(app, ["solve", str(path), "--out", str(path.parent / "out"), "-q"])
+    return result
+
+
+@pytest.mark.parametrize(("weather", "mission", "fragment"), [
+    ({"departure": "2017-10-19T03:00Z"}, {},
+     "departure 2017-10-19T03:00Z is outside the file's times (all longitudes, latitudes -90 "
+     "to 90 deg, valid times 2017-10-18T18:00Z to 2017-10-19T00:00Z)"),
+    ({"member": 3}, {}, "member 3 is not in the file (it has only member 0)"),
+    ({}, {"profile": "whole"}, "weather with profile: whole is not supported yet"),
+    ({}, {"distance": "300 km"}, "give mission.distance or mission.route, not both"),
+    ({}, {"altitude": "9000 m"}, "pressure 308.0 hPa is outside the file's levels"),
+    ({}, {"wind": {"headwind": "3 m/s"}}, "the file's winds replace mission.wind"),
+    ({"departure": "2017-10-18T18:00"}, {}, "weather.departure: give the time zone"),
+    ({"departure": "2017-10-18T23:50Z"}, {},
+     "the flight leaves the file: time 2017-10-19T00:"),
+])
+def test_bad_weather_configs_exit_2_with_one_line(tmp_path, weather, mission, fragment):
+    shutil.copy(UV, tmp_path / "uv.grib")
+    w = {"file": "uv.grib", "departure": "2017-10-18T18:00Z", **weather}
+    route = {"from": {"lon": -0.45, "lat": 51.47}, "to": {"lon": 2.55, "lat": 49.01}}
+    extra = {"route": route, **mission}
+    path = _config(tmp_path, w, **extra)
+    result = _invoke(path)
+    assert result.exit_code == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("doc-aero: error: "), result.stderr
+    assert fragment in lines[0], lines[0]
+    assert "Traceback" not in result.output
+
+
+def test_route_outside_the_area_and_bad_files_exit_2(tmp_path):
+    _uniform_file(tmp_path / "w.nc", east=1.0, north=1.0)  # 0..30 E, 30..60 N
+    far = {"from": {"lon": -20.0, "lat": 40.0}, "to": {"lon": -15.0, "lat": 41.0}}
+    result = _invoke(_config(tmp_path, {"file": "w.nc", "departure": "2017-01-01T03:00Z"},
+                             route=far))
+    assert result.exit_code == 2
+    line = result.stderr.strip()
+    assert "\n" not in line
+    assert f"weather: {tmp_path / 'w.nc'}: longitude -20 deg is outside the file's area " \
+           "(longitudes 0 to 30 deg, latitudes 30 to 60 deg" in line
+    (tmp_path / "fake.grib").write_text("hello")
+    result = _invoke(_config(tmp_path, {"file": "fake.grib",
+                                        "departure": "2017-01-01T03:00Z"}, route=far))
+    assert result.exit_code == 2
+    assert result.stderr.strip() == f"doc-aero: error: weather: {tmp_path / 'fake.grib'}: is " \
+                                    "not a GRIB file (no GRIB message in its first 65,536 bytes)"
