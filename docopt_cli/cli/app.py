@@ -357,6 +357,10 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
         run_id = new_run_id()
         summary = plan_summary(route, config_path=config, run_id=run_id)
         summary["warnings"] = cfg.warnings + summary.get("warnings", [])
+        if cfg.weather is not None:
+            from ..weather.run import plan_block
+
+            summary["weather"] = plan_block(cfg)
         if not route.cruise.success:
             if json_out:
                 emit(summary_json(summary))

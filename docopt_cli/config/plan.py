@@ -15,6 +15,7 @@ from pydantic import (
 )
 
 from ..model import UniformWind, WindField
+from ..weather.config import WeatherConfig, check_weather
 from .files import FileProblem, read_limited
 from .flight import check_profile
 from .quantities import Length, UnitError, to_si
@@ -655,8 +656,12 @@ class PlanConfig(_MissionConfig):
     mission: PlanMission
     city: CityConfig
     planner: PlannerConfig = PlannerConfig()
+    weather: WeatherConfig | None = Field(None, description=(
+        "Winds and temperatures from a GRIB or NetCDF file: the wind field over the city at "
+        "the cruise altitude and departure time {file, departure, member, hold_edges}."))
 
     _geo: Any = PrivateAttr(None)
+    _weather_air: Any = PrivateAttr(None)
 
     @model_validator(mode="after")
     def _consistent(self, info: ValidationInfo):
@@ -680,7 +685,30 @@ class PlanConfig(_MissionConfig):
         elif c.extent is not None and isinstance(c.extent[0], list):
             raise ValueError("city.extent: [[xmin, ymin], [xmax, ymax]] needs geographic input "
                              "(footprints, zones or a start in lon/lat); give [width, depth]")
+        if self.weather is not None:  # the field over the city, as a wind_field file's
+            from ..weather.plan import plan_weather
+
+            check_weather(self)
+            if self.weather.members is not None:
+                raise ValueError("weather.members: a plan takes one member")
+            self._weather_air = plan_weather(self)
+            self.mission._field = self._weather_air.field
+            if self.mission._field is not None and self.planner.algorithm == "visibility":
+                raise ValueError("planner.algorithm: visibility is exact only in still air or "
+                                 "a uniform wind; with weather use informed_rrt_star or "
+                                 "rrt_star")
         return self
+
+    def cruise_mission(self, distance: float):
+        """The core's cruise mission, with the weather file's air where it has temperature."""
+        mission = super().cruise_mission(distance)
+        air = self._weather_air
+        if air is None or air.air_density is None:
+            return mission
+        import dataclasses
+
+        return dataclasses.replace(mission, air_density=air.air_density,
+                                   speed_of_sound=air.speed_of_sound)
 
     def endpoints(self):
         """Start and goal in the city frame [m], as arrays."""

@@ -485,6 +485,10 @@ class SolveMission(FlightMission):
                                       "[deg]: the great circle sets the distance (then not "
                                       "given) and, with weather, the local course.")
     _wind_table: Any = PrivateAttr(None)
+    # distance or route: the schema requires neither (the validator requires one)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              json_schema_extra=lambda schema: schema.update(required=[
+                                  r for r in schema.get("required", []) if r != "distance"]))
 
     @model_validator(mode="before")
     @classmethod

@@ -106,3 +106,24 @@ def profile_columns(cfg, solution, member: int | None = None) -> dict:
             "wind_east_mps": c.east if c.east is not None else zero,
             "wind_north_mps": c.north if c.north is not None else zero,
             "temperature_k": temp, "density_kg_m3": rho, "pressure_hpa": c.pressure / 100.0}
+
+
+def plan_block(cfg) -> dict:
+    """The ``weather`` block of a plan's ``summary.json``."""
+    w = cfg.weather
+    source = w.source
+    grid = source.grid(w.member)
+    air = cfg._weather_air
+    dlon, dlat = grid.spacing
+    block = {"file": str(source.path), "format": source.format,
+             "variables": dict(source.names), "member": w.member,
+             "members_in_file": len(source.members),
+             "departure": format_time(w.departure_seconds),
+             "grid_spacing_deg": [dlon, dlat], "hold_edges": w.hold_edges,
+             "pressure_from": "geopotential" if "z" in grid.variables else
+             "ISA pressure altitude",
+             "wind_field": None if air.field is None else
+             {"lines": [len(air.field.x), len(air.field.y)],
+              "strongest_mps": air.field.speed_max},
+             "air_density_kg_m3": air.air_density, "speed_of_sound_mps": air.speed_of_sound}
+    return block
