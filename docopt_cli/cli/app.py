@@ -218,9 +218,16 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             _pyplot()  # fail early, before any work, when matplotlib is missing
         with step(f"reading {config}"):
             cfg = load_config(config, SolveConfig)
+        ensemble = None
         with step("solving the whole flight" if getattr(cfg, "whole", False) else
                   "solving the cruise"):
-            run = run_solve(cfg)
+            if cfg.weather is not None and cfg.weather.members == "all":
+                from ..weather.ensemble import ensemble_block, run_members
+
+                rows = run_members(cfg)  # the reports' profile: the first member's
+                run, ensemble = rows[0][1], ensemble_block(rows)
+            else:
+                run = run_solve(cfg)
         solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
         run_id = new_run_id()
         summary = solve_summary(solution, problem, config_path=config, run_id=run_id,
@@ -231,6 +238,8 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
         summary["warnings"] = cfg.warnings + summary.get("warnings", [])
         if run.weather is not None:
             summary["weather"] = run.weather
+        if ensemble is not None:
+            summary["ensemble"] = ensemble
         if not solution.success:
             if json_out:
                 emit(summary_json(summary))

@@ -99,6 +99,23 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
         unaware = summary.get("wind_unaware_doc_usd")
         _row(table, "DOC flying the still-air profile",
              "cannot be flown" if unaware is None else _usd(unaware), "USD")
+    weather = summary.get("weather")
+    if weather:
+        table.add_section()
+        n = weather["rounds"]
+        _row(table, "weather", f"member {weather['member']}, {n} round{'' if n == 1 else 's'} "
+             "of the times", "")
+    ensemble = summary.get("ensemble")
+    if ensemble:
+        table.add_section()
+        for r in ensemble["members"]:
+            _row(table, f"member {r['member']}", "cannot be flown" if not r["success"] else
+                 f"{_usd(r['doc_usd'])}, {r['flight_time_s']:,.1f} s", "USD")
+        d = ensemble["doc_usd"]
+        if d["mean"] is not None:
+            _row(table, "DOC over the members", f"{_usd(d['mean'])} +- {d['std']:.3g}", "USD")
+            _row(table, "DOC 10th - 90th percentile", f"{_usd(d['p10'])} - {_usd(d['p90'])}",
+                 "USD")
     if "unconstrained_doc_usd" in summary:
         table.add_section()
         _row(table, "DOC without limits/reserves", _usd(summary['unconstrained_doc_usd']),

@@ -90,13 +90,13 @@ class WeatherConfig(_Model):
         base = (info.context or {}).get("base_dirs", {}).get("weather", Path("."))
         try:
             source = read_weather(Path(base) / self.file)
-            if self.members is None:
-                grid = source.grid(self.member)
-                t = self.departure_seconds
-                if not grid.time[0] <= t <= grid.time[-1] and not self.hold_edges:
-                    raise WeatherFileError(
-                        f"weather: {source.path}: departure {self.departure:%Y-%m-%dT%H:%MZ} "
-                        f"is outside the file's times ({grid.covers()})")
+            # every member of a file has the same valid times
+            grid = source.grid(self.member if self.members is None else source.members[0])
+            t = self.departure_seconds
+            if not grid.time[0] <= t <= grid.time[-1] and not self.hold_edges:
+                raise WeatherFileError(
+                    f"weather: {source.path}: departure {self.departure:%Y-%m-%dT%H:%MZ} "
+                    f"is outside the file's times ({grid.covers()})")
         except WeatherFileError as exc:
             # reported under the section's name: "weather: <file>: <problem>"
             raise ValueError(str(exc).removeprefix("weather: ")) from None
