@@ -71,6 +71,7 @@ nav:
       - The whole flight: whole-flight.md
   - Real cities: real-cities.md
   - Wind: wind.md
+  - Real weather: weather.md
   - Sweeps and clusters: sweeps.md
   - Python API: api.md
   - Performance: performance.md

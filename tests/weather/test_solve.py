@@ -210,3 +210,40 @@ def test_route_outside_the_area_and_bad_files_exit_2(tmp_path):
     assert result.exit_code == 2
     assert result.stderr.strip() == f"doc-aero: error: weather: {tmp_path / 'fake.grib'}: is " \
                                     "not a GRIB file (no GRIB message in its first 65,536 bytes)"
+
+
+def test_hold_edges_holds_the_last_valid_time(tmp_path):
+    # Leaving 3 h after the file's last valid time with hold_edges: every sample takes the
+    # last time's values, as does a flight leaving at that last time (it flies past it too).
+    shutil.copy(UV, tmp_path / "uv.grib")
+    route = {"from": {"lon": -0.45, "lat": 51.47}, "to": {"lon": 2.55, "lat": 49.01}}
+    late = _solve(_config(tmp_path, {"file": "uv.grib", "departure": "2017-10-19T03:00Z",
+                                     "hold_edges": True}, route=route))
+    last = _solve(_config(tmp_path, {"file": "uv.grib", "departure": "2017-10-19T00:00Z",
+                                     "hold_edges": True}, route=route))
+    assert late.solution.doc_usd == pytest.approx(last.solution.doc_usd, rel=1e-12)
+    assert late.weather["valid_times_used"] == ["2017-10-19T00:00Z"]
+
+
+def test_grib_and_reordered_netcdf_give_the_same_solve(tmp_path):
+    # The forecast sample as NetCDF, latitudes south first and longitudes -180..180, u and v
+    # on their own level coordinates: the same route gives the same profile.
+    out = {}
+    for short in ("u", "v"):
+        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
+            "filter_by_keys": {"shortName": short}, "indexpath": ""})
+        var = ds[short].swap_dims({"step": "valid_time"}).drop_vars(
+            ["step", "time", "number"]).rename({"isobaricInhPa": f"plev_{short}"})
+        var = var.assign_coords(longitude=((var.longitude + 180) % 360) - 180)
+        var = var.sortby("longitude").sortby("latitude")
+        var[f"plev_{short}"].attrs["units"] = "hPa"
+        out[short] = var
+    xr.Dataset(out).to_netcdf(tmp_path / "uv.nc", engine="netcdf4")
+    shutil.copy(UV, tmp_path / "uv.grib")
+    route = {"from": {"lon": -0.45, "lat": 51.47}, "to": {"lon": 2.55, "lat": 49.01}}
+    runs = [_solve(_config(tmp_path, {"file": name, "departure": "2017-10-18T19:00Z"},
+                           route=route)) for name in ("uv.grib", "uv.nc")]
+    a, b = (r.solution for r in runs)
+    np.testing.assert_allclose(a.airspeed, b.airspeed, rtol=1e-12)
+    assert a.doc_usd == pytest.approx(b.doc_usd, rel=1e-12)
+    assert runs[1].weather["format"] == "netcdf"
