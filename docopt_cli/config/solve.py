@@ -496,13 +496,17 @@ class SolveMission(FlightMission):
         """The distance of ``route``, which may not be given as well."""
         if not isinstance(data, dict) or data.get("route") is None:
             return data
-        if "distance" in data:
-            raise ValueError("give mission.distance or mission.route, not both (the route's "
-                             "great circle sets the distance)")
         try:
             distance = RouteConfig.model_validate(data["route"]).distance
         except ValidationError:  # reported by the field itself, with its path
             distance = 1.0
+        given = data.get("distance")
+        # the route's own distance in SI is accepted back (a config dumped and re-read, as a
+        # sweep's cases are)
+        if "distance" in data and not (isinstance(given, float) and
+                                       math.isclose(given, distance, rel_tol=1e-12)):
+            raise ValueError("give mission.distance or mission.route, not both (the route's "
+                             "great circle sets the distance)")
         return {**data, "distance": distance}
 
     @model_validator(mode="after")

@@ -31,7 +31,7 @@ from ..config.plan import PlanConfig
 from ..config.solve import SECTIONS
 
 #: Sections a field path may start with.
-PLAN_SECTIONS = SECTIONS + ("city", "planner")
+PLAN_SECTIONS = SECTIONS + ("city", "planner", "weather")
 #: Largest CSV file a sweep reads (cases, points, pairs) [bytes].
 MAX_CSV_BYTES = 50_000_000
 #: Largest number of cases in one sweep.

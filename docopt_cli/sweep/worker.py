@@ -170,7 +170,9 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
         cfg = item[1]
         try:
             problem = cfg.problem()
-            plain = not cfg.constrained and batchable(problem)
+            # weather: the wind and air are found by run_solve's fixed point, not in problem()
+            plain = not cfg.constrained and getattr(cfg, "weather", None) is None and \
+                batchable(problem)
         except Exception:  # the scalar path reports it
             plain = False
         if plain:

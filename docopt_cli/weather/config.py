@@ -85,7 +85,7 @@ class WeatherConfig(_Model):
     def _read(self, info: ValidationInfo):
         from .read import WeatherFileError, read_weather
 
-        if self.members is not None and "member" in self.model_fields_set:
+        if self.members is not None and self.member != 0:  # (0, the default: a dumped config)
             raise ValueError("give member or members: all, not both")
         base = (info.context or {}).get("base_dirs", {}).get("weather", Path("."))
         try:

@@ -22,6 +22,7 @@ import math
 import os
 import stat
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -116,8 +117,16 @@ def _members_text(members) -> str:
     return "members " + ", ".join(map(str, members))
 
 
+#: The files read last in this process, by resolved path, size and modification time: the
+#: cases of a sweep (and the members of an ensemble) read their file once per worker.
+_SOURCES: OrderedDict = OrderedDict()
+#: How many files :data:`_SOURCES` keeps.
+SOURCE_CACHE_SIZE = 2
+
+
 def read_weather(path) -> WeatherSource:
-    """Read a GRIB or NetCDF weather file.
+    """Read a GRIB or NetCDF weather file (or take it from the cache of the last
+    :data:`SOURCE_CACHE_SIZE` files read, when it has not changed since).
 
     Parameters
     ----------
@@ -134,7 +143,23 @@ def read_weather(path) -> WeatherSource:
         One line, ``weather: <file>: <problem>``.
     """
     path = Path(path)
+    try:
+        info = path.stat()
+        key: tuple | None = (str(path.resolve()), info.st_size, info.st_mtime_ns, str(path))
+    except (OSError, RuntimeError):
+        key = None  # reported by the reading
+    if key is not None and key in _SOURCES:
+        _SOURCES.move_to_end(key)
+        return _SOURCES[key]
+    source = _read(path)
+    if key is not None:
+        _SOURCES[key] = source
+        while len(_SOURCES) > SOURCE_CACHE_SIZE:
+            _SOURCES.popitem(last=False)
+    return source
 
+
+def _read(path: Path) -> WeatherSource:
     def problem(text):
         return WeatherFileError(f"weather: {path}: {text}")
 
