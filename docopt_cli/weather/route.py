@@ -153,9 +153,8 @@ def _with_weather(problem: CruiseProblem, along: Along) -> CruiseProblem:
     if rho is not None:
         changes["air_density"] = float(np.mean(rho))
         sound = along.conditions.speed_of_sound
-        if sound is not None and "speed_of_sound" in {f.name for f in
-                                                      dataclasses.fields(m)}:
-            changes["speed_of_sound"] = float(np.mean(sound))
+        assert sound is not None  # with the temperature
+        changes["speed_of_sound"] = float(np.mean(sound))
     return dataclasses.replace(problem, mission=dataclasses.replace(m, **changes))
 
 
@@ -184,8 +183,8 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
     # Round 0: the air at departure, no wind: the first estimate of the times.
     along = weather_along(grid, route, problem.mission.altitude or 0.0, d, times,
                           hold_edges=hold_edges)
-    calm = dataclasses.replace(_with_weather(problem, along), mission=dataclasses.replace(
-        _with_weather(problem, along).mission, wind=None))
+    first = _with_weather(problem, along)
+    calm = dataclasses.replace(first, mission=dataclasses.replace(first.mission, wind=None))
     solution = solve_cruise(calm, **options)
     if not solution.has_profile:
         return WeatherSolve(calm, solution, along, 0, math.nan, False,

@@ -107,4 +107,5 @@ def test_an_unknown_key_that_looks_like_a_union_tag_is_named(tmp_path):
     path.write_text("'{': null\n")
     with pytest.raises(ConfigError) as info:
         load_config(path, SolveConfig)
-    assert "{: unknown key; valid keys: aircraft, mission, costs, solver" in info.value.problems
+    assert "{: unknown key; valid keys: aircraft, mission, costs, solver, weather" in \
+        info.value.problems

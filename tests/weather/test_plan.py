@@ -92,3 +92,26 @@ def test_plan_weather_needs_the_globe_and_refuses_visibility(tmp_path):
     with pytest.raises(ConfigError, match=r"pressure 1014.5 hPa is outside the file.s levels"):
         load_config(_plan_data(tmp_path, weather=weather, mission={"altitude": "-10 m"}),
                     PlanConfig)
+
+
+def test_plan_takes_the_files_air(tmp_path):
+    # A uniform 250 K file without wind: no field (still air), and the density p / (R T) at
+    # ISA's pressure at 300 m (no geopotential in the file).
+    from docopt_cli.atmosphere import pressure
+
+    lons, lats = np.arange(20.0, 31.0, 5.0), np.arange(55.0, 66.0, 5.0)
+    times = np.datetime64("2017-01-01T00:00", "ns") + np.array([0, 6], "timedelta64[h]")
+    shape = (2, 2, 3, 3)
+    ds = xr.Dataset({"t": (("time", "plev", "lat", "lon"), np.full(shape, 250.0),
+                           {"units": "K"})},
+                    coords={"time": times, "plev": ("plev", [100000.0, 85000.0],
+                                                    {"units": "Pa"}),
+                            "lat": lats, "lon": lons})
+    ds.to_netcdf(tmp_path / "t.nc", engine="netcdf4")
+    cfg = load_config(_plan_data(tmp_path, weather={"file": str(tmp_path / "t.nc"),
+                                                    "departure": "2017-01-01T01:00Z"}),
+                      PlanConfig)
+    assert cfg.mission.core_wind() is None
+    m = cfg.cruise_mission(1.0)
+    assert m.air_density == pytest.approx(pressure(300.0) / (287.05287 * 250.0), rel=1e-12)
+    assert m.speed_of_sound == pytest.approx(math.sqrt(1.4 * 287.05287 * 250.0), rel=1e-12)
