@@ -253,6 +253,11 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
         files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, extra,
                                                                     run_id=run_id),
                                          "summary.json": summary_json(summary)}
+        if plot and ensemble is not None:
+            from .plots import ensemble_png
+
+            files["ensemble.png"] = ensemble_png(ensemble, f"{problem.aircraft.name}: "
+                                                 "the ensemble's spread")
         if plot:
             from .plots import altitude_png, profile_png
 

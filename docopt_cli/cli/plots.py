@@ -375,6 +375,32 @@ def polygon_path_png(city, altitude, clearance, waypoints, start, goal, tree=Non
     return _png(fig)
 
 
+def ensemble_png(ensemble: dict, title: str) -> bytes:
+    """The DOC [USD] and flight time [min] of each ensemble member (``summary.json``'s
+    ``ensemble``), with the mean and the 10th to 90th percentile band."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+    rows = [r for r in ensemble["members"] if r["success"]]
+    for ax, key, scale, label in ((axes[0], "doc_usd", 1.0, "DOC [USD]"),
+                                  (axes[1], "flight_time_s", 60.0, "flight time [min]")):
+        if rows:
+            m = [r["member"] for r in rows]
+            y = np.array([r[key] for r in rows]) / scale
+            stats = ensemble[key]
+            ax.axhspan(stats["p10"] / scale, stats["p90"] / scale, color="tab:blue",
+                       alpha=0.15, label="10th - 90th percentile")
+            ax.axhline(stats["mean"] / scale, color="tab:blue", lw=1, label="mean")
+            ax.plot(m, y, "o", color="tab:red", ms=5, label="member")
+            ax.ticklabel_format(axis="y", useOffset=False)  # the spread is the point
+        ax.set_xlabel("ensemble member")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return _png(fig)
+
+
 def convergence_png(history, optimal_cost=None, unit="USD", title="", samples=None) -> bytes:
     """Best path cost against samples drawn, held to the last sample (``samples``, the
     planner's total) rather than ending at the last improvement."""

@@ -331,7 +331,7 @@ def summary_json(summary: dict) -> str:
 #: write itself (a plan's path.csv, figures without --plot), so that a folder never mixes runs;
 #: other files in the folder are never touched.
 REPORT_NAMES = ("summary.json", "profile.csv", "path.csv", "profile.png", "path.png",
-                "convergence.png", "path.geojson", "map.html", "altitude.png")
+                "convergence.png", "path.geojson", "map.html", "altitude.png", "ensemble.png")
 
 
 def new_run_id() -> str:

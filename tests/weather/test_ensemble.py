@@ -53,8 +53,11 @@ def _density(member, times, lon, lat, altitude):
 
 
 def test_members_all_against_independent_density(tmp_path):
-    result = CliRunner().invoke(app, ["solve", str(CONFIG), "--out", str(tmp_path), "-q"])
+    pytest.importorskip("matplotlib")
+    result = CliRunner().invoke(app, ["solve", str(CONFIG), "--out", str(tmp_path), "-q",
+                                      "--plot"])
     assert result.exit_code == 0, result.stderr
+    assert (tmp_path / "ensemble.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     summary = json.loads((tmp_path / "summary.json").read_text())
     ens = summary["ensemble"]
     rows = ens["members"]

@@ -200,3 +200,21 @@ def test_size_limit_checked_before_reading(tmp_path, monkeypatch):
         read_weather(path)
     monkeypatch.setattr(read, "MAX_DATA_BYTES", 10_000)
     read_weather(path)
+
+
+def test_grib2_copy_reads_the_same(tmp_path):
+    # The forecast sample re-encoded as GRIB 2 by ecCodes itself: the same grid and values.
+    import eccodes
+
+    out_path = tmp_path / "uv.grib2"
+    with open(UV, "rb") as f, open(out_path, "wb") as out:
+        while (h := eccodes.codes_grib_new_from_file(f)) is not None:
+            eccodes.codes_set(h, "edition", 2)
+            eccodes.codes_write(h, out)
+            eccodes.codes_release(h)
+    a, b = read_weather(UV).grid(0), read_weather(out_path).grid(0)
+    for name in ("u", "v"):
+        np.testing.assert_array_equal(a.variables[name].pressure, b.variables[name].pressure)
+        np.testing.assert_allclose(a.variables[name].values, b.variables[name].values,
+                                   rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(a.time, b.time)
