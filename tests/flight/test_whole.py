@@ -117,7 +117,7 @@ def test_hover_phases_draw_momentum_theorys_power():
 
 # --- each layer's optimum ---------------------------------------------------------------------
 
-def _phi_brute(problem, climb, h, w, prices, min_rate):
+def _phi_brute(problem, climb, h, w, prices, min_rate, hw=0.0, cw=0.0):
     """The least cost per metre of altitude at one altitude by a fine grid over the airspeed
     and the vertical speed directly (not the solver's fraction of the range), from the
     definitions: lift W cos(g), T = D + W sin(g) >= 0, P = T v <= max_power, I = beta P /
@@ -138,7 +138,9 @@ def _phi_brute(problem, climb, h, w, prices, min_rate):
     c_w = c.fuel * ac.fuel_heating_value / g
     s = g * ac.tsfc * (1 - ac.hybridization)
     n = c.time + mu * current + (c_w - prices.weight) * s * t
-    phi = np.where(ok, (n - prices.metre * v * cos) / vz, np.inf)
+    vg = np.sqrt(np.maximum((v * cos) ** 2 - cw * cw, 0.0)) - hw
+    ok = ok & (v * cos > abs(cw)) & (vg > 0)
+    phi = np.where(ok, (n - prices.metre * vg) / vz, np.inf)
     return float(phi.min())
 
 
@@ -369,3 +371,125 @@ def test_the_climbs_infeasible_verdict_sits_at_the_brute_forces_frontier():
     assert _can_climb(at - 0.5 * layer, w, 4e6)
     assert at > 6000.0  # well above where the take-off weight stops climbing
     assert not _can_climb(5900.0, 430000.0, 4e6)
+
+
+# --- the aircraft's ceiling ------------------------------------------------------------------
+
+def test_candidates_above_the_ceiling_are_listed_not_flown_and_the_rest_unchanged():
+    problem = e430(altitude=300.0, distance=40e3)
+    free = fly(problem, FlightPlan(), (300.0, 900.0, 1500.0))
+    capped = dataclasses.replace(problem,
+                                 aircraft=dataclasses.replace(problem.aircraft, ceiling=1000.0))
+    sol = fly(capped, FlightPlan(), (300.0, 900.0, 1500.0))
+    rows = {a["altitude_m"]: a for a in sol.altitudes}
+    assert rows[1500.0]["status"] == "above_ceiling" and rows[1500.0]["doc_usd"] is None
+    assert "ceiling (1,000 m)" in rows[1500.0]["message"]
+    for h in (300.0, 900.0):  # the candidates under it: the same flights as without a ceiling
+        assert rows[h]["doc_usd"] == next(a["doc_usd"] for a in free.altitudes
+                                          if a["altitude_m"] == h)
+    assert sol.cruise_altitude <= 1000.0
+    best = min((h for h in (300.0, 900.0)), key=lambda h: rows[h]["doc_usd"])
+    assert sol.cruise_altitude == best
+
+
+def test_a_cruise_altitude_above_the_ceiling_is_refused_by_the_api():
+    problem = e430(altitude=1500.0, distance=40e3)
+    capped = dataclasses.replace(problem,
+                                 aircraft=dataclasses.replace(problem.aircraft, ceiling=1000.0))
+    with pytest.raises(ValueError, match="above the aircraft's ceiling"):
+        solve_flight(capped, FlightPlan())
+    with pytest.raises(ValueError, match="every candidate cruise altitude is above"):
+        fly(capped, FlightPlan(), (1500.0, 2000.0))
+
+
+# --- the air by altitude (weather) -----------------------------------------------------------
+
+def _isa_air(head, cross=0.0):
+    from docopt_cli.atmosphere import air_density, speed_of_sound
+
+    def at(h, f):
+        return np.broadcast_to(f(h) if callable(f) else f, np.shape(h))
+
+    return lambda h: (air_density(h), speed_of_sound(h), at(h, head), at(h, cross))
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_the_isa_given_as_air_flies_as_the_default_bit_for_bit(climb):
+    problem = e430()
+    prices = Prices(weight=0.0, charge=-1e-5, metre=4e-4)
+    a, b = (0.0, 1500.0) if climb else (1500.0, 0.0)
+    name = "climb" if climb else "descent"
+    plain = vertical_phase(problem, name, a, b, 4600.0, 3.4e5, prices, wind=(5.0, 3.0))
+    aired = vertical_phase(problem, name, a, b, 4600.0, 3.4e5, prices, air=_isa_air(5.0, 3.0))
+    for f in ("airspeed", "vertical_speed", "distance", "time", "charge", "doc"):
+        assert np.array_equal(getattr(plain, f), getattr(aired, f)), f
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_each_layer_in_wind_shear_is_no_worse_than_a_brute_force_in_its_wind(climb):
+    # A headwind and a crosswind that grow with height (a jet-stream shear), each layer
+    # against a brute force of its cost at its own altitude, weight and wind.
+    problem = dataclasses.replace(efanx(), aircraft=dataclasses.replace(
+        EFANX_CLIMB, cl_max=1.5))
+    prices = Prices(weight=2.4e-4, charge=0.0, metre=6.5e-3)
+    head = lambda h: 5.0 + 0.004 * np.asarray(h)  # noqa: E731
+    cross = lambda h: 2.0 + 0.003 * np.asarray(h)  # noqa: E731
+    start, end = (0.0, 8000.0) if climb else (8000.0, 0.0)
+    name = "climb" if climb else "descent"
+    phase = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices,
+                           air=_isa_air(head, cross))
+    calm = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices)
+    mid = 0.5 * (phase.altitude[1:] + phase.altitude[:-1])
+    w_mid = 0.5 * (phase.weight[1:] + phase.weight[:-1])
+    for k in (0, len(mid) // 2, len(mid) - 1):
+        hw, cw = float(head(mid[k])), float(cross(mid[k]))
+        brute = _phi_brute(problem, climb, mid[k], w_mid[k], prices, MIN_VERTICAL_RATE, hw, cw)
+        rho = isa(mid[k])[0]
+        v, vz = phase.airspeed[k], abs(phase.vertical_speed[k])
+        sin = vz / v
+        cos = math.sqrt(1 - sin * sin)
+        q = 0.5 * rho * v * v * 77.3
+        drag = q * 0.028 + 0.026 * (w_mid[k] * cos) ** 2 / q
+        t = drag + w_mid[k] * sin if climb else max(drag - w_mid[k] * sin, 0.0)
+        n = 0.5 + 0.06 / KWH * 0.25 * t * v / 0.9 + (0.115 / KWH * 11.94 * KWH / 9.8 - 2.4e-4) * \
+            9.8 * 2.55e-5 * 0.75 * t
+        vg = math.sqrt((v * cos) ** 2 - cw * cw) - hw
+        phi = (n - 6.5e-3 * vg) / vz
+        assert phi <= brute + 1e-9 * abs(brute)
+        assert phi == pytest.approx(brute, rel=2e-4)
+        # the ground it covers is the wind's
+        assert np.diff(phase.distance)[k] == pytest.approx(vg * abs(mid[1] - mid[0]) / vz, rel=1e-9)
+    assert not np.allclose(phase.airspeed, calm.airspeed, rtol=1e-4)  # the wind matters
+
+
+@pytest.mark.parametrize("make, plan", [
+    (lambda: taxi(distance=60e3), FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))),
+    (lambda: e430(altitude=900.0, distance=40e3), FlightPlan(100.0, 20.0))])
+def test_a_flight_through_the_isa_given_as_air_is_the_default_flight(make, plan):
+    from docopt_cli.flight import FlightAir
+
+    problem = make()
+    isa_air = FlightAir(_isa_air(0.0), _isa_air(0.0), isa_mission)
+    candidates = (problem.mission.altitude, problem.mission.altitude + 300.0)
+    plain = fly(problem, plan, candidates)
+    aired = fly(problem, plan, candidates, air=isa_air)
+    assert aired.doc_usd == plain.doc_usd
+    assert np.array_equal(aired.airspeed, plain.airspeed)
+    assert aired.altitudes == plain.altitudes
+
+
+def test_a_headwind_aloft_over_the_departure_slows_the_climbs_ground_and_costs_more():
+    from docopt_cli.flight import FlightAir
+
+    problem = e430(altitude=900.0, distance=40e3)
+    plan = FlightPlan()
+    calm = solve_flight(isa_mission(problem, 900.0), plan)
+    windy = FlightAir(_isa_air(lambda h: 0.01 * np.asarray(h)), _isa_air(0.0), isa_mission)
+    sol = solve_flight(isa_mission(problem, 900.0), plan, air=windy)
+    climb = {p["name"]: p for p in sol.phases}["climb"]
+    calm_climb = {p["name"]: p for p in calm.phases}["climb"]
+    assert climb["distance_m"] < calm_climb["distance_m"]
+    assert sol.doc_usd > calm.doc_usd
+    rows = sol.phase == "climb"
+    assert sol.headwind[rows].max() > 5.0  # the profile reports the wind of each layer
+    assert np.all(np.diff(sol.headwind[rows]) >= 0)
