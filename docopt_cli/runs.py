@@ -149,6 +149,14 @@ def _run_whole(cfg: SolveConfig, problem: CruiseProblem, options: dict) -> Solve
     from .flight import fly
 
     m = cfg.mission
+    if cfg.weather is not None:  # the air met at each altitude, by a fixed point on the times
+        from .weather.run import fly_weather
+
+        through, weather = fly_weather(cfg, problem, options)
+        solution = through.solution
+        if math.isfinite(solution.cruise_altitude):
+            problem = through.air.cruise(problem, solution.cruise_altitude)
+        return SolveRun(problem, solution, weather=weather)
     solution = fly(problem, cfg.flight_plan(), m.altitude_candidates,
                    arrival=cfg.core_arrival(), reserve=cfg.core_reserve(), **options)
     from .flight.whole import isa_mission

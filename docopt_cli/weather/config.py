@@ -132,8 +132,9 @@ def check_weather(cfg) -> None:
 
     w, m = cfg.weather, cfg.mission
     assert w is not None
-    if getattr(m, "profile", "cruise") == "whole":
-        raise ValueError("weather with profile: whole is not supported yet")
+    if getattr(m, "profile", "cruise") == "whole" and not hasattr(m, "distance"):
+        raise ValueError("weather with profile: whole is not supported in plan yet (solve "
+                         "flies it)")
     if m.wind is not None or getattr(m, "wind_file", None) is not None or \
             getattr(m, "wind_field", None) is not None:
         raise ValueError("weather: the file's winds replace mission.wind, mission.wind_file "

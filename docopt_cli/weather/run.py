@@ -41,6 +41,73 @@ def solve_weather(cfg, problem, options: dict, member: int | None = None):
     return result, summary_block(cfg, result, member)
 
 
+def fly_weather(cfg, problem, options: dict, member: int | None = None):
+    """The whole flight of a validated solve config with ``weather`` (``profile: whole``),
+    flown through the file: :func:`~docopt_cli.weather.flight.fly_through_weather`.
+
+    Returns
+    -------
+    (WeatherFlight, dict)
+        The fixed point's result and the ``weather`` block of ``summary.json``.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`solve_weather`.
+    """
+    from ..config.errors import ConfigError
+    from .flight import fly_through_weather
+
+    w = cfg.weather
+    source = w.source
+    member = w.member if member is None else member
+    grid = source.grid(member)
+    route = cfg.mission.route.core()
+    try:
+        result = fly_through_weather(problem, cfg.flight_plan(), cfg.mission.altitude_candidates,
+                                     grid, route, w.departure_seconds, hold_edges=w.hold_edges,
+                                     arrival=cfg.core_arrival(), reserve=cfg.core_reserve(),
+                                     **options)
+    except OutsideError as exc:
+        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
+            from None
+    if not result.success and len(result.solution.distance) and result.solution.success:
+        raise ConfigError(f"weather: {source.path}: {result.message}")
+    return result, flight_block(cfg, result, member)
+
+
+def flight_block(cfg, result, member: int) -> dict:
+    """The ``weather`` block of a whole flight's ``summary.json``."""
+    w = cfg.weather
+    source = w.source
+    grid = source.grid(member)
+    sol = result.solution
+    t1 = w.departure_seconds + (float(sol.time[-1]) if len(sol.time) else 0.0)
+    first = max(int(np.searchsorted(grid.time, w.departure_seconds, side="right")) - 1, 0)
+    last = min(int(np.searchsorted(grid.time, t1, side="left")), len(grid.time) - 1)
+    dlon, dlat = grid.spacing
+    return {
+        "file": str(source.path),
+        "format": source.format,
+        "variables": dict(source.names),
+        "member": member,
+        "members_in_file": len(source.members),
+        "departure": format_time(w.departure_seconds),
+        "arrival": format_time(t1),
+        "valid_times_used": [format_time(t) for t in grid.time[first:last + 1]],
+        "grid_spacing_deg": [dlon, dlat],
+        "hold_edges": w.hold_edges,
+        "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
+        "rounds": result.rounds,
+        "time_change_s": result.time_change,
+        "air": ("the file's temperature at each altitude of the climb and descent, the cruise "
+                "altitude's mean along the route for the cruise") if "t" in grid.variables
+        else "ISA (the file has no temperature)",
+        "wind": "the file's, at each altitude of each phase" if "u" in grid.variables
+        else "still air (the file has no wind)",
+    }
+
+
 def summary_block(cfg, result, member: int) -> dict:
     """The ``weather`` block of ``summary.json``."""
     w = cfg.weather
@@ -95,6 +162,9 @@ def profile_columns(cfg, solution, member: int | None = None) -> dict:
     grid = w.source.grid(w.member if member is None else member)
     route = cfg.mission.route.core()
     altitude = cfg.mission.cruise_altitude
+    rows = getattr(solution, "altitude", None)
+    if rows is not None and len(rows) == len(solution.distance):
+        altitude = np.asarray(rows)  # a whole flight: each row's altitude
     lon, lat, _ = route.points(solution.distance)
     c = grid.conditions(lon, lat, altitude, w.departure_seconds + solution.time,
                         hold_edges=True)  # inside by the fixed point; held at the very ends

@@ -172,7 +172,7 @@ def _invoke(path):
      "departure 2017-10-19T03:00Z is outside the file's times (all longitudes, latitudes -90 "
      "to 90 deg, valid times 2017-10-18T18:00Z to 2017-10-19T00:00Z)"),
     ({"member": 3}, {}, "member 3 is not in the file (it has only member 0)"),
-    ({}, {"profile": "whole"}, "weather with profile: whole is not supported yet"),
+    ({}, {"profile": "whole"}, "a whole flight's climb needs a bound on its rate"),
     ({}, {"distance": "300 km"}, "give mission.distance or mission.route, not both"),
     ({}, {"altitude": "9000 m"}, "pressure 308.0 hPa is outside the file's levels"),
     ({}, {"wind": {"headwind": "3 m/s"}}, "the file's winds replace mission.wind"),

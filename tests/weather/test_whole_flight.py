@@ -1,0 +1,146 @@
+"""The whole flight through weather: a uniform-wind file flies as the same constant wind, a
+still file as still air, each climb and descent layer meets the wind recomputed independently
+(scipy on the raw GRIB, at the place and time the profile says the aircraft is there), and the
+fixed point on the times settles."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from scipy.interpolate import RegularGridInterpolator
+
+from docopt_cli.config import SolveConfig, load_config
+from docopt_cli.runs import run_solve
+
+from .conftest import UV
+from .test_solve import MERIDIAN, _uniform_file
+
+ROOT = Path(__file__).resolve().parents[2]
+WHOLE = yaml.safe_load((ROOT / "configs" / "efanx-whole.yaml").read_text())
+
+
+def _config(tmp_path, weather=None, **mission):
+    data = copy.deepcopy(WHOLE)
+    data["mission"].pop("distance")
+    data["mission"]["altitude"] = {"choose": ["3000 m", "5000 m"], "step": "1000 m"}
+    data["mission"].pop("reserve")  # the reserve flies in still ISA air: kept out here
+    data["mission"].update(mission)
+    if weather is not None:
+        data["weather"] = weather
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _run(path):
+    return run_solve(load_config(path, SolveConfig))
+
+
+@pytest.mark.parametrize("east, north", [(6.0, -15.0), (0.0, 0.0)])
+def test_a_uniform_wind_file_flies_as_the_same_constant_wind(tmp_path, east, north):
+    # Along a meridian the course is 0: the north component is a headwind of -north, the
+    # east one a crosswind of +east, at every altitude of every phase.
+    _uniform_file(tmp_path / "w.nc", east=east, north=north)
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z", "hold_edges": True}
+    got = _run(_config(tmp_path, weather, route=MERIDIAN))
+    distance = got.problem.mission.distance
+    wind = {"headwind": f"{-north} m/s", "crosswind": f"{east} m/s"} if east or north else None
+    ref = _run(_config(tmp_path, None, distance=f"{distance} m",
+                       **({"wind": wind} if wind else {})))
+    assert got.solution.success and ref.solution.success
+    assert got.solution.cruise_altitude == ref.solution.cruise_altitude
+    assert got.solution.doc_usd == pytest.approx(ref.solution.doc_usd, rel=1e-9)
+    assert got.solution.flight_time == pytest.approx(ref.solution.flight_time, rel=1e-9)
+    for a, b in zip(got.solution.altitudes, ref.solution.altitudes):
+        assert a["doc_usd"] == pytest.approx(b["doc_usd"], rel=1e-9)
+    assert got.weather["rounds"] >= 1
+
+
+def _raw_wind(lon, lat, pressure, times):
+    """u and v by scipy's RegularGridInterpolator on the raw GRIB (cfgrib directly), linear in
+    time, log pressure, latitude and longitude, held at the lowest level below it."""
+    out = {}
+    for short in ("u", "v"):
+        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
+            "filter_by_keys": {"shortName": short}, "indexpath": ""})
+        var = ds[short].transpose("step", "isobaricInhPa", "latitude", "longitude")
+        vt = ds["valid_time"].values.astype("datetime64[s]").astype(np.int64).astype(float)
+        hpa = ds["isobaricInhPa"].values
+        la_, lo_ = ds["latitude"].values[::-1], ds["longitude"].values
+        vals = np.asarray(var.values, dtype=float)[:, ::-1][:, :, ::-1]
+        vals = np.concatenate([vals, vals[..., :1]], axis=-1)
+        f = RegularGridInterpolator((vt, np.log(hpa[::-1] * 100), la_,
+                                     np.append(lo_, 360.0)), vals)
+        logp = np.minimum(np.log(pressure), math.log(hpa.max() * 100))  # held below 1000 hPa
+        out[short] = f(np.column_stack([times, logp, lat, np.mod(lon, 360.0)]))
+    return out["u"], out["v"]
+
+
+def test_the_example_meets_the_forecasts_wind_where_and_when_each_layer_is_flown():
+    from pyproj import Geod
+
+    from docopt_cli.atmosphere import pressure
+
+    cfg = load_config(ROOT / "configs" / "efanx-whole-weather.yaml", SolveConfig)
+    run = run_solve(cfg)
+    s = run.solution
+    assert s.success and run.weather["rounds"] <= 6
+    geod = Geod(ellps="WGS84")
+    r = cfg.mission.route
+    az, _, total = geod.inv(r.from_.lon, r.from_.lat, r.to.lon, r.to.lat)
+    assert s.distance[-1] == pytest.approx(total, rel=1e-9)
+    departure = cfg.weather.departure_seconds
+    for name in ("climb", "descent"):
+        rows = np.flatnonzero(s.phase == name)[1:-1]  # the edges between layers
+        x, h, t = s.distance[rows], s.altitude[rows], s.time[rows]
+        n = len(rows)
+        lon, lat, back = geod.fwd(np.full(n, r.from_.lon), np.full(n, r.from_.lat),
+                                  np.full(n, az), x)
+        course = np.radians(np.mod(np.asarray(back) + 180.0, 360.0))
+        u, v = _raw_wind(np.asarray(lon), np.asarray(lat), pressure(h), departure + t)
+        head = -(u * np.sin(course) + v * np.cos(course))
+        cross = u * np.cos(course) - v * np.sin(course)
+        # each layer flies the wind at its middle altitude, at the place and time the last
+        # round put it; the profile's edges interpolate between the layers: a few dm/s
+        np.testing.assert_allclose(s.headwind[rows], head, atol=0.3)
+        np.testing.assert_allclose(s.crosswind[rows], cross, atol=0.3)
+        assert np.ptp(head) > 1.0, name  # the wind does change with height
+    cruise = s.phase == "cruise"
+    hc = s.cruise_altitude
+    x, t = s.distance[cruise], s.time[cruise]
+    n = int(cruise.sum())
+    lon, lat, back = geod.fwd(np.full(n, r.from_.lon), np.full(n, r.from_.lat), np.full(n, az), x)
+    course = np.radians(np.mod(np.asarray(back) + 180.0, 360.0))
+    u, v = _raw_wind(np.asarray(lon), np.asarray(lat), np.full(n, pressure(hc)), departure + t)
+    np.testing.assert_allclose(s.headwind[cruise], -(u * np.sin(course) + v * np.cos(course)),
+                               atol=0.05)
+
+
+def test_a_headwind_that_grows_with_height_costs_more_the_higher_the_cruise(tmp_path):
+    # a north wind of 3 m/s at 1000 hPa to 33 m/s at 400 hPa, flown due north: the higher
+    # the cruise, the stronger the headwind it meets, and the more it costs against still air
+    lons, lats = np.arange(0.0, 30.1, 5.0), np.arange(30.0, 60.1, 5.0)
+    hpa = np.array([1000.0, 700.0, 400.0])
+    times = np.datetime64("2017-01-01T00:00", "ns") + np.array([0, 12], "timedelta64[h]")
+    shape = (2, 3, len(lats), len(lons))
+    north = np.broadcast_to(np.array([-3.0, -18.0, -33.0])[None, :, None, None], shape)
+    dims = ("time", "level", "lat", "lon")
+    xr.Dataset({"u": (dims, np.zeros(shape), {"units": "m s-1"}),
+                "v": (dims, north.copy(), {"units": "m s-1"})},
+               coords={"time": times, "level": ("level", hpa, {"units": "hPa"}),
+                       "lat": lats, "lon": lons}).to_netcdf(tmp_path / "w.nc")
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z", "hold_edges": True}
+    windy = _run(_config(tmp_path, weather, route=MERIDIAN))
+    _uniform_file(tmp_path / "still.nc", east=0.0, north=0.0)
+    still = _run(_config(tmp_path, {**weather, "file": "still.nc"}, route=MERIDIAN))
+    assert windy.solution.success and still.solution.success
+    penalty = [a["doc_usd"] - b["doc_usd"] for a, b in zip(windy.solution.altitudes,
+                                                           still.solution.altitudes)]
+    assert all(p > 0 for p in penalty) and np.all(np.diff(penalty) > 0), penalty
+    assert windy.solution.cruise_altitude <= still.solution.cruise_altitude
