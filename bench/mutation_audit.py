@@ -20,7 +20,7 @@ PY = sys.executable
 T_EXACT = "tests/planning/exact/test_gap_exact.py tests/planning/exact/test_disks.py tests/planning/obstacles/test_disks.py"
 T_UNITS = "tests/config/test_gap_units.py tests/config/test_quantities.py"
 T_GEO = "tests/geo/test_gap_geo.py tests/geo/test_projection.py tests/geo/test_features.py tests/geo/test_city_cache.py"
-T_REP = "tests/cli/test_gap_reports.py tests/cli/test_reports.py"
+T_REP = "tests/reports/test_gap_reports.py tests/reports/test_reports.py"
 T_POLY = "tests/planning/test_gap_polygons.py tests/planning/obstacles/test_polygons.py tests/planning/exact/test_polygons_wind.py"
 T_ROAD = "tests/planning/test_gap_polygons.py tests/planning/sampling/test_roadmap.py"
 T_SWEEP = "tests/sweep/test_gap_retries.py tests/sweep/test_run.py"
@@ -44,16 +44,16 @@ M = [
  ("quantities.py centi 1e-3", "docopt_cli/config/quantities.py", '"c": 1e-2,', '"c": 1e-3,', T_UNITS),
  ("quantities.py MAX_EXPONENT 5", "docopt_cli/config/quantities.py", "MAX_EXPONENT = 4\n", "MAX_EXPONENT = 5\n", T_UNITS),
  ("units.py km/h inverted", "docopt_cli/units.py", "KILOMETRE_PER_HOUR = KILOMETRE / HOUR", "KILOMETRE_PER_HOUR = HOUR / KILOMETRE", T_UNITS),
- ("heights.py 'feet' dropped", "docopt_cli/geo/heights.py", "meter|ft|feet|')?", "meter|ft|')?", T_GEO),
- ("heights.py zero height refused", "docopt_cli/geo/heights.py", "and v >= 0 else None", "and v > 0 else None", T_GEO),
- ("build.py key without mtime", "docopt_cli/geo/build.py", "files.append((str(path), st.st_size, st.st_mtime_ns))", "files.append((str(path), st.st_size))", T_GEO),
+ ("heights.py OSM feet (60') dropped", "docopt_cli/geo/heights.py", "v = parse_number(value.strip()[:-1]) * _FOOT", "v = parse_number(value.strip()[:-1])", T_GEO),
+ ("heights.py zero height refused", "docopt_cli/geo/heights.py", "    if v < 0:\n        raise Unreadable(f\"{str(value)[:30]!r} is negative\")", "    if v <= 0:\n        raise Unreadable(f\"{str(value)[:30]!r} is negative\")", T_GEO),
+ ("build.py key without mtime", "docopt_cli/geo/build.py", "st.st_size, st.st_mtime_ns, st.st_ctime_ns,", "st.st_size, st.st_ctime_ns,", T_GEO),
  ("build.py key without zones", "docopt_cli/geo/build.py", "for spec in (c.buildings, c.osm, c.no_fly_zones):", "for spec in (c.buildings, c.osm):", T_GEO),
  ("projection.py longitude limit 90", "docopt_cli/geo/projection.py", "(np.abs(lon) <= 180)", "(np.abs(lon) <= 90)", T_GEO),
  ("projection.py inverse not always_xy", 'docopt_cli/geo/projection.py', 'self._inv = Transformer.from_crs(self.crs, "EPSG:4326", always_xy=True)', 'self._inv = Transformer.from_crs(self.crs, "EPSG:4326", always_xy=False)', T_GEO),
- ("reports.py summary.json not last", "docopt_cli/cli/reports.py", 'order = sorted(self._temps, key=lambda pair: pair[1].name == "summary.json")', "order = list(self._temps)", T_REP),
- ("reports.py shared lock", "docopt_cli/cli/reports.py", "fcntl.flock(fd, fcntl.LOCK_EX)", "fcntl.flock(fd, fcntl.LOCK_SH)", T_REP),
- ("reports.py fuel shadow price / g", "docopt_cli/cli/reports.py", "solution.fuel_shadow_price * m.gravity", "solution.fuel_shadow_price / m.gravity", T_REP + " tests/cli/test_render.py"),
- ("reports.py fuel DOC first point", "docopt_cli/cli/reports.py", '"doc_fuel_usd": float(solution.doc_fuel[-1]),', '"doc_fuel_usd": float(solution.doc_fuel[0]),', T_REP),
+ ("reports.py summary.json not last", "docopt_cli/reports/folder.py", 'order = sorted(self._temps, key=lambda pair: pair[1].name == "summary.json")', "order = list(self._temps)", T_REP),
+ ("reports.py shared lock", "docopt_cli/reports/folder.py", "fcntl.flock(fd, fcntl.LOCK_EX)", "fcntl.flock(fd, fcntl.LOCK_SH)", T_REP),
+ ("reports.py fuel shadow price / g", "docopt_cli/reports/summary.py", "solution.fuel_shadow_price * m.gravity", "solution.fuel_shadow_price / m.gravity", T_REP + " tests/cli/test_render.py"),
+ ("reports.py fuel DOC first point", "docopt_cli/reports/summary.py", '"doc_fuel_usd": float(solution.doc_fuel[-1]),', '"doc_fuel_usd": float(solution.doc_fuel[0]),', T_REP),
  ("polygons.py end-on-edge inward sign", "docopt_cli/planning/obstacles/polygons.py", "& (s_q < 1 - eps_e) & (-inward > eta)", "& (s_q < 1 - eps_e) & (inward > eta)", T_POLY),
  ("polygons.py start-on-edge test dropped", "docopt_cli/planning/obstacles/polygons.py", "    return proper | vertex | p_in | q_in", "    return proper | vertex | q_in", T_POLY),
  ("polygons.py convexity test flipped", "docopt_cli/planning/obstacles/polygons.py", "convex = _cross(e2x, e2y, e1x, e1y) >= 0", "convex = _cross(e2x, e2y, e1x, e1y) <= 0", T_POLY),

@@ -1,7 +1,7 @@
 # ruff: noqa: E501  (the mutants are one line each, as they are planted)
 """The third round's mutation audit (docs/mutation-audit.md, "Round three audit"): the code of
 the whole flight (flight/), its config (config/flight.py, the flight fields of config/solve.py,
-Duration and Altitude in config/quantities.py), its reports (cli/reports.py) and the readers
+Duration and Altitude in config/quantities.py), its reports (reports/summary.py, cli/reports.py before issue 27 moved it) and the readers
 hardened in the same round (config/netcdf.py, config/files.py, geo/).
 
 The mechanism is bench/mutation_audit.py's: each mutant is a one-line change of the package,
@@ -30,7 +30,7 @@ PY = sys.executable
 T_FLIGHT = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/cli/test_whole_flight_cli.py"
 T_QUANT = "tests/config/test_quantities.py tests/config/test_gap_units.py tests/config/test_models.py tests/cli/test_whole_flight_cli.py"
 T_CONFIG = "tests/config/test_models.py tests/config/test_plan_config.py tests/cli/test_bad_configs.py tests/cli/test_likely_mistakes.py tests/cli/test_whole_flight_cli.py"
-T_REP = "tests/cli/test_reports.py tests/cli/test_gap_reports.py tests/cli/test_render.py tests/cli/test_whole_flight_cli.py"
+T_REP = "tests/reports/test_reports.py tests/reports/test_gap_reports.py tests/cli/test_render.py tests/cli/test_whole_flight_cli.py"
 T_NETCDF = "tests/config/test_wind_field_netcdf.py tests/cli/test_hostile_readers.py tests/cli/test_reader_properties.py"
 T_FILES = "tests/cli/test_hostile.py tests/cli/test_bad_configs.py tests/config/test_models.py"
 T_GEO = "tests/geo/test_features.py tests/geo/test_projection.py tests/geo/test_osm.py tests/geo/test_gap_geo.py tests/geo/test_city_cache.py tests/cli/test_hostile_readers.py tests/cli/test_reader_properties.py"
@@ -75,10 +75,10 @@ M = [
  ('flight.py altitude floor: min of the ends', 'docopt_cli/config/flight.py', 'floor = max(mission.departure_elevation, mission.destination_elevation) + rise', 'floor = min(mission.departure_elevation, mission.destination_elevation) + rise', T_CONFIG),
  ('flight.py min_vertical_rate default 500 ft/s', 'docopt_cli/config/flight.py', 'Field(500 * 0.3048 / 60, gt=0, le=50', 'Field(500 * 0.3048, gt=0, le=50', T_CONFIG),
  ('solve.py Hover takeoff and landing swapped', 'docopt_cli/config/solve.py', 'hover = None if m.hover is None else Hover(m.hover.takeoff, m.hover.landing,', 'hover = None if m.hover is None else Hover(m.hover.landing, m.hover.takeoff,', T_CONFIG),
- ('reports.py edge warning: highest/lowest by min', 'docopt_cli/cli/reports.py', 'edge = "highest" if solution.cruise_altitude == max(feasible) else "lowest"', 'edge = "highest" if solution.cruise_altitude == min(feasible) else "lowest"', T_REP),
- ('reports.py no-verdict warning on phase_infeasible', 'docopt_cli/cli/reports.py', 'if a["status"] == "shooting_failed"]', 'if a["status"] == "phase_infeasible"]', T_REP),
- ('reports.py reserve block guarded by the arrival', 'docopt_cli/cli/reports.py', '    if getattr(solution, "reserve", None):', '    if getattr(solution, "arrival", None):', T_REP),
- ('reports.py hover samples counted as flying', 'docopt_cli/cli/reports.py', 'flying = solution.airspeed > 0', 'flying = solution.airspeed >= 0', T_REP),
+ ('reports.py edge warning: highest/lowest by min', 'docopt_cli/reports/summary.py', 'edge = "highest" if solution.cruise_altitude == max(feasible) else "lowest"', 'edge = "highest" if solution.cruise_altitude == min(feasible) else "lowest"', T_REP),
+ ('reports.py no-verdict warning on phase_infeasible', 'docopt_cli/reports/summary.py', 'if a["status"] == "shooting_failed"]', 'if a["status"] == "phase_infeasible"]', T_REP),
+ ('reports.py reserve block guarded by the arrival', 'docopt_cli/reports/summary.py', '    if getattr(solution, "reserve", None):', '    if getattr(solution, "arrival", None):', T_REP),
+ ('reports.py hover samples counted as flying', 'docopt_cli/reports/summary.py', 'flying = solution.airspeed > 0', 'flying = solution.airspeed >= 0', T_REP),
  ('netcdf.py CDF-2 begin read as 32-bit', 'docopt_cli/config/netcdf.py', 'r.take(4 if version == 1 else 8)  # begin', 'r.take(4 if version != 5 else 8)  # begin', T_NETCDF),
  ('netcdf.py name padding n % 4', 'docopt_cli/config/netcdf.py', '        self.take(-n % 4)', '        self.take(n % 4)', T_NETCDF),
  ('netcdf.py double of 4 bytes', 'docopt_cli/config/netcdf.py', '6: ("double", 8, True)', '6: ("double", 4, True)', T_NETCDF),
