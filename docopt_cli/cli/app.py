@@ -224,9 +224,16 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
             pyplot()  # fail early, before any work, when matplotlib is missing
         with step(f"reading {config}"):
             cfg = load_config(config, SolveConfig)
+        ensemble = None
         with step("solving the whole flight" if getattr(cfg, "whole", False) else
                   "solving the cruise"):
-            run = run_solve(cfg)
+            if cfg.weather is not None and cfg.weather.members == "all":
+                from ..weather.ensemble import ensemble_block, run_members
+
+                rows = run_members(cfg)  # the reports' profile: the first member's
+                run, ensemble = rows[0][1], ensemble_block(rows)
+            else:
+                run = run_solve(cfg)
         solution, problem, unconstrained = run.solution, run.problem, run.unconstrained
         run_id = new_run_id()
         summary = solve_summary(solution, problem, config_path=config, run_id=run_id,
@@ -235,13 +242,28 @@ def solve(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool
                                 unconstrained=unconstrained,
                                 wear_unaware_doc=run.wear_unaware_doc)
         summary["warnings"] = cfg.warnings + summary.get("warnings", [])
+        if run.weather is not None:
+            summary["weather"] = run.weather
+        if ensemble is not None:
+            summary["ensemble"] = ensemble
         if not solution.success:
             if json_out:
                 emit(summary_json(summary))
             _fail(f"infeasible mission: {solution.message}", EXIT_INFEASIBLE, cfg.warnings)
         folder = out if out is not None else _default_out(config)
-        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, run_id=run_id),
+        extra = None
+        if run.weather is not None:  # lon, lat and the weather met at each sample
+            from ..weather.run import profile_columns
+
+            extra = profile_columns(cfg, solution)
+        files: dict[str, str | bytes] = {"profile.csv": profile_csv(solution, extra,
+                                                                    run_id=run_id),
                                          "summary.json": summary_json(summary)}
+        if plot and ensemble is not None:
+            from .plots import ensemble_png
+
+            files["ensemble.png"] = ensemble_png(ensemble, f"{problem.aircraft.name}: "
+                                                 "the ensemble's spread")
         if plot:
             from .plots import altitude_png, profile_png
 
@@ -357,6 +379,10 @@ def plan(config: Path = ConfigArg, out: Optional[Path] = OutOpt, json_out: bool 
         run_id = new_run_id()
         summary = plan_summary(route, config_path=config, run_id=run_id)
         summary["warnings"] = cfg.warnings + summary.get("warnings", [])
+        if cfg.weather is not None:
+            from ..weather.run import plan_block
+
+            summary["weather"] = plan_block(cfg)
         if not route.cruise.success:
             if json_out:
                 emit(summary_json(summary))

@@ -8,13 +8,21 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
+from pydantic import (
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    ValidationInfo,
+    model_validator,
+)
 
 from ..atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
 from ..battery import Battery, Table, charge_capacity_from_energy
 from ..model import Aircraft, Costs, CruiseMission, Vtol, Wind
 from ..propulsion import KEROSENE_HEATING_VALUE
 from ..units import AMPERE_HOUR, HOUR, KILOWATT_HOUR, readable
+from ..weather.config import RouteConfig, WeatherConfig, check_weather
 from .base import Model as _Model
 from .battery import CapacityField, ResistanceField, VoltageField, WaveDragConfig, WearField
 from .flight import AltitudeChoice, AltitudeField, FlightFields, VtolConfig, check_profile
@@ -330,14 +338,40 @@ class SolveMission(FlightMission):
         "profile: whole also a list of candidates or {choose: [low, high], step}: the "
         "cheapest is flown."))
     distance: Length = Field(gt=0, le=40_075_000, description="Route length [m] (the ground "
-                             "distance of a whole flight).")
+                             "distance of a whole flight); from mission.route when given.")
     wind: WindConfig | None = Field(None, description="A constant wind: {headwind, crosswind} "
                                     "or {speed, direction} (with course).")
     wind_file: str | None = Field(None, description="CSV of the wind along the route: distance "
                                   "and headwind[, crosswind] or speed and direction.")
     course: Angle | None = Field(None, description="True course of the route, degrees "
                                  "clockwise from north (for winds given by direction).")
+    route: RouteConfig | None = Field(None, description="{from: {lon, lat}, to: {lon, lat}} "
+                                      "[deg]: the great circle sets the distance (then not "
+                                      "given) and, with weather, the local course.")
     _wind_table: Any = PrivateAttr(None)
+    # distance or route: the schema requires neither (the validator requires one)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              json_schema_extra=lambda schema: schema.update(required=[
+                                  r for r in schema.get("required", []) if r != "distance"]))
+
+    @model_validator(mode="before")
+    @classmethod
+    def _route_distance(cls, data):
+        """The distance of ``route``, which may not be given as well."""
+        if not isinstance(data, dict) or data.get("route") is None:
+            return data
+        try:
+            distance = RouteConfig.model_validate(data["route"]).distance
+        except ValidationError:  # reported by the field itself, with its path
+            distance = 1.0
+        given = data.get("distance")
+        # the route's own distance in SI is accepted back (a config dumped and re-read, as a
+        # sweep's cases are)
+        if "distance" in data and not (isinstance(given, float) and
+                                       math.isclose(given, distance, rel_tol=1e-12)):
+            raise ValueError("give mission.distance or mission.route, not both (the route's "
+                             "great circle sets the distance)")
+        return {**data, "distance": distance}
 
     @model_validator(mode="after")
     def _wind(self, info: ValidationInfo):
@@ -563,9 +597,14 @@ class SolveConfig(MissionConfig):
     """``doc-aero solve``: an aircraft, its costs and a cruise of given length."""
 
     mission: SolveMission
+    weather: WeatherConfig | None = Field(None, description=(
+        "Winds and temperatures from a GRIB or NetCDF file along mission.route: {file, "
+        "departure, member | members: all, hold_edges}."))
 
     @model_validator(mode="after")
     def _consistent(self):
+        if self.weather is not None:
+            check_weather(self)
         self._check_mission(self.mission)
         self._check_whole()
         if self.whole and self.mission.wind_file is not None:

@@ -11,7 +11,7 @@ from pathlib import Path
 #: write itself (a plan's path.csv, figures without --plot), so that a folder never mixes runs;
 #: other files in the folder are never touched.
 REPORT_NAMES = ("summary.json", "profile.csv", "path.csv", "profile.png", "path.png",
-                "convergence.png", "path.geojson", "map.html", "altitude.png")
+                "convergence.png", "path.geojson", "map.html", "altitude.png", "ensemble.png")
 
 
 class ReportError(Exception):

@@ -1,0 +1,199 @@
+"""A solve config's weather: the level cruise solved through the file along its route, and
+what the reports say about the weather used. Called by :func:`docopt_cli.runs.run_solve`."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .grid import OutsideError, format_time
+
+
+def solve_weather(cfg, problem, options: dict, member: int | None = None):
+    """The cruise of a validated solve config with ``weather``, solved through the file.
+
+    Returns
+    -------
+    (WeatherSolve, dict)
+        The fixed point's result and the ``weather`` block of ``summary.json``.
+
+    Raises
+    ------
+    ConfigError
+        ``weather: <file>: <problem>`` when the flight leaves the file's levels, times or area
+        (unless ``hold_edges``), or when the arrival times do not settle.
+    """
+    from ..config.errors import ConfigError
+    from .route import solve_through_weather
+
+    w = cfg.weather
+    source = w.source
+    member = w.member if member is None else member
+    grid = source.grid(member)
+    route = cfg.mission.route.core()
+    try:
+        result = solve_through_weather(problem, grid, route, w.departure_seconds,
+                                       hold_edges=w.hold_edges, solver_options=options)
+    except OutsideError as exc:
+        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
+            from None
+    if not result.success and result.solution.has_profile:
+        raise ConfigError(f"weather: {source.path}: {result.message}")
+    return result, summary_block(cfg, result, member)
+
+
+def fly_weather(cfg, problem, options: dict, member: int | None = None):
+    """The whole flight of a validated solve config with ``weather`` (``profile: whole``),
+    flown through the file: :func:`~docopt_cli.weather.flight.fly_through_weather`.
+
+    Returns
+    -------
+    (WeatherFlight, dict)
+        The fixed point's result and the ``weather`` block of ``summary.json``.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`solve_weather`.
+    """
+    from ..config.errors import ConfigError
+    from .flight import fly_through_weather
+
+    w = cfg.weather
+    source = w.source
+    member = w.member if member is None else member
+    grid = source.grid(member)
+    route = cfg.mission.route.core()
+    try:
+        result = fly_through_weather(problem, cfg.flight_plan(), cfg.mission.altitude_candidates,
+                                     grid, route, w.departure_seconds, hold_edges=w.hold_edges,
+                                     arrival=cfg.core_arrival(), reserve=cfg.core_reserve(),
+                                     **options)
+    except OutsideError as exc:
+        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
+            from None
+    if not result.success and len(result.solution.distance) and result.solution.success:
+        raise ConfigError(f"weather: {source.path}: {result.message}")
+    return result, flight_block(cfg, result, member)
+
+
+def flight_block(cfg, result, member: int) -> dict:
+    """The ``weather`` block of a whole flight's ``summary.json``."""
+    w = cfg.weather
+    source = w.source
+    grid = source.grid(member)
+    sol = result.solution
+    t1 = w.departure_seconds + (float(sol.time[-1]) if len(sol.time) else 0.0)
+    first = max(int(np.searchsorted(grid.time, w.departure_seconds, side="right")) - 1, 0)
+    last = min(int(np.searchsorted(grid.time, t1, side="left")), len(grid.time) - 1)
+    dlon, dlat = grid.spacing
+    return {
+        "file": str(source.path),
+        "format": source.format,
+        "variables": dict(source.names),
+        "member": member,
+        "members_in_file": len(source.members),
+        "departure": format_time(w.departure_seconds),
+        "arrival": format_time(t1),
+        "valid_times_used": [format_time(t) for t in grid.time[first:last + 1]],
+        "grid_spacing_deg": [dlon, dlat],
+        "hold_edges": w.hold_edges,
+        "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
+        "rounds": result.rounds,
+        "time_change_s": result.time_change,
+        "air": ("the file's temperature at each altitude of the climb and descent, the cruise "
+                "altitude's mean along the route for the cruise") if "t" in grid.variables
+        else "ISA (the file has no temperature)",
+        "wind": "the file's, at each altitude of each phase" if "u" in grid.variables
+        else "still air (the file has no wind)",
+    }
+
+
+def summary_block(cfg, result, member: int) -> dict:
+    """The ``weather`` block of ``summary.json``."""
+    w = cfg.weather
+    source = w.source
+    grid = source.grid(member)
+    c = result.along.conditions
+    t0, t1 = float(c.time.min()), float(c.time.max())
+    # the file's valid times that bracket the flight's
+    first = max(int(np.searchsorted(grid.time, t0, side="right")) - 1, 0)
+    last = min(int(np.searchsorted(grid.time, t1, side="left")), len(grid.time) - 1)
+    used = grid.time[first:last + 1]
+    dlon, dlat = grid.spacing
+    block = {
+        "file": str(source.path),
+        "format": source.format,
+        "variables": dict(source.names),
+        "member": member,
+        "members_in_file": len(source.members),
+        "departure": format_time(w.departure_seconds),
+        "arrival": format_time(t1),
+        "valid_times_used": [format_time(t) for t in used],
+        "grid_spacing_deg": [dlon, dlat],
+        "hold_edges": w.hold_edges,
+        "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
+        "pressure_hpa_range": [float(c.pressure.min()) / 100, float(c.pressure.max()) / 100],
+        "rounds": result.rounds,
+        "time_change_s": result.time_change,
+        "samples": len(result.along.distance),
+    }
+    if c.temperature is not None:
+        m = result.problem.mission
+        block["temperature_k_range"] = [float(c.temperature.min()), float(c.temperature.max())]
+        block["air_density_kg_m3"] = m.air_density
+        block["speed_of_sound_mps"] = m.speed_of_sound
+        block["air"] = ("the file's temperature: the route's mean density and speed of sound "
+                        "(the level cruise takes one of each)")
+    else:
+        block["air"] = "ISA (the file has no temperature)"
+    if c.east is None:
+        block["wind"] = "still air (the file has no wind)"
+    return block
+
+
+def profile_columns(cfg, solution, member: int | None = None) -> dict:
+    """The weather's columns of ``profile.csv`` at the solution's samples, at the times the
+    aircraft is there: ``lon, lat, wind_east_mps, wind_north_mps, temperature_k,
+    density_kg_m3, pressure_hpa`` (temperature and density ISA's where the file has no
+    temperature; winds 0 where it has no wind)."""
+    from ..atmosphere import air_density, temperature
+
+    w = cfg.weather
+    grid = w.source.grid(w.member if member is None else member)
+    route = cfg.mission.route.core()
+    altitude = cfg.mission.cruise_altitude
+    rows = getattr(solution, "altitude", None)
+    if rows is not None and len(rows) == len(solution.distance):
+        altitude = np.asarray(rows)  # a whole flight: each row's altitude
+    lon, lat, _ = route.points(solution.distance)
+    c = grid.conditions(lon, lat, altitude, w.departure_seconds + solution.time,
+                        hold_edges=True)  # inside by the fixed point; held at the very ends
+    n = solution.distance.size
+    zero = np.zeros(n)
+    temp = c.temperature if c.temperature is not None else np.full(n, temperature(altitude))
+    rho = c.density if c.density is not None else np.full(n, air_density(altitude))
+    return {"lon": ((lon + 180.0) % 360.0) - 180.0, "lat": lat,
+            "wind_east_mps": c.east if c.east is not None else zero,
+            "wind_north_mps": c.north if c.north is not None else zero,
+            "temperature_k": temp, "density_kg_m3": rho, "pressure_hpa": c.pressure / 100.0}
+
+
+def plan_block(cfg) -> dict:
+    """The ``weather`` block of a plan's ``summary.json``."""
+    w = cfg.weather
+    source = w.source
+    grid = source.grid(w.member)
+    air = cfg._weather_air
+    dlon, dlat = grid.spacing
+    block = {"file": str(source.path), "format": source.format,
+             "variables": dict(source.names), "member": w.member,
+             "members_in_file": len(source.members),
+             "departure": format_time(w.departure_seconds),
+             "grid_spacing_deg": [dlon, dlat], "hold_edges": w.hold_edges,
+             "pressure_from": "geopotential" if "z" in grid.variables else
+             "ISA pressure altitude",
+             "wind_field": None if air.field is None else
+             {"lines": [len(air.field.x), len(air.field.y)],
+              "strongest_mps": air.field.speed_max},
+             "air_density_kg_m3": air.air_density, "speed_of_sound_mps": air.speed_of_sound}
+    return block
