@@ -147,8 +147,16 @@ def _run_whole(cfg: SolveConfig, problem: CruiseProblem, options: dict) -> Solve
     """A whole flight (``mission.profile: whole``): at the cruise altitude or the cheapest of
     the candidates, to the arrival time and with the reserve asked for."""
     from .flight import fly
+    from .flight.whole import isa_mission
 
     m = cfg.mission
+    flight = dict(arrival=cfg.core_arrival(), reserve=cfg.core_reserve(), **options)
+
+    def still_air():  # the same whole flight in the ISA in still air: what the wind costs
+        calm = dataclasses.replace(problem, mission=dataclasses.replace(problem.mission,
+                                                                         wind=None))
+        return fly(calm, cfg.flight_plan(), m.altitude_candidates, **flight)
+
     if cfg.weather is not None:  # the air met at each altitude, by a fixed point on the times
         from .weather.run import fly_weather
 
@@ -156,14 +164,20 @@ def _run_whole(cfg: SolveConfig, problem: CruiseProblem, options: dict) -> Solve
         solution = through.solution
         if math.isfinite(solution.cruise_altitude):
             problem = through.air.cruise(problem, solution.cruise_altitude)
-        return SolveRun(problem, solution, weather=weather)
-    solution = fly(problem, cfg.flight_plan(), m.altitude_candidates,
-                   arrival=cfg.core_arrival(), reserve=cfg.core_reserve(), **options)
-    from .flight.whole import isa_mission
-
+        return SolveRun(problem, solution, still_air=still_air(), weather=weather,
+                        wind_unaware_note=WHOLE_UNAWARE)
+    solution = fly(problem, cfg.flight_plan(), m.altitude_candidates, **flight)
+    calm = problem.mission.wind is None or problem.mission.wind.is_calm
     if math.isfinite(solution.cruise_altitude):
         problem = isa_mission(problem, solution.cruise_altitude)
-    return SolveRun(problem, solution)
+    if calm:
+        return SolveRun(problem, solution)
+    return SolveRun(problem, solution, still_air=still_air(), wind_unaware_note=WHOLE_UNAWARE)
+
+
+#: Why a whole flight has no ``wind_unaware_doc_usd``.
+WHOLE_UNAWARE = ("a whole flight's still-air profile is not flown through the wind (its climb "
+                 "and descent are not a profile against distance alone)")
 
 
 def run_plan(cfg: PlanConfig, *, progress=None) -> RoutePlan:

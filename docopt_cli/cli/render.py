@@ -97,8 +97,9 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
         still = summary.get("still_air_doc_usd")
         _row(table, "DOC in still air", "-" if still is None else _usd(still), "USD")
         unaware = summary.get("wind_unaware_doc_usd")
-        _row(table, "DOC flying the still-air profile",
-             "cannot be flown" if unaware is None else _usd(unaware), "USD")
+        if unaware is not None or not summary.get("phases"):  # a whole flight has none
+            _row(table, "DOC flying the still-air profile",
+                 "cannot be flown" if unaware is None else _usd(unaware), "USD")
     weather = summary.get("weather")
     if weather:
         table.add_section()

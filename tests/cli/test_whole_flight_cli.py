@@ -213,3 +213,19 @@ def test_an_altitude_above_the_ceiling_is_one_line_exit_2(tmp_path, profile, alt
     assert result.exit_code == 2, result.output
     assert says in result.output
     assert "Traceback" not in result.output
+
+
+def test_a_whole_flight_in_wind_reports_the_same_flight_in_still_air(tmp_path):
+    data = copy.deepcopy(BASE)
+    data["mission"]["wind"] = {"headwind": "8 m/s", "crosswind": "3 m/s"}
+    result = _solve(tmp_path, "--json", data=data)
+    assert result.exit_code == 0, result.output
+    windy = json.loads(result.stdout)
+    calm = json.loads(_solve(tmp_path, "--json", name="calm.yaml").stdout)
+    assert windy["still_air_doc_usd"] == pytest.approx(calm["doc_usd"], rel=1e-12)
+    assert windy["doc_usd"] > calm["doc_usd"]  # a headwind costs
+    assert windy["wind_unaware_doc_usd"] is None
+    assert not any("cannot be flown" in w for w in windy["warnings"]), windy["warnings"]
+    assert any(w.startswith("wind_unaware_doc_usd is null: a whole flight") for w in
+               windy["warnings"])
+    assert "still_air_doc_usd" not in calm or calm["still_air_doc_usd"] == calm["doc_usd"]

@@ -91,6 +91,10 @@ def test_the_example_meets_the_forecasts_wind_where_and_when_each_layer_is_flown
     run = run_solve(cfg)
     s = run.solution
     assert s.success and run.weather["rounds"] <= 6
+    # the still-air comparison is the same whole flight in the ISA without wind
+    assert run.still_air is not None and run.still_air.success
+    assert run.still_air.distance[-1] == pytest.approx(s.distance[-1], rel=1e-12)
+    assert not np.any(run.still_air.headwind) and not np.any(run.still_air.crosswind)
     geod = Geod(ellps="WGS84")
     r = cfg.mission.route
     az, _, total = geod.inv(r.from_.lon, r.from_.lat, r.to.lon, r.to.lat)
