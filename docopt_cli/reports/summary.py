@@ -229,7 +229,7 @@ def solve_summary(solution, problem, *, config_path=None, unconstrained=None,
             summary["unconstrained_doc_usd"] = unconstrained.total_doc
             summary["limits_cost_usd"] = solution.total_doc - unconstrained.total_doc
     summary["warnings"] = warnings_for(solution, problem)
-    if summary.get("wind_unaware_doc_usd", 0.0) is None and getattr(solution, "phases", ()):
+    if summary.get("wind_unaware_doc_usd", 0.0) is None and bool(getattr(solution, "phases", None)):
         summary["warnings"].append(f"wind_unaware_doc_usd is null: {wind_unaware_note}")
     elif summary.get("wind_unaware_doc_usd", 0.0) is None and solution.has_profile:
         summary["warnings"].append(f"the still-air optimum's airspeed profile cannot be flown "
