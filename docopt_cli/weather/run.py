@@ -76,14 +76,13 @@ def fly_weather(cfg, problem, options: dict, member: int | None = None):
     return result, flight_block(cfg, result, member)
 
 
-def flight_block(cfg, result, member: int) -> dict:
-    """The ``weather`` block of a whole flight's ``summary.json``."""
+def _file_block(cfg, member: int, t0: float, t1: float, rounds: int, change: float) -> dict:
+    """What every ``weather`` block says of the file and of the fixed point: the flight from
+    ``t0`` to ``t1`` [s since 1970] and the file's valid times that bracket it."""
     w = cfg.weather
     source = w.source
     grid = source.grid(member)
-    sol = result.solution
-    t1 = w.departure_seconds + (float(sol.time[-1]) if len(sol.time) else 0.0)
-    first = max(int(np.searchsorted(grid.time, w.departure_seconds, side="right")) - 1, 0)
+    first = max(int(np.searchsorted(grid.time, t0, side="right")) - 1, 0)
     last = min(int(np.searchsorted(grid.time, t1, side="left")), len(grid.time) - 1)
     dlon, dlat = grid.spacing
     return {
@@ -98,45 +97,34 @@ def flight_block(cfg, result, member: int) -> dict:
         "grid_spacing_deg": [dlon, dlat],
         "hold_edges": w.hold_edges,
         "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
-        "rounds": result.rounds,
-        "time_change_s": result.time_change,
-        "air": ("the file's temperature at each altitude of the climb and descent, the cruise "
-                "altitude's mean along the route for the cruise") if "t" in grid.variables
-        else "ISA (the file has no temperature)",
-        "wind": "the file's, at each altitude of each phase" if "u" in grid.variables
-        else "still air (the file has no wind)",
+        "rounds": rounds,
+        "time_change_s": change,
     }
+
+
+def flight_block(cfg, result, member: int) -> dict:
+    """The ``weather`` block of a whole flight's ``summary.json``."""
+    w = cfg.weather
+    variables = w.source.grid(member).variables
+    sol = result.solution
+    t0 = w.departure_seconds
+    t1 = t0 + (float(sol.time[-1]) if len(sol.time) else 0.0)
+    block = _file_block(cfg, member, t0, t1, result.rounds, result.time_change)
+    block["air"] = ("the file's temperature at each altitude of the climb and descent, the "
+                    "cruise altitude's mean along the route for the cruise") \
+        if "t" in variables else "ISA (the file has no temperature)"
+    block["wind"] = "the file's, at each altitude of each phase" if "u" in variables \
+        else "still air (the file has no wind)"
+    return block
 
 
 def summary_block(cfg, result, member: int) -> dict:
     """The ``weather`` block of ``summary.json``."""
-    w = cfg.weather
-    source = w.source
-    grid = source.grid(member)
     c = result.along.conditions
-    t0, t1 = float(c.time.min()), float(c.time.max())
-    # the file's valid times that bracket the flight's
-    first = max(int(np.searchsorted(grid.time, t0, side="right")) - 1, 0)
-    last = min(int(np.searchsorted(grid.time, t1, side="left")), len(grid.time) - 1)
-    used = grid.time[first:last + 1]
-    dlon, dlat = grid.spacing
-    block = {
-        "file": str(source.path),
-        "format": source.format,
-        "variables": dict(source.names),
-        "member": member,
-        "members_in_file": len(source.members),
-        "departure": format_time(w.departure_seconds),
-        "arrival": format_time(t1),
-        "valid_times_used": [format_time(t) for t in used],
-        "grid_spacing_deg": [dlon, dlat],
-        "hold_edges": w.hold_edges,
-        "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
-        "pressure_hpa_range": [float(c.pressure.min()) / 100, float(c.pressure.max()) / 100],
-        "rounds": result.rounds,
-        "time_change_s": result.time_change,
-        "samples": len(result.along.distance),
-    }
+    block = _file_block(cfg, member, float(c.time.min()), float(c.time.max()), result.rounds,
+                        result.time_change)
+    block["pressure_hpa_range"] = [float(c.pressure.min()) / 100, float(c.pressure.max()) / 100]
+    block["samples"] = len(result.along.distance)
     if c.temperature is not None:
         m = result.problem.mission
         block["temperature_k_range"] = [float(c.temperature.min()), float(c.temperature.max())]
