@@ -124,6 +124,11 @@ _SOURCES: OrderedDict = OrderedDict()
 SOURCE_CACHE_SIZE = 2
 
 
+def clear_weather_cache() -> None:
+    """Forget the files :func:`read_weather` keeps, so that the next read reads the file."""
+    _SOURCES.clear()
+
+
 def read_weather(path) -> WeatherSource:
     """Read a GRIB or NetCDF weather file (or take it from the cache of the last
     :data:`SOURCE_CACHE_SIZE` files read, when it has not changed since).

@@ -218,3 +218,13 @@ def test_grib2_copy_reads_the_same(tmp_path):
         np.testing.assert_allclose(a.variables[name].values, b.variables[name].values,
                                    rtol=0, atol=1e-6)
     np.testing.assert_array_equal(a.time, b.time)
+
+
+def test_the_cache_keeps_a_file_read_until_it_is_cleared():
+    from docopt_cli.weather.read import clear_weather_cache, read_weather
+
+    first = read_weather(UV)
+    assert read_weather(UV) is first
+    clear_weather_cache()
+    again = read_weather(UV)
+    assert again is not first and again.members == first.members
