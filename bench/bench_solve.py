@@ -106,7 +106,8 @@ def main():
         cfg = load_config(ROOT / "configs" / f"{name}.yaml", SolveConfig)
         run = run_solve(cfg)
         t = timed(lambda: run_solve(cfg), max(3, repeat // 10))
-        n = max(len(run.solution.altitudes), 1)
+        # the candidates flown (those above the aircraft's ceiling are listed, not flown)
+        n = max(sum(a["status"] != "above_ceiling" for a in run.solution.altitudes), 1)
         whole.append((name, t[0], t[1], n, run.solution.cruise_altitude, run.solution.doc_usd))
     from tests import reference_whole as reference
     from tests.flight.against_reference import solve_dict
@@ -152,7 +153,7 @@ def main():
     for g in general:
         print(f"| {g[0]} | {g[1]:.1f} | {g[2]:.1f} | {g[3]} | {g[4]} | {g[5]} |")
     print()
-    print("| whole-flight config | solve [s] median | min | candidate altitudes | per "
+    print("| whole-flight config | solve [s] median | min | candidate altitudes flown | per "
           "candidate [ms] | chosen [m] | DOC [USD] |")
     print("|---|---|---|---|---|---|---|")
     for w in whole:
