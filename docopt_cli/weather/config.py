@@ -38,6 +38,11 @@ class RouteConfig(_Model):
 
     @model_validator(mode="after")
     def _apart(self):
+        try:
+            import pyproj  # noqa: F401
+        except ImportError:
+            raise ValueError("the great circle needs pyproj: pip install "
+                             "'doc-aero[weather]'") from None
         if self.distance < 1.0:
             raise ValueError("from and to are the same point: the route has no length")
         return self

@@ -247,3 +247,16 @@ def test_grib_and_reordered_netcdf_give_the_same_solve(tmp_path):
     np.testing.assert_allclose(a.airspeed, b.airspeed, rtol=1e-12)
     assert a.doc_usd == pytest.approx(b.doc_usd, rel=1e-12)
     assert runs[1].weather["format"] == "netcdf"
+
+
+def test_a_route_without_pyproj_names_the_extra_to_install(tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "pyproj", None)  # as if it were not installed
+    path = _config(tmp_path, None, route=MERIDIAN)
+    result = _invoke(path)
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "mission.route: the great circle needs pyproj: pip install 'doc-aero[weather]'" \
+        in lines[0], lines[0]
