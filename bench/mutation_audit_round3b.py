@@ -26,24 +26,24 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = sys.executable
 # the test files that import each module (chosen by their import lines, not their bodies;
-# filled in after the mutants were committed)
-T_ROOTS = ""
-T_VERT = ""
-T_WHOLE = ""
-T_MISSION = ""
-T_RESERVE = ""
-T_GRID = ""
-T_ROUTE = ""
-T_WFLIGHT = ""
-T_READ = ""
-T_WRUN = ""
-T_WCONFIG = ""
-T_MEMORY = ""
-T_BUILD = ""
-T_FEATURES = ""
-T_SWEEP = ""
-T_QUANT = ""
-T_SUMMARY = ""
+# chosen after the mutants were committed)
+T_ROOTS = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/flight/test_audit_round3.py tests/cli/test_audit_round3.py tests/cli/test_whole_flight_cli.py"
+T_VERT = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/flight/test_audit_round3.py tests/cli/test_audit_round3.py tests/cli/test_whole_flight_cli.py"
+T_WHOLE = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/flight/test_audit_round3.py tests/cli/test_audit_round3.py tests/cli/test_whole_flight_cli.py"
+T_MISSION = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/flight/test_audit_round3.py tests/cli/test_audit_round3.py tests/cli/test_whole_flight_cli.py"
+T_RESERVE = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/flight/test_audit_round3.py tests/cli/test_audit_round3.py tests/cli/test_whole_flight_cli.py"
+T_GRID = "tests/weather/test_grid.py tests/weather/test_read.py"
+T_ROUTE = "tests/weather/test_solve.py tests/weather/test_ensemble.py tests/weather/test_sweep.py"
+T_WFLIGHT = "tests/weather/test_whole_flight.py"
+T_READ = "tests/weather/test_read.py tests/weather/test_grid.py"
+T_WRUN = "tests/weather/test_solve.py tests/weather/test_whole_flight.py tests/weather/test_ensemble.py"
+T_WCONFIG = "tests/weather/test_read.py tests/weather/test_solve.py tests/weather/test_plan.py"
+T_MEMORY = "tests/geo/test_memory.py"
+T_BUILD = "tests/geo/test_city_cache.py tests/geo/test_gap_geo.py tests/geo/test_memory.py"
+T_FEATURES = "tests/geo/test_features.py tests/geo/test_audit_round3.py tests/geo/test_memory.py tests/cli/test_reader_properties.py"
+T_SWEEP = "tests/sweep/test_faults.py tests/sweep/test_run.py"
+T_QUANT = "tests/config/test_memory_size.py tests/config/test_quantities.py tests/config/test_gap_units.py tests/config/test_audit_round3.py"
+T_SUMMARY = "tests/cli/test_whole_flight_cli.py tests/cli/test_audit_round3.py tests/cruise/test_wind.py tests/cli/test_plot_wind_arrow.py"
 #: the second audit's new tests, one file a package folder (run alone with --new)
 NEW = {"flight": "tests/flight/test_audit_round3b.py", "weather": "tests/weather/test_audit_round3b.py",
        "geo": "tests/geo/test_audit_round3b.py", "sweep": "tests/sweep/test_audit_round3b.py",
