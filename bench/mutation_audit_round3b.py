@@ -223,7 +223,7 @@ def main():
         open(full, "w").write(text.replace(old, new))
         t0 = time.time()
         try:
-            p = subprocess.run(f"timeout 600 {PY} -m pytest -x -q -p no:cacheprovider -p no:randomly {tests}",
+            p = subprocess.run(f"timeout 600 {PY} -m pytest -x -q -rfE -p no:cacheprovider -p no:randomly {tests}",
                                shell=True, cwd=ROOT, capture_output=True, text=True)
             rc = p.returncode
             failed = [row for row in p.stdout.splitlines() if row.startswith(("FAILED", "ERROR"))]
