@@ -189,7 +189,24 @@ M = [
     ("whole-flight null reason on the cruise's case", "docopt_cli/reports/summary.py",
      'is None and bool(getattr(solution, "phases", None)):',
      'is None and not getattr(solution, "phases", None):', "T_SUMMARY"),
+    # -- late: written after the test files and the first audit's table were read (five of the
+    # flight's mutants above turned out to be the first audit's, rediscovered): not blind,
+    # reported apart from the first-pass share ----------------------------------------------
+    ("late: contingency from the first sample's draw", F + "mission.py",
+     "trip_q = float(sol.charge[0] - sol.charge[-1])",
+     "trip_q = float(sol.charge[0] - sol.charge[1])", "T_MISSION"),
+    ("late: descent fuel floor times g", F + "whole.py",
+     "need_fuel = sum(p.fuel_weight for p in after) / m.gravity",
+     "need_fuel = sum(p.fuel_weight for p in after) * m.gravity", "T_WHOLE"),
+    ("late: the Mach cap named where it is the higher", F + "vertical.py",
+     'cap_name = np.where(mach_cap < cap, "max_mach", cap_name)',
+     'cap_name = np.where(mach_cap > cap, "max_mach", cap_name)', "T_VERT"),
+    ("late: holding airspeed falls as the weight falls, inverted", F + "reserve.py",
+     "return v_land * math.sqrt(w / landing_weight) if holding else cruise_airspeed",
+     "return v_land * math.sqrt(landing_weight / w) if holding else cruise_airspeed", "T_RESERVE"),
 ]
+#: the mutants written blind (the first-pass share is over these); the rest are the late ones
+BLIND = 44
 M = [(name, path, old, new, globals()[tests]) for name, path, old, new, tests in M]
 
 
