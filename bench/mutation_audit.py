@@ -9,14 +9,9 @@ JSON row a mutant: file:line, caught or not, the first failing test).
 
 It refuses to start when the package has uncommitted changes (they would be reverted).
 """
-import json
-import os
-import subprocess
-import sys
-import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PY = sys.executable
+from mutants import run_audit  # bench/mutants.py (the script's own folder)
+
 T_EXACT = "tests/planning/exact/test_gap_exact.py tests/planning/exact/test_disks.py tests/planning/obstacles/test_disks.py"
 T_UNITS = "tests/config/test_gap_units.py tests/config/test_quantities.py"
 T_GEO = "tests/geo/test_gap_geo.py tests/geo/test_projection.py tests/geo/test_features.py tests/geo/test_city_cache.py"
@@ -68,35 +63,9 @@ M = [
 ]
 
 
+
 def main():
-    only = set(sys.argv[1:])
-    out = os.path.join(ROOT, "mutation-audit.jsonl")
-    dirty = subprocess.run(["git", "status", "--porcelain", "--", "docopt_cli"], cwd=ROOT,
-                           capture_output=True, text=True).stdout
-    if dirty.strip():
-        sys.exit("docopt_cli/ has uncommitted changes: commit or stash them first")
-    for k, (name, path, old, new, tests) in enumerate(M, 1):
-        if only and str(k) not in only:
-            continue
-        full = os.path.join(ROOT, path)
-        text = open(full).read()
-        if text.count(old) != 1:
-            rec = dict(k=k, name=name, error=f"matches {text.count(old)}")
-            open(out, "a").write(json.dumps(rec) + "\n")
-            continue
-        line = text[:text.index(old)].count("\n") + 1
-        open(full, "w").write(text.replace(old, new))
-        t0 = time.time()
-        try:
-            p = subprocess.run(f"timeout 600 {PY} -m pytest -x -q -p no:cacheprovider -p no:randomly {tests}",
-                               shell=True, cwd=ROOT, capture_output=True, text=True)
-            rc = p.returncode
-            failed = [row for row in p.stdout.splitlines() if row.startswith(("FAILED", "ERROR"))]
-        finally:
-            subprocess.run(["git", "checkout", "--", path], cwd=ROOT)
-        rec = dict(k=k, name=name, file=f"{path}:{line}", rc=rc, caught=rc != 0,
-                   by=failed[:2], secs=round(time.time() - t0, 1), tail=p.stdout.splitlines()[-1:] if p.stdout else p.stderr[-300:])
-        open(out, "a").write(json.dumps(rec) + "\n")
+    run_audit(M, "mutation-audit.jsonl")
 
 
 if __name__ == "__main__":

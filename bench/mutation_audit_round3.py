@@ -18,14 +18,9 @@ suite itself fails on it: see the docs).
 The mutants were written from the code and the docs alone, before any test file was read.
 It refuses to start when the package has uncommitted changes (they would be reverted).
 """
-import json
-import os
-import subprocess
-import sys
-import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PY = sys.executable
+from mutants import run_audit  # bench/mutants.py (the script's own folder)
+
 # the test files that import each module (chosen by their import lines, not their bodies)
 T_FLIGHT = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/cli/test_whole_flight_cli.py"
 T_QUANT = "tests/config/test_quantities.py tests/config/test_gap_units.py tests/config/test_models.py tests/cli/test_whole_flight_cli.py"
@@ -101,42 +96,9 @@ def _new_tests(path: str) -> str:
     return NEW[folder]
 
 
+
 def main():
-    args = sys.argv[1:]
-    new_only = "--new" in args
-    only = {a for a in args if a != "--new"}
-    out = os.path.join(ROOT, "mutation-audit-round3.jsonl")
-    dirty = subprocess.run(["git", "status", "--porcelain", "--", "docopt_cli"], cwd=ROOT,
-                           capture_output=True, text=True).stdout
-    if dirty.strip():
-        sys.exit("docopt_cli/ has uncommitted changes: commit or stash them first")
-    for k, (name, path, old, new, tests) in enumerate(M, 1):
-        if only and str(k) not in only:
-            continue
-        if new_only:
-            tests = _new_tests(path)
-        full = os.path.join(ROOT, path)
-        text = open(full).read()
-        if text.count(old) != 1:
-            rec = dict(k=k, name=name, error=f"matches {text.count(old)}")
-            open(out, "a").write(json.dumps(rec) + "\n")
-            continue
-        line = text[:text.index(old)].count("\n") + 1 + \
-            next(i for i, (a, b) in enumerate(zip(old.split("\n"), new.split("\n"))) if a != b)
-        open(full, "w").write(text.replace(old, new))
-        t0 = time.time()
-        try:
-            p = subprocess.run(f"timeout 600 {PY} -m pytest -x -q -p no:cacheprovider -p no:randomly {tests}",
-                               shell=True, cwd=ROOT, capture_output=True, text=True)
-            rc = p.returncode
-            failed = [row for row in p.stdout.splitlines() if row.startswith(("FAILED", "ERROR"))]
-        finally:
-            subprocess.run(["git", "checkout", "--", path], cwd=ROOT)
-        rec = dict(k=k, name=name, file=f"{path}:{line}", rc=rc, caught=rc not in (0, 124),
-                   hang=rc == 124, by=failed[:2], secs=round(time.time() - t0, 1),
-                   new_only=new_only,
-                   tail=p.stdout.splitlines()[-1:] if p.stdout else p.stderr[-300:])
-        open(out, "a").write(json.dumps(rec) + "\n")
+    run_audit(M, "mutation-audit-round3.jsonl", new_tests=_new_tests)
 
 
 if __name__ == "__main__":
