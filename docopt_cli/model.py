@@ -208,6 +208,20 @@ class Costs:
         return self.battery_wear == 0.0 and self.woehler is None
 
 
+def head_cross(east, north, course):
+    """``(headwind, crosswind)`` [m/s] of a wind of velocity ``(east, north)`` [m/s] (where the
+    air goes) met on ``course`` [rad, clockwise from north]: the component against the track
+    and the one to its right (arrays broadcast)."""
+    east, north = np.asarray(east, dtype=float), np.asarray(north, dtype=float)
+    along = east * np.sin(course) + north * np.cos(course)
+    right = east * np.cos(course) - north * np.sin(course)
+    # Rounding of sin and cos leaves ~1e-16 of the speed where a component is zero.
+    tiny = 1e-12 * np.hypot(east, north)
+    along = np.where(np.abs(along) <= tiny, 0.0, along)
+    right = np.where(np.abs(right) <= tiny, 0.0, right)
+    return -along, right
+
+
 @dataclass(frozen=True)
 class Wind:
     """The wind along a route, as components relative to the track.
@@ -258,15 +272,9 @@ class Wind:
         distance = np.atleast_1d(np.asarray(distance, dtype=float))
         east = np.atleast_1d(np.asarray(east, dtype=float))
         north = np.atleast_1d(np.asarray(north, dtype=float))
-        # Components along the track (course) and to its right: linear in (east, north), so
-        # interpolating them is interpolating the vector.
-        along = east * np.sin(course) + north * np.cos(course)
-        right = east * np.cos(course) - north * np.sin(course)
-        # Rounding of sin and cos leaves ~1e-16 of the speed where a component is zero.
-        tiny = 1e-12 * np.hypot(east, north)
-        along = np.where(np.abs(along) <= tiny, 0.0, along)
-        right = np.where(np.abs(right) <= tiny, 0.0, right)
-        return cls(distance, -along, right)
+        # (head, cross) are linear in (east, north), so interpolating them is interpolating
+        # the vector.
+        return cls(distance, *head_cross(east, north, course))
 
     @property
     def is_calm(self) -> bool:

@@ -158,13 +158,15 @@ def altitude_png(solution, title, ceiling: float | None = None) -> bytes:
     """The whole flight's DOC [USD] against the candidate cruise altitudes [m], the chosen one
     marked, the infeasible ones shown along the bottom and the candidates above the
     ``ceiling`` [m] shaded."""
+    from ..flight.whole import ABOVE_CEILING
+
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     rows = solution.altitudes
     ok = [(a["altitude_m"], a["doc_usd"]) for a in rows if a["doc_usd"] is not None]
     bad = [a["altitude_m"] for a in rows if a["doc_usd"] is None and
-           a["status"] != "above_ceiling"]
-    high = [a["altitude_m"] for a in rows if a["status"] == "above_ceiling"]
+           a["status"] != ABOVE_CEILING]
+    high = [a["altitude_m"] for a in rows if a["status"] == ABOVE_CEILING]
     if ok:
         h, doc = np.array(ok).T
         ax.plot(h, doc, "o-", color="tab:red", lw=1.5, ms=4, label="DOC of the whole flight")

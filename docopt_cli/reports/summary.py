@@ -101,8 +101,10 @@ def warnings_for(solution, problem) -> list[str]:
                                                                        unsettled)
                    + " m (the solver did not settle there): the cheapest of the others is "
                    "flown, and one of those might have been cheaper")
+    from ..flight.whole import ABOVE_CEILING
+
     feasible = [a["altitude_m"] for a in table if a["doc_usd"] is not None]
-    capped = any(a["status"] == "above_ceiling" for a in table)
+    capped = any(a["status"] == ABOVE_CEILING for a in table)
     if len(feasible) > 1 and capped and solution.cruise_altitude == max(feasible):
         out.append(f"the cheapest cruise altitude is the highest candidate under the "
                    f"aircraft's ceiling ({solution.cruise_altitude:.0f} m)")

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..atmosphere import air_density, speed_of_sound
-from ..model import CruiseProblem
+from ..model import CruiseProblem, head_cross
 from .grid import WeatherGrid
 from .route import TIME_TOLERANCE, GreatCircle, sample_distances, weather_along
 
@@ -86,10 +86,7 @@ def _phase_air(grid: WeatherGrid, route: GreatCircle, departure: float, at, end:
         if c.east is None or c.north is None:
             zero = np.zeros(h.shape)
             return rho, sound, zero, zero
-        # the components along the local course and to its right (as model.Wind has them)
-        along = c.east * np.sin(course) + c.north * np.cos(course)
-        right = c.east * np.cos(course) - c.north * np.sin(course)
-        return rho, sound, -along, right
+        return (rho, sound, *head_cross(c.east, c.north, course))
 
     return air
 
