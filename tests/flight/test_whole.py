@@ -339,11 +339,11 @@ def test_a_hover_that_drains_the_battery_is_infeasible_not_a_crash():
     assert "the take-off hover alone draws" in sol.message
 
 
-def _can_climb(h, w, max_power, min_rate=MIN_VERTICAL_RATE):
+def _can_climb(h, w, max_power, min_rate=MIN_VERTICAL_RATE, air=None):
     """Whether some airspeed within the stall speed (cl_max 1.5, margin 1.2) and Mach 0.73
     climbs at min_rate within max_power at altitude h and weight w: a brute force from the
-    definitions (lift W cos(g), T = D + W sin(g))."""
-    rho, a = isa(h)
+    definitions (lift W cos(g), T = D + W sin(g)), in the ISA or in ``air(h) -> (rho, a)``."""
+    rho, a = isa(h) if air is None else air(h)
     v = np.linspace(1.2 * math.sqrt(2 * w / (rho * 77.3 * 1.5)), 0.73 * a, 20001)
     sin = min_rate / v
     cos = np.sqrt(1 - sin * sin)
@@ -373,6 +373,39 @@ def test_the_climbs_infeasible_verdict_sits_at_the_brute_forces_frontier():
     assert not _can_climb(5900.0, 430000.0, 4e6)
 
 
+def test_on_a_hot_day_the_climbs_verdict_sits_lower_at_the_brute_forces_frontier():
+    # The same weak E-Fan X through air 30 K hotter than the ISA at the same pressure (given
+    # as air by altitude): thinner air, a lower frontier; the verdict's layer against the
+    # brute force in that air, and the layer below it.
+    from docopt_cli.flight import PhaseInfeasible
+
+    def hot(h):  # density p / (R (T + 30)), speed of sound sqrt(gamma R (T + 30))
+        rho, a = isa(h)
+        t = a * a / (1.4 * 287.05287)
+        return rho * t / (t + 30.0), math.sqrt(1.4 * 287.05287 * (t + 30.0))
+
+    def air(h):
+        rho, a = np.vectorize(hot)(np.asarray(h, dtype=float))
+        return rho, a, 0.0, 0.0
+
+    weak = dataclasses.replace(EFANX_CLIMB, max_power=4e6)
+    problem = dataclasses.replace(efanx(altitude=11000.0), aircraft=weak)
+    prices = Prices(2.4e-4, 0.0, 6.5e-3)
+    verdicts = {}
+    for name, given in (("isa", None), ("hot", air)):
+        with pytest.raises(PhaseInfeasible) as info:
+            vertical_phase(problem, "climb", 0.0, 11000.0, 430000.0, 1516000.0, prices,
+                           air=given)
+        verdicts[name] = info.value.altitude
+    at = verdicts["hot"]
+    assert at < verdicts["isa"] - 200.0  # the hot day's ceiling is lower
+    reached = vertical_phase(problem, "climb", 0.0, at, 430000.0, 1516000.0, prices, air=air)
+    w = float(reached.weight[-1])
+    layer = 200.0
+    assert not _can_climb(at + 0.5 * layer, w, 4e6, air=hot)
+    assert _can_climb(at - 0.5 * layer, w, 4e6, air=hot)
+
+
 # --- the aircraft's ceiling ------------------------------------------------------------------
 
 def test_candidates_above_the_ceiling_are_listed_not_flown_and_the_rest_unchanged():
@@ -390,6 +423,19 @@ def test_candidates_above_the_ceiling_are_listed_not_flown_and_the_rest_unchange
     assert sol.cruise_altitude <= 1000.0
     best = min((h for h in (300.0, 900.0)), key=lambda h: rows[h]["doc_usd"])
     assert sol.cruise_altitude == best
+
+
+def test_a_candidate_at_the_ceiling_itself_is_flown():
+    # the ceiling is the highest altitude the aircraft may fly at: a candidate equal to it
+    # is flown, the next one up is not
+    problem = e430(altitude=300.0, distance=40e3)
+    capped = dataclasses.replace(problem,
+                                 aircraft=dataclasses.replace(problem.aircraft, ceiling=900.0))
+    rows = {a["altitude_m"]: a for a in fly(capped, FlightPlan(), (300.0, 900.0, 1500.0))
+            .altitudes}
+    assert rows[900.0]["status"] != "above_ceiling" and rows[900.0]["doc_usd"] is not None
+    assert rows[1500.0]["status"] == "above_ceiling"
+    assert solve_flight(isa_mission(capped, 900.0), FlightPlan()).success
 
 
 def test_a_cruise_altitude_above_the_ceiling_is_refused_by_the_api():
