@@ -138,7 +138,7 @@ class WeatherFlight:
 def fly_through_weather(problem: CruiseProblem, plan, candidates, grid: WeatherGrid,
                         route: GreatCircle, departure: float, *, hold_edges: bool = False,
                         arrival=None, reserve=None, tolerance: float = TIME_TOLERANCE,
-                        max_rounds: int = MAX_ROUNDS, **options) -> WeatherFlight:
+                        max_rounds: int | None = None, **options) -> WeatherFlight:
     """The minimum-DOC whole flight of ``problem`` (see :func:`~docopt_cli.flight.fly`) along
     ``route`` through ``grid``, leaving at ``departure`` [s since 1970].
 
@@ -149,6 +149,7 @@ def fly_through_weather(problem: CruiseProblem, plan, candidates, grid: WeatherG
     """
     from ..flight import fly
 
+    max_rounds = MAX_ROUNDS if max_rounds is None else max_rounds
     samples = sample_distances(grid, problem.mission.distance)
     track = Track(np.zeros(1), np.zeros(1), np.zeros(1))
     air = flight_air(grid, route, departure, track, samples, hold_edges=hold_edges)

@@ -148,3 +148,23 @@ def test_a_headwind_that_grows_with_height_costs_more_the_higher_the_cruise(tmp_
                                                            still.solution.altitudes)]
     assert all(p > 0 for p in penalty) and np.all(np.diff(penalty) > 0), penalty
     assert windy.solution.cruise_altitude <= still.solution.cruise_altitude
+
+
+def test_times_that_do_not_settle_are_one_line_exit_2_with_how_far_they_moved(tmp_path,
+                                                                              monkeypatch):
+    # one round cannot settle the times (the first flight meets the air at departure time):
+    # the run says so, with the rounds and the last change, not an answer
+    from typer.testing import CliRunner
+
+    import docopt_cli.weather.flight as wf
+    from docopt_cli.cli import app
+
+    monkeypatch.setattr(wf, "MAX_ROUNDS", 1)
+    result = CliRunner().invoke(app, ["solve", str(ROOT / "configs" / "efanx-whole-weather.yaml"),
+                                      "--out", str(tmp_path / "out"), "-q"])
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "uv_on_different_levels.grib: the flight's times did not settle in 1 rounds (they " \
+           "still moved by" in lines[0], lines[0]
+    assert not (tmp_path / "out").exists()  # nothing half-written
