@@ -144,6 +144,25 @@ def _phi_brute(problem, climb, h, w, prices, min_rate, hw=0.0, cw=0.0):
     return float(phi.min())
 
 
+def _efanx_phi(phase, k, h, w, climb, hw=0.0, cw=0.0):
+    """``(Phi, V_g)`` of layer ``k`` of an E-Fan X ``phase`` (EFANX_CLIMB, the prices
+    Prices(2.4e-4, 0, 6.5e-3)) at its own airspeed and vertical speed, costed from the
+    definitions with the aircraft's and costs' numbers written out: lift W cos(g),
+    T = D + W sin(g) (a descent's at least 0), N = C_t + C_e beta T v / eta + (c_w - J_W) s T,
+    Phi = (N - G* V_g) / v_z."""
+    rho = isa(h)[0]
+    v, vz = phase.airspeed[k], abs(phase.vertical_speed[k])
+    sin = vz / v
+    cos = math.sqrt(1 - sin * sin)
+    q = 0.5 * rho * v * v * 77.3
+    drag = q * 0.028 + 0.026 * (w * cos) ** 2 / q
+    t = drag + w * sin if climb else max(drag - w * sin, 0.0)
+    n = 0.5 + 0.06 / KWH * 0.25 * t * v / 0.9 + (0.115 / KWH * 11.94 * KWH / 9.8 - 2.4e-4) * \
+        9.8 * 2.55e-5 * 0.75 * t
+    vg = math.sqrt((v * cos) ** 2 - cw * cw) - hw
+    return (n - 6.5e-3 * vg) / vz, vg
+
+
 @pytest.mark.parametrize("climb", [True, False])
 def test_each_layer_is_no_worse_than_a_brute_force_of_its_cost(climb):
     problem = dataclasses.replace(efanx(), aircraft=dataclasses.replace(
@@ -157,16 +176,7 @@ def test_each_layer_is_no_worse_than_a_brute_force_of_its_cost(climb):
     for k in (0, len(mid) // 2, len(mid) - 1):
         brute = _phi_brute(problem, climb, mid[k], w_mid[k], prices, MIN_VERTICAL_RATE)
         # the solver's optimum, costed by the same definitions
-        rho = isa(mid[k])[0]
-        v, vz = phase.airspeed[k], abs(phase.vertical_speed[k])
-        sin = vz / v
-        cos = math.sqrt(1 - sin * sin)
-        q = 0.5 * rho * v * v * 77.3
-        drag = q * 0.028 + 0.026 * (w_mid[k] * cos) ** 2 / q
-        t = drag + w_mid[k] * sin if climb else max(drag - w_mid[k] * sin, 0.0)
-        n = 0.5 + 0.06 / KWH * 0.25 * t * v / 0.9 + (0.115 / KWH * 11.94 * KWH / 9.8 - 2.4e-4) * \
-            9.8 * 2.55e-5 * 0.75 * t
-        phi = (n - 6.5e-3 * v * cos) / vz
+        phi, _ = _efanx_phi(phase, k, mid[k], w_mid[k], climb)
         assert phi <= brute + 1e-9 * abs(brute)
         assert phi == pytest.approx(brute, rel=2e-4)  # the brute force's grid is coarser
 
@@ -490,21 +500,12 @@ def test_each_layer_in_wind_shear_is_no_worse_than_a_brute_force_in_its_wind(cli
     for k in (0, len(mid) // 2, len(mid) - 1):
         hw, cw = float(head(mid[k])), float(cross(mid[k]))
         brute = _phi_brute(problem, climb, mid[k], w_mid[k], prices, MIN_VERTICAL_RATE, hw, cw)
-        rho = isa(mid[k])[0]
-        v, vz = phase.airspeed[k], abs(phase.vertical_speed[k])
-        sin = vz / v
-        cos = math.sqrt(1 - sin * sin)
-        q = 0.5 * rho * v * v * 77.3
-        drag = q * 0.028 + 0.026 * (w_mid[k] * cos) ** 2 / q
-        t = drag + w_mid[k] * sin if climb else max(drag - w_mid[k] * sin, 0.0)
-        n = 0.5 + 0.06 / KWH * 0.25 * t * v / 0.9 + (0.115 / KWH * 11.94 * KWH / 9.8 - 2.4e-4) * \
-            9.8 * 2.55e-5 * 0.75 * t
-        vg = math.sqrt((v * cos) ** 2 - cw * cw) - hw
-        phi = (n - 6.5e-3 * vg) / vz
+        phi, vg = _efanx_phi(phase, k, mid[k], w_mid[k], climb, hw, cw)
         assert phi <= brute + 1e-9 * abs(brute)
         assert phi == pytest.approx(brute, rel=2e-4)
         # the ground it covers is the wind's
-        assert np.diff(phase.distance)[k] == pytest.approx(vg * abs(mid[1] - mid[0]) / vz, rel=1e-9)
+        assert np.diff(phase.distance)[k] == pytest.approx(
+            vg * abs(mid[1] - mid[0]) / abs(phase.vertical_speed[k]), rel=1e-9)
     assert not np.allclose(phase.airspeed, calm.airspeed, rtol=1e-4)  # the wind matters
 
 

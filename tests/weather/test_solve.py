@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from scipy.interpolate import RegularGridInterpolator
 from typer.testing import CliRunner
 
 from docopt_cli.cli import app
@@ -21,6 +20,7 @@ from docopt_cli.config import SolveConfig, load_config
 from docopt_cli.runs import run_solve
 
 from .conftest import UV
+from .raw import raw_wind
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
@@ -138,20 +138,8 @@ def test_shipped_example_wind_recomputed_independently(tmp_path):
                                   for k, (lo, la) in enumerate(zip(lon, lat))]))
     times = departure + np.interp(d, s.distance, t)
     p = 54048.26223756017  # ISA at 5,000 m [Pa] (docs/weather.md's example; atmosphere.py)
-    comp = {}
-    for short in ("u", "v"):
-        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
-            "filter_by_keys": {"shortName": short}, "indexpath": ""})
-        var = ds[short].transpose("step", "isobaricInhPa", "latitude", "longitude")
-        vt = ds["valid_time"].values.astype("datetime64[s]").astype(np.int64).astype(float)
-        hpa = ds["isobaricInhPa"].values
-        la_, lo_ = ds["latitude"].values[::-1], ds["longitude"].values
-        vals = np.asarray(var.values, dtype=float)[:, ::-1][:, :, ::-1]
-        vals = np.concatenate([vals, vals[..., :1]], axis=-1)
-        f = RegularGridInterpolator((vt, np.log(hpa[::-1] * 100), la_,
-                                     np.append(lo_, 360.0)), vals)
-        comp[short] = f(np.column_stack([times, np.full(15, math.log(p)), lat,
-                                         np.mod(lon, 360.0)]))
+    comp = dict(zip(("u", "v"), raw_wind(np.asarray(lon), np.asarray(lat), np.full(15, p),
+                                         times)))
     head = -(comp["u"] * np.sin(course) + comp["v"] * np.cos(course))
     cross = comp["u"] * np.cos(course) - comp["v"] * np.sin(course)
     got_head, got_cross = run.problem.mission.wind.at(d)

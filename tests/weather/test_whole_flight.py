@@ -6,19 +6,17 @@ fixed point on the times settles."""
 from __future__ import annotations
 
 import copy
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from scipy.interpolate import RegularGridInterpolator
 
 from docopt_cli.config import SolveConfig, load_config
 from docopt_cli.runs import run_solve
 
-from .conftest import UV
+from .raw import raw_wind
 from .test_solve import MERIDIAN, _uniform_file
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -62,26 +60,6 @@ def test_a_uniform_wind_file_flies_as_the_same_constant_wind(tmp_path, east, nor
     assert got.weather["rounds"] >= 1
 
 
-def _raw_wind(lon, lat, pressure, times):
-    """u and v by scipy's RegularGridInterpolator on the raw GRIB (cfgrib directly), linear in
-    time, log pressure, latitude and longitude, held at the lowest level below it."""
-    out = {}
-    for short in ("u", "v"):
-        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
-            "filter_by_keys": {"shortName": short}, "indexpath": ""})
-        var = ds[short].transpose("step", "isobaricInhPa", "latitude", "longitude")
-        vt = ds["valid_time"].values.astype("datetime64[s]").astype(np.int64).astype(float)
-        hpa = ds["isobaricInhPa"].values
-        la_, lo_ = ds["latitude"].values[::-1], ds["longitude"].values
-        vals = np.asarray(var.values, dtype=float)[:, ::-1][:, :, ::-1]
-        vals = np.concatenate([vals, vals[..., :1]], axis=-1)
-        f = RegularGridInterpolator((vt, np.log(hpa[::-1] * 100), la_,
-                                     np.append(lo_, 360.0)), vals)
-        logp = np.minimum(np.log(pressure), math.log(hpa.max() * 100))  # held below 1000 hPa
-        out[short] = f(np.column_stack([times, logp, lat, np.mod(lon, 360.0)]))
-    return out["u"], out["v"]
-
-
 def test_the_example_meets_the_forecasts_wind_where_and_when_each_layer_is_flown():
     from pyproj import Geod
 
@@ -107,7 +85,7 @@ def test_the_example_meets_the_forecasts_wind_where_and_when_each_layer_is_flown
         lon, lat, back = geod.fwd(np.full(n, r.from_.lon), np.full(n, r.from_.lat),
                                   np.full(n, az), x)
         course = np.radians(np.mod(np.asarray(back) + 180.0, 360.0))
-        u, v = _raw_wind(np.asarray(lon), np.asarray(lat), pressure(h), departure + t)
+        u, v = raw_wind(np.asarray(lon), np.asarray(lat), pressure(h), departure + t)
         head = -(u * np.sin(course) + v * np.cos(course))
         cross = u * np.cos(course) - v * np.sin(course)
         # each layer flies the wind at its middle altitude, at the place and time the last
@@ -121,7 +99,7 @@ def test_the_example_meets_the_forecasts_wind_where_and_when_each_layer_is_flown
     n = int(cruise.sum())
     lon, lat, back = geod.fwd(np.full(n, r.from_.lon), np.full(n, r.from_.lat), np.full(n, az), x)
     course = np.radians(np.mod(np.asarray(back) + 180.0, 360.0))
-    u, v = _raw_wind(np.asarray(lon), np.asarray(lat), np.full(n, pressure(hc)), departure + t)
+    u, v = raw_wind(np.asarray(lon), np.asarray(lat), np.full(n, pressure(hc)), departure + t)
     np.testing.assert_allclose(s.headwind[cruise], -(u * np.sin(course) + v * np.cos(course)),
                                atol=0.05)
 
