@@ -8,6 +8,7 @@ what the physics needs.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field
 
@@ -293,6 +294,164 @@ class Wind:
         if np.ndim(distance) == 0:
             return float(head), float(cross)
         return head, cross
+
+    @property
+    def timed(self) -> bool:
+        """Whether the wind changes in time as well (:class:`TimedWind`)."""
+        return False
+
+    @property
+    def joints(self) -> tuple[float, ...]:
+        """Distances where the wind's components jump or kink, where an integration in
+        distance puts a node: the breaks, or the given distances of a profile interpolated
+        linearly between them (none for a constant wind) [m]."""
+        if self.breaks:
+            return tuple(self.breaks)
+        return tuple(float(x) for x in self.distance) if len(self.distance) > 1 else ()
+
+
+#: Degree of :class:`TimedWind`'s splines in distance: quintic, four times continuously
+#: differentiable, so that RK4 keeps its order across the samples without a node at each.
+SPLINE_DEGREE = 5
+
+
+@dataclass(frozen=True)
+class TimedWind(Wind):
+    """A wind along a route that changes in time too: head- and crosswind components at given
+    distances for each of given times, the times counted from the start of the cruise.
+
+    In distance the components are interpolated by splines through the given distances, one
+    spline a piece between the ``kinks`` (where the field itself kinks, such as a weather
+    grid's lines, which the integrations in distance take as nodes): each of odd degree, up to
+    :data:`SPLINE_DEGREE`, with not-a-knot ends (scipy's ``make_interp_spline``), smooth
+    enough that RK4 keeps its order without a node at each sample. In time, linear between the
+    given times. Beyond the given distances and times the end values hold.
+
+    Attributes
+    ----------
+    distance : ndarray
+        Distances along the route, increasing [m]; at least two, and each kink among them.
+    headwind, crosswind : ndarray
+        The components, shape ``(len(time), len(distance))`` [m/s].
+    time : ndarray
+        Times since the start of the cruise, increasing [s]; one or more.
+    kinks : tuple of float
+        Distances strictly between the first and the last where the pieces meet [m].
+    """
+
+    time: np.ndarray = field(default_factory=lambda: np.zeros(1))
+    kinks: tuple[float, ...] = ()
+    _table: tuple = field(init=False, repr=False, compare=False, default=())
+
+    def __post_init__(self):
+        from scipy.interpolate import PPoly, make_interp_spline
+
+        d, t = np.asarray(self.distance, dtype=float), np.asarray(self.time, dtype=float)
+        shape = (len(t), len(d))
+        if d.ndim != 1 or len(d) < 2 or np.any(np.diff(d) <= 0):
+            raise ValueError("timed wind: distance must increase, with two values or more")
+        if t.ndim != 1 or len(t) < 1 or np.any(np.diff(t) <= 0):
+            raise ValueError("timed wind: time must increase, with one value or more")
+        values = []
+        for name in ("headwind", "crosswind"):
+            a = np.asarray(getattr(self, name), dtype=float)
+            if a.shape != shape or not np.all(np.isfinite(a)):
+                raise ValueError(f"timed wind: {name} must be finite, of shape {shape}")
+            values.append(a)
+        if self.breaks:
+            raise ValueError("timed wind: no breaks (its components are continuous)")
+        ends = [0, *(int(np.searchsorted(d, k)) for k in self.kinks), len(d) - 1]
+        if any(not (0 < ends[i] < len(d) - 1) or d[ends[i]] != self.kinks[i - 1]
+               for i in range(1, len(ends) - 1)) or np.any(np.diff(ends) <= 0):
+            raise ValueError("timed wind: each kink must be one of the distances, inside")
+        # The polynomial pieces of every spline, highest power first, padded to one degree:
+        # coeffs[component, time, interval] on [edges[j], edges[j+1]], in x - edges[j].
+        edges: list[float] = []
+        blocks = np.empty((2, len(t)), dtype=object)
+        for lo, hi in zip(ends[:-1], ends[1:]):
+            xs = d[lo:hi + 1]
+            degree = next(k for k in (SPLINE_DEGREE, 3, 1) if len(xs) > k)
+            for c, a in enumerate(values):
+                for k in range(len(t)):
+                    pp = PPoly.from_spline(make_interp_spline(xs, a[k, lo:hi + 1], k=degree))
+                    keep = np.nonzero(np.diff(pp.x) > 0)[0]
+                    coef = np.zeros((len(keep), SPLINE_DEGREE + 1))
+                    coef[:, SPLINE_DEGREE - degree:] = pp.c[:, keep].T
+                    blocks[c, k] = coef if blocks[c, k] is None else \
+                        np.vstack([blocks[c, k], coef])
+                    if c == 0 and k == 0:
+                        edges.extend(pp.x[keep].tolist())
+        edges.append(float(d[-1]))
+        coeffs = np.array([[blocks[c, k] for k in range(len(t))] for c in range(2)])
+        lists = [[[tuple(row) for row in coeffs[c, k].tolist()] for k in range(len(t))]
+                 for c in range(2)]
+        object.__setattr__(self, "_table", (coeffs, lists, edges, t.tolist()))
+
+    @property
+    def timed(self) -> bool:
+        """True: the wind changes in time."""
+        return True
+
+    @property
+    def joints(self) -> tuple[float, ...]:
+        """The kinks between the pieces [m]."""
+        return tuple(float(k) for k in self.kinks)
+
+    def at(self, distance, time=None):
+        """``(headwind, crosswind)`` at ``distance`` [m] and ``time`` [s since the start of
+        the cruise] (floats, or arrays that broadcast) [m/s]."""
+        if time is None:
+            raise ValueError("a wind that changes in time needs the time to be read")
+        if np.ndim(distance) == 0 and np.ndim(time) == 0:
+            return self.scalar(float(distance), float(time))
+        coeffs, _, edges, t = self._table
+        x, tt = np.broadcast_arrays(np.asarray(distance, dtype=float),
+                                    np.asarray(time, dtype=float))
+        x = np.clip(x, edges[0], edges[-1])
+        e = np.asarray(edges)
+        j = np.clip(np.searchsorted(e, x, side="right") - 1, 0, len(e) - 2)
+        u = x - e[j]
+        times = np.asarray(t)
+        k = np.clip(np.searchsorted(times, tt, side="right") - 1, 0, len(t) - 1)
+        k1 = np.minimum(k + 1, len(t) - 1)
+        span = times[k1] - times[k]
+        f = np.clip((tt - times[k]) / np.where(span > 0, span, 1.0), 0.0, 1.0) * (span > 0)
+
+        def poly(c, kk):
+            out = np.zeros(x.shape)
+            for p in range(SPLINE_DEGREE + 1):
+                out = out * u + coeffs[c, kk, j, p]
+            return out
+
+        head, cross = ((1.0 - f) * poly(c, k) + f * poly(c, k1) for c in range(2))
+        return head, cross
+
+    def scalar(self, x: float, time: float) -> tuple[float, float]:
+        """:meth:`at` for one distance [m] and time [s], in plain Python (the integrators'
+        inner loop)."""
+        _, lists, d, t = self._table
+        x = d[0] if x < d[0] else d[-1] if x > d[-1] else x
+        j = min(bisect.bisect_right(d, x) - 1, len(d) - 2)
+        u = x - d[j]
+        if time <= t[0] or len(t) == 1:
+            k, f = 0, 0.0
+        elif time >= t[-1]:
+            k, f = len(t) - 1, 0.0
+        else:
+            k = bisect.bisect_right(t, time) - 1
+            f = (time - t[k]) / (t[k + 1] - t[k])
+        out = []
+        for per_time in lists:
+            a = 0.0
+            for c in per_time[k][j]:
+                a = a * u + c
+            if f:
+                b = 0.0
+                for c in per_time[k + 1][j]:
+                    b = b * u + c
+                a += f * (b - a)
+            out.append(a)
+        return out[0], out[1]
 
 
 @dataclass(frozen=True)

@@ -593,15 +593,15 @@ def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, w
     :func:`~docopt_cli.cruise.integrate._integrate` does (columns ``W, Q, J_W, J_Q, t,
     doc_time, doc_electricity, doc_wear, doc_fuel, loss``)."""
     calm = wind is None or wind.is_calm
-    if calm:
-        joints: tuple[float, ...] = ()
-    elif wind.breaks:
-        joints = wind.breaks
-    else:
-        joints = tuple(float(x) for x in wind.distance)
+    joints: tuple[float, ...] = () if calm or wind is None else wind.joints
     nodes = _nodes(length, steps, joints)
-    at = (lambda x: (0.0, 0.0)) if calm else wind.at
+    # A wind that changes in time is read at the time the aircraft is there: the time (index
+    # 4) is then a state of the shooting too.
+    timed = not calm and wind is not None and wind.timed
+    at = (lambda x, t: (0.0, 0.0)) if calm or wind is None else \
+        wind.scalar if timed else (lambda x, t: wind.at(x))
     piecewise = wind is not None and bool(wind.breaks)
+    ns = 5 if timed else 4  # the states a stage's prediction carries
     lo = hi = 0.0
     breaks = m.battery.breakpoints
 
@@ -617,12 +617,13 @@ def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, w
         w, q, jw, jq = y[0], y[1], y[2], y[3]
         if w <= 0.0:
             raise WeightExhausted(x)
-        hw, cw = at(0.5 * (lo + hi) if piecewise else x)
+        hw, cw = at(0.5 * (lo + hi) if piecewise else x, y[4] if timed else 0.0)
         piece = corner + side * nudge if side else None
         opt = pointwise(m, w, q, jw, jq, v, hw, cw, x, piece=piece)
-        return opt.v, rates(opt, store)
+        out = rates(opt, store)
+        return opt.v, (out + (1.0 / opt.vg,) if timed and not store else out)
 
-    n = 10 if store else 4
+    n = 10 if store else ns
     y = [*y0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0][:n]
     count = len(nodes) - 1
     # Stored node values, slopes at the start and at the end of each interval, airspeeds, and
@@ -637,9 +638,9 @@ def integrate(m: Model, y0, length: float, steps: int, v0: float, store: bool, w
     def rk4(x, h, y, v, k1=None, first=0, last=0):
         if k1 is None:
             v, k1 = stage(x, y, v, first)
-        v2, k2 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k1[i] for i in range(4)], v)
-        v3, k3 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k2[i] for i in range(4)], v2)
-        _, k4 = stage(x + h, [y[i] + h * k3[i] for i in range(4)], v3, last)
+        v2, k2 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k1[i] for i in range(ns)], v)
+        v3, k3 = stage(x + 0.5 * h, [y[i] + 0.5 * h * k2[i] for i in range(ns)], v2)
+        _, k4 = stage(x + h, [y[i] + h * k3[i] for i in range(ns)], v3, last)
         return [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
 
     for j in range(count):
@@ -1107,9 +1108,12 @@ def frugal_final_charge(problem: CruiseProblem, m: Model, v0: float, steps: int 
     mission = problem.mission
     guess = [v0]
 
+    wind = mission.wind
+    timed = wind is not None and wind.timed
+
     def rates(x, y):
-        hw, cw = (0.0, 0.0) if mission.wind is None or mission.wind.is_calm else \
-            mission.wind.at(x)
+        hw, cw = (0.0, 0.0) if wind is None or wind.is_calm else \
+            wind.scalar(x, y[2]) if timed else wind.at(x)
         try:  # mu = 0 V - J_Q = 1: the cost rate is the current
             opt = pointwise(thrifty, y[0], y[1], 0.0, -1.0, guess[0], hw, cw, x)
         except (EnvelopeEmpty, BatteryShort, NoOptimum, ChargePaysOff, NoHeadway,
@@ -1117,10 +1121,11 @@ def frugal_final_charge(problem: CruiseProblem, m: Model, v0: float, steps: int 
             return None
         guess[0] = opt.v
         d, i = opt.terms[2], opt.terms[5]
-        return np.array([-m.s * d, -i]) / opt.vg
+        return np.array([-m.s * d, -i, 1.0][:3 if timed else 2]) / opt.vg
 
-    y = rk4_route(rates, [mission.initial_weight, mission.initial_charge], mission.distance,
-                  steps)
+    y = rk4_route(rates, [mission.initial_weight, mission.initial_charge, 0.0][:3 if timed
+                                                                                 else 2],
+                  mission.distance, steps)
     return -math.inf if y is None else float(y[1])
 
 
@@ -1209,7 +1214,8 @@ def _profile(problem, m: Model, stored, steps, points, iterations, shot: _Shot, 
     w, q, jw, jq, t, ct_, ce_, cwear_, cf_, loss_ = cols
     w[0], q[0], jw[0], jq[0] = ys[0, 0], ys[0, 1], ys[0, 2], ys[0, 3]
     calm = mission.wind is None or mission.wind.is_calm
-    head, cross = (np.zeros(points), np.zeros(points)) if calm else mission.wind.at(r)
+    head, cross = (np.zeros(points), np.zeros(points)) if calm else \
+        mission.wind.at(r, t) if mission.wind.timed else mission.wind.at(r)
     guess = np.interp(r, nodes, vs)
     v, vg = np.empty(points), np.empty(points)
     current, terminal, wave, loss_rate = (np.empty(points) for _ in range(4))
@@ -1300,7 +1306,8 @@ def fly_general(problem: CruiseProblem, distance, airspeed, steps: int = 1024):
 
     def rates(x, y):
         v = float(np.interp(x, dist, speed))
-        hw, cw = (0.0, 0.0) if calm or wind is None else wind.at(x)
+        hw, cw = (0.0, 0.0) if calm or wind is None else \
+            wind.scalar(x, y[2]) if wind.timed else wind.at(x)
         if v <= min_airspeed_for_headway(hw, cw):
             return None
         pt = _Point(m, y[0], y[1], m.c_w, 0.0, hw, cw)

@@ -68,23 +68,22 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
     """
     # Nodes on the wind's breaks (jumps) or, for a profile linear between given distances, on
     # those distances (kinks): RK4 keeps its order on each smooth piece.
-    if wind is None or wind.is_calm:
-        joints: tuple[float, ...] = ()
-    elif wind.breaks:
-        joints = wind.breaks
-    else:
-        joints = tuple(float(x) for x in wind.distance)
+    calm = wind is None or wind.is_calm
+    joints: tuple[float, ...] = () if calm or wind is None else wind.joints
     nodes = _nodes(length, steps, joints)
     v = v0
-    calm = wind is None or wind.is_calm
-    at = (lambda x: (0.0, 0.0)) if wind is None or calm else wind.at
+    # A wind that changes in time is read at the time the aircraft is there: the time is then
+    # a state of the shooting too.
+    timed = not calm and wind is not None and wind.timed
+    at = (lambda x, t: (0.0, 0.0)) if wind is None or calm else \
+        wind.scalar if timed else (lambda x, t: wind.at(x))
     # A wind with breaks is constant between them (a path's segments): read it in the middle of
     # the current interval, never across a break; other winds vary along the route.
     piecewise = wind is not None and bool(wind.breaks)
     lo = hi = 0.0
 
-    def stage(x, w, lam, v):
-        hw, cw = at(0.5 * (lo + hi) if piecewise else x)
+    def stage(x, w, lam, v, t=0.0):
+        hw, cw = at(0.5 * (lo + hi) if piecewise else x, t)
         if w <= 0.0:
             raise WeightExhausted(x)
         v, slope, _ = constrained_optimum(limits, k, w, lam, v, hw, cw)
@@ -100,13 +99,17 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
             vg = math.sqrt(v * v - cw * cw) - hw
         if not store:
             d = drag(v, w, k.rho, k.wing_area, k.cd0, k.cd2)
+            if timed:
+                return v, (-k.s * d / vg, _costate_rate(k, v, w, lam) / vg + extra, 1.0 / vg)
             return v, (-k.s * d / vg, _costate_rate(k, v, w, lam) / vg + extra)
         d, current, f, dlam, rt, re, rf = _rates(k, v, w, lam)
         iv = 1.0 / vg
         return v, (-f * iv, dlam * iv + extra, iv, -current * iv, rt * iv, re * iv, rf * iv)
 
-    n = 7 if store else 2
+    n = 7 if store else 3 if timed else 2
     y = [w0, lam0, 0.0, 0.0, 0.0, 0.0, 0.0][:n]
+    # the time of a stage's predicted state (index 2, when it is integrated)
+    tm = (lambda y0, h, kk: y0[2] + h * kk[2]) if timed else (lambda y0, h, kk: 0.0)
     count = len(nodes) - 1
     if store:
         ys = np.empty((count + 1, n))
@@ -116,18 +119,21 @@ def _integrate(k: _Constants, w0: float, lam0: float, length: float, steps: int,
     for j in range(count):
         x, h = nodes[j], nodes[j + 1] - nodes[j]
         lo, hi = x, x + h
-        v, k1 = stage(x, y[0], y[1], v)
+        t0 = y[2] if timed else 0.0
+        v, k1 = stage(x, y[0], y[1], v, t0)
         if store:
             ys[j], dys[j], vs[j] = y, k1, v
-        v2, k2 = stage(x + 0.5 * h, y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1], v)
-        v3, k3 = stage(x + 0.5 * h, y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], v2)
-        _, k4 = stage(x + h, y[0] + h * k3[0], y[1] + h * k3[1], v3)
+        v2, k2 = stage(x + 0.5 * h, y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1], v,
+                       tm(y, 0.5 * h, k1))
+        v3, k3 = stage(x + 0.5 * h, y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], v2,
+                       tm(y, 0.5 * h, k2))
+        _, k4 = stage(x + h, y[0] + h * k3[0], y[1] + h * k3[1], v3, tm(y, h, k3))
         y = [y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(n)]
         if store:
-            _, dys_end[j] = stage(x + h, y[0], y[1], v)
+            _, dys_end[j] = stage(x + h, y[0], y[1], v, y[2] if timed else 0.0)
     if not store:
         return (y[0], y[1]), None
-    v, kn = stage(length, y[0], y[1], v)
+    v, kn = stage(length, y[0], y[1], v, y[2] if timed else 0.0)
     ys[count], dys[count], vs[count] = y, kn, v
     return (y[0], y[1]), (ys, dys, vs, nodes, dys_end)
 
@@ -211,7 +217,7 @@ def fly_profile(problem, distance, airspeed, steps: int = 1024):
 
     def rates(x, y):
         v = float(np.interp(x, dist, speed))
-        hw, cw = (0.0, 0.0) if calm else wind.at(x)
+        hw, cw = (0.0, 0.0) if calm else wind.scalar(x, y[1]) if wind.timed else wind.at(x)
         if v <= min_airspeed_for_headway(hw, cw):
             return None
         vg = math.sqrt(v * v - cw * cw) - hw

@@ -362,12 +362,30 @@ def _root_wind(k: _Constants, w: float, lam: float, guess: float, headwind: floa
                crosswind: float) -> float:
     """The airspeed where ``F`` of :func:`_wind_condition` changes sign from - to +: Newton's
     method kept inside a bracket that starts at the least airspeed with headway (where ``F``
-    is negative: the ground speed vanishes there while the cost rate does not)."""
+    is negative: the ground speed vanishes there while the cost rate does not).
+
+    The integrators' inner loop: :func:`_wind_condition` is written out here, with what does
+    not depend on the airspeed computed once (the same operations, so the same roots)."""
     lo = min_airspeed_for_headway(headwind, crosswind) * (1.0 + 1e-12)
     hi = math.inf
     v = max(guess, 1.01 * lo + 1e-6)
+    b = k.induced * w * w
+    jbar_s = (k.c_w - lam) * k.s
+    a, area, ct = k.a, k.drag_area, k.time_cost
+    cw2 = crosswind * crosswind
+    sqrt = math.sqrt
     for _ in range(4 * ROOT_MAXITER):
-        f, df = _wind_condition(k, w, lam, v, headwind, crosswind)
+        iv2 = 1.0 / (v * v)
+        d = area * v * v + b * iv2
+        d1 = 2.0 * area * v - 2.0 * b * iv2 / v
+        d2 = 2.0 * area + 6.0 * b * iv2 * iv2
+        n = ct + a * d * v + jbar_s * d
+        n1 = a * (d + v * d1) + jbar_s * d1
+        n2 = a * (2.0 * d1 + v * d2) + jbar_s * d2
+        r = sqrt(v * v - cw2)
+        vg = r - headwind
+        f = n1 * vg - n * (v / r)
+        df = n2 * vg - n * (-cw2 / (r * r * r))
         if f > 0.0:
             hi = v
         elif f < 0.0:
@@ -383,6 +401,66 @@ def _root_wind(k: _Constants, w: float, lam: float, guess: float, headwind: floa
         if hi < math.inf and hi - lo <= ROOT_RTOL * hi:
             return 0.5 * (lo + hi)
     raise ArithmeticError("the optimality condition in wind has no root")
+
+
+def wind_conditions(k: _Constants, w, lam, v, headwind, crosswind):
+    """:func:`_wind_condition` on arrays: ``(F, F')``."""
+    w, lam, v, headwind, crosswind = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (w, lam, v, headwind, crosswind)))
+    b = k.induced * w * w
+    jbar_s = (k.c_w - lam) * k.s
+    a, area = k.a, k.drag_area
+    iv2 = 1.0 / (v * v)
+    d = area * v * v + b * iv2
+    d1 = 2.0 * area * v - 2.0 * b * iv2 / v
+    d2 = 2.0 * area + 6.0 * b * iv2 * iv2
+    n = k.time_cost + a * d * v + jbar_s * d
+    n1 = a * (d + v * d1) + jbar_s * d1
+    n2 = a * (2.0 * d1 + v * d2) + jbar_s * d2
+    with np.errstate(invalid="ignore"):
+        r = np.sqrt(v * v - crosswind * crosswind)
+    vg = r - headwind
+    vg1 = v / r
+    vg2 = -crosswind * crosswind / (r * r * r)
+    return n1 * vg - n * vg1, n2 * vg - n * vg2
+
+
+def _roots_wind(k: _Constants, w, lam, guess, headwind, crosswind) -> np.ndarray:
+    """:func:`_root_wind` on arrays: the same iteration, element by element, run on all the
+    elements still iterating at once."""
+    w, lam, guess, headwind, crosswind = (np.array(x, dtype=float) for x in np.broadcast_arrays(
+        w, lam, guess, headwind, crosswind))
+    lo = np.where(headwind > 0.0, np.hypot(headwind, crosswind), np.abs(crosswind)) * \
+        (1.0 + 1e-12)
+    hi = np.full(w.shape, math.inf)
+    v = np.maximum(guess, 1.01 * lo + 1e-6)
+    out = np.full(w.shape, math.nan)
+    todo = np.arange(w.size)
+    flat = [x.reshape(-1) for x in (w, lam, headwind, crosswind, lo, hi, v)]
+    w_, lam_, hw_, cw_, lo_, hi_, v_ = flat
+    res = out.reshape(-1)
+    for _ in range(4 * ROOT_MAXITER):
+        if todo.size == 0:
+            return out
+        f, df = wind_conditions(k, w_[todo], lam_[todo], v_[todo], hw_[todo], cw_[todo])
+        vv, lo_t, hi_t = v_[todo], lo_[todo], hi_[todo]
+        hi_t = np.where(f > 0.0, vv, hi_t)
+        lo_t = np.where(f < 0.0, vv, lo_t)
+        zero = f == 0.0
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vn = np.where(df > 0.0, vv - f / df, math.nan)
+        conv = ~zero & (np.abs(vn - vv) <= ROOT_RTOL * vn) & (lo_t <= vn) & (vn <= hi_t)
+        res[todo[zero]] = vv[zero]
+        res[todo[conv]] = vn[conv]
+        outside = ~(lo_t < vn) | ~(vn < hi_t)
+        vn = np.where(outside, np.where(hi_t < math.inf, 0.5 * (lo_t + hi_t), 2.0 * vv), vn)
+        tight = ~zero & ~conv & (hi_t < math.inf) & (hi_t - lo_t <= ROOT_RTOL * hi_t)
+        res[todo[tight]] = 0.5 * (lo_t + hi_t)[tight]
+        lo_[todo], hi_[todo], v_[todo] = lo_t, hi_t, vn
+        todo = todo[~(zero | conv | tight)]
+    if todo.size:
+        raise ArithmeticError("the optimality condition in wind has no root")
+    return out
 
 
 def optimal_airspeed(k: _Constants, w: float, lam: float, guess: float,
@@ -415,9 +493,17 @@ def optimal_airspeeds(k: _Constants, w, lam, guess, headwind=None, crosswind=Non
         shape = np.shape(w)
         hw = np.broadcast_to(headwind, shape)
         cw = np.broadcast_to(crosswind, shape)
-        g = np.broadcast_to(guess, shape)
-        return np.array([optimal_airspeed(k, float(w[i]), float(lam[i]), float(g[i]),
-                                          float(hw[i]), float(cw[i])) for i in range(len(w))])
+        c4 = (k.c_w - np.asarray(lam, dtype=float)) * k.s * k.drag_area  # the quintic's
+        if np.any(c4 < 0.0):
+            raise NoOptimum(float(np.asarray(lam)[c4 < 0.0][0]))
+        v = np.asarray(guess, dtype=float) * np.ones(shape)
+        windy = (hw != 0.0) | (cw != 0.0)
+        if np.any(windy):
+            v[windy] = _roots_wind(k, np.asarray(w)[windy], np.asarray(lam)[windy],
+                                   v[windy], hw[windy], cw[windy])
+        for i in np.nonzero(~windy)[0]:  # calm points of a wind: the quintic's root
+            v[i] = optimal_airspeed(k, float(w[i]), float(lam[i]), float(v[i]))
+        return v
     if _closed_form(k):
         return _electric_root(k, np.asarray(w, dtype=float))
     return positive_root(_coefficient_array(k, w, lam), guess)

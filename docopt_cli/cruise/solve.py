@@ -19,11 +19,11 @@ from .integrate import NoHeadway, WeightExhausted, _first_crossing, _hermite, _i
 from .optimality import (
     NoOptimum,
     _constants,
-    _wind_condition,
     ground_speed,
     min_airspeed_for_headway,
     optimal_airspeeds,
     quintic_terms,
+    wind_conditions,
 )
 from .solution import CruiseSolution, _empty_solution, ah, km, status_message
 
@@ -237,7 +237,8 @@ def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_en
     w, lam, t, dq, ct_, ce_, cf_ = _hermite(nodes, ys, dys, r, dys_end).T
     w[0], lam[0] = ys[0, 0], ys[0, 1]
     calm = m.wind is None or m.wind.is_calm
-    head, cross = (np.zeros(points), np.zeros(points)) if calm else m.wind.at(r)
+    head, cross = (np.zeros(points), np.zeros(points)) if calm else \
+        m.wind.at(r, t) if m.wind.timed else m.wind.at(r)
     guess = np.interp(r, nodes, vs)
     # Past the fuel price (a lower bound holds the optimum there) the quintic's root is not the
     # optimum: those points are solved one by one in the envelope.
@@ -276,11 +277,9 @@ def _profile(problem, k, limits, stored, steps, points, iterations, lam0, lam_en
         p_v, magnitude = quintic_terms(k, w[free], lam[free], v[free])
         quintic_residual = float(np.max(np.abs(p_v) / magnitude))
     else:
-        f_v = np.array([_wind_condition(k, wi, li, vi, hi, ci)[0] for wi, li, vi, hi, ci in
-                        zip(w[free], lam[free], v[free], head[free], cross[free])])
-        scale_f = np.array([_wind_condition(k, wi, li, 2.0 * vi, hi, ci)[0] for wi, li, vi,
-                            hi, ci in zip(w[free], lam[free], v[free], head[free],
-                                          cross[free])])
+        f_v = wind_conditions(k, w[free], lam[free], v[free], head[free], cross[free])[0]
+        scale_f = wind_conditions(k, w[free], lam[free], 2.0 * v[free], head[free],
+                                  cross[free])[0]
         quintic_residual = float(np.max(np.abs(f_v) / np.abs(scale_f)))
     _, current, f, _, rt, re, rf = _rates(k, v, w, lam)
     # Distance-domain Hamiltonian of the problem solved (with the battery's shadow price):
@@ -425,11 +424,13 @@ def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
     m = problem.mission
     calm = m.wind is None or m.wind.is_calm
 
-    def frugal_airspeed(x, w):
+    timed = not calm and m.wind is not None and m.wind.timed
+
+    def frugal_airspeed(x, w, t):
         v_md = (k.induced * w * w / k.drag_area) ** 0.25
         if calm or m.wind is None:
             return v_md, 0.0, 0.0
-        hw, cw = m.wind.at(x)
+        hw, cw = m.wind.scalar(x, t) if timed else m.wind.at(x)
         lo = min_airspeed_for_headway(hw, cw) * (1.0 + 1e-9) + 1e-9
         hi = max(3.0 * v_md, 3.0 * lo, 1.0)
 
@@ -449,8 +450,8 @@ def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
                 d_ = a + g * (b - a)
         return 0.5 * (a + b), hw, cw
 
-    def rates(x, w):
-        v, hw, cw = frugal_airspeed(x, w)
+    def rates(x, w, t):
+        v, hw, cw = frugal_airspeed(x, w, t)
         if limits is not None:
             v, _, _ = clip(limits, w, max(v, 1e-9))
             if v is None:
@@ -459,20 +460,21 @@ def frugal_final_charge(problem: CruiseProblem, limits: FlightEnvelope | None,
             return None
         vg = math.sqrt(v * v - cw * cw) - hw
         _, current, f, *_ = _rates(k, v, w, 0.0)
-        return -f / vg, -current / vg
+        return -f / vg, -current / vg, 1.0 / vg
 
     h = m.distance / steps
-    w, q = m.initial_weight, m.initial_charge
-    for j in range(steps):  # RK4 on (W, Q) in distance
+    w, q, t = m.initial_weight, m.initial_charge, 0.0
+    for j in range(steps):  # RK4 on (W, Q, t) in distance
         x = j * h
-        k1 = rates(x, w)
-        k2 = None if k1 is None else rates(x + 0.5 * h, w + 0.5 * h * k1[0])
-        k3 = None if k2 is None else rates(x + 0.5 * h, w + 0.5 * h * k2[0])
-        k4 = None if k3 is None else rates(x + h, w + h * k3[0])
+        k1 = rates(x, w, t)
+        k2 = None if k1 is None else rates(x + 0.5 * h, w + 0.5 * h * k1[0], t + 0.5 * h * k1[2])
+        k3 = None if k2 is None else rates(x + 0.5 * h, w + 0.5 * h * k2[0], t + 0.5 * h * k2[2])
+        k4 = None if k3 is None else rates(x + h, w + h * k3[0], t + h * k3[2])
         if k1 is None or k2 is None or k3 is None or k4 is None or w <= 0:
             return -math.inf
         w += h / 6.0 * (k1[0] + 2 * (k2[0] + k3[0]) + k4[0])
         q += h / 6.0 * (k1[1] + 2 * (k2[1] + k3[1]) + k4[1])
+        t += h / 6.0 * (k1[2] + 2 * (k2[2] + k3[2]) + k4[2])
     return q
 
 

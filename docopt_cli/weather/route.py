@@ -1,10 +1,13 @@
 """The weather along a great circle at the times the aircraft is there, and the level cruise
 solved through it: plain functions on SI floats (pyproj's geodesic for the route).
 
-The flight time depends on the airspeed profile, which depends on the wind met, so the wind is
-found by a fixed point: solve in the wind sampled at estimated times (first those of the
-still-air optimum), recompute the time at each sample from the solution, and solve again until
-the times settle (:func:`solve_through_weather`).
+The flight time depends on the airspeed profile, which depends on the wind met. The wind along
+the route is tabulated once, at sample distances for each of the file's valid times the flight
+may meet (:func:`timed_wind`), and the integrators read it at the time the aircraft is at each
+point, so one solve flies through the forecast as it changes (:func:`solve_through_weather`).
+The level cruise's one density and speed of sound, from the file's temperature, are the
+route's mean at the times of the flight: a fixed point on the times, of one solve when the
+file has no temperature.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..model import CruiseProblem, Wind
+from ..model import CruiseProblem, TimedWind, Wind, head_cross
 from .grid import Conditions, WeatherGrid
 
 if TYPE_CHECKING:
@@ -24,7 +27,7 @@ if TYPE_CHECKING:
 
 #: Tolerance on the times of the samples between two rounds [s].
 TIME_TOLERANCE = 1.0
-#: Most rounds of the fixed point.
+#: Most rounds of the fixed point on the air's times.
 MAX_ROUNDS = 20
 
 
@@ -119,16 +122,17 @@ class WeatherSolve:
     Attributes
     ----------
     problem : CruiseProblem
-        The problem of the last round: its mission's wind (and density, speed of sound from
-        the file's temperature) as met at the times of the converged solution.
+        The problem of the last round: its mission's wind (a
+        :class:`~docopt_cli.model.TimedWind`) and density, speed of sound from the file's
+        temperature at the times of the converged solution.
     solution : CruiseSolution
         Its minimum-DOC cruise.
     along : Along
         The weather at the samples, at the times of the solution.
     rounds : int
-        Solves of the fixed point (the still-air first guess not counted).
+        Solves of the fixed point on the air's times (1 when the file has no temperature).
     time_change : float
-        Largest change of a sample's time in the last round [s].
+        Largest change of a sample's time in the last round [s]; NaN after one round.
     success : bool
         Whether the times settled within ``max_rounds``.
     message : str
@@ -144,18 +148,99 @@ class WeatherSolve:
     message: str = ""
 
 
-def _with_weather(problem: CruiseProblem, along: Along) -> CruiseProblem:
-    """The problem with the wind and, from the file's temperature, the mean density and speed
-    of sound along the route."""
-    m = problem.mission
-    changes: dict = {"wind": along.wind}
-    rho = along.conditions.density
-    if rho is not None:
-        changes["air_density"] = float(np.mean(rho))
-        sound = along.conditions.speed_of_sound
-        assert sound is not None  # with the temperature
-        changes["speed_of_sound"] = float(np.mean(sound))
-    return dataclasses.replace(problem, mission=dataclasses.replace(m, **changes))
+def timed_wind(grid: WeatherGrid, route: GreatCircle, altitude: float, distance,
+               departure: float, until: float) -> TimedWind | None:
+    """The wind along ``route`` at the sample ``distance`` [m] for each of the grid's valid
+    times from the last at or before ``departure`` to the first at or after ``until`` [s since
+    1970]: a :class:`~docopt_cli.model.TimedWind` (times counted from ``departure``), read by
+    the integrators at the time the aircraft is at each point. None when the grid has no wind.
+
+    Each valid time's components come from the grid's own interpolation at that time (with
+    its edges held: whether the flight stays inside the file is checked on the flight flown,
+    see :func:`solve_through_weather`); between valid times the wind is linear in time, as the
+    grid's is at a fixed pressure."""
+    if "u" not in grid.variables or "v" not in grid.variables:
+        return None
+    d, kinks = _with_kinks(grid, route, np.asarray(distance, dtype=float))
+    times = np.asarray(grid.time, dtype=float)
+    first = max(int(np.searchsorted(times, departure, side="right")) - 1, 0)
+    last = min(max(int(np.searchsorted(times, until, side="left")), first), len(times) - 1)
+    valid = times[first:last + 1]
+    lon, lat, course = route.points(d)
+    n, m = len(valid), len(d)
+    c = grid.conditions(np.tile(lon, n), np.tile(lat, n), altitude, np.repeat(valid, m),
+                        hold_edges=True)
+    assert c.east is not None and c.north is not None  # u and v are in the grid
+    head, cross = head_cross(c.east.reshape(n, m), c.north.reshape(n, m), course[None, :])
+    return TimedWind(d, head, cross, time=valid - departure, kinks=kinks)
+
+
+#: Fewest samples of the wind between two of the grid's lines the route crosses.
+PIECE_SAMPLES = 9
+
+
+def grid_crossings(grid: WeatherGrid, route: GreatCircle, length: float,
+                   dense: int = 2001) -> np.ndarray:
+    """The distances along ``route`` [m] where it crosses one of the grid's longitude or
+    latitude lines, where the bilinear field kinks: found between ``dense`` points and placed
+    by the secant method (to 1e-9 deg); those within a metre of another or of an end are
+    dropped."""
+    x = np.linspace(0.0, length, dense)
+    lon, lat, _ = route.points(x)
+    found = []
+    for values, lines, wrap in ((lon, grid.longitude, True), (lat, grid.latitude, False)):
+        lines = np.asarray(lines, dtype=float)
+        if wrap:  # the lines within the route's span of longitude, going round from its start
+            span = np.mod(values - values[0] + 180.0, 360.0) - 180.0
+            rel = np.mod(lines - values[0] + 180.0, 360.0) - 180.0
+            lines = lines[(rel >= span.min()) & (rel <= span.max())]
+        else:
+            lines = lines[(lines >= values.min()) & (lines <= values.max())]
+        for line in lines:
+            off = values - line
+            if wrap:  # the signed distance in longitude, on the nearer side
+                off = np.mod(off + 180.0, 360.0) - 180.0
+            # a sign change between neighbours (not across the wrap's far side, +-180)
+            change = np.nonzero((np.sign(off[:-1]) != np.sign(off[1:])) &
+                                (np.abs(off[:-1] - off[1:]) < 90.0))[0]
+            for i in change:
+                a, b, fa, fb = x[i], x[i + 1], off[i], off[i + 1]
+                for _ in range(30):
+                    if fb == fa:
+                        break
+                    m = b - fb * (b - a) / (fb - fa)
+                    lo_m, la_m, _ = route.points(np.array([m]))
+                    fm = float((lo_m if wrap else la_m)[0] - line)
+                    if wrap:
+                        fm = (fm + 180.0) % 360.0 - 180.0
+                    a, fa, b, fb = b, fb, m, fm
+                    if abs(fm) <= 1e-9:
+                        break
+                found.append(float(b))
+    kept: list[float] = []
+    for k in sorted(found):
+        if 1.0 < k < length - 1.0 and (not kept or k - kept[-1] > 1.0):
+            kept.append(k)
+    return np.array(kept)
+
+
+def _with_kinks(grid: WeatherGrid, route: GreatCircle, distance: np.ndarray):
+    """The sample distances with the grid's crossings among them, and at least
+    :data:`PIECE_SAMPLES` in each piece between crossings: ``(distance, kinks)``."""
+    length = float(distance[-1])
+    kinks = grid_crossings(grid, route, length)
+    if kinks.size == 0:
+        return distance, ()
+    edges = np.concatenate([[0.0], kinks, [length]])
+    step = length / max(len(distance) - 1, 1)
+    parts = [np.linspace(a, b, max(PIECE_SAMPLES, int(math.ceil((b - a) / step)) + 1))[:-1]
+             for a, b in zip(edges[:-1], edges[1:])]
+    return np.concatenate([*parts, [length]]), tuple(float(k) for k in kinks)
+
+
+#: The flight time the first table of winds covers, as the route's length over this ground
+#: speed [m/s]; a flight still in the air at the table's last valid time extends it.
+SLOW_GROUND_SPEED = 30.0
 
 
 def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: GreatCircle,
@@ -165,48 +250,80 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
     """Solve the level cruise of ``problem`` along ``route`` through ``grid``, the aircraft
     leaving at ``departure`` [s since 1970].
 
-    The first times are those of the still-air optimum (of the file's air); each round samples
-    the weather at the times of the previous round's solution, solves, and stops when no
-    sample's time moved by more than ``tolerance`` [s].
+    The wind is a :class:`~docopt_cli.model.TimedWind` over the grid's valid times that the
+    flight may meet, which the integrators read at the time the aircraft is at each point: the
+    flight time moves through the forecast within one solve. The level cruise takes one
+    density and speed of sound, the route's mean from the file's temperature at the times the
+    aircraft is at the samples: the first solve takes them at the departure time, each further
+    one at the times of the last, until no sample's time moved by more than ``tolerance`` [s]
+    (or they do not depend on the times: one solve without temperature in the file).
 
     Raises
     ------
     OutsideError
-        When the flight leaves the grid's levels, times or area (unless ``hold_edges``).
+        When the flight flown leaves the grid's levels, times or area (unless ``hold_edges``).
     """
     from ..cruise import solve_cruise
 
     options = dict(solver_options or {})
     length = problem.mission.distance
+    altitude = problem.mission.altitude or 0.0
     d = sample_distances(grid, length)
+    until = departure + length / SLOW_GROUND_SPEED
+    wind = timed_wind(grid, route, altitude, d, departure, until)
+    lon, lat, _ = route.points(d)
     times = np.full(d.shape, float(departure))
-    # Round 0: the air at departure, no wind: the first estimate of the times.
-    along = weather_along(grid, route, problem.mission.altitude or 0.0, d, times,
-                          hold_edges=hold_edges)
-    first = _with_weather(problem, along)
-    calm = dataclasses.replace(first, mission=dataclasses.replace(first.mission, wind=None))
-    solution = solve_cruise(calm, **options)
-    if not solution.has_profile:
-        return WeatherSolve(calm, solution, along, 0, math.nan, False,
-                            "the cruise cannot be flown even in still air")
-    times = departure + np.interp(d, solution.distance, solution.time)
-    change = math.inf
-    current = calm
-    for rounds in range(1, max_rounds + 1):
-        along = weather_along(grid, route, problem.mission.altitude or 0.0, d, times,
-                              hold_edges=hold_edges)
-        current = _with_weather(problem, along)
+    air = _air(grid.conditions(lon, lat, altitude, times, hold_edges=True))
+    change = math.nan
+    rounds = 0
+    while True:
+        rounds += 1
+        current = _with(problem, wind, air)
         solution = solve_cruise(current, **options)
+        arrival = departure + (float(solution.time[-1]) if solution.has_profile else 0.0)
+        if wind is not None and solution.has_profile and \
+                arrival > departure + float(wind.time[-1]) and until < float(grid.time[-1]):
+            # still in the air past the table's last valid time: cover the flight, again
+            until = departure + 1.5 * (arrival - departure)
+            wind = timed_wind(grid, route, altitude, d, departure, until)
+            current = _with(problem, wind, air)
+            solution = solve_cruise(current, **options)
         if not solution.has_profile:
+            along = weather_along(grid, route, altitude, d, times, hold_edges=True)
             return WeatherSolve(current, solution, along, rounds, math.nan, False,
                                 solution.message)
         new = departure + np.interp(d, solution.distance, solution.time)
-        change = float(np.max(np.abs(new - times)))
+        change = math.nan if rounds == 1 else float(np.max(np.abs(new - times)))
         times = new
-        if change <= tolerance:
-            along = weather_along(grid, route, problem.mission.altitude or 0.0, d, times,
-                                  hold_edges=hold_edges)
-            return WeatherSolve(current, solution, along, rounds, change, True)
-    return WeatherSolve(current, solution, along, max_rounds, change, False,
-                        f"the arrival times did not settle in {max_rounds} rounds (they still "
-                        f"moved by {change:.3g} s in the last one)")
+        new_air = _air(grid.conditions(lon, lat, altitude, times, hold_edges=True))
+        if new_air == air or change <= tolerance:
+            break  # the air does not depend on the times, or they settled
+        if rounds >= max_rounds:
+            along = weather_along(grid, route, altitude, d, times, hold_edges=hold_edges)
+            return WeatherSolve(current, solution, along, rounds, change, False,
+                                f"the arrival times did not settle in {max_rounds} rounds "
+                                f"(they still moved by {change:.3g} s in the last one)")
+        air = new_air
+    # the flight flown must stay inside the file (its samples at the times it is there)
+    along = weather_along(grid, route, altitude, d, times, hold_edges=hold_edges)
+    return WeatherSolve(current, solution, along, rounds, change, True)
+
+
+def _air(c: Conditions) -> tuple[float | None, float | None]:
+    """The route's mean density and speed of sound from the file's temperature (None, None
+    without it)."""
+    rho = c.density
+    if rho is None:
+        return None, None
+    sound = c.speed_of_sound
+    assert sound is not None  # with the temperature
+    return float(np.mean(rho)), float(np.mean(sound))
+
+
+def _with(problem: CruiseProblem, wind: Wind | None, air) -> CruiseProblem:
+    """The problem in ``wind`` and, from the file's temperature, the route's mean density and
+    speed of sound ``air``."""
+    changes: dict = {"wind": wind}
+    if air[0] is not None:
+        changes["air_density"], changes["speed_of_sound"] = air
+    return dataclasses.replace(problem, mission=dataclasses.replace(problem.mission, **changes))

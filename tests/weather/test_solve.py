@@ -142,11 +142,12 @@ def test_shipped_example_wind_recomputed_independently(tmp_path):
                                          times)))
     head = -(comp["u"] * np.sin(course) + comp["v"] * np.cos(course))
     cross = comp["u"] * np.cos(course) - comp["v"] * np.sin(course)
-    got_head, got_cross = run.problem.mission.wind.at(d)
-    # the table is linear between its samples (33 over 347 km) and its times are the last
-    # round's (within 1 s): agreement to a few cm/s
-    np.testing.assert_allclose(got_head, head, atol=0.05)
-    np.testing.assert_allclose(got_cross, cross, atol=0.05)
+    got_head, got_cross = run.problem.mission.wind.at(d, times - departure)
+    # the table's splines between its samples (quintic, one a piece between the grid's lines,
+    # where the bilinear field is smooth) against the field, at the times integrated here
+    # (the wind moves by about 1e-4 m/s a second): agreement to 1e-6 m/s (1e-13 measured)
+    np.testing.assert_allclose(got_head, head, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(got_cross, cross, rtol=0, atol=1e-6)
     assert np.ptp(head) > 1.0  # the wind does vary along the route
 
 
