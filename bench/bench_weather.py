@@ -7,8 +7,8 @@ machine's other load moves wall-clock times, less so CPU time):
 
 - reading the file (cfgrib indexes the GRIB messages; once per process or sweep worker);
 - the level cruise of configs/efanx-weather.yaml: the still-air solve of the same mission (the
-  issue's yardstick), one solve in the converged wind table, and the whole fixed point on the
-  times through the file (sampling the grid included, reading excluded);
+  issue's yardstick), the solve alone in the wind table it flies (a TimedWind), and the whole
+  solve through the file (tabulating the wind along the route included, reading excluded);
 - the whole flight of configs/efanx-whole-weather.yaml through the file, against the same whole
   flight in still air.
 
@@ -62,7 +62,7 @@ def main():
     route = level.mission.route.core()
     problem = level.problem()
     options = solver_options(level)
-    converged = run_solve(level).problem  # the mission with the wind as met
+    converged = run_solve(level).problem  # the mission with its table of the wind
     calm = dataclasses.replace(converged, mission=dataclasses.replace(converged.mission,
                                                                       wind=None))
     t_calm = cpu(lambda: solve_cruise(calm, **options), 20)
@@ -88,9 +88,9 @@ def main():
     print(f"| reading `{path.name}` (once per process) | {read * 1e3:.0f} ms | |")
     print(f"| level cruise, still air (the same mission without wind) | {t_calm * 1e3:.1f} ms "
           "| 1 |")
-    print(f"| level cruise, one solve in the converged wind table | {t_wind * 1e3:.1f} ms | "
+    print(f"| level cruise, the solve alone in its table of the wind | {t_wind * 1e3:.1f} ms | "
           f"{t_wind / t_calm:.1f}x |")
-    print(f"| level cruise through the file (the fixed point, sampling included) | "
+    print(f"| level cruise through the file (tabulating the wind included) | "
           f"{t_fixed * 1e3:.1f} ms | {t_fixed / t_calm:.1f}x |")
     print(f"| whole flight, {len(cand)} candidate altitudes, still air | {t_whole_calm:.2f} s | |")
     print(f"| whole flight through the file | {t_whole:.2f} s | {t_whole / t_whole_calm:.1f}x "

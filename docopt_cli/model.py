@@ -344,7 +344,7 @@ class TimedWind(Wind):
     _table: tuple = field(init=False, repr=False, compare=False, default=())
 
     def __post_init__(self):
-        from scipy.interpolate import PPoly, make_interp_spline
+        from scipy.interpolate import make_interp_spline
 
         d, t = np.asarray(self.distance, dtype=float), np.asarray(self.time, dtype=float)
         shape = (len(t), len(d))
@@ -365,25 +365,29 @@ class TimedWind(Wind):
                for i in range(1, len(ends) - 1)) or np.any(np.diff(ends) <= 0):
             raise ValueError("timed wind: each kink must be one of the distances, inside")
         # The polynomial pieces of every spline, highest power first, padded to one degree:
-        # coeffs[component, time, interval] on [edges[j], edges[j+1]], in x - edges[j].
+        # coeffs[component, time, interval] on [edges[j], edges[j+1]], in x - edges[j]: from
+        # each piece's spline of all the components and times at once, its derivatives at
+        # the left end of each interval (the spline there is that interval's polynomial).
+        nt = len(t)
+        columns = np.concatenate(values, axis=0).T  # (distance, component * time)
         edges: list[float] = []
-        blocks = np.empty((2, len(t)), dtype=object)
+        blocks = []
         for lo, hi in zip(ends[:-1], ends[1:]):
             xs = d[lo:hi + 1]
             degree = next(k for k in (SPLINE_DEGREE, 3, 1) if len(xs) > k)
-            for c, a in enumerate(values):
-                for k in range(len(t)):
-                    pp = PPoly.from_spline(make_interp_spline(xs, a[k, lo:hi + 1], k=degree))
-                    keep = np.nonzero(np.diff(pp.x) > 0)[0]
-                    coef = np.zeros((len(keep), SPLINE_DEGREE + 1))
-                    coef[:, SPLINE_DEGREE - degree:] = pp.c[:, keep].T
-                    blocks[c, k] = coef if blocks[c, k] is None else \
-                        np.vstack([blocks[c, k], coef])
-                    if c == 0 and k == 0:
-                        edges.extend(pp.x[keep].tolist())
+            spline = make_interp_spline(xs, columns[lo:hi + 1], k=degree)
+            knots = np.unique(spline.t)
+            left = knots[:-1][np.diff(knots) > 0]
+            coef = np.zeros((len(left), 2 * nt, SPLINE_DEGREE + 1))
+            for m in range(degree + 1):
+                coef[:, :, SPLINE_DEGREE - m] = spline(left, nu=m) / math.factorial(m)
+            blocks.append(coef)
+            edges.extend(left.tolist())
         edges.append(float(d[-1]))
-        coeffs = np.array([[blocks[c, k] for k in range(len(t))] for c in range(2)])
-        lists = [[[tuple(row) for row in coeffs[c, k].tolist()] for k in range(len(t))]
+        # (interval, component * time, power) -> (component, time, interval, power)
+        coeffs = np.concatenate(blocks).reshape(-1, 2, nt, SPLINE_DEGREE + 1) \
+            .transpose(1, 2, 0, 3).copy()
+        lists = [[[tuple(row) for row in coeffs[c, k].tolist()] for k in range(nt)]
                  for c in range(2)]
         object.__setattr__(self, "_table", (coeffs, lists, edges, t.tolist()))
 
@@ -428,11 +432,14 @@ class TimedWind(Wind):
 
     def scalar(self, x: float, time: float) -> tuple[float, float]:
         """:meth:`at` for one distance [m] and time [s], in plain Python (the integrators'
-        inner loop)."""
+        inner loop: Horner's rule written out for the quintic)."""
         _, lists, d, t = self._table
         x = d[0] if x < d[0] else d[-1] if x > d[-1] else x
-        j = min(bisect.bisect_right(d, x) - 1, len(d) - 2)
+        j = bisect.bisect_right(d, x) - 1
+        if j > len(d) - 2:
+            j = len(d) - 2
         u = x - d[j]
+        heads, crosses = lists
         if time <= t[0] or len(t) == 1:
             k, f = 0, 0.0
         elif time >= t[-1]:
@@ -440,18 +447,16 @@ class TimedWind(Wind):
         else:
             k = bisect.bisect_right(t, time) - 1
             f = (time - t[k]) / (t[k + 1] - t[k])
-        out = []
-        for per_time in lists:
-            a = 0.0
-            for c in per_time[k][j]:
-                a = a * u + c
-            if f:
-                b = 0.0
-                for c in per_time[k + 1][j]:
-                    b = b * u + c
-                a += f * (b - a)
-            out.append(a)
-        return out[0], out[1]
+        c0, c1, c2, c3, c4, c5 = heads[k][j]
+        head = ((((c0 * u + c1) * u + c2) * u + c3) * u + c4) * u + c5
+        c0, c1, c2, c3, c4, c5 = crosses[k][j]
+        cross = ((((c0 * u + c1) * u + c2) * u + c3) * u + c4) * u + c5
+        if f:
+            c0, c1, c2, c3, c4, c5 = heads[k + 1][j]
+            head += f * (((((c0 * u + c1) * u + c2) * u + c3) * u + c4) * u + c5 - head)
+            c0, c1, c2, c3, c4, c5 = crosses[k + 1][j]
+            cross += f * (((((c0 * u + c1) * u + c2) * u + c3) * u + c4) * u + c5 - cross)
+        return head, cross
 
 
 @dataclass(frozen=True)

@@ -103,9 +103,12 @@ def print_solve_summary(summary: dict, written, console: Console | None = None):
     weather = summary.get("weather")
     if weather:
         table.add_section()
-        n = weather["rounds"]
-        _row(table, "weather", f"member {weather['member']}, {n} round{'' if n == 1 else 's'} "
-             "of the times", "")
+        n, plural = weather["rounds"], "" if weather["rounds"] == 1 else "s"
+        # a whole flight: rounds of flights through the times; a level cruise: one solve
+        # flies through the times, more only for the temperature's one density
+        how = f"{n} round{plural} of the times" if summary.get("phases") else \
+            f"the wind as it changes, {n} solve{plural}"
+        _row(table, "weather", f"member {weather['member']}, {how}", "")
     ensemble = summary.get("ensemble")
     if ensemble:
         table.add_section()

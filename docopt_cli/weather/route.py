@@ -180,14 +180,14 @@ PIECE_SAMPLES = 9
 
 
 def grid_crossings(grid: WeatherGrid, route: GreatCircle, length: float,
-                   dense: int = 2001) -> np.ndarray:
+                   dense: int = 257) -> np.ndarray:
     """The distances along ``route`` [m] where it crosses one of the grid's longitude or
     latitude lines, where the bilinear field kinks: found between ``dense`` points and placed
-    by the secant method (to 1e-9 deg); those within a metre of another or of an end are
-    dropped."""
+    by the secant method (to 1e-9 deg), all at once; those within a metre of another or of an
+    end are dropped."""
     x = np.linspace(0.0, length, dense)
     lon, lat, _ = route.points(x)
-    found = []
+    a_, b_, fa_, fb_, line_, wrap_ = ([] for _ in range(6))
     for values, lines, wrap in ((lon, grid.longitude, True), (lat, grid.latitude, False)):
         lines = np.asarray(lines, dtype=float)
         if wrap:  # the lines within the route's span of longitude, going round from its start
@@ -197,31 +197,42 @@ def grid_crossings(grid: WeatherGrid, route: GreatCircle, length: float,
         else:
             lines = lines[(lines >= values.min()) & (lines <= values.max())]
         for line in lines:
-            off = values - line
-            if wrap:  # the signed distance in longitude, on the nearer side
-                off = np.mod(off + 180.0, 360.0) - 180.0
+            off = _offset(values, line, wrap)
             # a sign change between neighbours (not across the wrap's far side, +-180)
             change = np.nonzero((np.sign(off[:-1]) != np.sign(off[1:])) &
                                 (np.abs(off[:-1] - off[1:]) < 90.0))[0]
             for i in change:
-                a, b, fa, fb = x[i], x[i + 1], off[i], off[i + 1]
-                for _ in range(30):
-                    if fb == fa:
-                        break
-                    m = b - fb * (b - a) / (fb - fa)
-                    lo_m, la_m, _ = route.points(np.array([m]))
-                    fm = float((lo_m if wrap else la_m)[0] - line)
-                    if wrap:
-                        fm = (fm + 180.0) % 360.0 - 180.0
-                    a, fa, b, fb = b, fb, m, fm
-                    if abs(fm) <= 1e-9:
-                        break
-                found.append(float(b))
+                a_.append(x[i])
+                b_.append(x[i + 1])
+                fa_.append(off[i])
+                fb_.append(off[i + 1])
+                line_.append(line)
+                wrap_.append(wrap)
+    if not a_:
+        return np.empty(0)
+    a, b, fa, fb, line = (np.array(v, dtype=float) for v in (a_, b_, fa_, fb_, line_))
+    wrap = np.array(wrap_)
+    for _ in range(30):  # the secant method on every crossing at once
+        moving = (fb != fa) & (np.abs(fb) > 1e-9)
+        if not moving.any():
+            break
+        m = np.where(moving, b - fb * (b - a) / np.where(moving, fb - fa, 1.0), b)
+        lo_m, la_m, _ = route.points(m)
+        fm = np.where(wrap, _offset(lo_m, line, True), la_m - line)
+        a, fa = np.where(moving, b, a), np.where(moving, fb, fa)
+        b, fb = m, np.where(moving, fm, fb)
     kept: list[float] = []
-    for k in sorted(found):
+    for k in np.sort(b):
         if 1.0 < k < length - 1.0 and (not kept or k - kept[-1] > 1.0):
-            kept.append(k)
+            kept.append(float(k))
     return np.array(kept)
+
+
+def _offset(values, line, wrap: bool):
+    """``values - line`` [deg], in longitude (``wrap``) the signed difference on the nearer
+    side."""
+    off = np.asarray(values) - line
+    return np.mod(off + 180.0, 360.0) - 180.0 if wrap else off
 
 
 def _with_kinks(grid: WeatherGrid, route: GreatCircle, distance: np.ndarray):
@@ -233,7 +244,7 @@ def _with_kinks(grid: WeatherGrid, route: GreatCircle, distance: np.ndarray):
         return distance, ()
     edges = np.concatenate([[0.0], kinks, [length]])
     step = length / max(len(distance) - 1, 1)
-    parts = [np.linspace(a, b, max(PIECE_SAMPLES, int(math.ceil((b - a) / step)) + 1))[:-1]
+    parts = [np.linspace(a, b, max(PIECE_SAMPLES, math.ceil((b - a) / step) + 1))[:-1]
              for a, b in zip(edges[:-1], edges[1:])]
     return np.concatenate([*parts, [length]]), tuple(float(k) for k in kinks)
 
@@ -273,7 +284,7 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
     wind = timed_wind(grid, route, altitude, d, departure, until)
     lon, lat, _ = route.points(d)
     times = np.full(d.shape, float(departure))
-    air = _air(grid.conditions(lon, lat, altitude, times, hold_edges=True))
+    air = _air(grid, lon, lat, altitude, times)
     change = math.nan
     rounds = 0
     while True:
@@ -295,7 +306,7 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
         new = departure + np.interp(d, solution.distance, solution.time)
         change = math.nan if rounds == 1 else float(np.max(np.abs(new - times)))
         times = new
-        new_air = _air(grid.conditions(lon, lat, altitude, times, hold_edges=True))
+        new_air = _air(grid, lon, lat, altitude, times)
         if new_air == air or change <= tolerance:
             break  # the air does not depend on the times, or they settled
         if rounds >= max_rounds:
@@ -309,9 +320,14 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
     return WeatherSolve(current, solution, along, rounds, change, True)
 
 
-def _air(c: Conditions) -> tuple[float | None, float | None]:
-    """The route's mean density and speed of sound from the file's temperature (None, None
-    without it)."""
+def _air(grid: WeatherGrid, lon, lat, altitude: float,
+         times) -> tuple[float | None, float | None]:
+    """The route's mean density and speed of sound at the samples ``(lon, lat)`` at ``times``
+    from the file's temperature (its edges held: the flight flown is checked against the file
+    in :func:`solve_through_weather`); ``(None, None)`` without temperature."""
+    if "t" not in grid.variables:
+        return None, None
+    c = grid.conditions(lon, lat, altitude, times, hold_edges=True)
     rho = c.density
     if rho is None:
         return None, None

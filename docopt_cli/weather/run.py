@@ -3,6 +3,8 @@ what the reports say about the weather used. Called by :func:`docopt_cli.runs.ru
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .grid import OutsideError, format_time
@@ -98,7 +100,7 @@ def _file_block(cfg, member: int, t0: float, t1: float, rounds: int, change: flo
         "hold_edges": w.hold_edges,
         "pressure_from": "geopotential" if "z" in grid.variables else "ISA pressure altitude",
         "rounds": rounds,
-        "time_change_s": change,
+        "time_change_s": change if math.isfinite(change) else None,
     }
 
 
@@ -124,7 +126,13 @@ def summary_block(cfg, result, member: int) -> dict:
     block = _file_block(cfg, member, float(c.time.min()), float(c.time.max()), result.rounds,
                         result.time_change)
     block["pressure_hpa_range"] = [float(c.pressure.min()) / 100, float(c.pressure.max()) / 100]
-    block["samples"] = len(result.along.distance)
+    wind = result.problem.mission.wind
+    timed = wind is not None and wind.timed
+    # the wind's table (with the grid lines the route crosses among its samples), else the
+    # air's samples
+    block["samples"] = len(wind.distance) if timed else len(result.along.distance)
+    if timed:
+        block["grid_lines_crossed_km"] = [k / 1000.0 for k in wind.kinks]
     if c.temperature is not None:
         m = result.problem.mission
         block["temperature_k_range"] = [float(c.temperature.min()), float(c.temperature.max())]
