@@ -249,3 +249,44 @@ def test_a_route_without_pyproj_names_the_extra_to_install(tmp_path, monkeypatch
     assert len(lines) == 1, result.stderr
     assert "mission.route: the great circle needs pyproj: pip install 'doc-aero[weather]'" \
         in lines[0], lines[0]
+
+
+def _changing_file(path):
+    """A wind that turns from a 20 m/s headwind to a 10 m/s tailwind over three hours along
+    a meridian (north component), in ten-minute steps."""
+    lons = np.arange(0.0, 30.1, 5.0)
+    lats = np.arange(30.0, 60.1, 5.0)
+    hpa = np.array([1000.0, 700.0, 400.0])
+    steps = np.arange(0, 181, 10)
+    times = np.datetime64("2017-01-01T03:00", "ns") + steps.astype("timedelta64[m]")
+    shape = (len(times), 3, len(lats), len(lons))
+    north = (-20.0 + 30.0 * steps / 180.0)[:, None, None, None] * np.ones(shape)
+    dims = ("time", "level", "lat", "lon")
+    ds = xr.Dataset({"u": (dims, np.zeros(shape), {"units": "m s-1"}),
+                     "v": (dims, north, {"units": "m s-1"})},
+                    coords={"time": times, "level": ("level", hpa, {"units": "hPa"}),
+                            "lat": lats, "lon": lons})
+    ds.to_netcdf(path, engine="netcdf4")
+
+
+def test_a_flight_longer_than_the_first_table_extends_it(tmp_path, monkeypatch):
+    """The wind is tabulated for the file's valid times up to the route flown at 30 m/s; a
+    flight still in the air at the table's last time extends it and is solved again: the
+    same answer as a table that covered it from the start."""
+    from docopt_cli.weather import route as route_module
+
+    _changing_file(tmp_path / "w.nc")
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z"}
+    whole = _solve(_config(tmp_path, weather, route=MERIDIAN))
+    assert whole.solution.success, whole.solution.message
+    table = whole.problem.mission.wind
+    assert table.time[-1] >= whole.solution.flight_time
+    # the wind met changes along the flight (a headwind easing with time)
+    assert whole.solution.headwind[0] == pytest.approx(20.0, rel=1e-9)
+    assert whole.solution.headwind[-1] < 20.0 - 30.0 * whole.solution.flight_time / 10800 + 1e-6
+    monkeypatch.setattr(route_module, "SLOW_GROUND_SPEED", 3000.0)  # a first table of 2 min
+    short = _solve(_config(tmp_path, weather, route=MERIDIAN))
+    assert short.problem.mission.wind.time[-1] >= short.solution.flight_time
+    assert len(short.problem.mission.wind.time) < len(table.time)
+    assert short.solution.doc_usd == pytest.approx(whole.solution.doc_usd, rel=1e-12)
+    assert short.solution.flight_time == pytest.approx(whole.solution.flight_time, rel=1e-12)
