@@ -295,6 +295,12 @@ class Wind:
             return float(head), float(cross)
         return head, cross
 
+    def scalar(self, x: float, time: float) -> tuple[float, float]:
+        """``(headwind, crosswind)`` at one distance ``x`` [m]; ``time`` [s] is read by a
+        wind that changes in time (:class:`TimedWind`), not by this one."""
+        head, cross = self.at(float(x))
+        return float(head), float(cross)
+
     @property
     def timed(self) -> bool:
         """Whether the wind changes in time as well (:class:`TimedWind`)."""

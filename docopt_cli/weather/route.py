@@ -211,14 +211,14 @@ def grid_crossings(grid: WeatherGrid, route: GreatCircle, length: float,
     if not a_:
         return np.empty(0)
     a, b, fa, fb, line = (np.array(v, dtype=float) for v in (a_, b_, fa_, fb_, line_))
-    wrap = np.array(wrap_)
+    wraps = np.array(wrap_)
     for _ in range(30):  # the secant method on every crossing at once
         moving = (fb != fa) & (np.abs(fb) > 1e-9)
         if not moving.any():
             break
         m = np.where(moving, b - fb * (b - a) / np.where(moving, fb - fa, 1.0), b)
         lo_m, la_m, _ = route.points(m)
-        fm = np.where(wrap, _offset(lo_m, line, True), la_m - line)
+        fm = np.where(wraps, _offset(lo_m, line, True), la_m - line)
         a, fa = np.where(moving, b, a), np.where(moving, fb, fa)
         b, fb = m, np.where(moving, fm, fb)
     kept: list[float] = []
@@ -300,7 +300,9 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
             current = _with(problem, wind, air)
             solution = solve_cruise(current, **options)
         if not solution.has_profile:
-            along = weather_along(grid, route, altitude, d, times, hold_edges=True)
+            # a route, level or departure outside the file is said as such, not as the
+            # cruise's failure in the held edges' weather
+            along = weather_along(grid, route, altitude, d, times, hold_edges=hold_edges)
             return WeatherSolve(current, solution, along, rounds, math.nan, False,
                                 solution.message)
         new = departure + np.interp(d, solution.distance, solution.time)

@@ -201,6 +201,29 @@ def test_route_outside_the_area_and_bad_files_exit_2(tmp_path):
                                     "not a GRIB file (no GRIB message in its first 65,536 bytes)"
 
 
+def test_a_cruise_without_optimum_outside_the_file_says_it_leaves_the_file(tmp_path):
+    # the wind is tabulated with the file's edges held, so a cruise that has no profile (here
+    # free fuel: no minimum-DOC airspeed) outside the area is still refused as outside the
+    # file, exit 2
+    _uniform_file(tmp_path / "w.nc", east=1.0, north=1.0)  # 0..30 E, 30..60 N
+    far = {"from": {"lon": -20.0, "lat": 40.0}, "to": {"lon": -15.0, "lat": 41.0}}
+    weather = {"file": "w.nc", "departure": "2017-01-01T03:00Z"}
+
+    def free_fuel(route):
+        path = _config(tmp_path, weather, route=route)
+        data = yaml.safe_load(path.read_text())
+        data["costs"]["fuel"] = "0 USD/kWh"
+        path.write_text(yaml.safe_dump(data))
+        return _invoke(path)
+
+    result = free_fuel(far)
+    assert result.exit_code == 2, result.stderr
+    assert "longitude -20 deg is outside the file's area" in result.stderr
+    # inside the area the same cruise has no optimum: exit 3
+    result = free_fuel(MERIDIAN)
+    assert result.exit_code == 3, result.stderr
+
+
 def test_hold_edges_holds_the_last_valid_time(tmp_path):
     # Leaving 3 h after the file's last valid time with hold_edges: every sample takes the
     # last time's values, as does a flight leaving at that last time (it flies past it too).
