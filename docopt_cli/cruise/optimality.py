@@ -337,10 +337,11 @@ def min_airspeed_for_headway(headwind: float, crosswind: float) -> float:
     return abs(crosswind)
 
 
-def _wind_condition(k: _Constants, w, lam, v, headwind, crosswind):
+def _wind_condition(k: _Constants, w, lam, v, headwind, crosswind, sqrt=math.sqrt):
     """``F(v) = N'(v) V(v) - N(v) V'(v)`` and ``F'(v)``: the numerator of ``dg/dv`` for the
     cost per ground metre ``g = N / V`` with ``N = C_t + a D v + Jbar s D`` (USD/s) and the
-    ground speed ``V``. In still air ``F`` is exactly ``p(v) / v^2`` of the quintic."""
+    ground speed ``V``. In still air ``F`` is exactly ``p(v) / v^2`` of the quintic. (Floats;
+    arrays with ``sqrt=np.sqrt``: :func:`wind_conditions`.)"""
     b = k.induced * w * w
     jbar_s = (k.c_w - lam) * k.s
     a, area = k.a, k.drag_area
@@ -351,7 +352,7 @@ def _wind_condition(k: _Constants, w, lam, v, headwind, crosswind):
     n = k.time_cost + a * d * v + jbar_s * d
     n1 = a * (d + v * d1) + jbar_s * d1
     n2 = a * (2.0 * d1 + v * d2) + jbar_s * d2
-    r = math.sqrt(v * v - crosswind * crosswind)
+    r = sqrt(v * v - crosswind * crosswind)
     vg = r - headwind
     vg1 = v / r
     vg2 = -crosswind * crosswind / (r * r * r)
@@ -404,25 +405,12 @@ def _root_wind(k: _Constants, w: float, lam: float, guess: float, headwind: floa
 
 
 def wind_conditions(k: _Constants, w, lam, v, headwind, crosswind):
-    """:func:`_wind_condition` on arrays: ``(F, F')``."""
+    """:func:`_wind_condition` on arrays: ``(F, F')`` (NaN where the airspeed does not beat
+    the crosswind)."""
     w, lam, v, headwind, crosswind = np.broadcast_arrays(
         *(np.asarray(x, dtype=float) for x in (w, lam, v, headwind, crosswind)))
-    b = k.induced * w * w
-    jbar_s = (k.c_w - lam) * k.s
-    a, area = k.a, k.drag_area
-    iv2 = 1.0 / (v * v)
-    d = area * v * v + b * iv2
-    d1 = 2.0 * area * v - 2.0 * b * iv2 / v
-    d2 = 2.0 * area + 6.0 * b * iv2 * iv2
-    n = k.time_cost + a * d * v + jbar_s * d
-    n1 = a * (d + v * d1) + jbar_s * d1
-    n2 = a * (2.0 * d1 + v * d2) + jbar_s * d2
     with np.errstate(invalid="ignore"):
-        r = np.sqrt(v * v - crosswind * crosswind)
-    vg = r - headwind
-    vg1 = v / r
-    vg2 = -crosswind * crosswind / (r * r * r)
-    return n1 * vg - n * vg1, n2 * vg - n * vg2
+        return _wind_condition(k, w, lam, v, headwind, crosswind, sqrt=np.sqrt)
 
 
 def _roots_wind(k: _Constants, w, lam, guess, headwind, crosswind) -> np.ndarray:
