@@ -48,8 +48,7 @@ T_SUMMARY = "tests/reports/test_reports.py tests/reports/test_gap_reports.py tes
 #: the third audit's new tests, one file a package folder (run alone with --new)
 NEW = {"flight": "tests/flight/test_audit_round3c.py", "weather": "tests/weather/test_audit_round3c.py",
        "geo": "tests/geo/test_audit_round3c.py", "sweep": "tests/sweep/test_audit_round3c.py",
-       "config": "tests/config/test_audit_round3c.py", "reports": "tests/reports/test_audit_round3c.py",
-       "cruise": "tests/cruise/test_audit_round3c.py", "battery.py": "tests/cruise/test_audit_round3c.py"}
+       "reports": "tests/reports/test_audit_round3c.py"}
 
 F = "docopt_cli/flight/"
 W = "docopt_cli/weather/"
