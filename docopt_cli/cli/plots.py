@@ -158,15 +158,16 @@ def altitude_png(solution, title, ceiling: float | None = None) -> bytes:
     """The whole flight's DOC [USD] against the candidate cruise altitudes [m], the chosen one
     marked, the infeasible ones shown along the bottom and the candidates above the
     ``ceiling`` [m] shaded."""
-    from ..flight.whole import ABOVE_CEILING
+    from ..flight.whole import ABOVE_CEILING, BELOW_ENDS, NOT_FLOWN
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     rows = solution.altitudes
     ok = [(a["altitude_m"], a["doc_usd"]) for a in rows if a["doc_usd"] is not None]
     bad = [a["altitude_m"] for a in rows if a["doc_usd"] is None and
-           a["status"] != ABOVE_CEILING]
+           a["status"] not in NOT_FLOWN]
     high = [a["altitude_m"] for a in rows if a["status"] == ABOVE_CEILING]
+    below = [a["altitude_m"] for a in rows if a["status"] == BELOW_ENDS]
     if ok:
         h, doc = np.array(ok).T
         ax.plot(h, doc, "o-", color="tab:red", lw=1.5, ms=4, label="DOC of the whole flight")
@@ -180,6 +181,9 @@ def altitude_png(solution, title, ceiling: float | None = None) -> bytes:
         top = min(high) if ceiling is None else ceiling
         ax.axvspan(top, max(high), color="0.85", alpha=0.6, lw=0,
                    label=f"above the aircraft's ceiling ({top:,.0f} m): not flown")
+    if below:
+        ax.axvspan(min(below), max(below), color="0.7", alpha=0.4, lw=0,
+                   label="below the departure or destination: not flown")
     ax.set_xlabel("cruise altitude [m]")
     ax.set_ylabel("DOC [USD]")
     ax.grid(alpha=0.3)

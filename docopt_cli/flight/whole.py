@@ -636,6 +636,11 @@ def _energy(sol: CruiseSolution, problem: CruiseProblem) -> float:
 #: The status of a candidate cruise altitude above the aircraft's ceiling, in the table of
 #: :func:`choose_altitude` (not flown, so not a solve's :class:`Status`).
 ABOVE_CEILING = "above_ceiling"
+#: The status of a candidate below the departure or the destination (with the hover height):
+#: no climb reaches it from one end or no descent from it reaches the other; not flown.
+BELOW_ENDS = "below_ends"
+#: The candidates' statuses that mean "not flown".
+NOT_FLOWN = (ABOVE_CEILING, BELOW_ENDS)
 
 
 def isa_mission(problem: CruiseProblem, altitude: float) -> CruiseProblem:
@@ -653,11 +658,19 @@ def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates, *,
     table, best, first = [], None, None
     guess, last_h = None, None
     ceiling = problem.aircraft.ceiling
+    hover = plan.hover if problem.aircraft.vtol is not None else None
+    floor = max(plan.departure_elevation, plan.destination_elevation) + \
+        (hover.height if hover is not None else 0.0)
     for h in candidates:
         if ceiling is not None and float(h) > ceiling:
             table.append({"altitude_m": float(h), "doc_usd": None, "status": ABOVE_CEILING,
                           "message": f"above the aircraft's ceiling ({ceiling:,.0f} m): not "
                                      "flown"})
+            continue
+        if float(h) < floor:
+            table.append({"altitude_m": float(h), "doc_usd": None, "status": BELOW_ENDS,
+                          "message": f"below the departure or destination ({floor:,.0f} m "
+                                     "with the hover height): not flown"})
             continue
         if guess is not None and last_h:  # the last candidate's phases, scaled by the height
             rise = (float(h) - plan.departure_elevation) / max(last_h - plan.departure_elevation,
@@ -678,6 +691,6 @@ def choose_altitude(problem: CruiseProblem, plan: FlightPlan, candidates, *,
             best = sol
     chosen = best if best is not None else first
     if chosen is None:
-        raise ValueError(f"every candidate cruise altitude is above the aircraft's ceiling "
-                         f"({ceiling:g} m)")
+        raise ValueError("every candidate cruise altitude is above the aircraft's ceiling or "
+                         "below the departure or destination")
     return dataclasses.replace(chosen, altitudes=tuple(table))

@@ -338,9 +338,8 @@ def _level_coordinate(var) -> str | None:
 
 
 def _build(path: Path, kind: str, arrays: dict, declared, problem) -> WeatherSource:
-    if "gh" in arrays and "z" not in arrays:
-        arrays["z"] = arrays["gh"]
-    arrays.pop("gh", None)
+    if "z" in arrays:  # geopotential itself, rather than its height, where both are given
+        arrays.pop("gh", None)
     has_wind = "u" in arrays and "v" in arrays
     if not has_wind and "t" not in arrays:
         found = sorted({str(v.name) for v in arrays.values()})
@@ -359,7 +358,10 @@ def _build(path: Path, kind: str, arrays: dict, declared, problem) -> WeatherSou
         raise problem(f"declares {total / 1e6:,.0f} MB of data ({dims}): more than the "
                       f"{MAX_DATA_BYTES / 1e6:g} MB doc-aero reads (cut it to the route's "
                       "area, levels and times)")
+    # a geopotential height read as such (its units, metres times g0), then used as z
     parts = {role: _variable(role, var, problem) for role, var in arrays.items()}
+    if "gh" in parts:
+        parts["z"], arrays["z"] = parts.pop("gh"), arrays.pop("gh")
     ref_role = "u" if has_wind else "t"
     ref = parts[ref_role]
     for role, part in parts.items():

@@ -197,6 +197,26 @@ def test_the_ceiling_caps_the_choice_and_the_warning_says_so(tmp_path):
     assert summary["cruise_altitude_m"] <= 609.6, candidates
 
 
+def test_candidates_below_a_high_destination_are_listed_not_flown(tmp_path):
+    # the air taxi landing at 800 m (815 m with its 15 m hover): the candidates from 300 m
+    # to 750 m cannot be flown; once an internal error, now rows of their own
+    data = copy.deepcopy(BASE)
+    data["mission"]["destination_elevation"] = "800 m"
+    result = _solve(tmp_path, "--json", data=data)
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)
+    low = [a["altitude_m"] for a in summary["altitudes"] if a["status"] == "below_ends"]
+    assert low == [300.0, 450.0, 600.0, 750.0]
+    assert all(a["doc_usd"] is not None for a in summary["altitudes"]
+               if a["status"] != "below_ends")
+    assert summary["cruise_altitude_m"] >= 815.0
+    # every candidate below: refused as the config's error, exit 2
+    data["mission"]["altitude"] = {"choose": ["300 m", "750 m"], "step": "150 m"}
+    result = _solve(tmp_path, data=data)
+    assert result.exit_code == 2
+    assert "every candidate is below the departure or destination (815.0 m" in result.stderr
+
+
 @pytest.mark.parametrize("profile, altitude, says", [
     ("cruise", "2000 m", "the cruise altitude (2,000 m) is above aircraft.ceiling (1,500 m)"),
     ("whole", {"choose": ["1600 m", "3000 m"], "step": "200 m"},

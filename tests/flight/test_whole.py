@@ -435,6 +435,24 @@ def test_candidates_above_the_ceiling_are_listed_not_flown_and_the_rest_unchange
     assert sol.cruise_altitude == best
 
 
+def test_candidates_below_the_ends_are_listed_not_flown_and_the_rest_unchanged():
+    # a destination at 600 m: the candidate at 300 m can be neither descended to it from nor
+    # flown (no climb of negative height); it is listed, not flown, and the others are the
+    # same flights as when flown alone
+    problem = e430(altitude=300.0, distance=40e3)
+    plan = FlightPlan(destination_elevation=600.0)
+    sol = fly(problem, plan, (300.0, 600.0, 900.0, 1500.0))
+    rows = {a["altitude_m"]: a for a in sol.altitudes}
+    assert rows[300.0]["status"] == "below_ends" and rows[300.0]["doc_usd"] is None
+    assert "below the departure or destination (600 m" in rows[300.0]["message"]
+    for h in (600.0, 900.0, 1500.0):  # at the floor itself and above: flown
+        alone = solve_flight(isa_mission(problem, h), plan)
+        assert rows[h]["doc_usd"] == pytest.approx(alone.doc_usd, rel=1e-9)
+    assert sol.cruise_altitude == min((600.0, 900.0, 1500.0), key=lambda h: rows[h]["doc_usd"])
+    with pytest.raises(ValueError, match="below the departure or destination"):
+        fly(problem, plan, (300.0, 450.0))
+
+
 def test_a_candidate_at_the_ceiling_itself_is_flown():
     # the ceiling is the highest altitude the aircraft may fly at: a candidate equal to it
     # is flown, the next one up is not

@@ -132,6 +132,30 @@ def test_temperature_only_file():
     assert c.east is None and c.north is None and 220 < float(c.temperature) < 300
 
 
+@pytest.mark.parametrize(("name", "units", "scale"), [
+    ("z", "m2 s-2", 9.80665), ("z", "m**2 s**-2", 9.80665), ("gh", "gpm", 1.0),
+    ("gh", "m", 1.0), ("gh", None, 1.0)])
+def test_geopotential_height_is_read_as_metres_times_g0(tmp_path, name, units, scale):
+    # the same heights, as geopotential (m^2/s^2) or as geopotential height (gpm, m, or no
+    # units: metres), give the same geopotential: 1,500 and 5,500 gpm at 850 and 500 hPa
+    ds = _dataset()
+    heights = np.array([1500.0, 5500.0])[None, :, None, None] * np.ones(ds["u"].shape)
+    ds[name] = (ds["u"].dims, heights * scale, {} if units is None else {"units": units})
+    ds[name] = ds[name].astype("float64")
+    path = tmp_path / f"{name}.nc"
+    ds.to_netcdf(path, engine="netcdf4")
+    source = read_weather(path)
+    assert source.names["z"] == name
+    z = source.grid(0).variables["z"].values
+    # (time, level, lat, lon), levels increasing in pressure: 500 hPa, then 850 hPa
+    np.testing.assert_allclose(z[:, 0], 5500.0 * 9.80665, rtol=1e-6)  # float32 in the file
+    np.testing.assert_allclose(z[:, 1], 1500.0 * 9.80665, rtol=1e-6)
+    # and 3,000 m lies between the two levels: inside the file
+    grid = source.grid(0)
+    p = float(grid.pressure_at(10.0, 10.0, 3000.0, grid.time[0]))
+    assert 50000.0 < p < 85000.0
+
+
 def _one_line(exc_info, path):
     text = str(exc_info.value)
     assert "\n" not in text
