@@ -27,3 +27,18 @@ def test_ten_invalid_cases_are_all_shown_and_an_eleventh_is_counted(tmp_path, in
         assert more == []
     else:
         assert len(more) == 1 and "and 1 more invalid cases of 11" in more[0]
+
+
+def test_solve_tasks_are_a_quarter_of_a_workers_share_as_the_docs_say():
+    # mutant 44 (the task size rounded down): docs/sweeps.md's rule, ceil(cases / (4 x
+    # workers)) solve cases a task, at most 1,024; 9 cases on one worker make three tasks of 3
+    import math
+
+    from docopt_cli.sweep.run import task_size
+
+    for cases in range(1, 300):
+        for workers in (1, 2, 3, 8):
+            want = max(1, min(1024, math.ceil(cases / (4 * workers))))
+            assert task_size(cases, workers, "solve") == want, (cases, workers)
+    assert task_size(9, 1, "solve") == 3
+    assert task_size(10**6, 2, "solve") == 1024
