@@ -407,7 +407,8 @@ class _Layers:
         phi = np.where(ok, (n - self.metre * vg) / vz, math.inf)
         if not detail:
             return phi
-        return dict(phi=phi, vz=vz, thrust=t, current=current, ground=vg, which=which, ok=ok)
+        return dict(phi=phi, vz=vz, thrust=t, current=current, ground=vg, which=which, ok=ok,
+                    span=np.maximum(hi - lo, 0.0) * np.ones_like(vz))
 
 
 def _search(layers: _Layers, warm=None):
@@ -513,7 +514,10 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
     energy = voc * dq
     zero = np.zeros(1)
     cum = lambda x: np.concatenate([zero, np.cumsum(x)])  # noqa: E731
-    limits = _limits(layers, v, u, out["which"].ravel())
+    # a layer whose vertical-speed range has shrunk to its least rate (to a micrometre a
+    # second in a metre a second) sits on both bounds
+    collapsed = out["span"].ravel() <= 1e-6 * max(min_rate, 1e-3)
+    limits = _limits(layers, v, u, out["which"].ravel(), collapsed)
     return Phase(
         name, edges, cum(out["ground"].ravel() * dt), cum(dt), weight - cum(dw),
         charge - cum(dq), cum(energy), cum(costs.time * dt), cum(costs.electricity * energy),
@@ -523,8 +527,10 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         *((np.ravel(layers.hw), np.ravel(layers.cw)) if air is not None else ()))
 
 
-def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:
-    """The bounds each layer's optimum lies on."""
+def _limits(layers: _Layers, v, u, which, collapsed=None) -> tuple[str, ...]:
+    """The bounds each layer's optimum lies on; ``collapsed``, where a layer's vertical-speed
+    range has shrunk to its least rate (then the fraction ``u`` is arbitrary, and both the
+    upper bound and the least rate bind)."""
     out = []
     ac = layers.ac
     lo, hi = layers.v_lo.ravel(), layers.v_hi.ravel()
@@ -534,8 +540,9 @@ def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:
             names.append(layers.lo_name)
         if v[k] >= hi[k] * (1 - 1e-9) and not layers.hi_artificial[k]:
             names.append(str(layers.cap_name[k]))
-        if u[k] >= 1.0 - 1e-9 or (not layers.climb and ac.max_descent_rate is None and
-                                  u[k] >= 0.5 - 1e-9):
+        point = collapsed is not None and bool(collapsed[k])
+        if point or u[k] >= 1.0 - 1e-9 or (not layers.climb and ac.max_descent_rate is None
+                                            and u[k] >= 0.5 - 1e-9):
             if which[k] == 2:
                 names.append("max_flight_path_angle")
             elif layers.climb:
@@ -544,6 +551,8 @@ def _limits(layers: _Layers, v, u, which) -> tuple[str, ...]:
             else:
                 names.append("max_descent_rate" if ac.max_descent_rate is not None else
                              "idle_thrust")
+            if point:
+                names.append("min_vertical_rate")
         elif not layers.climb and abs(u[k] - 0.5) <= 1e-9:
             names.append("idle_thrust")  # the thrust's floor: no regeneration
         elif u[k] <= 1e-9:

@@ -183,3 +183,22 @@ def test_a_hybrids_best_endurance_airspeed_is_the_least_power_by_a_brute_force()
         EFANX.fuel_heating_value * EFANX.tsfc * (1 - beta) * drag
     best = float(v[np.argmin(power)])
     assert abs(endurance_airspeed(efanx_problem(), h, w) - best) <= 2e-3
+
+
+# --- the audit's third defect: a climb whose vertical-speed range is a point -------------------
+
+def test_a_climb_held_to_its_least_rate_by_the_pack_names_both_bounds():
+    # The 350 A pack above holds the climb at its least vertical speed (500 ft/min, 2.54 m/s)
+    # where it draws the pack's whole current: the range of vertical speeds has shrunk to that
+    # point, and the layers there sit on both bounds. Each such layer must name both, whatever
+    # fraction of the (empty) range the search reports.
+    pack = Battery(Table.constant(800.0), Table.constant(0.0), TAXI.battery_charge_capacity,
+                   max_current=350.0)
+    sol = solve_flight(_with_pack(taxi(), pack), FlightPlan(0.0, 0.0))
+    assert sol.success
+    climb = sol.phase == "climb"
+    at_both = climb & (np.abs(sol.vertical_speed - 0.00508 * 500) <= 1e-6) & \
+        (sol.current >= 350.0 * (1 - 1e-6))
+    assert at_both.any()
+    for name in sol.active_limit[at_both]:
+        assert "max_battery_current" in name and "min_vertical_rate" in name, name
