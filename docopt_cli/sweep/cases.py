@@ -3,6 +3,7 @@ solve or plan, its identifier and its inputs in SI."""
 
 from __future__ import annotations
 
+import datetime
 import hashlib
 import json
 from pathlib import Path
@@ -129,5 +130,7 @@ def case_inputs(cfg, case: Case) -> dict[str, Any]:
                 break
         if hasattr(node, "model_dump"):
             node = node.model_dump(mode="json")
+        if isinstance(node, (datetime.datetime, datetime.date)):  # a weather departure
+            node = node.isoformat().replace("+00:00", "Z")
         out[f"input.{path}"] = json.dumps(node) if isinstance(node, (list, dict)) else node
     return out

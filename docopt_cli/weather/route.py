@@ -291,11 +291,11 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
         rounds += 1
         current = _with(problem, wind, air)
         solution = solve_cruise(current, **options)
-        arrival = departure + (float(solution.time[-1]) if solution.has_profile else 0.0)
-        if wind is not None and solution.has_profile and \
-                arrival > departure + float(wind.time[-1]) and until < float(grid.time[-1]):
-            # still in the air past the table's last valid time: cover the flight, again
-            until = departure + 1.5 * (arrival - departure)
+        while wind is not None and solution.has_profile and until < float(grid.time[-1]) \
+                and float(solution.time[-1]) > float(wind.time[-1]):
+            # still in the air past the table's last valid time, and the file goes on: cover
+            # the flight, and solve again (until the table covers it or the file ends)
+            until = departure + 1.5 * float(solution.time[-1])
             wind = timed_wind(grid, route, altitude, d, departure, until)
             current = _with(problem, wind, air)
             solution = solve_cruise(current, **options)
@@ -309,7 +309,7 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
         change = math.nan if rounds == 1 else float(np.max(np.abs(new - times)))
         times = new
         new_air = _air(grid, lon, lat, altitude, times)
-        if new_air == air or change <= tolerance:
+        if _same_air(new_air, air) or change <= tolerance:
             break  # the air does not depend on the times, or they settled
         if rounds >= max_rounds:
             along = weather_along(grid, route, altitude, d, times, hold_edges=hold_edges)
@@ -336,6 +336,14 @@ def _air(grid: WeatherGrid, lon, lat, altitude: float,
     sound = c.speed_of_sound
     assert sound is not None  # with the temperature
     return float(np.mean(rho)), float(np.mean(sound))
+
+
+def _same_air(a, b) -> bool:
+    """Whether two ``(density, speed of sound)`` pairs are the same to rounding (a mean over
+    the samples of a constant temperature moves in its last bits with the times)."""
+    if a[0] is None or b[0] is None:
+        return a == b
+    return all(abs(x - y) <= 1e-12 * abs(y) for x, y in zip(a, b))
 
 
 def _with(problem: CruiseProblem, wind: Wind | None, air) -> CruiseProblem:
