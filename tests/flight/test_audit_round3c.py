@@ -25,15 +25,20 @@ def _with_pack(problem, pack):
 
 # --- mutant 2: the battery's power bound in the climb --------------------------------------------
 
-def test_a_climb_never_draws_more_than_the_packs_current_limit():
-    # docs/physics.md: "a current above max_battery_current ... cannot be drawn". 350 A at 800 V
-    # is 280 kW at the terminals, 238 kW of propulsive power after the 0.85 efficiency: below
-    # max_power (300 kW), so the pack's limit is the climb's.
+def _on_a_350_a_pack():
+    """The air taxi's whole flight on an 800 V pack limited to 350 A."""
     pack = Battery(Table.constant(800.0), Table.constant(0.0), TAXI.battery_charge_capacity,
                    max_current=350.0)
     sol = solve_flight(_with_pack(taxi(), pack), FlightPlan(0.0, 0.0))
     assert sol.success
-    climb = sol.phase == "climb"
+    return sol, sol.phase == "climb"
+
+
+def test_a_climb_never_draws_more_than_the_packs_current_limit():
+    # docs/physics.md: "a current above max_battery_current ... cannot be drawn". 350 A at 800 V
+    # is 280 kW at the terminals, 238 kW of propulsive power after the 0.85 efficiency: below
+    # max_power (300 kW), so the pack's limit is the climb's.
+    sol, climb = _on_a_350_a_pack()
     assert climb.any()
     assert sol.current[climb].max() <= 350.0 * (1 + 1e-9)
     assert sol.current[climb].max() >= 350.0 * (1 - 1e-6)  # and it binds
@@ -192,11 +197,7 @@ def test_a_climb_held_to_its_least_rate_by_the_pack_names_both_bounds():
     # where it draws the pack's whole current: the range of vertical speeds has shrunk to that
     # point, and the layers there sit on both bounds. Each such layer must name both, whatever
     # fraction of the (empty) range the search reports.
-    pack = Battery(Table.constant(800.0), Table.constant(0.0), TAXI.battery_charge_capacity,
-                   max_current=350.0)
-    sol = solve_flight(_with_pack(taxi(), pack), FlightPlan(0.0, 0.0))
-    assert sol.success
-    climb = sol.phase == "climb"
+    sol, climb = _on_a_350_a_pack()
     at_both = climb & (np.abs(sol.vertical_speed - 0.00508 * 500) <= 1e-6) & \
         (sol.current >= 350.0 * (1 - 1e-6))
     assert at_both.any()
