@@ -402,6 +402,13 @@ class TimedWind(Wind):
         """True: the wind changes in time."""
         return True
 
+    def shifted(self, distance: float, time: float) -> TimedWind:
+        """The same wind met by a cruise that starts ``distance`` [m] along the route and
+        ``time`` [s] after this one's start (a whole flight's cruise, after its climb)."""
+        return TimedWind(np.asarray(self.distance) - distance, self.headwind, self.crosswind,
+                         time=np.asarray(self.time) - time,
+                         kinks=tuple(k - distance for k in self.kinks))
+
     @property
     def joints(self) -> tuple[float, ...]:
         """The kinks between the pieces [m]."""

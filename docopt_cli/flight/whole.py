@@ -24,7 +24,7 @@ import numpy as np
 from ..atmosphere import air_density
 from ..cruise import CruiseSolution, Status, solve_cruise
 from ..cruise.solution import km, status_message
-from ..model import CruiseProblem, Wind
+from ..model import CruiseProblem, TimedWind, Wind
 from .roots import illinois
 from .vertical import (
     MIN_VERTICAL_RATE,
@@ -178,16 +178,22 @@ def _astuple(p: Prices) -> tuple[float, float, float]:
     return (p.weight, p.charge, p.metre)
 
 
-def _shifted(wind: Wind | None, offset: float) -> Wind | None:
-    """The wind of a route that starts ``offset`` [m] further on."""
+def _shifted(wind: Wind | None, offset: float, later: float = 0.0) -> Wind | None:
+    """The wind of a route that starts ``offset`` [m] further on (and, for a wind that changes
+    in time, ``later`` [s] after the flight's start)."""
+    if wind is not None and wind.timed:
+        assert isinstance(wind, TimedWind)
+        return wind.shifted(offset, later) if offset or later else wind
     if wind is None or len(wind.distance) == 1 or offset == 0.0:
         return wind
     return Wind(wind.distance - offset, wind.headwind, wind.crosswind,
                 tuple(b - offset for b in wind.breaks if b > offset))
 
 
-def _wind_at(wind: Wind | None, x: float):
-    return (0.0, 0.0) if wind is None else wind.at(x)
+def _wind_at(wind: Wind | None, x: float, t: float = 0.0):
+    """``(headwind, crosswind)`` at ``x`` [m] (and ``t`` [s] after the start, for a wind that
+    changes in time)."""
+    return (0.0, 0.0) if wind is None else wind.scalar(x, t)
 
 
 def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
@@ -234,19 +240,23 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
                                      left_ah=(q0 - m.reserve_charge) / 3600.0)
         return _empty_flight(status, msg, hc)
 
-    def cruise_of(distance, w, q, reserve, fuel_reserve, offset):
+    def cruise_of(distance, w, q, reserve, fuel_reserve, offset, later):
         mission = dataclasses.replace(m, distance=distance, initial_weight=float(w),
                                       initial_charge=float(q), reserve_charge=reserve,
                                       fuel_reserve=fuel_reserve, depth_from=q0,
-                                      wind=_shifted(m.wind, offset))
+                                      wind=_shifted(m.wind, offset, later))
         return dataclasses.replace(problem, mission=mission)
+
+    # the time the cruise starts, after the take-off hover and the climb [s]
+    t_hover = sum(p.duration for p in phases_before)
 
     climb = descent = landing = None
     x1 = x3 = 0.0
     g1, g3 = guess if guess is not None else (0.0, 0.0)
     if not 0.0 <= g1 + g3 < 0.9 * x_total:
         g1 = g3 = 0.0
-    cruise_problem = cruise_of(x_total - g1 - g3, w1, q1, m.reserve_charge, m.fuel_reserve, g1)
+    cruise_problem = cruise_of(x_total - g1 - g3, w1, q1, m.reserve_charge, m.fuel_reserve, g1,
+                               t_hover)
     sol = solve_cruise(cruise_problem, **options)
     rounds = 0
     used = None  # the prices the phases are flown at: relaxed toward the cruise's
@@ -275,12 +285,15 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         start, end = Prices(*used[:3]), Prices(*used[3:])
         try:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1, start,
-                                   plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1),
+                                   plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1, t_hover),
                                    warm=climb, air=up) \
                 if hc > h_a else None
+            # (the descent's wind at the time the last round's cruise ended)
+            t_top = t_hover + (climb.duration if climb else 0.0)
             descent = vertical_phase(problem, "descent", hc, h_b, float(sol.weight[-1]),
                                      float(sol.charge[-1]), end, plan.min_vertical_rate,
-                                     _wind_at(m.wind, x_total - 0.5 * x3),
+                                     _wind_at(m.wind, x_total - 0.5 * x3,
+                                              t_top + float(sol.time[-1])),
                                      warm=descent, air=down) \
                 if hc > h_b else None
             w_d = descent.weight[-1] if descent else sol.weight[-1]
@@ -315,7 +328,8 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
             abs(now[0] - drawn[0]) <= ROUND_RTOL * q0 + 1e-9 and \
             abs(now[1] - drawn[1]) <= ROUND_RTOL * w0
         x1, x3, drawn = new_x1, new_x3, now
-        cruise_problem = cruise_of(length, w2, q2, reserve, m.fuel_reserve + need_fuel, x1)
+        cruise_problem = cruise_of(length, w2, q2, reserve, m.fuel_reserve + need_fuel, x1,
+                                   t_top)
         sol = solve_cruise(cruise_problem, **options)
         if converged:
             break
@@ -507,7 +521,7 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
                 offset[k] = float(rows["time"][-1][-1])
 
     def wind_at(x):
-        return (0.0, 0.0) if m.wind is None else m.wind.at(x)
+        return _wind_at(m.wind, x)
 
     start_w, start_q = float(cruise.costate[0]), _jq(cruise, problem, 0)
     for p in before:

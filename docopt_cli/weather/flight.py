@@ -8,9 +8,11 @@ layer at the ground distance and time the last flight reached its altitude, the 
 the destination, the cruise at the times the last flight passed each sample), and again until
 no sample's time moves by more than a second.
 
-Each candidate cruise altitude is flown at the times of the last round's chosen flight (they
-differ from its own by the difference in flight time between the altitudes: a few seconds to
-minutes; the chosen flight's are consistent at the end).
+Each candidate's cruise reads the wind at its own times (a table over the file's valid times,
+:func:`~docopt_cli.weather.route.timed_wind`, from its own climb's end); its climb and descent
+meet the air where and when the last round's chosen flight was at each altitude (they differ
+from its own by the difference in flight time between the altitudes: seconds to minutes), and
+its one density at the last round's times.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ import numpy as np
 from ..atmosphere import air_density, speed_of_sound
 from ..model import CruiseProblem, head_cross
 from .grid import WeatherGrid
-from .route import TIME_TOLERANCE, GreatCircle, sample_distances, weather_along
+from .route import TIME_TOLERANCE, GreatCircle, sample_distances, timed_wind, weather_along
 
 if TYPE_CHECKING:
     from ..flight import FlightAir, FlightSolution
@@ -103,6 +105,9 @@ def flight_air(grid: WeatherGrid, route: GreatCircle, departure: float, track: T
         np.zeros(samples.shape)
 
     def cruise(problem: CruiseProblem, altitude: float) -> CruiseProblem:
+        # the air's one density and speed of sound at the last round's times (and the check
+        # that the flight stays inside the file); the wind as a table over the file's valid
+        # times, read by the cruise at its own times (each candidate altitude's)
         along = weather_along(grid, route, altitude, samples, departure + times,
                               hold_edges=hold_edges)
         c = along.conditions
@@ -111,8 +116,9 @@ def flight_air(grid: WeatherGrid, route: GreatCircle, departure: float, track: T
             float(air_density(altitude))
         sound = float(np.mean(c.speed_of_sound)) if c.speed_of_sound is not None else \
             float(speed_of_sound(altitude))
+        wind = timed_wind(grid, route, altitude, samples, departure, float(grid.time[-1]))
         mission = dataclasses.replace(m, altitude=altitude, air_density=rho,
-                                      speed_of_sound=sound, wind=along.wind)
+                                      speed_of_sound=sound, wind=wind)
         return dataclasses.replace(problem, mission=mission)
 
     return FlightAir(

@@ -100,8 +100,35 @@ def test_the_example_meets_the_forecasts_wind_where_and_when_each_layer_is_flown
     lon, lat, back = geod.fwd(np.full(n, r.from_.lon), np.full(n, r.from_.lat), np.full(n, az), x)
     course = np.radians(np.mod(np.asarray(back) + 180.0, 360.0))
     u, v = raw_wind(np.asarray(lon), np.asarray(lat), np.full(n, pressure(hc)), departure + t)
+    # the cruise reads its table of the wind at its own times (from the climb's end): the
+    # file's wind there to 1e-6 m/s
     np.testing.assert_allclose(s.headwind[cruise], -(u * np.sin(course) + v * np.cos(course)),
-                               atol=0.05)
+                               rtol=0, atol=1e-6)
+    np.testing.assert_allclose(s.crosswind[cruise], u * np.cos(course) - v * np.sin(course),
+                               rtol=0, atol=1e-6)
+
+
+def test_each_candidate_altitude_is_priced_near_its_own_flight_through_the_weather():
+    # a candidate other than the chosen one: its cruise reads the wind at its own times, its
+    # climb and descent the air where and when the chosen flight was at each altitude. Its
+    # price in the table is near the same candidate flown alone through the weather (its own
+    # fixed point on its own times): 1.9e-5 measured at 3,500 m (3.1e-5 when the cruise, too,
+    # was flown at the chosen flight's times)
+    from docopt_cli.runs import solver_options
+    from docopt_cli.weather.flight import fly_through_weather
+
+    cfg = load_config(ROOT / "configs" / "efanx-whole-weather.yaml", SolveConfig)
+    w = cfg.weather
+    grid, route = w.source.grid(w.member), cfg.mission.route.core()
+    args = (cfg.problem(), cfg.flight_plan())
+    extra = dict(arrival=cfg.core_arrival(), reserve=cfg.core_reserve(), **solver_options(cfg))
+    full = fly_through_weather(*args, cfg.mission.altitude_candidates, grid, route,
+                               w.departure_seconds, **extra)
+    table = {a["altitude_m"]: a["doc_usd"] for a in full.solution.altitudes}
+    assert full.solution.cruise_altitude == 5500.0
+    own = fly_through_weather(*args, (3500.0,), grid, route, w.departure_seconds, **extra)
+    assert own.success and own.solution.flight_time > full.solution.flight_time + 60.0
+    assert table[3500.0] == pytest.approx(own.solution.doc_usd, rel=2.5e-5)
 
 
 def test_a_headwind_that_grows_with_height_costs_more_the_higher_the_cruise(tmp_path):
