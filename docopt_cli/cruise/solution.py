@@ -112,6 +112,10 @@ MESSAGES = {
                          "the climb to {altitude:.0f} m ({climb_km:.1f} km) and the descent "
                          "({descent_km:.1f} km) need more than the route's {route_km:.1f} km: "
                          "cruise lower"),
+    "weather_unsettled": (Status.SHOOTING_FAILED,
+                          "the {what} through the weather file did not settle in {rounds} "
+                          "rounds (they still moved by {moved:.3g} s in the last one): no "
+                          "verdict"),
     "arrival_unsettled": (Status.SHOOTING_FAILED,
                           "the arrival time's search flew {flights} flights without meeting "
                           "it (the flight time is not monotone in the time price here: a "

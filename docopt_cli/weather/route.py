@@ -256,7 +256,7 @@ SLOW_GROUND_SPEED = 30.0
 
 def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: GreatCircle,
                           departure: float, *, hold_edges: bool = False,
-                          tolerance: float = TIME_TOLERANCE, max_rounds: int = MAX_ROUNDS,
+                          tolerance: float = TIME_TOLERANCE, max_rounds: int | None = None,
                           solver_options: dict | None = None) -> WeatherSolve:
     """Solve the level cruise of ``problem`` along ``route`` through ``grid``, the aircraft
     leaving at ``departure`` [s since 1970].
@@ -276,6 +276,7 @@ def solve_through_weather(problem: CruiseProblem, grid: WeatherGrid, route: Grea
     """
     from ..cruise import solve_cruise
 
+    max_rounds = MAX_ROUNDS if max_rounds is None else max_rounds  # read at call time
     options = dict(solver_options or {})
     length = problem.mission.distance
     altitude = problem.mission.altitude or 0.0

@@ -3,10 +3,13 @@ what the reports say about the weather used. Called by :func:`docopt_cli.runs.ru
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
+from ..cruise import CruiseSolution
+from ..cruise.solution import status_message
 from .grid import OutsideError, format_time
 
 
@@ -18,11 +21,14 @@ def solve_weather(cfg, problem, options: dict, member: int | None = None):
     (WeatherSolve, dict)
         The fixed point's result and the ``weather`` block of ``summary.json``.
 
+    Times that do not settle are no verdict: a solution without a profile, of status
+    ``shooting_failed`` (exit 3), saying how far they still moved.
+
     Raises
     ------
     ConfigError
         ``weather: <file>: <problem>`` when the flight leaves the file's levels, times or area
-        (unless ``hold_edges``), or when the arrival times do not settle.
+        (unless ``hold_edges``).
     """
     from ..config.errors import ConfigError
     from .route import solve_through_weather
@@ -38,9 +44,19 @@ def solve_weather(cfg, problem, options: dict, member: int | None = None):
     except OutsideError as exc:
         raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
             from None
-    if not result.success and result.solution.has_profile:
-        raise ConfigError(f"weather: {source.path}: {result.message}")
+    if not result.success and result.solution.has_profile:  # the times did not settle
+        result = dataclasses.replace(result, solution=_no_verdict(
+            CruiseSolution, "times of the level cruise", result))
     return result, summary_block(cfg, result, member)
+
+
+def _no_verdict(kind, what: str, result):
+    """A solution of ``kind`` without a profile, saying that the fixed point on the times of
+    ``result`` did not settle (exit 3, as a shooting that does not converge: no answer)."""
+    status, message = status_message("weather_unsettled", what=what, rounds=result.rounds,
+                                     moved=result.time_change)
+    e = np.empty(0)
+    return kind(status, message, e, e, e, e, e, e, e, e, e)
 
 
 def fly_weather(cfg, problem, options: dict, member: int | None = None):
@@ -74,7 +90,10 @@ def fly_weather(cfg, problem, options: dict, member: int | None = None):
         raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
             from None
     if not result.success and len(result.solution.distance) and result.solution.success:
-        raise ConfigError(f"weather: {source.path}: {result.message}")
+        from ..flight import FlightSolution  # the times did not settle
+
+        result = dataclasses.replace(result, solution=_no_verdict(
+            FlightSolution, "flight's times", result))
     return result, flight_block(cfg, result, member)
 
 

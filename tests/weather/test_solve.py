@@ -224,6 +224,35 @@ def test_a_cruise_without_optimum_outside_the_file_says_it_leaves_the_file(tmp_p
     assert result.exit_code == 3, result.stderr
 
 
+def test_a_density_that_does_not_settle_is_no_verdict_exit_3(tmp_path, monkeypatch):
+    # with a temperature that changes in time the level cruise's one density is a fixed point
+    # on the times (the first solve takes the air at departure); cut to two rounds it cannot
+    # settle here (the air warms by 60 K in two hours): exit 3, no verdict, nothing written
+    from docopt_cli.weather import route as route_module
+
+    lons, lats = np.arange(0.0, 30.1, 5.0), np.arange(30.0, 60.1, 5.0)
+    times = np.datetime64("2017-01-01T00:00", "ns") + np.array([0, 2], "timedelta64[h]")
+    shape = (2, 3, len(lats), len(lons))
+    temp = np.array([230.0, 290.0])[:, None, None, None] * np.ones(shape)
+    dims = ("time", "level", "lat", "lon")
+    xr.Dataset({"t": (dims, temp, {"units": "K"})},
+               coords={"time": times, "level": ("level", [1000.0, 700.0, 400.0],
+                                                {"units": "hPa"}),
+                       "lat": lats, "lon": lons}).to_netcdf(tmp_path / "t.nc", engine="netcdf4")
+    weather = {"file": "t.nc", "departure": "2017-01-01T00:30Z"}
+    path = _config(tmp_path, weather, route=MERIDIAN)
+    monkeypatch.setattr(route_module, "MAX_ROUNDS", 2)
+    result = runner.invoke(app, ["solve", str(path), "--out", str(tmp_path / "out"), "-q"])
+    assert result.exit_code == 3, result.output
+    assert result.stderr.strip().startswith(
+        "doc-aero: error: infeasible mission: the times of the level cruise through the weather "
+        "file did not settle in 2 rounds (they still moved by "), result.stderr
+    assert not (tmp_path / "out").exists()
+    monkeypatch.undo()
+    result = runner.invoke(app, ["solve", str(path), "--out", str(tmp_path / "out"), "-q"])
+    assert result.exit_code == 0, result.output
+
+
 def test_hold_edges_holds_the_last_valid_time(tmp_path):
     # Leaving 3 h after the file's last valid time with hold_edges: every sample takes the
     # last time's values, as does a flight leaving at that last time (it flies past it too).

@@ -6,6 +6,7 @@ fixed point on the times settles."""
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 
 import numpy as np
@@ -155,10 +156,11 @@ def test_a_headwind_that_grows_with_height_costs_more_the_higher_the_cruise(tmp_
     assert windy.solution.cruise_altitude <= still.solution.cruise_altitude
 
 
-def test_times_that_do_not_settle_are_one_line_exit_2_with_how_far_they_moved(tmp_path,
+def test_times_that_do_not_settle_are_one_line_exit_3_with_how_far_they_moved(tmp_path,
                                                                               monkeypatch):
     # one round cannot settle the times (the first flight meets the air at departure time):
-    # the run says so, with the rounds and the last change, not an answer
+    # the run says so, with the rounds and the last change: no verdict (exit 3, as a shooting
+    # that does not converge), not an answer, and not a fault of the config
     from typer.testing import CliRunner
 
     import docopt_cli.weather.flight as wf
@@ -167,9 +169,18 @@ def test_times_that_do_not_settle_are_one_line_exit_2_with_how_far_they_moved(tm
     monkeypatch.setattr(wf, "MAX_ROUNDS", 1)
     result = CliRunner().invoke(app, ["solve", str(ROOT / "configs" / "efanx-whole-weather.yaml"),
                                       "--out", str(tmp_path / "out"), "-q"])
-    assert result.exit_code == 2, result.output
+    assert result.exit_code == 3, result.output
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, result.stderr
-    assert "uv_on_different_levels.grib: the flight's times did not settle in 1 rounds (they " \
-           "still moved by" in lines[0], lines[0]
+    assert lines[0].startswith("doc-aero: error: infeasible mission: the flight's times through "
+                               "the weather file did not settle in 1 rounds (they still moved "
+                               "by "), lines[0]
+    assert lines[0].endswith(" s in the last one): no verdict"), lines[0]
     assert not (tmp_path / "out").exists()  # nothing half-written
+    # --json: the summary says so too, without a profile
+    result = CliRunner().invoke(app, ["solve", str(ROOT / "configs" / "efanx-whole-weather.yaml"),
+                                      "--out", str(tmp_path / "out"), "--json"])
+    assert result.exit_code == 3
+    summary = json.loads(result.stdout)
+    assert summary["success"] is False and summary["status"] == "shooting_failed"
+    assert summary["weather"]["rounds"] == 1
