@@ -198,6 +198,10 @@ def hover_power(weight, air_density, disk_area, figure_of_merit):
     return weight ** 1.5 / (figure_of_merit * np.sqrt(2.0 * air_density * disk_area))
 
 
+#: RK4 steps in time of a hover's charge and energy (the circuit at each stage's charge).
+HOVER_STEPS = 8
+
+
 def hover_phase(problem: CruiseProblem, name: str, elevation: float, duration: float,
                 rise: float, weight: float, charge: float,
                 density: float | None = None) -> Phase:
@@ -214,20 +218,42 @@ def hover_phase(problem: CruiseProblem, name: str, elevation: float, duration: f
         power += weight * rise / duration
     voc, _, r, _ = battery.state(charge)
     p_e = ac.hybridization * power / ac.electrical_efficiency
-    p_lim, _, lim_name = power_limit(battery, voc, r)
-    if p_e > p_lim:
-        raise PhaseInfeasible(name, elevation, f"the hover needs {p_e / 1e3:.4g} kW from the "
-                              f"battery, which delivers at most {p_lim / 1e3:.4g} kW "
-                              f"({lim_name.replace('_', ' ')})")
-    current = discharge_current(p_e, voc, r) if p_e > 0 else 0.0
+
+    def draw(q):
+        """The current and the chemical power at charge ``q`` (the circuit there)."""
+        v_q, _, r_q, _ = battery.state(q)
+        p_lim, _, lim_name = power_limit(battery, v_q, r_q)
+        if p_e > p_lim:
+            raise PhaseInfeasible(name, elevation, f"the hover needs {p_e / 1e3:.4g} kW from "
+                                  f"the battery, which delivers at most {p_lim / 1e3:.4g} kW "
+                                  f"({lim_name.replace('_', ' ')})" +
+                                  ("" if q == charge else " by the end of the hover"))
+        i_q = discharge_current(p_e, v_q, r_q) if p_e > 0 else 0.0
+        return i_q, v_q * i_q
+
+    # The charge and the chemical energy over the hover at its constant power: RK4 in time,
+    # the circuit (open-circuit voltage and resistance) at the charge of each stage, so that
+    # the current rises as the voltage falls (and the pack's limit is checked as it goes).
+    q_end, energy = charge, 0.0
+    draw(charge)
+    if p_e > 0 and duration > 0:
+        h = duration / HOVER_STEPS
+        for _ in range(HOVER_STEPS):
+            i1, e1 = draw(q_end)
+            i2, e2 = draw(q_end - 0.5 * h * i1)
+            i3, e3 = draw(q_end - 0.5 * h * i2)
+            i4, e4 = draw(q_end - h * i3)
+            q_end -= h / 6.0 * (i1 + 2.0 * (i2 + i3) + i4)
+            energy += h / 6.0 * (e1 + 2.0 * (e2 + e3) + e4)
+        draw(q_end)
+    current = (charge - q_end) / duration if duration > 0 else 0.0  # the mean
     s = fuel_weight_rate(1.0, ac.tsfc, ac.hybridization, g)
     fuel = s * weight * duration
-    energy = voc * current * duration
     c_w = fuel_weight_price(costs.fuel, ac.fuel_heating_value, g)
     two = np.array
     return Phase(
         name, two([elevation, elevation + rise]), two([0.0, 0.0]), two([0.0, duration]),
-        two([weight, weight - fuel]), two([charge, charge - current * duration]),
+        two([weight, weight - fuel]), two([charge, q_end]),
         two([0.0, energy]), two([0.0, costs.time * duration]),
         two([0.0, costs.electricity * energy]), two([0.0, c_w * fuel]),
         two([0.0, costs.battery_wear * energy]), two([0.0]), two([rise / duration if duration

@@ -504,7 +504,12 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
         rows["ground"].append(ground)
         rows["head"].append(np.broadcast_to(hw, (n,)).astype(float))
         rows["cross"].append(np.broadcast_to(cw, (n,)).astype(float))
-        cur, voc, r = at(p.current), at(p.voltage), at(p.resistance)
+        # the current at each row between the layers'; the circuit at the row's own charge
+        # (the layers' open-circuit voltage and resistance are at their middles' charges)
+        cur = at(p.current)
+        states = [battery.state(float(q)) for q in p.charge]
+        voc = np.array([st[0] for st in states])
+        r = np.array([st[2] for st in states])
         rows["current"].append(cur)
         rows["voltage"].append(voc - cur * r)
         rows["soc"].append(p.charge / cap)

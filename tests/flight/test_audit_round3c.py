@@ -48,23 +48,38 @@ def test_a_climb_never_draws_more_than_the_packs_current_limit():
 
 def test_a_hovers_energy_is_the_open_circuit_voltage_times_the_charge_drawn():
     # With a resistance the terminal power P = (V_oc - I R) I; the chemical energy drawn (what
-    # electricity is priced on, docs/physics.md) is V_oc I t, the smaller root I by hand.
+    # electricity is priced on, docs/physics.md) is the integral of V_oc I over the hover,
+    # with I the smaller root at the charge of each moment (the open-circuit voltage falls as
+    # the charge does, so the current rises): an ODE in time, by scipy here.
+    from scipy.integrate import solve_ivp
+
     r = 0.08
-    pack = Battery(Table((0.0, 1.0), (700.0, 820.0)), Table.constant(r),
-                   TAXI.battery_charge_capacity)
+    cap = TAXI.battery_charge_capacity
+    pack = Battery(Table((0.0, 1.0), (700.0, 820.0)), Table.constant(r), cap)
     sol = solve_flight(_with_pack(taxi(), pack), FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
     assert sol.success
     w = 2177 * 9.80665
     shaft = w ** 1.5 / (0.7 * math.sqrt(2 * isa(0.0)[0] * 39.6)) + w * 15.0 / 30.0
     p = shaft / 0.85
-    v = 820.0  # full at take-off
-    current = 2 * p / (v + math.sqrt(v * v - 4 * r * p))
+
+    def rates(_, y):
+        v = 700.0 + 120.0 * y[0] / cap  # full at take-off: 820 V
+        current = 2 * p / (v + math.sqrt(v * v - 4 * r * p))
+        return [-current, v * current]
+
+    ode = solve_ivp(rates, (0.0, 30.0), [cap, 0.0], rtol=1e-12, atol=1e-9)
+    q_end, energy = ode.y[:, -1]
     take_off = sol.phases[0]
     assert take_off["name"] == "hover_takeoff"
-    assert math.isclose(take_off["energy_kwh"] * KWH, v * current * 30.0, rel_tol=1e-9)
+    assert math.isclose(take_off["energy_kwh"] * KWH, energy, rel_tol=1e-9)
+    assert math.isclose(sol.charge[sol.phase == "hover_takeoff"][-1], q_end, rel_tol=1e-12)
+    # not the start's circuit held over the hover (what it was): as the voltage falls the
+    # current rises, and the losses with it: 0.04 % more here
+    v0 = 820.0
+    held = v0 * 2 * p / (v0 + math.sqrt(v0 * v0 - 4 * r * p)) * 30.0
+    assert energy > held * (1 + 2e-4)
     # and its electricity cost is that energy's
-    assert math.isclose(take_off["doc_usd"], 0.2 * 30 + 0.15 / KWH * v * current * 30.0,
-                        rel_tol=1e-9)
+    assert math.isclose(take_off["doc_usd"], 0.2 * 30 + 0.15 / KWH * energy, rel_tol=1e-9)
 
 
 # --- mutant 7: the climb's limits are named for what binds ---------------------------------------
