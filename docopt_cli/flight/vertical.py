@@ -28,7 +28,8 @@ zoom). All layers are searched at once (numpy), on a grid that is zoomed around 
 best point until the airspeed is known to about 1e-8 of its range.
 
 Hover (momentum theory): ``P = W^1.5 / (FM sqrt(2 rho A))``, plus ``W h / t`` for the rise to
-the hover height at take-off.
+the hover height at take-off, drawn through the battery's circuit at the charge of each moment
+(:data:`HOVER_STEPS` RK4 steps in time).
 """
 
 from __future__ import annotations

@@ -19,6 +19,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+from docopt_cli.cli import app
 from tests.problems import CONFIGS
 
 KWH = 3.6e6
@@ -27,8 +28,7 @@ runner = CliRunner()
 
 def _resistive_taxi():
     """The air taxi on a pack with a voltage table, a resistance and a 900 A limit."""
-    data = yaml.safe_load((CONFIGS / "air-taxi-whole.yaml").read_text())
-    data = copy.deepcopy(data)
+    data = copy.deepcopy(yaml.safe_load((CONFIGS / "air-taxi-whole.yaml").read_text()))
     ac = data["aircraft"]
     ac["battery_voltage"] = {"state_of_charge": [0.0, 0.2, 0.8, 1.0],
                              "volts": [640.0, 740.0, 800.0, 840.0]}
@@ -73,12 +73,9 @@ def _circuit(aircraft: dict):
 def flown(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp(request.param)
     data = CASES[request.param]()
-    base = CONFIGS / "air-taxi-whole.yaml"
-    if isinstance(data["aircraft"], str):
-        data["aircraft"] = str(base.parent / data["aircraft"])
     path = tmp / "c.yaml"
     path.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app(), ["solve", str(path), "--out", str(tmp / "out"), "-q"])
+    result = runner.invoke(app, ["solve", str(path), "--out", str(tmp / "out"), "-q"])
     assert result.exit_code == 0, result.output
     with open(tmp / "out" / "profile.csv") as f:
         rows = list(csv.DictReader(f))
@@ -87,12 +84,6 @@ def flown(request, tmp_path_factory):
     cols["phase"] = np.array([r["phase"] for r in rows])
     summary = json.loads((tmp / "out" / "summary.json").read_text())
     return data, cols, summary
-
-
-def app():
-    from docopt_cli.cli import app as the_app
-
-    return the_app
 
 
 def _trapezoid(y, x):
@@ -169,7 +160,7 @@ def test_charge_and_electricity_are_the_integrals_of_the_current(flown):
 
 
 def test_the_motion_columns_agree_with_each_other(flown):
-    data, c, summary = flown
+    _, c, summary = flown
     x, t, h = c["distance_m"], c["time_s"], c["altitude_m"]
     for phase in summary["phases"]:
         rows = np.flatnonzero(c["phase"] == phase["name"])
