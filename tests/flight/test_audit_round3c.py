@@ -82,6 +82,35 @@ def test_a_hovers_energy_is_the_open_circuit_voltage_times_the_charge_drawn():
     assert math.isclose(take_off["doc_usd"], 0.2 * 30 + 0.15 / KWH * energy, rel_tol=1e-9)
 
 
+def test_a_landing_hover_that_passes_the_packs_limit_before_its_end_cannot_be_flown():
+    # The current a hover needs rises as the open-circuit voltage falls with the charge: a pack
+    # whose limit admits the hover's start but not its end cannot land (once the start's
+    # circuit was held over the whole hover, and such a hover was flown). The current by hand
+    # at the start, the limit set 0.1 % above it, then 5 % above it (admitted to the end).
+    import pytest
+
+    from docopt_cli.flight.vertical import PhaseInfeasible, hover_phase
+
+    r, cap = 0.06, TAXI.battery_charge_capacity
+    q = 0.3 * cap  # a landing low in charge: 600 + 240 * 0.3 = 672 V open-circuit
+    w = 2177 * 9.80665
+    p = w ** 1.5 / (0.7 * math.sqrt(2 * isa(0.0)[0] * 39.6)) / 0.85
+    v = 600.0 + 240.0 * 0.3
+    start = 2 * p / (v + math.sqrt(v * v - 4 * r * p))
+
+    def landing(limit):
+        pack = Battery(Table((0.0, 1.0), (600.0, 840.0)), Table.constant(r), cap,
+                       max_current=limit)
+        return hover_phase(_with_pack(taxi(), pack), "hover_landing", 0.0, 45.0, 0.0, w, q,
+                           isa(0.0)[0])
+
+    with pytest.raises(PhaseInfeasible, match="by the end of the hover"):
+        landing(1.001 * start)
+    phase = landing(1.05 * start)
+    assert phase.current[0] > start  # the mean current: above the start's
+    assert phase.charge[-1] < q - 45.0 * start
+
+
 # --- mutant 7: the climb's limits are named for what binds ---------------------------------------
 
 def _climb_layers(aircraft):
