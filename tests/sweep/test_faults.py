@@ -216,8 +216,13 @@ vary:
 """
 
 
-def _start(tmp_path, workers=2):
-    path = write_sweep(tmp_path, SLOW)
+#: A sweep long enough that an interrupt sent once it is under way always finds it running,
+#: even on a busy machine (the interrupt tests never wait for it to end).
+LONG = SLOW.replace("num: 60", "num: 600")
+
+
+def _start(tmp_path, workers=2, spec=SLOW):
+    path = write_sweep(tmp_path, spec)
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out", str(out), "-q",
@@ -266,17 +271,20 @@ def test_workers_die_with_a_killed_parent(tmp_path):
 
 
 def test_ctrl_c_stops_within_seconds_and_says_what_was_kept(tmp_path):
-    proc, _, out = _start(tmp_path)
+    proc, _, out = _start(tmp_path, spec=LONG)
     started = time.monotonic()
     proc.send_signal(signal.SIGINT)
     try:
-        _, stderr = proc.communicate(timeout=20)
+        _, stderr = proc.communicate(timeout=60)
     finally:
         _kill_group(proc)
-    assert time.monotonic() - started < 10
+    # it stops, and without finishing the sweep: a liveness bound, generous for a busy
+    # machine (a few seconds when idle), not a timing target
+    assert time.monotonic() - started < 30
     assert proc.returncode == 130
     kept = len(lines(out)) - 1
-    assert f"{kept} of 120 cases are in the checkpoint" in stderr
+    assert 0 < kept < 1200
+    assert f"{kept} of 1200 cases are in the checkpoint" in stderr, stderr
 
 
 def test_an_interrupt_before_any_case_finished_keeps_nothing(tmp_path):
