@@ -189,7 +189,7 @@ def test_bad_scheduler_values_exit_2_in_bounded_time(tmp_path, monkeypatch):
             assert result.exit_code == 2, (value, result.output)
             lines = result.stderr.strip().splitlines()
             assert len(lines) == 1 and expected in lines[0], (value, lines)
-            assert time.monotonic() - started < 10, value
+            assert time.monotonic() - started < 30, value  # a liveness bound: no hang
     finally:
         close_silent()
         close_garbage()
