@@ -358,19 +358,22 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
     up, down = (None, None) if air is None else (air.departure, air.destination)
     x_total = m.distance
     cache: dict[float, tuple] = {}
+    t_hover = sum(p.duration for p in before)  # when the climb starts [s]
 
     def phases_at(metre: float):
         if metre not in cache:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1,
                                    Prices(start.weight, start.charge, metre),
-                                   plan.min_vertical_rate, _wind_at(m.wind, 0.0),
+                                   plan.min_vertical_rate, _wind_at(m.wind, 0.0, t_hover),
                                    air=up) \
                 if hc > h_a else None
             w2 = float(climb.weight[-1]) if climb else w1
             q2 = float(climb.charge[-1]) if climb else q1
             descent = vertical_phase(problem, "descent", hc, h_b, w2, q2,
                                      Prices(end.weight, end.charge, metre),
-                                     plan.min_vertical_rate, _wind_at(m.wind, x_total),
+                                     plan.min_vertical_rate,
+                                     _wind_at(m.wind, x_total,
+                                              t_hover + (climb.duration if climb else 0.0)),
                                      air=down) \
                 if hc > h_b else None
             covered = sum(p.ground_distance for p in (climb, descent) if p is not None)
@@ -525,12 +528,12 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
             if k == "time":
                 offset[k] = float(rows["time"][-1][-1])
 
-    def wind_at(x):
-        return _wind_at(m.wind, x)
+    def wind_at(x, p: Phase):  # at the phase's middle in time
+        return _wind_at(m.wind, x, offset["time"] + 0.5 * p.duration)
 
     start_w, start_q = float(cruise.costate[0]), _jq(cruise, problem, 0)
     for p in before:
-        add_phase(p, start_w, start_q, wind_at(0.5 * x1))
+        add_phase(p, start_w, start_q, wind_at(0.5 * x1, p))
     # the cruise
     n = cruise.distance.size
     rows["distance"].append(offset["distance"] + cruise.distance)
@@ -581,7 +584,7 @@ def _compose(problem: CruiseProblem, cruise: CruiseSolution, phases, x1: float, 
         offset[k] = float(rows[k][-1][-1])
     end_w, end_q = float(cruise.costate[-1]), _jq(cruise, problem, -1)
     for p in after:
-        add_phase(p, end_w, end_q, wind_at(m.distance - 0.5 * p.ground_distance))
+        add_phase(p, end_w, end_q, wind_at(m.distance - 0.5 * p.ground_distance, p))
     cat = {k: np.concatenate(v) for k, v in rows.items()}
     if wear_priced and problem.costs.woehler is not None:
         # the Woehler wear of the depth of discharge at every row, and each phase's part of it
