@@ -26,16 +26,16 @@ from mutants import run_audit  # bench/mutants.py (the script's own folder)
 
 # the covering test files of each area (chosen by their import lines after the mutants
 # were committed)
-T_TIMED = ""
-T_INTEGRATE = ""
-T_GENERAL = ""
-T_HOVER = ""
-T_WHOLE = ""
-T_BATTERY = ""
-T_WFLIGHT = ""
-T_WRUN = ""
-T_CONFIG = ""
-T_CASES = ""
+T_TIMED = "tests/cruise/test_timed_wind.py tests/weather/test_solve.py tests/weather/test_whole_flight.py tests/weather/test_audit_round3b.py tests/weather/test_audit_round3c.py"
+T_INTEGRATE = "tests/cruise/test_timed_wind.py tests/cruise/test_wind.py tests/weather/test_solve.py"
+T_GENERAL = "tests/cruise/test_timed_wind.py tests/cruise/test_general.py tests/cruise/test_general_properties.py tests/weather/test_solve.py tests/weather/test_whole_flight.py"
+T_HOVER = "tests/flight/test_whole.py tests/flight/test_audit_round3b.py tests/flight/test_audit_round3c.py tests/flight/test_profile_identities.py tests/test_reference_whole.py tests/cli/test_whole_flight_cli.py"
+T_WHOLE = "tests/flight/test_whole.py tests/flight/test_against_reference.py tests/flight/test_audit_round3.py tests/flight/test_audit_round3b.py tests/flight/test_audit_round3c.py tests/flight/test_profile_identities.py tests/test_reference_whole.py tests/cli/test_whole_flight_cli.py tests/cli/test_audit_round3.py tests/reports/test_audit_round3b.py tests/reports/test_audit_round3c.py tests/weather/test_whole_flight.py tests/weather/test_audit_round3c.py"
+T_BATTERY = "tests/cruise/test_general.py tests/cruise/test_general_properties.py tests/cruise/test_reference_battery.py tests/flight/test_audit_round3b.py tests/flight/test_audit_round3c.py tests/reports/test_audit_round3c.py tests/cli/test_battery_configs.py tests/sweep/test_battery_sweep.py"
+T_WFLIGHT = "tests/weather/test_whole_flight.py tests/weather/test_audit_round3b.py tests/weather/test_audit_round3c.py"
+T_WRUN = "tests/weather/test_whole_flight.py tests/weather/test_solve.py tests/weather/test_audit_round3b.py tests/weather/test_audit_round3c.py"
+T_CONFIG = "tests/config/test_audit_round3.py tests/config/test_models.py tests/cli/test_whole_flight_cli.py tests/cli/test_bad_configs.py tests/cli/test_likely_mistakes.py"
+T_CASES = "tests/sweep/test_spec.py tests/sweep/test_run.py tests/sweep/test_faults.py tests/sweep/test_batch.py"
 
 F = "docopt_cli/flight/"
 W = "docopt_cli/weather/"
