@@ -53,7 +53,8 @@ def case_data(base: dict, values: dict[str, Any]) -> dict:
     data = dict(base)
     copied: set[tuple[str, ...]] = set()
 
-    def parent(parts: tuple[str, ...]) -> dict:
+    def parent(parts: tuple[str, ...], last: str) -> dict:
+        """The section at ``parts`` (copied, made where missing), into which ``last`` goes."""
         node = data
         for depth in range(1, len(parts) + 1):
             key = parts[depth - 1]
@@ -61,9 +62,9 @@ def case_data(base: dict, values: dict[str, Any]) -> dict:
             if child is None:
                 child = {}
             elif not isinstance(child, dict):
+                field = parts[depth] if depth < len(parts) else last
                 raise CaseInvalid([f"{'.'.join(parts[:depth])}: is a value, not a section: "
-                                   f"it has no field {parts[depth] if depth < len(parts) else ''}"
-                                   .rstrip()])
+                                   f"it has no field {field}"])
             if parts[:depth] not in copied:
                 child = dict(child)
                 copied.add(parts[:depth])
@@ -74,11 +75,11 @@ def case_data(base: dict, values: dict[str, Any]) -> dict:
     for path in values:
         for other in _PARTNERS.get(path, ()):
             *head, last = other.split(".")
-            node = parent(tuple(head))
+            node = parent(tuple(head), last)
             node.pop(last, None)
     for path, value in values.items():
         *head, last = path.split(".")
-        node = parent(tuple(head))
+        node = parent(tuple(head), last)
         if value is None:
             node.pop(last, None)
         else:

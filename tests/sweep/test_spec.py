@@ -81,6 +81,20 @@ def test_invalid_case_names_the_case_and_the_field(tmp_path):
     assert line.startswith("case 1 (aircraft.hybridization=1.5): aircraft.hybridization:")
 
 
+@pytest.mark.parametrize(("path", "says"), [
+    ("mission.distance.km", "mission.distance: is a value, not a section: it has no field km"),
+    ("mission.distance.a.b", "mission.distance: is a value, not a section: it has no field a"),
+])
+def test_a_field_under_a_value_is_named(tmp_path, path, says):
+    # the fourth audit's second defect: the field's own name was missing when it sits
+    # directly under a plain value
+    sweep = load_sweep(write_sweep(tmp_path, BASE + "vary:\n  aircraft.hybridization: [0.5]\n"))
+    case = dataclasses.replace(sweep.cases[0], values={path: 5})
+    with pytest.raises(CaseInvalid) as info:
+        case_data(sweep.base_data, case.values)
+    assert info.value.problems == [says]
+
+
 def test_unknown_field_suggests_the_right_one(tmp_path):
     # Said once, when the sweep is read (not once per case).
     with pytest.raises(ConfigError, match="did you mean 'hybridization'"):
