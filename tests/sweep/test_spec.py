@@ -93,6 +93,11 @@ def test_a_field_under_a_value_is_named(tmp_path, path, says):
     with pytest.raises(CaseInvalid) as info:
         case_data(sweep.base_data, case.values)
     assert info.value.problems == [says]
+    # and validating the case names the case first (the fourth audit's mutant 30)
+    with pytest.raises(CaseInvalid) as info:
+        validate_case("solve", sweep.base_data, sweep.base_dirs, case)
+    assert info.value.problems == [f"{case.label()}: {says}"]
+    assert case.label().startswith("case ")
 
 
 def test_unknown_field_suggests_the_right_one(tmp_path):
