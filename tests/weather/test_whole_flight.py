@@ -184,3 +184,37 @@ def test_times_that_do_not_settle_are_one_line_exit_3_with_how_far_they_moved(tm
     summary = json.loads(result.stdout)
     assert summary["success"] is False and summary["status"] == "shooting_failed"
     assert summary["weather"]["rounds"] == 1
+
+
+def test_a_failed_flight_through_the_weather_keeps_its_own_verdict(tmp_path):
+    # the fourth audit's mutants 22 and 23: a whole flight through the weather that fails
+    # with a profile (here too heavy for its fuel: it would end below the empty mass) is that
+    # verdict after its first round, exit 3 with its own words; neither another round nor a
+    # "did not settle" (no verdict) in its place
+    from typer.testing import CliRunner
+
+    from docopt_cli.cli import app
+    from docopt_cli.runs import solver_options
+    from docopt_cli.weather.flight import fly_through_weather
+
+    data = yaml.safe_load((ROOT / "configs" / "efanx-whole-weather.yaml").read_text())
+    data["mission"]["altitude"] = "3000 m"
+    data["mission"].pop("reserve", None)
+    data["mission"].pop("initial_mass", None)
+    data["mission"]["initial_weight"] = "251600 N"
+    data["weather"]["file"] = str(ROOT / "tests" / "data" / "weather" /
+                                  "uv_on_different_levels.grib")
+    path = tmp_path / "heavy.yaml"
+    path.write_text(yaml.safe_dump(data))
+    cfg = load_config(path, SolveConfig)
+    w = cfg.weather
+    flown = fly_through_weather(cfg.problem(), cfg.flight_plan(),
+                                cfg.mission.altitude_candidates, w.source.grid(w.member),
+                                cfg.mission.route.core(), w.departure_seconds,
+                                **solver_options(cfg))
+    assert not flown.success and flown.rounds == 1
+    assert len(flown.solution.distance) and not flown.solution.success
+    assert str(flown.solution.status) == "below_empty_weight"
+    result = CliRunner().invoke(app, ["solve", str(path), "--out", str(tmp_path / "out"), "-q"])
+    assert result.exit_code == 3, result.output
+    assert "empty mass" in result.stderr and "did not settle" not in result.stderr
