@@ -80,29 +80,23 @@ class Along:
     course : ndarray
         Local true course [rad].
     conditions : Conditions
-        The weather at the samples.
-    wind : Wind or None
-        Head- and crosswind along the route; None when the grid has no wind.
+        The weather at the samples (the wind the cruise flies is :func:`timed_wind`'s).
     """
 
     distance: np.ndarray
     course: np.ndarray
     conditions: Conditions
-    wind: Wind | None
 
 
 def weather_along(grid: WeatherGrid, route: GreatCircle, altitude: float, distance,
                   time, *, hold_edges: bool = False) -> Along:
     """The weather at ``distance`` along ``route`` [m] at ``time`` [s since 1970] and a
-    geometric ``altitude`` [m]; winds as head- and crosswind on the local course."""
+    geometric ``altitude`` [m]."""
     d = np.asarray(distance, dtype=float)
     lon, lat, course = route.points(d)
     c = grid.conditions(lon, lat, altitude, np.asarray(time, dtype=float),
                         hold_edges=hold_edges)
-    wind = None
-    if c.east is not None and c.north is not None:
-        wind = Wind.from_components(d, c.east, c.north, course)
-    return Along(d, course, c, wind)
+    return Along(d, course, c)
 
 
 def sample_distances(grid: WeatherGrid, length: float, *, per_cell: int = 4,

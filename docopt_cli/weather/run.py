@@ -30,24 +30,30 @@ def solve_weather(cfg, problem, options: dict, member: int | None = None):
         ``weather: <file>: <problem>`` when the flight leaves the file's levels, times or area
         (unless ``hold_edges``).
     """
-    from ..config.errors import ConfigError
     from .route import solve_through_weather
 
     w = cfg.weather
-    source = w.source
     member = w.member if member is None else member
-    grid = source.grid(member)
-    route = cfg.mission.route.core()
-    try:
-        result = solve_through_weather(problem, grid, route, w.departure_seconds,
-                                       hold_edges=w.hold_edges, solver_options=options)
-    except OutsideError as exc:
-        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
-            from None
+    result = _inside(cfg, lambda grid, route: solve_through_weather(
+        problem, grid, route, w.departure_seconds, hold_edges=w.hold_edges,
+        solver_options=options), member)
     if not result.success and result.solution.has_profile:  # the times did not settle
         result = dataclasses.replace(result, solution=_no_verdict(
             CruiseSolution, "times of the level cruise", result))
     return result, summary_block(cfg, result, member)
+
+
+def _inside(cfg, fly, member: int):
+    """``fly(grid, route)`` on the config's weather member and great circle, a flight that
+    leaves the file said as the config's error (``weather: <file>: ...``, exit 2)."""
+    from ..config.errors import ConfigError
+
+    source = cfg.weather.source
+    try:
+        return fly(source.grid(member), cfg.mission.route.core())
+    except OutsideError as exc:
+        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
+            from None
 
 
 def _no_verdict(kind, what: str, result):
@@ -73,22 +79,14 @@ def fly_weather(cfg, problem, options: dict, member: int | None = None):
     ConfigError
         As :func:`solve_weather`.
     """
-    from ..config.errors import ConfigError
     from .flight import fly_through_weather
 
     w = cfg.weather
-    source = w.source
     member = w.member if member is None else member
-    grid = source.grid(member)
-    route = cfg.mission.route.core()
-    try:
-        result = fly_through_weather(problem, cfg.flight_plan(), cfg.mission.altitude_candidates,
-                                     grid, route, w.departure_seconds, hold_edges=w.hold_edges,
-                                     arrival=cfg.core_arrival(), reserve=cfg.core_reserve(),
-                                     **options)
-    except OutsideError as exc:
-        raise ConfigError(f"weather: {source.path}: the flight leaves the file: {exc}") \
-            from None
+    result = _inside(cfg, lambda grid, route: fly_through_weather(
+        problem, cfg.flight_plan(), cfg.mission.altitude_candidates, grid, route,
+        w.departure_seconds, hold_edges=w.hold_edges, arrival=cfg.core_arrival(),
+        reserve=cfg.core_reserve(), **options), member)
     if not result.success and len(result.solution.distance) and result.solution.success:
         from ..flight import FlightSolution  # the times did not settle
 

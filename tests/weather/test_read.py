@@ -10,6 +10,7 @@ import xarray as xr
 from docopt_cli.weather import WeatherFileError, read_weather
 
 from .conftest import ERA5, UV
+from .raw import reordered_netcdf
 
 T0 = np.datetime64("2017-01-01T00:00", "ns")
 
@@ -100,18 +101,8 @@ def test_grib_and_its_netcdf_copy_agree(tmp_path):
     # The forecast sample's u and v written to NetCDF by xarray (latitudes reversed to south
     # first, longitudes -180..180): the same values everywhere.
     grib = read_weather(UV).grid(0)
-    out = {}
-    for short in ("u", "v"):
-        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
-            "filter_by_keys": {"shortName": short}, "indexpath": ""})
-        var = ds[short].swap_dims({"step": "valid_time"}).drop_vars(
-            ["step", "time", "number"]).rename({"isobaricInhPa": f"plev_{short}"})
-        var = var.assign_coords(longitude=((var.longitude + 180) % 360) - 180)
-        var = var.sortby("longitude").sortby("latitude")
-        var[f"plev_{short}"].attrs["units"] = "hPa"
-        out[short] = var
     path = tmp_path / "uv.nc"
-    xr.Dataset(out).to_netcdf(path, engine="netcdf4")
+    reordered_netcdf(path)
     nc = read_weather(path).grid(0)
     rng = np.random.default_rng(5)
     n = 300

@@ -20,7 +20,7 @@ from docopt_cli.config import SolveConfig, load_config
 from docopt_cli.runs import run_solve
 
 from .conftest import UV
-from .raw import raw_wind
+from .raw import raw_wind, reordered_netcdf
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
@@ -269,17 +269,7 @@ def test_hold_edges_holds_the_last_valid_time(tmp_path):
 def test_grib_and_reordered_netcdf_give_the_same_solve(tmp_path):
     # The forecast sample as NetCDF, latitudes south first and longitudes -180..180, u and v
     # on their own level coordinates: the same route gives the same profile.
-    out = {}
-    for short in ("u", "v"):
-        ds = xr.open_dataset(UV, engine="cfgrib", backend_kwargs={
-            "filter_by_keys": {"shortName": short}, "indexpath": ""})
-        var = ds[short].swap_dims({"step": "valid_time"}).drop_vars(
-            ["step", "time", "number"]).rename({"isobaricInhPa": f"plev_{short}"})
-        var = var.assign_coords(longitude=((var.longitude + 180) % 360) - 180)
-        var = var.sortby("longitude").sortby("latitude")
-        var[f"plev_{short}"].attrs["units"] = "hPa"
-        out[short] = var
-    xr.Dataset(out).to_netcdf(tmp_path / "uv.nc", engine="netcdf4")
+    reordered_netcdf(tmp_path / "uv.nc")
     shutil.copy(UV, tmp_path / "uv.grib")
     route = {"from": {"lon": -0.45, "lat": 51.47}, "to": {"lon": 2.55, "lat": 49.01}}
     runs = [_solve(_config(tmp_path, {"file": name, "departure": "2017-10-18T19:00Z"},
