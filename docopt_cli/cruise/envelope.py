@@ -68,6 +68,21 @@ class FlightEnvelope:
 
         return lo, dvdw(lo), hi, dvdw(hi)
 
+    def inside(self, w, v) -> bool:
+        """Whether airspeed ``v`` lies strictly within the envelope at weight ``w``, with a
+        margin of a few roundings (then :meth:`bounds` would leave it alone), without the
+        power limit's roots: the power ``a v^3 + b/v`` is convex in ``v``, so ``v`` lies
+        between its two roots exactly where the power at ``v`` is below the limit."""
+        margin = 1.0 + 1e-12
+        if self.stall is not None and not v > self.stall * math.sqrt(w) * margin:
+            return False
+        if not v * margin < self.cap:
+            return False
+        if self.power is not None:
+            b = self.induced * w * w
+            return (self.drag_area * v ** 3 + b / v) * margin < self.power
+        return True
+
     def bounds(self, w):
         """``(lo, dlo/dW, lo name, hi, dhi/dW, hi name)`` at weight ``w``; lo > hi when no
         airspeed is admissible."""
@@ -107,6 +122,8 @@ class EnvelopeEmpty(Exception):
 
 def clip(limits: FlightEnvelope, w: float, v: float):
     """Clip a pointwise optimum to the envelope: (v, dv/dW of the active bound, name)."""
+    if limits.inside(w, v):
+        return v, 0.0, None
     lo, dlo, lo_name, hi, dhi, hi_name = limits.bounds(w)
     if lo > hi:
         return None, 0.0, lo_name or hi_name
