@@ -341,3 +341,42 @@ def test_empty_envelope():
     p = with_aircraft(efanx_problem(0.3653), cl_max=0.2, max_mach=0.5)
     s = solve_cruise(p)
     assert s.status == "envelope_empty" and "no airspeed satisfies" in s.message
+
+
+def test_inside_agrees_with_the_bounds_on_random_aircraft_weights_and_airspeeds():
+    """The clip's shortcut (an airspeed strictly inside the limits, found without the power
+    limit's roots) against the bounds themselves, found by Newton: wherever ``inside`` says
+    yes, the airspeed lies between the bounds (each computed independently here as the roots
+    of D v = P by numpy); and an airspeed within the bounds by more than a part in 1e9 is
+    inside."""
+    from docopt_cli.cruise.envelope import FlightEnvelope, clip
+    from docopt_cli.cruise.optimality import _constants
+
+    rng = np.random.default_rng(20261225)
+    base = efanx_problem()
+    checked = {True: 0, False: 0}
+    for _ in range(300):
+        p = with_aircraft(base, max_power=float(rng.uniform(2e6, 2e7)),
+                          cl_max=float(rng.uniform(1.0, 2.0)) if rng.random() < 0.7 else None,
+                          max_mach=float(rng.uniform(0.5, 0.9)) if rng.random() < 0.5 else None)
+        p = with_mission(p, altitude=3000.0, air_density=0.909)
+        k = _constants(p, 0.0)
+        env = FlightEnvelope(p, k)
+        w = float(rng.uniform(2e5, 5e5))
+        a, b = env.drag_area, env.induced * w * w
+        # the power's roots by numpy: a v^4 - P v + b = 0
+        roots = np.roots([a, 0.0, 0.0, -env.power, b])
+        real = np.sort(roots[np.abs(roots.imag) < 1e-9].real)
+        real = real[real > 0]
+        lo = max(real[0] if real.size else np.inf,
+                 env.stall * np.sqrt(w) if env.stall is not None else 0.0)
+        hi = min(real[-1] if real.size else -np.inf, env.cap)
+        for v in rng.uniform(20.0, 400.0, 20):
+            inside = env.inside(w, float(v))
+            if inside:
+                assert lo <= v <= hi
+                assert clip(env, w, float(v)) == (float(v), 0.0, None)
+            elif lo * (1 + 1e-9) < v < hi * (1 - 1e-9):
+                raise AssertionError(f"{v} within ({lo}, {hi}) but not inside")
+            checked[inside] += 1
+    assert min(checked.values()) > 500  # both sides are exercised
