@@ -258,6 +258,16 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
     cruise_problem = cruise_of(x_total - g1 - g3, w1, q1, m.reserve_charge, m.fuel_reserve, g1,
                                t_hover)
     sol = solve_cruise(cruise_problem, **options)
+
+    def round_cruise(prob, last):
+        """An intermediate round's cruise: only its ends are read (the phases' prices and
+        states), so two profile points, at the last round's RK4 steps; a failure is solved
+        again as the final round would, so that its verdict is the final one's."""
+        quick = {**options, "points": 2}
+        if options.get("steps") is None and last.steps:
+            quick["steps"] = last.steps
+        out = solve_cruise(prob, **quick)
+        return out if out.has_profile else solve_cruise(prob, **options)
     rounds = 0
     used = None  # the prices the phases are flown at: relaxed toward the cruise's
     omega, last_step = 1.0, None
@@ -330,7 +340,9 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         x1, x3, drawn = new_x1, new_x3, now
         cruise_problem = cruise_of(length, w2, q2, reserve, m.fuel_reserve + need_fuel, x1,
                                    t_top)
-        sol = solve_cruise(cruise_problem, **options)
+        # the round after the phases settle is the last: its cruise is the one reported
+        sol = solve_cruise(cruise_problem, **options) if converged else \
+            round_cruise(cruise_problem, sol)
         if converged:
             break
     else:  # never settled: no verdict rather than a wrong one

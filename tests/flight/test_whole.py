@@ -558,3 +558,39 @@ def test_a_headwind_aloft_over_the_departure_slows_the_climbs_ground_and_costs_m
     rows = sol.phase == "climb"
     assert sol.headwind[rows].max() > 5.0  # the profile reports the wind of each layer
     assert np.all(np.diff(sol.headwind[rows]) >= 0)
+
+
+@pytest.mark.parametrize("make", [efanx, e430])
+def test_the_rounds_quick_cruises_change_nothing_and_a_failed_one_is_solved_again(make,
+                                                                                 monkeypatch):
+    """The fixed point's intermediate cruises are solved with two profile points at the last
+    round's RK4 steps (only their ends are read): the flight is the one every round's full
+    solve gives, bit for bit; and an intermediate cruise that fails is solved again in full
+    (its verdict must be the full solve's, not the quick one's: here the quick one is made to
+    fail, and the flight still succeeds with the same DOC)."""
+    import docopt_cli.flight.whole as whole
+    from docopt_cli.cruise.solution import _empty_solution
+
+    problem = make(distance=450e3 if make is efanx else 60e3)
+    plan = FlightPlan(0.0, 0.0)
+    real = whole.solve_cruise
+    quick_calls = []
+
+    def full_only(prob, **options):
+        return real(prob, **{**options, "points": 301, "steps": None})
+
+    def quick_fails(prob, **options):
+        if options.get("points") == 2:
+            quick_calls.append(options)
+            return _empty_solution("shooting_failed", 16, maxiter=50, residual=1.0)
+        return real(prob, **options)
+
+    fast = solve_flight(problem, plan)
+    monkeypatch.setattr(whole, "solve_cruise", full_only)
+    slow = solve_flight(problem, plan)
+    monkeypatch.setattr(whole, "solve_cruise", quick_fails)
+    again = solve_flight(problem, plan)
+    assert fast.success and fast.rounds >= 2
+    assert fast.doc_usd == slow.doc_usd == again.doc_usd
+    assert np.array_equal(fast.airspeed, slow.airspeed)
+    assert quick_calls  # the quick solves were tried
