@@ -18,6 +18,7 @@ import hashlib
 import io
 import itertools
 import json
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -55,7 +56,6 @@ FILE_FIELDS = ("city.obstacles_file", "city.buildings", "city.osm", "city.no_fly
 MAX_HASHED_BYTES = 4_000_000_000
 
 _PATH = re.compile(r"^[a-z_][a-z0-9_]*(\.[a-z_][a-z0-9_]*)+$")
-_NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
 
 class _Model(BaseModel):
@@ -85,12 +85,25 @@ class Range(_Model):
 
 
 def _split(value) -> tuple[float, str]:
+    """A range end as a finite number and its unit, the number read as every quantity's is
+    (:func:`~docopt_cli.config.quantities.split_number`: ``1_000``, ``30,5``, ``1e400`` and
+    ``inf`` are refused here, not passed on to each case)."""
+    from ..config.quantities import _check_number_end, split_number
+
     if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not math.isfinite(value):
+            raise ValueError(f"{value!r} is not a finite number")
         return float(value), ""
-    match = _NUMBER_UNIT.match(str(value))
-    if not match:
-        raise ValueError(f"{value!r} is not a number with a unit")
-    return float(match.group(1)), match.group(2)
+    text = str(value).strip()
+    split = split_number(text)
+    if split is None:
+        raise ValueError(f"{text[:40]!r} is not a number with a unit")
+    digits, rest = split
+    _check_number_end(text, rest, " with a unit")
+    number = float(digits)
+    if not math.isfinite(number):
+        raise ValueError(f"{text[:40]!r} is not a finite number")
+    return number, rest.strip()
 
 
 class Routes(_Model):

@@ -72,6 +72,34 @@ def test_bad_sweep_files(tmp_path, body, message):
         load_sweep(write_sweep(tmp_path, BASE + body))
 
 
+@pytest.mark.parametrize("end, message", [
+    ("'1_00 km'", "without thousands separators"),  # the same cell as in a config: refused
+    ("'30,5 km'", "with a decimal point"),
+    ("'1 000 km'", "no spaces inside"),
+    ("'1e400 km'", "is not a finite number"),  # was inf, then each case refused with a warning
+    (".inf", "is not a finite number"),
+    ("'nan km'", "is not a number with a unit"),
+    ("'km'", "is not a number with a unit"),
+])
+def test_a_range_end_is_read_as_every_quantity_is(tmp_path, end, message):
+    """The range's ends are numbers in the syntax of quantity strings (one number syntax
+    everywhere): what a config refuses, a range refuses at the sweep file, naming the field,
+    before any case is made."""
+    body = f"vary:\n  mission.distance: {{start: {end}, stop: '200 km', num: 3}}\n"
+    with pytest.raises(ConfigError, match=message) as err:
+        load_sweep(write_sweep(tmp_path, BASE + body))
+    assert "vary.mission.distance" in str(err.value)
+
+
+def test_range_ends_in_the_syntax_of_quantities_are_read_as_a_config_reads_them(tmp_path):
+    sweep = load_sweep(write_sweep(tmp_path, BASE + (
+        "vary:\n  mission.distance: {start: 100km, stop: ' 1.5e2 km ', num: 2}\n"
+        "  costs.time: {start: +1, stop: 3.0, num: 2}\n")))
+    values = [c.values for c in sweep.cases]
+    assert [v["mission.distance"] for v in values[::2]] == ["100.0 km", "150.0 km"]
+    assert [v["costs.time"] for v in values[:2]] == [1.0, 3.0]
+
+
 def test_invalid_case_names_the_case_and_the_field(tmp_path):
     sweep = load_sweep(write_sweep(tmp_path, BASE + "vary:\n  aircraft.hybridization: "
                                    "[0.5, 1.5]\n"))
