@@ -58,7 +58,9 @@ WARM_SPAN, WARM_ZOOMS = 4e-3, 10
 #: (the rate air traffic control expects; AIM 4-4-10).
 MIN_VERTICAL_RATE = 500 * 0.3048 / 60
 #: The most passes of a phase's search; those that meet an inadmissible layer move the state
-#: the layers above it start from up to it (three more passes refine a feasible phase).
+#: the layers above it start from up to it (three more passes refine a feasible phase, one
+#: from a warm start on the same layers: the whole flight's rounds repeat the phase from the
+#: states it left, so the layers' states settle with the rounds).
 INFEASIBLE_PASSES = 40
 #: The steepest flight path the search allows, as sin(gamma) (the quasi-steady model's reach).
 MAX_SIN_GAMMA = 0.5
@@ -509,6 +511,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         q_mid = charge - (warm.charge[0] - 0.5 * (warm.charge[1:] + warm.charge[:-1]))
         start_at = (warm.airspeed, warm.fraction)
     passes, blocked = 0, -1
+    start_warm = start_at is not None
     for _ in range(INFEASIBLE_PASSES):  # the layers' weight and charge from the last pass
         layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind, air)
         v, u, best = _search(layers, start_at)
@@ -534,7 +537,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         start_at = None if bad.size else (v, u)
         if not bad.size:
             passes += 1
-            if same or passes == 3:
+            if same or passes == (1 if start_warm else 3):
                 break
     costs = problem.costs
     voc = layers.voc.ravel()
