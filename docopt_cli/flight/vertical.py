@@ -58,9 +58,9 @@ WARM_SPAN, WARM_ZOOMS = 4e-3, 10
 #: (the rate air traffic control expects; AIM 4-4-10).
 MIN_VERTICAL_RATE = 500 * 0.3048 / 60
 #: The most passes of a phase's search; those that meet an inadmissible layer move the state
-#: the layers above it start from up to it (three more passes refine a feasible phase, one
-#: from a warm start on the same layers: the whole flight's rounds repeat the phase from the
-#: states it left, so the layers' states settle with the rounds).
+#: the layers above it start from up to it (three more passes refine a feasible phase; one,
+#: from a warm start on the same layers, in the whole flight's rounds, which repeat the phase
+#: from the states it left until they settle).
 INFEASIBLE_PASSES = 40
 #: The steepest flight path the search allows, as sin(gamma) (the quasi-steady model's reach).
 MAX_SIN_GAMMA = 0.5
@@ -483,11 +483,14 @@ def _search(layers: _Layers, warm=None):
 def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
                    weight: float, charge: float, prices: Prices,
                    min_rate: float = MIN_VERTICAL_RATE, wind=(0.0, 0.0),
-                   warm: Phase | None = None, air=None) -> Phase:
+                   warm: Phase | None = None, air=None, settle: bool = True) -> Phase:
     """The minimum-DOC climb (``end > start``) or descent from altitude ``start`` to ``end``
     [m], from ``weight`` [N] and ``charge`` [C], at the cruise's ``prices``, in a constant
     ``wind`` ``(headwind, crosswind)`` [m/s] and the ISA; ``warm``, the same phase at nearby
-    prices (a warm start). ``air``, when given, replaces both: ``air(altitudes)`` returns
+    prices (a warm start); ``settle`` False: from a warm start on the same layers, one pass of
+    the search at the states ``warm`` left (for a caller that repeats the phase until its
+    states settle, as the whole flight's rounds do). ``air``, when given, replaces both:
+    ``air(altitudes)`` returns
     ``(density, speed_of_sound, headwind, crosswind)`` [kg/m^3, m/s, m/s, m/s] at an array of
     altitudes [m] (each layer flies the air at its middle altitude).
 
@@ -511,7 +514,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         q_mid = charge - (warm.charge[0] - 0.5 * (warm.charge[1:] + warm.charge[:-1]))
         start_at = (warm.airspeed, warm.fraction)
     passes, blocked = 0, -1
-    start_warm = start_at is not None
+    once = start_at is not None and not settle  # one pass: the caller repeats the phase
     for _ in range(INFEASIBLE_PASSES):  # the layers' weight and charge from the last pass
         layers = _Layers(problem, climb, mid, w_mid, q_mid, prices, min_rate, wind, air)
         v, u, best = _search(layers, start_at)
@@ -537,7 +540,7 @@ def vertical_phase(problem: CruiseProblem, name: str, start: float, end: float,
         start_at = None if bad.size else (v, u)
         if not bad.size:
             passes += 1
-            if same or passes == (1 if start_warm else 3):
+            if same or passes == (1 if once else 3):
                 break
     costs = problem.costs
     voc = layers.voc.ravel()

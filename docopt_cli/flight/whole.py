@@ -296,7 +296,7 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
         try:
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1, start,
                                    plan.min_vertical_rate, _wind_at(m.wind, 0.5 * x1, t_hover),
-                                   warm=climb, air=up) \
+                                   warm=climb, air=up, settle=False) \
                 if hc > h_a else None
             # (the descent's wind at the time the last round's cruise ended)
             t_top = t_hover + (climb.duration if climb else 0.0)
@@ -304,7 +304,8 @@ def solve_flight(problem: CruiseProblem, plan: FlightPlan, *, guess=None,
                                      float(sol.charge[-1]), end, plan.min_vertical_rate,
                                      _wind_at(m.wind, x_total - 0.5 * x3,
                                               t_top + float(sol.time[-1])),
-                                     warm=descent, air=down) \
+                                     warm=descent, air=down,
+                                     settle=False) \
                 if hc > h_b else None
             w_d = descent.weight[-1] if descent else sol.weight[-1]
             q_d = descent.charge[-1] if descent else sol.charge[-1]

@@ -594,3 +594,28 @@ def test_the_rounds_quick_cruises_change_nothing_and_a_failed_one_is_solved_agai
     assert fast.doc_usd == slow.doc_usd == again.doc_usd
     assert np.array_equal(fast.airspeed, slow.airspeed)
     assert quick_calls  # the quick solves were tried
+
+
+@pytest.mark.parametrize("make", [efanx, taxi])
+def test_one_pass_phases_in_the_rounds_settle_to_the_fully_settled_flight(make, monkeypatch):
+    """In the rounds, a phase warm-started on the same layers takes one pass of its search
+    (the rounds repeat it from the states it left): the flight equals the one whose every
+    phase settles its layers' states within each round: the DOC to 1e-9, each phase's time
+    and ground distance to the rounds' tolerance (ROUND_RTOL of the flight's; 1e-11 of the
+    DOC, 2e-9 of the climb's time measured on the E-Fan X)."""
+    import docopt_cli.flight.whole as whole
+
+    problem = make()
+    plan = FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))
+    quick = solve_flight(problem, plan)
+    real = whole.vertical_phase
+    monkeypatch.setattr(whole, "vertical_phase",
+                        lambda *a, **k: real(*a, **{**k, "settle": True}))
+    settled = solve_flight(problem, plan)
+    assert quick.success and settled.success
+    assert quick.doc_usd == pytest.approx(settled.doc_usd, rel=1e-9)
+    assert [a["name"] for a in quick.phases] == [b["name"] for b in settled.phases]
+    for a, b in zip(quick.phases, settled.phases):
+        assert a["time_s"] == pytest.approx(b["time_s"], abs=whole.ROUND_RTOL * quick.flight_time)
+        assert a["distance_m"] == pytest.approx(b["distance_m"],
+                                                abs=whole.ROUND_RTOL * problem.mission.distance)
