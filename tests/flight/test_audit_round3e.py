@@ -1,0 +1,40 @@
+"""The fifth audit of round three (docs/mutation-audit.md, "Round three, fifth audit"): what the
+flight's tests missed, each against a reference of its own (the battery's circuit by hand)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+
+from docopt_cli.battery import Battery, Table
+from docopt_cli.flight.reserve import Reserve, fly_reserve
+from tests.flight.test_whole import TAXI, isa, taxi
+
+
+@pytest.mark.parametrize("resistance", [0.0, 0.05, 0.4])
+def test_a_reserve_draws_the_current_of_the_packs_circuit(resistance):
+    """An all-electric reserve flown at a constant airspeed and weight draws a constant power
+    P = D v / eta; through a pack of open-circuit voltage V and resistance R the current is
+    the smaller root of V I - R I^2 = P, the charge it takes I t and the chemical energy V I t
+    (docs/physics.md), by hand here: not P / V, which ignores the losses."""
+    volts = 800.0
+    pack = Battery(Table.constant(volts), Table.constant(resistance),
+                   TAXI.battery_charge_capacity)
+    problem = dataclasses.replace(taxi(), aircraft=dataclasses.replace(TAXI, battery=pack))
+    reserve = Reserve.by_rule("custom", minutes=20 * 60.0, speed="cruise", alternate=12e3)
+    v, h, w = 55.0, 600.0, 2177 * 9.80665
+    flown = fly_reserve(problem, reserve, w, 0.2 * pack.charge_capacity, v, h, 0.0)
+    rho = isa(h)[0]
+    q = 0.5 * rho * v * v
+    cl = w / (q * TAXI.wing_area)
+    p = q * TAXI.wing_area * (TAXI.cd0 + TAXI.cd2 * cl * cl) * v / TAXI.electrical_efficiency
+    current = p / volts if resistance == 0 else \
+        (volts - math.sqrt(volts * volts - 4 * resistance * p)) / (2 * resistance)
+    duration = 20 * 60.0 + 12e3 / v
+    assert math.isclose(flown.duration, duration, rel_tol=1e-12)
+    assert math.isclose(flown.charge, current * duration, rel_tol=1e-9)
+    assert math.isclose(flown.energy, volts * current * duration, rel_tol=1e-9)
+    if resistance:  # the losses show: more than P / V
+        assert flown.charge > p / volts * duration * (1 + 1e-4)
