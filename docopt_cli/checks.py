@@ -106,8 +106,16 @@ def check_aircraft(aircraft, name: str = "aircraft") -> None:
     number(a.fuel_heating_value, f"{name}.fuel_heating_value", gt=0)
     number(a.stall_margin, f"{name}.stall_margin", ge=1)
     for field in ("empty_mass", "max_takeoff_mass", "cl_max", "max_mach", "max_airspeed",
-                  "max_power", "zero_fuel_mass"):
+                  "max_power", "zero_fuel_mass", "ceiling"):
         optional_number(getattr(a, field), f"{name}.{field}", gt=0)
+    for field in ("max_climb_rate", "max_descent_rate"):  # the config's bounds [m/s]
+        optional_number(getattr(a, field), f"{name}.{field}", gt=0, le=100)
+    if a.vtol is not None:
+        from .model import Vtol
+
+        instance(a.vtol, f"{name}.vtol", Vtol)
+        number(a.vtol.disk_area, f"{name}.vtol.disk_area", gt=0, le=1e4)
+        number(a.vtol.figure_of_merit, f"{name}.vtol.figure_of_merit", gt=0, le=1)
 
 
 def check_costs(costs, name: str = "costs") -> None:
@@ -127,7 +135,7 @@ def check_mission(mission, name: str = "mission", distance: bool = True) -> None
     instance(mission, name, CruiseMission)
     m = mission
     if distance:
-        number(m.distance, f"{name}.distance", gt=0)
+        number(m.distance, f"{name}.distance", gt=0, le=40_075_000)  # the config's bound
     number(m.air_density, f"{name}.air_density", gt=0)
     number(m.initial_weight, f"{name}.initial_weight", gt=0)
     number(m.initial_charge, f"{name}.initial_charge", ge=0)
