@@ -1,0 +1,173 @@
+"""Gaps in the weather's tests found before the fifth audit, each against a reference of its
+own: the file's valid times as written, a hand computation of the ensemble's spread, the ISA
+pressure at the cruise altitude, the read
+module's own rules (geopotential before its height, the members named)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from docopt_cli.config import ConfigError, SolveConfig, load_config
+from docopt_cli.weather import WeatherFileError, read_weather
+from docopt_cli.weather.ensemble import ensemble_block, spread
+from docopt_cli.weather.grid import Levels, WeatherGrid
+from docopt_cli.weather.read import WeatherSource
+from tests.weather.test_solve import MERIDIAN, _config, _solve, _uniform_file
+
+T0 = 1483228800.0  # 2017-01-01T00:00Z, the first valid time of _uniform_file
+
+
+def _load(path):
+    return load_config(path, SolveConfig)
+
+
+# --- the departure within the file's times --------------------------------------------------
+
+@pytest.mark.parametrize("departure", ["2017-01-01T00:00Z", "2017-01-01T12:00Z",
+                                       "2017-01-01T02:00+02:00"])
+def test_a_departure_at_the_first_or_last_valid_time_is_inside(tmp_path, departure):
+    # the file's valid times are 00Z and 12Z; both ends are times of the file
+    _uniform_file(tmp_path / "w.nc", 0.0, 0.0)
+    cfg = _load(_config(tmp_path, {"file": "w.nc", "departure": departure}, route=MERIDIAN))
+    assert cfg.weather.departure_seconds in (T0, T0 + 12 * 3600.0)
+
+
+@pytest.mark.parametrize("departure", ["2016-12-31T23:59Z", "2017-01-01T12:01Z"])
+def test_a_departure_a_minute_outside_the_files_times_is_refused(tmp_path, departure):
+    _uniform_file(tmp_path / "w.nc", 0.0, 0.0)
+    with pytest.raises(ConfigError, match="is outside the file's times"):
+        _load(_config(tmp_path, {"file": "w.nc", "departure": departure}, route=MERIDIAN))
+
+
+def test_members_all_goes_with_the_default_member_only(tmp_path):
+    # weather.config: "give member or members: all, not both"; member 0 is the default (a
+    # config dumped by validate writes it)
+    _uniform_file(tmp_path / "w.nc", 0.0, 0.0)
+    w = {"file": "w.nc", "departure": "2017-01-01T06:00Z", "members": "all"}
+    cfg = _load(_config(tmp_path, {**w, "member": 0}, route=MERIDIAN))
+    assert cfg.weather.member_list() == (0,)
+    with pytest.raises(ConfigError, match="give member or members: all, not both"):
+        _load(_config(tmp_path, {**w, "member": 2}, route=MERIDIAN))
+
+
+# --- what the file holds ----------------------------------------------------------------------
+
+def _grid_of(member_value=0.0):
+    lon, lat, p = np.array([0.0, 10.0]), np.array([40.0, 50.0]), np.array([500e2, 900e2])
+    values = np.full((1, 2, 2, 2), member_value)
+    return WeatherGrid(lon, lat, np.array([T0]), {"u": Levels(p, values),
+                                                  "v": Levels(p, values)})
+
+
+@pytest.mark.parametrize(("members", "said"), [
+    ((0,), "only member 0"), ((0, 1, 2, 3), "members 0 to 3"), ((1, 2), "members 1 to 2"),
+    ((0, 2, 5), "members 0, 2, 5"), ((1, 3), "members 1, 3")])
+def test_a_member_not_in_the_file_names_those_it_has(members, said):
+    source = WeatherSource(Path("f.nc"), "netcdf", members, {"u": "u", "v": "v"},
+                           {m: _grid_of(float(m)) for m in members})
+    assert source.grid(members[-1]).variables["u"].values.max() == float(members[-1])
+    with pytest.raises(WeatherFileError, match=rf"member 9 is not in the file \(it has "
+                                               rf"{said}\)$"):
+        source.grid(9)
+
+
+def test_geopotential_is_used_rather_than_its_height_when_a_file_has_both(tmp_path):
+    # weather/read.py: "geopotential itself, rather than its height, where both are given".
+    # The file's gh is 300 m off its z / g0: the pressure at 3,000 m must follow z.
+    lons, lats = np.array([0.0, 10.0]), np.array([40.0, 50.0])
+    hpa = np.array([1000.0, 700.0, 500.0])
+    heights = np.array([100.0, 3000.0, 5600.0])  # geopotential heights of the levels [m]
+    times = np.datetime64("2017-01-01T00:00", "ns") + np.array([0, 12], "timedelta64[h]")
+    dims = ("time", "level", "lat", "lon")
+    shape = (2, 3, 2, 2)
+    column = np.broadcast_to(heights[None, :, None, None], shape)
+    ds = xr.Dataset({"u": (dims, np.zeros(shape), {"units": "m s-1"}),
+                     "v": (dims, np.zeros(shape), {"units": "m s-1"}),
+                     "z": (dims, column * 9.80665, {"units": "m**2 s**-2"}),
+                     "gh": (dims, column + 300.0, {"units": "gpm"})},
+                    coords={"time": times, "level": ("level", hpa, {"units": "hPa"}),
+                            "lat": lats, "lon": lons})
+    path = tmp_path / "zgh.nc"
+    ds.to_netcdf(path, engine="netcdf4")
+    source = read_weather(path)
+    assert source.names == {"u": "u", "v": "v", "z": "z"}
+    grid = source.grid(0)
+    np.testing.assert_allclose(grid.variables["z"].values[0, :, 0, 0],
+                               np.sort(heights)[::-1] * 9.80665)
+    # 3,000 m of geometric altitude is 2,998.6 m of geopotential altitude (r0 = 6,356,766 m):
+    # between the 1000 hPa (100 m) and 700 hPa (3,000 m) levels, linear in log pressure (by gh,
+    # 300 m higher, it would lie between 1000 hPa at 400 m and 700 hPa at 3,300 m)
+    r0 = 6_356_766.0
+    hg = r0 * 3000.0 / (r0 + 3000.0)
+    f = (hg - 100.0) / (3000.0 - 100.0)
+    expect = math.exp(math.log(1000e2) + f * (math.log(700e2) - math.log(1000e2)))
+    assert grid.pressure_at(5.0, 45.0, 3000.0, T0) == pytest.approx(expect, rel=1e-9)
+
+
+# --- the ensemble's spread, by hand ------------------------------------------------------------
+
+def test_the_spread_is_the_members_statistics_by_hand():
+    got = spread([4.0, 1.0, None, 3.0, math.nan, 2.0])
+    # of 1, 2, 3, 4: mean 2.5; population variance (2.25 + 0.25 + 0.25 + 2.25) / 4 = 1.25;
+    # percentiles linear between order statistics: rank 0.1 * 3 = 0.3 -> 1.3, 0.9 * 3 = 2.7
+    # -> 3.7
+    assert got["mean"] == pytest.approx(2.5)
+    assert got["std"] == pytest.approx(math.sqrt(1.25))
+    assert (got["min"], got["max"]) == (1.0, 4.0)
+    assert got["p10"] == pytest.approx(1.3) and got["p90"] == pytest.approx(3.7)
+    assert spread([None, math.nan]) == dict.fromkeys(("mean", "std", "min", "max", "p10",
+                                                      "p90"))
+
+
+def test_the_ensemble_block_counts_the_feasible_members_and_spreads_only_them():
+    def run(ok, doc, time):
+        s = SimpleNamespace(success=ok, doc_usd=doc if ok else math.nan,
+                            flight_time=time if ok else math.nan,
+                            message="optimal" if ok else "the battery runs flat")
+        return SimpleNamespace(solution=s, problem=SimpleNamespace(
+            mission=SimpleNamespace(air_density=0.5)), weather={"rounds": 2})
+
+    rows = [(0, run(True, 100.0, 600.0)), (1, run(False, 0.0, 0.0)),
+            (2, run(True, 110.0, 620.0)), (3, run(False, 0.0, 0.0))]
+    block = ensemble_block(rows)
+    assert block["feasible"] == 2
+    assert [m["success"] for m in block["members"]] == [True, False, True, False]
+    assert block["members"][1]["doc_usd"] is None
+    assert block["members"][1]["message"] == "the battery runs flat"
+    assert block["members"][0]["message"] is None
+    assert block["doc_usd"]["mean"] == pytest.approx(105.0)
+    assert block["flight_time_s"]["min"] == 600.0 and block["flight_time_s"]["max"] == 620.0
+
+
+# --- the summary's weather block --------------------------------------------------------------
+
+def _isa_pressure(h):
+    # ISA troposphere, written here: p0 (1 - L h / T0)^(g0 / (R L)), geopotential altitude
+    r0 = 6_356_766.0
+    hg = r0 * h / (r0 + h)
+    return 101_325.0 * (1.0 - 0.0065 * hg / 288.15) ** (9.80665 / (287.05287 * 0.0065))
+
+
+@pytest.mark.parametrize(("departure", "used"), [
+    ("2017-01-01T06:00Z", ["2017-01-01T00:00Z", "2017-01-01T12:00Z"]),
+    ("2017-01-01T00:00Z", ["2017-01-01T00:00Z", "2017-01-01T12:00Z"])])
+def test_the_weather_block_lists_the_valid_times_that_bracket_the_flight(tmp_path, departure,
+                                                                         used):
+    # a file with temperature but no geopotential: the pressure is the ISA's at 5,000 m
+    _uniform_file(tmp_path / "w.nc", 3.0, -4.0, temperature=250.0)
+    run = _solve(_config(tmp_path, {"file": "w.nc", "departure": departure}, route=MERIDIAN))
+    assert run.solution.success
+    block = run.weather
+    assert block["departure"] == departure
+    assert block["valid_times_used"] == used
+    assert block["pressure_from"] == "ISA pressure altitude"
+    lo, hi = block["pressure_hpa_range"]
+    assert lo == pytest.approx(_isa_pressure(5000.0) / 100, rel=1e-4)
+    assert hi == pytest.approx(lo, rel=1e-9)
+    assert block["temperature_k_range"] == [pytest.approx(250.0), pytest.approx(250.0)]
