@@ -111,3 +111,73 @@ def test_a_message_shows_outlandish_numbers_in_three_digits_and_plain_ones_as_fo
     assert status is Status.BATTERY_DEPLETED
     assert text == ("the battery runs flat at 2500000.000 km of 4e+12 km (it would need "
                     "1.5e-09 Ah, 100.0 Ah on board)")
+
+
+# --- the pack's power limit and its name, against a brute force ---------------------------------
+
+from docopt_cli.battery import Battery, Table, discharge_current, power_limit  # noqa: E402
+
+
+def _brute_limit(v, r, i_max, v_min):
+    """The largest terminal power (V - R I) I over a fine grid of admissible currents, and
+    which of docs/physics.md's limits stops it: the current limit, the terminal-voltage floor,
+    or V^2 / 4R (the matched load)."""
+    top = v / (2 * r) if r > 0 else (i_max if i_max is not None else 1e6)
+    caps = {"battery_max_power": top if r > 0 else np.inf}
+    if i_max is not None:
+        caps["max_battery_current"] = i_max
+    if v_min is not None:
+        caps["min_battery_voltage"] = (v - v_min) / r if r > 0 else (0.0 if v < v_min
+                                                                      else np.inf)
+    i_best = max(0.0, min(caps.values()))
+    grid = np.linspace(0.0, i_best, 200_001)
+    p = ((v - r * grid) * grid).max()
+    name = min(caps, key=caps.get)
+    return p, name
+
+
+@pytest.mark.parametrize(("v", "r", "i_max", "v_min"), [
+    (400.0, 0.1, 300.0, None),     # current limit far below the matched load's 2,000 A
+    (400.0, 0.1, None, 350.0),     # voltage floor: 500 A
+    (400.0, 0.1, None, None),      # the matched load: 400 kW at 2,000 A
+    (400.0, 0.1, 600.0, 360.0),    # the floor (400 A) before the current limit (600 A)
+    (400.0, 0.1, 350.0, 360.0),    # the current limit (350 A) before the floor (400 A)
+    (133.2, 0.08, 3000.0, 50.0),   # the matched load (832.5 A) before both
+])
+def test_the_packs_power_limit_and_its_name_match_a_brute_force(v, r, i_max, v_min):
+    battery = Battery(Table.constant(v), Table.constant(r), 3.6e5, i_max, v_min)
+    p, _, name = power_limit(battery, v, r)
+    want_p, want_name = _brute_limit(v, r, i_max, v_min)
+    assert p == pytest.approx(want_p, rel=1e-9)
+    assert name == want_name
+
+
+def test_a_pack_without_resistance_below_its_voltage_floor_delivers_nothing():
+    battery = Battery(Table.constant(300.0), Table.constant(0.0), 3.6e5, None, 320.0)
+    assert power_limit(battery, 300.0, 0.0)[0] == 0.0
+    assert power_limit(battery, 300.0, 0.0)[2] == "min_battery_voltage"
+    # at the floor itself the pack may still be drawn (no resistance: no sag)
+    assert power_limit(battery, 320.0, 0.0) == (math.inf, 0.0, None)
+
+
+@pytest.mark.parametrize(("p", "v", "r"), [(1e5, 400.0, 0.1), (3.9e5, 400.0, 0.1),
+                                           (5e3, 133.2, 0.08), (2e4, 300.0, 0.0)])
+def test_the_discharge_current_is_the_smaller_root_of_the_terminal_power(p, v, r):
+    # docs/physics.md: the current is the smaller root of P = (V_oc - I R) I
+    i = discharge_current(p, v, r)
+    assert (v - r * i) * i == pytest.approx(p, rel=1e-12)
+    if r > 0:
+        assert i <= v / (2 * r)
+        assert i == pytest.approx((v - math.sqrt(v * v - 4 * r * p)) / (2 * r), rel=1e-9)
+
+
+def test_a_table_goes_on_past_its_ends_but_never_below_a_tenth_of_the_end_value():
+    # battery.Table.at: "beyond [0, 1] the end pieces go on ..., but never below a tenth of the
+    # end value": 100 V at empty, 200 V full, linear
+    t = Table((0.0, 1.0), (100.0, 200.0))
+    assert t.at(0.25) == (125.0, 100.0)
+    assert t.at(-0.5) == (50.0, 100.0)       # the end piece goes on
+    assert t.at(-2.0) == (10.0, 0.0)         # 100 - 200 = -100: held at a tenth of 100 V
+    assert t.at(1.5) == (250.0, 100.0)
+    falling = Table((0.0, 1.0), (2.0, 0.5))  # a resistance falling with the charge
+    assert falling.at(1.5) == (pytest.approx(0.05), 0.0)  # -0.25: held at 0.1 * 0.5 ohm

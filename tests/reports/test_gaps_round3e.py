@@ -63,3 +63,22 @@ def test_the_mach_warning_is_given_without_a_mach_limit_only(efanx):
     assert text.startswith("the optimum reaches Mach 0.87 at 10000 m")
     capped = R(problem, aircraft=R(problem.aircraft, max_mach=0.9))
     assert not [w for w in warnings_for(sol, capped) if "reaches Mach" in w]
+
+
+def test_every_row_of_every_csv_ends_with_the_runs_id(efanx):
+    # docs/guarantees.md: "Every file of a run carries the same run_id (a field of
+    # summary.json, the last column of every CSV)"
+    import csv
+    import io
+
+    import numpy as np
+
+    from docopt_cli.reports.formats import path_csv, profile_csv
+
+    _, sol = efanx
+    for text in (profile_csv(sol, run_id="r-42"),
+                 path_csv(np.array([[0.0, 0.0], [3.0, 4.0], [6.0, 8.0]]), run_id="r-42")):
+        rows = list(csv.reader(io.StringIO(text)))
+        assert rows[0][-1] == "run_id"
+        assert len(rows) > 2 and all(row[-1] == "r-42" for row in rows[1:])
+        assert {len(row) for row in rows} == {len(rows[0])}

@@ -97,3 +97,36 @@ def test_the_largest_number_of_cases_is_allowed_and_one_more_is_not(tmp_path, mo
     assert len(ok.cases) == 6
     with pytest.raises(ConfigError, match=r"the sweep has 7 cases, more than the 6 "):
         load_sweep(write_sweep(tmp_path, BASE + "vary:\n  costs.fuel: [1, 2, 3, 4, 5, 6, 7]\n"))
+
+
+PLAN = """
+aircraft: {path}/aircraft/e430.yaml
+costs: {{time: 1.8 USD/h, electricity: 0.06 USD/kWh, fuel: 0}}
+mission:
+  start: [0, 0]
+  goal: [3500, 0]
+  altitude: 300 m
+  air_density: 1.2 kg/m^3
+  initial_weight: 4600 N
+  initial_charge: 360000 C
+  gravity: 9.8
+city:
+  obstacles:
+    - {{x: 1500, y: 0, radius: 300, height: 400}}
+planner: {{algorithm: visibility}}
+"""
+
+
+def test_a_plan_case_whose_cruise_runs_the_battery_flat_is_an_infeasible_row(tmp_path):
+    # docs/sweep.md: exit_class ok or infeasible, as the exit of doc-aero plan on the case (0
+    # or 3). About 3.7 km around the disk take some 3.7 Ah of the E430's (10.8 Ah for 10.9 km,
+    # README); 0.5 Ah cannot fly it
+    from docopt_cli.sweep import run_sweep
+
+    (tmp_path / "city.yaml").write_text(PLAN.format(path=CONFIGS))
+    sweep = load_sweep(write_sweep(tmp_path, "base: city.yaml\nvary:\n"
+                                   "  mission.initial_charge: ['100 Ah', '0.5 Ah']\n"))
+    rows = run_sweep(sweep, tmp_path / "out", workers=0).rows
+    assert [r["exit_class"] for r in rows] == ["ok", "infeasible"]
+    assert rows[1]["success"] is False
+    assert rows[1]["solver.status"] == "battery_depleted"

@@ -171,3 +171,15 @@ def test_the_weather_block_lists_the_valid_times_that_bracket_the_flight(tmp_pat
     assert lo == pytest.approx(_isa_pressure(5000.0) / 100, rel=1e-4)
     assert hi == pytest.approx(lo, rel=1e-9)
     assert block["temperature_k_range"] == [pytest.approx(250.0), pytest.approx(250.0)]
+
+
+@pytest.mark.parametrize("levels", [(850.0, 0.0), (0.0, 500.0), (850.0, -10.0)])
+def test_a_level_of_zero_or_negative_pressure_is_refused_by_the_reader(tmp_path, levels):
+    # a pressure level must be a pressure (> 0): the file's own error, naming the coordinate
+    from tests.weather.test_read import _dataset
+
+    path = tmp_path / "p.nc"
+    _dataset(levels=levels).to_netcdf(path, engine="netcdf4")
+    with pytest.raises(WeatherFileError, match=r"level coordinate isobaricInhPa has pressures "
+                                               r"that are not positive"):
+        read_weather(path)
