@@ -178,6 +178,8 @@ def test_a_table_goes_on_past_its_ends_but_never_below_a_tenth_of_the_end_value(
     assert t.at(0.25) == (125.0, 100.0)
     assert t.at(-0.5) == (50.0, 100.0)       # the end piece goes on
     assert t.at(-2.0) == (10.0, 0.0)         # 100 - 200 = -100: held at a tenth of 100 V
+    assert t.at(-0.95) == (10.0, 0.0)        # 100 - 95 = 5 V, below a tenth: held at 10 V
+    assert t.at(-0.85) == (pytest.approx(15.0), 100.0)  # 15 V, above a tenth: goes on
     assert t.at(1.5) == (250.0, 100.0)
     falling = Table((0.0, 1.0), (2.0, 0.5))  # a resistance falling with the charge
     assert falling.at(1.5) == (pytest.approx(0.05), 0.0)  # -0.25: held at 0.1 * 0.5 ohm
