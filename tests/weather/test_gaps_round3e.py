@@ -5,6 +5,7 @@ module's own rules (geopotential before its height, the members named)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 from types import SimpleNamespace
@@ -183,3 +184,149 @@ def test_a_level_of_zero_or_negative_pressure_is_refused_by_the_reader(tmp_path,
     with pytest.raises(WeatherFileError, match=r"level coordinate isobaricInhPa has pressures "
                                                r"that are not positive"):
         read_weather(path)
+
+
+# --- the level cruise's one density and speed of sound: the route's mean ---------------------
+
+def _warming_north(tmp_path):
+    """A still file whose temperature rises 2 K a degree of latitude from 220 K at 30 N
+    (constant in time), without geopotential (the ISA pressure applies)."""
+    lons, lats = np.arange(0.0, 30.1, 5.0), np.arange(30.0, 60.1, 5.0)
+    hpa = np.array([1000.0, 700.0, 400.0])
+    times = np.datetime64("2017-01-01T00:00", "ns") + np.array([0, 12], "timedelta64[h]")
+    shape = (2, 3, len(lats), len(lons))
+    dims = ("time", "level", "lat", "lon")
+    temp = np.broadcast_to(220.0 + 2.0 * (lats - 30.0)[None, None, :, None], shape)
+    ds = xr.Dataset({"u": (dims, np.zeros(shape), {"units": "m s-1"}),
+                     "v": (dims, np.zeros(shape), {"units": "m s-1"}),
+                     "t": (dims, temp.copy(), {"units": "K"})},
+                    coords={"time": times, "level": ("level", hpa, {"units": "hPa"}),
+                            "lat": lats, "lon": lons})
+    ds.to_netcdf(tmp_path / "t.nc", engine="netcdf4")
+    return read_weather(tmp_path / "t.nc").grid(0)
+
+
+def test_the_level_cruise_takes_the_routes_mean_density_and_speed_of_sound(tmp_path):
+    # weather/route.py: "the route's mean at the times of the flight". A file whose temperature
+    # rises 2 K a degree of latitude (constant in time), along the meridian 10 E from 40 to 43
+    # N: each sample's density p / (R T), with the ISA pressure at 5,000 m (no geopotential),
+    # and its speed of sound sqrt(gamma R T), averaged over the samples
+    from pyproj import Geod
+
+    from docopt_cli.weather.route import GreatCircle, sample_distances, solve_through_weather
+    from tests.problems import efanx_problem
+
+    grid = _warming_north(tmp_path)
+    route = GreatCircle((10.0, 40.0), (10.0, 43.0))
+    problem = efanx_problem()
+    problem = dataclasses.replace(problem, mission=dataclasses.replace(
+        problem.mission, distance=route.distance, altitude=5000.0))
+    got = solve_through_weather(problem, grid, route, T0 + 3600.0)
+    assert got.success
+    d = sample_distances(grid, route.distance)
+    _, lat, _ = Geod(ellps="WGS84").fwd(np.full(len(d), 10.0), np.full(len(d), 40.0),
+                                        np.zeros(len(d)), d)
+    t = 220.0 + 2.0 * (np.asarray(lat) - 30.0)
+    r_air, gamma = 287.05287, 1.4
+    rho = _isa_pressure(5000.0) / (r_air * t)
+    m = got.problem.mission
+    assert m.air_density == pytest.approx(float(np.mean(rho)), rel=1e-5)
+    assert m.speed_of_sound == pytest.approx(float(np.mean(np.sqrt(gamma * r_air * t))),
+                                             rel=1e-6)
+    # and not the departure's alone (the two differ by 0.6 %)
+    assert abs(m.air_density - rho[0]) > 1e-3 * rho[0]
+
+
+# --- where the wind is tabulated: docs/weather.md's "Where" ------------------------------------
+
+def _grid_step(step, span=20.0):
+    lon = np.arange(0.0, span + step / 2, step)
+    lat = np.arange(30.0, 30.0 + 1.5 * span + step / 2, step)
+    p = np.array([400e2, 1000e2])
+    shape = (1, 2, len(lat), len(lon))
+    return WeatherGrid(lon, lat, np.array([T0]), {"u": Levels(p, np.zeros(shape)),
+                                                  "v": Levels(p, np.ones(shape))})
+
+
+def test_the_samples_are_at_least_33_and_at_most_2001():
+    # "four per grid cell by the smaller spacing, a degree taken as 111.2 km; at least 33, at
+    # most 2,001": 10 km on a 5 deg grid would need 2; 3,000 km on a 0.01 deg grid 10,793
+    from docopt_cli.weather.route import sample_distances
+
+    short = sample_distances(_grid_step(5.0), 10e3)
+    assert len(short) == 33 and short[0] == 0.0 and short[-1] == 10e3
+    long = sample_distances(_grid_step(0.01, span=0.1), 3e6)
+    assert len(long) == 2001 and long[-1] == 3e6
+    mid = sample_distances(_grid_step(0.25), 500e3)  # 4 * 500 / 27.8 = 72 cells' worth
+    assert len(mid) == math.ceil(500e3 / (0.25 * 111_195.0 / 4)) + 1
+
+
+def test_the_table_holds_the_grid_crossings_with_nine_samples_between_two():
+    # along the meridian 10 E from 40.5 to 43.5 N on a 1 deg grid: the lines 41, 42 and 43 N,
+    # each at its geodesic distance from the start, and at least 9 samples on every piece
+    from pyproj import Geod
+
+    from docopt_cli.weather.route import GreatCircle, sample_distances, timed_wind
+
+    grid = _grid_step(1.0)
+    route = GreatCircle((10.0, 40.5), (10.0, 43.5))
+    wind = timed_wind(grid, route, 3000.0, sample_distances(grid, route.distance), T0, T0)
+    geod = Geod(ellps="WGS84")
+    want = [geod.inv(10.0, 40.5, 10.0, lat)[2] for lat in (41.0, 42.0, 43.0)]
+    np.testing.assert_allclose(wind.kinks, want, atol=1e-3)
+    edges = [0.0, *want, route.distance]
+    d = np.asarray(wind.distance)
+    for a, b in zip(edges[:-1], edges[1:]):
+        assert np.sum((d >= a - 1e-6) & (d <= b + 1e-6)) >= 9
+    assert all(np.isclose(d, k, atol=1e-6).any() for k in want)
+
+
+def test_a_crossing_within_a_metre_of_an_end_is_not_a_kink():
+    # "those within a metre of another or of an end are dropped": a route starting 0.5 m
+    # south of the 40 N line crosses it 0.5 m in; the 41 N line is kept
+    from pyproj import Geod
+
+    from docopt_cli.weather.route import GreatCircle, grid_crossings
+
+    geod = Geod(ellps="WGS84")
+    lon0, lat0, _ = geod.fwd(10.0, 40.0, 180.0, 0.5)
+    route = GreatCircle((float(lon0), float(lat0)), (10.0, 41.5))
+    got = grid_crossings(_grid_step(1.0), route, route.distance)
+    np.testing.assert_allclose(got, [geod.inv(float(lon0), float(lat0), 10.0, 41.0)[2]],
+                               atol=1e-3)
+
+
+def _route_means(distance, altitude):
+    """The mean density and speed of sound over samples at ``distance`` [m] north along 10 E
+    from 40 N, by hand: the temperature of _warming_north, the ISA pressure."""
+    from pyproj import Geod
+
+    n = len(distance)
+    _, lat, _ = Geod(ellps="WGS84").fwd(np.full(n, 10.0), np.full(n, 40.0), np.zeros(n),
+                                        distance)
+    t = 220.0 + 2.0 * (np.asarray(lat) - 30.0)
+    r_air, gamma = 287.05287, 1.4
+    return (float(np.mean(_isa_pressure(altitude) / (r_air * t))),
+            float(np.mean(np.sqrt(gamma * r_air * t))))
+
+
+def test_a_whole_flights_cruise_takes_the_routes_mean_air_at_its_altitude(tmp_path):
+    # weather/flight.py: the cruise's "one density and speed of sound" at each candidate
+    # altitude, the route's mean, as the level cruise's
+    from docopt_cli.weather.flight import Track, flight_air
+    from docopt_cli.weather.route import GreatCircle, sample_distances
+    from tests.problems import efanx_problem
+
+    grid = _warming_north(tmp_path)
+    route = GreatCircle((10.0, 40.0), (10.0, 43.0))
+    samples = sample_distances(grid, route.distance)
+    track = Track(np.array([0.0, route.distance]), np.array([0.0, 0.0]),
+                  np.array([0.0, 1800.0]))
+    air = flight_air(grid, route, T0 + 3600.0, track, samples)
+    problem = efanx_problem()
+    for altitude in (3000.0, 6000.0):
+        m = air.cruise(problem, altitude).mission
+        rho, sound = _route_means(samples, altitude)
+        assert m.altitude == altitude
+        assert m.air_density == pytest.approx(rho, rel=1e-5)
+        assert m.speed_of_sound == pytest.approx(sound, rel=1e-6)
