@@ -137,3 +137,24 @@ def test_an_aircrafts_rotors_are_checked_as_the_config_does():
             check_problem(with_vtol(vtol))
     with pytest.raises(TypeError, match=r"^problem\.aircraft\.vtol must be a Vtol"):
         check_problem(with_vtol((40.0, 0.7)))
+
+
+@pytest.mark.parametrize(("field", "value", "words"), [
+    ("max_climb_rate", math.nan, "max_climb_rate must be finite"),
+    ("max_climb_rate", -3.0, "max_climb_rate must be > 0"),
+    ("max_descent_rate", 150.0, "max_descent_rate must be <= 100"),
+    ("ceiling", math.nan, "ceiling must be finite"),
+])
+def test_a_whole_flight_refuses_a_bad_climb_limit_or_ceiling_naming_it(field, value, words):
+    # before the fix, a NaN or negative climb rate flew the climb and answered "the aircraft
+    # cannot climb at the least vertical speed", and a NaN ceiling was ignored
+    import docopt_cli as d
+    from docopt_cli.flight import FlightPlan
+    from tests.flight.test_whole import E430_CLIMB
+    from tests.problems import e430_problem
+
+    p = e430_problem()
+    p = R(p, aircraft=R(E430_CLIMB, **{field: value}),
+          mission=R(p.mission, distance=30e3, altitude=600.0))
+    with pytest.raises(ValueError, match=rf"^problem\.aircraft\.{words}"):
+        d.solve_flight(p, FlightPlan())
