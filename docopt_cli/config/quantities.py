@@ -286,6 +286,29 @@ def split_number(text: str) -> tuple[str, str] | None:
     return None if m is None else (m.group(0), text[m.end():])
 
 
+def number_and_unit(text: str) -> tuple[float, str]:
+    """The finite number a quantity string starts with, in the syntax of
+    :func:`split_number`, and the unit after it (stripped; empty for a plain number): the
+    reading of a sweep range's ends.
+
+    Raises
+    ------
+    UnitError
+        Where ``text`` does not start with a number, continues it in another syntax
+        (``1_000 m``, ``30,5 km``, ``1 000 m``) or holds one too large for a float.
+    """
+    text = text.strip()
+    split = split_number(text)
+    if split is None:
+        raise UnitError(f"{text[:40]!r} is not a number with a unit")
+    digits, rest = split
+    _check_number_end(text, rest, " with a unit")
+    number = float(digits)
+    if not math.isfinite(number):
+        raise UnitError(f"{text[:40]!r} is not a finite number")
+    return number, rest.strip()
+
+
 def parse_number(value) -> float:
     """One finite number in the syntax of quantity strings: a point for decimals, no thousands
     separators, no spaces inside, an optional exponent (``-1.5e3``); or an int or float (a JSON

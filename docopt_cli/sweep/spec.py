@@ -86,24 +86,15 @@ class Range(_Model):
 
 def _split(value) -> tuple[float, str]:
     """A range end as a finite number and its unit, the number read as every quantity's is
-    (:func:`~docopt_cli.config.quantities.split_number`: ``1_000``, ``30,5``, ``1e400`` and
+    (:func:`~docopt_cli.config.quantities.number_and_unit`: ``1_000``, ``30,5``, ``1e400`` and
     ``inf`` are refused here, not passed on to each case)."""
-    from ..config.quantities import _check_number_end, split_number
+    from ..config.quantities import number_and_unit
 
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         if not math.isfinite(value):
             raise ValueError(f"{value!r} is not a finite number")
         return float(value), ""
-    text = str(value).strip()
-    split = split_number(text)
-    if split is None:
-        raise ValueError(f"{text[:40]!r} is not a number with a unit")
-    digits, rest = split
-    _check_number_end(text, rest, " with a unit")
-    number = float(digits)
-    if not math.isfinite(number):
-        raise ValueError(f"{text[:40]!r} is not a finite number")
-    return number, rest.strip()
+    return number_and_unit(str(value))
 
 
 class Routes(_Model):
