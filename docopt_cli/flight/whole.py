@@ -375,10 +375,13 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
 
     def phases_at(metre: float):
         if metre not in cache:
+            # the phases at the nearest price flown so far start the searches (a warm start
+            # that falls back on the whole grid where the optimum moved too far)
+            near = cache[min(cache, key=lambda g: abs(g - metre))] if cache else (0.0, None, None)
             climb = vertical_phase(problem, "climb", h_a, hc, w1, q1,
                                    Prices(start.weight, start.charge, metre),
                                    plan.min_vertical_rate, _wind_at(m.wind, 0.0, t_hover),
-                                   air=up) \
+                                   warm=near[1], air=up) \
                 if hc > h_a else None
             w2 = float(climb.weight[-1]) if climb else w1
             q2 = float(climb.charge[-1]) if climb else q1
@@ -387,7 +390,7 @@ def _without_cruise(problem: CruiseProblem, plan: FlightPlan, before: list, heig
                                      plan.min_vertical_rate,
                                      _wind_at(m.wind, x_total,
                                               t_hover + (climb.duration if climb else 0.0)),
-                                     air=down) \
+                                     warm=near[2], air=down) \
                 if hc > h_b else None
             covered = sum(p.ground_distance for p in (climb, descent) if p is not None)
             cache[metre] = (covered - x_total, climb, descent)

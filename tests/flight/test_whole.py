@@ -619,3 +619,32 @@ def test_one_pass_phases_in_the_rounds_settle_to_the_fully_settled_flight(make, 
         assert a["time_s"] == pytest.approx(b["time_s"], abs=whole.ROUND_RTOL * quick.flight_time)
         assert a["distance_m"] == pytest.approx(b["distance_m"],
                                                 abs=whole.ROUND_RTOL * problem.mission.distance)
+
+
+@pytest.mark.parametrize("make", [lambda: taxi(altitude=900.0, distance=40e3),
+                                  lambda: e430(altitude=1500.0, distance=30e3)])
+def test_a_flight_with_no_room_to_cruise_is_the_same_from_warm_or_cold_searches(make,
+                                                                              monkeypatch):
+    """With no room to cruise, the price of a ground metre is found by Illinois, each trial
+    flying both phases; their searches start from the phases at the nearest price tried so
+    far. The flight equals the one whose every trial searches from the whole grid to the
+    search's own tolerance (ROUND_RTOL of the route in the distance the phases cover, so of
+    the DOC too: 4e-8 measured on the air taxi), and covers the route."""
+    import docopt_cli.flight.whole as whole
+
+    problem = make()
+    plan = FlightPlan(0.0, 0.0)
+    warm = solve_flight(problem, plan)
+    real = whole.vertical_phase
+    monkeypatch.setattr(whole, "vertical_phase",
+                        lambda *a, **k: real(*a, **{**k, "warm": None}))
+    cold = solve_flight(problem, plan)
+    assert warm.success and cold.success
+    assert [p["name"] for p in warm.phases] == ["climb", "cruise", "descent"]
+    assert [p["distance_m"] for p in warm.phases][1] == 0.0  # no room to cruise
+    assert warm.doc_usd == pytest.approx(cold.doc_usd, rel=whole.ROUND_RTOL)
+    tol = whole.ROUND_RTOL * problem.mission.distance
+    for a, b in zip(warm.phases, cold.phases):
+        assert a["distance_m"] == pytest.approx(b["distance_m"], abs=tol)
+    assert sum(p["distance_m"] for p in warm.phases) == \
+        pytest.approx(problem.mission.distance, abs=2 * tol)
