@@ -4,7 +4,6 @@ still-air comparison is made in wind only."""
 
 from __future__ import annotations
 
-import pytest
 import yaml
 
 from docopt_cli.config import SolveConfig, load_config
@@ -37,5 +36,3 @@ def test_a_whole_flight_in_still_air_has_no_still_air_comparison(monkeypatch, tm
     assert run.still_air is not None and run.still_air.doc_usd < run.solution.doc_usd
     assert run.wind_unaware_note
 
-
-pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
