@@ -30,3 +30,33 @@ def test_a_given_speed_of_sound_is_the_mach_limits_not_the_isas_at_the_altitude(
     assert bound.any()
     np.testing.assert_allclose(sol.airspeed[bound], 0.5 * sound, rtol=1e-12)
     assert sol.airspeed.max() <= 0.5 * sound * (1 + 1e-12)
+
+
+def test_the_wind_unaware_profile_that_breaks_the_reserve_has_no_doc(tmp_path):
+    """The still-air optimum flown in the wind (what ignoring the wind costs) counts only if it
+    keeps what the mission must keep: the E-Fan X's still-air profile leaves 86.8 kC; in a
+    5 m/s headwind (flown here through the exact segments of tests/cruise/test_wind.py) it
+    leaves more than nothing but less than a 70 kC reserve, so there is no wind-unaware DOC,
+    and the note says the reserve (the wind optimum keeps it, with its shadow price)."""
+    import yaml
+
+    from docopt_cli.config import SolveConfig, load_config
+    from docopt_cli.runs import run_solve
+    from tests.cruise.test_wind import fly_reference
+    from tests.problems import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "efanx.yaml").read_text())
+    data["aircraft"] = str(CONFIGS / data["aircraft"])
+    data["mission"].update(course="0 deg", wind={"speed": "5 m/s", "direction": "0 deg"},
+                           reserve_charge="70000 C")
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(data))
+    run = run_solve(load_config(tmp_path / "c.yaml", SolveConfig))
+    assert run.solution.success and run.solution.charge[-1] >= 70000.0 - 1e-3
+    m = run.problem.mission
+    hw, cw = m.wind.at(0.0)
+    assert (hw, cw) == pytest.approx((5.0, 0.0), abs=1e-12)
+    _, tot = fly_reference(run.problem, run.still_air.distance, run.still_air.airspeed, hw, cw)
+    left = m.initial_charge - tot["charge"]
+    assert 0.0 < left < 70000.0
+    assert run.wind_unaware_doc is None
+    assert "reserve" in run.wind_unaware_note
