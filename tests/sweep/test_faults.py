@@ -275,12 +275,13 @@ def test_ctrl_c_stops_within_seconds_and_says_what_was_kept(tmp_path):
     started = time.monotonic()
     proc.send_signal(signal.SIGINT)
     try:
-        _, stderr = proc.communicate(timeout=60)
+        _, stderr = proc.communicate(timeout=120)
     finally:
         _kill_group(proc)
     # it stops, and without finishing the sweep: a liveness bound, generous for a busy
-    # machine (a few seconds when idle), not a timing target
-    assert time.monotonic() - started < 30
+    # machine (a few seconds when idle; 30.3 s once with four test processes on two cores),
+    # not a timing target
+    assert time.monotonic() - started < 60
     assert proc.returncode == 130
     kept = len(lines(out)) - 1
     assert 0 < kept < 1200

@@ -113,7 +113,10 @@ vary:
 
 
 def test_ctrl_c_stops_with_130_and_resume_finishes(tmp_path):
-    path = write_sweep(tmp_path, SLOW)
+    # 400 cases: long enough that the interrupt, sent once four rows are in, finds the sweep
+    # running even when this process is starved on a busy machine (120 were once all done
+    # before it arrived)
+    path = write_sweep(tmp_path, SLOW.replace("num: 60", "num: 200"))
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out", str(out), "-q",
@@ -129,9 +132,10 @@ def test_ctrl_c_stops_with_130_and_resume_finishes(tmp_path):
     assert stderr.strip().splitlines()[-1] == "doc-aero: error: interrupted"
     assert not (out / "results.csv").exists()
     result = CliRunner().invoke(app, ["sweep", str(path), "--out", str(out), "--resume",
-                                      "--json", "-w", "0"])
+                                      "--json", "-w", "2"])
     assert result.exit_code == 0
     summary = json.loads(result.stdout)
-    assert summary["from_checkpoint"] + summary["ran"] == 120
+    assert summary["from_checkpoint"] + summary["ran"] == 400
+    assert summary["from_checkpoint"] >= 4
     assert summary["statuses"]["optimal"] + summary["statuses"].get("battery_depleted", 0) \
-        == 120
+        == 400
