@@ -648,3 +648,29 @@ def test_a_flight_with_no_room_to_cruise_is_the_same_from_warm_or_cold_searches(
         assert a["distance_m"] == pytest.approx(b["distance_m"], abs=tol)
     assert sum(p["distance_m"] for p in warm.phases) == \
         pytest.approx(problem.mission.distance, abs=2 * tol)
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_a_warm_started_phase_settles_its_layers_as_a_cold_one(climb):
+    """vertical_phase's warm start (the same phase at a nearby price) changes where its search
+    starts, not what it finds: by default it settles the layers' weights at the states it flies
+    (as a cold start does), so the phase equals the cold one to the search's resolution; the
+    one-pass form (``settle=False``, for the whole flight's rounds) keeps the warm phase's
+    states and differs by more (the layers' states are the other price's)."""
+    problem = dataclasses.replace(efanx(), aircraft=dataclasses.replace(
+        EFANX_CLIMB, cl_max=1.5))
+    prices = Prices(weight=2.4e-4, charge=0.0, metre=6.5e-3)
+    near = Prices(weight=2.4e-4, charge=0.0, metre=6.5e-3 * 1.05)
+    start, end = (0.0, 8000.0) if climb else (8000.0, 0.0)
+    name = "climb" if climb else "descent"
+    other = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, near)
+    cold = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices)
+    warm = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices, warm=other)
+    once = vertical_phase(problem, name, start, end, 430000.0, 1.5e6, prices, warm=other,
+                          settle=False)
+    # measured: the settled warm phase within 3e-7 of the fuel burnt (the cold one stops
+    # after three passes too), the one-pass one 2e-5 to 3e-4 away
+    burnt = cold.weight[0] - cold.weight[-1]
+    assert abs(warm.weight[-1] - cold.weight[-1]) <= 1e-6 * burnt
+    assert warm.duration == pytest.approx(cold.duration, rel=1e-6)
+    assert abs(once.weight[-1] - cold.weight[-1]) > 10 * abs(warm.weight[-1] - cold.weight[-1])
