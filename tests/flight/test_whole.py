@@ -596,6 +596,16 @@ def test_the_rounds_quick_cruises_change_nothing_and_a_failed_one_is_solved_agai
     assert quick_calls  # the quick solves were tried
 
 
+def _flown_with_phases(monkeypatch, problem, plan, **forced):
+    """The whole flight with every climb and descent searched with ``forced`` keywords of
+    vertical_phase (``settle=True``, ``warm=None``): the reference the speed-ups must meet."""
+    import docopt_cli.flight.whole as whole
+
+    real = whole.vertical_phase
+    monkeypatch.setattr(whole, "vertical_phase", lambda *a, **k: real(*a, **{**k, **forced}))
+    return solve_flight(problem, plan)
+
+
 @pytest.mark.parametrize("make", [efanx, taxi])
 def test_one_pass_phases_in_the_rounds_settle_to_the_fully_settled_flight(make, monkeypatch):
     """In the rounds, a phase warm-started on the same layers takes one pass of its search
@@ -608,10 +618,7 @@ def test_one_pass_phases_in_the_rounds_settle_to_the_fully_settled_flight(make, 
     problem = make()
     plan = FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))
     quick = solve_flight(problem, plan)
-    real = whole.vertical_phase
-    monkeypatch.setattr(whole, "vertical_phase",
-                        lambda *a, **k: real(*a, **{**k, "settle": True}))
-    settled = solve_flight(problem, plan)
+    settled = _flown_with_phases(monkeypatch, problem, plan, settle=True)
     assert quick.success and settled.success
     assert quick.doc_usd == pytest.approx(settled.doc_usd, rel=1e-9)
     assert [a["name"] for a in quick.phases] == [b["name"] for b in settled.phases]
@@ -635,10 +642,7 @@ def test_a_flight_with_no_room_to_cruise_is_the_same_from_warm_or_cold_searches(
     problem = make()
     plan = FlightPlan(0.0, 0.0)
     warm = solve_flight(problem, plan)
-    real = whole.vertical_phase
-    monkeypatch.setattr(whole, "vertical_phase",
-                        lambda *a, **k: real(*a, **{**k, "warm": None}))
-    cold = solve_flight(problem, plan)
+    cold = _flown_with_phases(monkeypatch, problem, plan, warm=None)
     assert warm.success and cold.success
     assert [p["name"] for p in warm.phases] == ["climb", "cruise", "descent"]
     assert [p["distance_m"] for p in warm.phases][1] == 0.0  # no room to cruise
