@@ -34,6 +34,7 @@ the hover height at take-off, drawn through the battery's circuit at the charge 
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from dataclasses import dataclass, field
 
@@ -283,7 +284,7 @@ def _drag(ac, korn, v, lift, rho, sound):
     d = qs * (ac.cd0 + ac.cd2 * cl * cl)
     if korn is not None:
         x = np.maximum(v / sound - korn[0] + cl / korn[1], 0.0)
-        d = d + qs * 20.0 * x ** 4
+        d = d + qs * 20.0 * ((x * x) * (x * x))  # as the compiled search (numpy's ** differs)
     return d
 
 
@@ -440,12 +441,100 @@ class _Layers:
                     span=np.maximum(hi - lo, 0.0) * np.ones_like(vz))
 
 
+#: The phase search: "auto" (compiled once :func:`load_phase_kernel` has loaded it, as a
+#: sweep's workers and the benchmark do), "compiled" (wherever numba is installed) or "numpy".
+#: The results are the same, float for float.
+PHASE_KERNEL = "auto"
+#: The compiled search's module, once :func:`load_phase_kernel` has loaded it.
+_LOADED: list = []
+
+
+def phase_kernel():
+    """The compiled phase search's module, or None where the numpy search runs."""
+    if PHASE_KERNEL == "numpy":
+        return None
+    if PHASE_KERNEL not in ("auto", "compiled"):
+        raise ValueError(f"unknown PHASE_KERNEL {PHASE_KERNEL!r}")
+    if _LOADED:
+        return _LOADED[0]
+    if PHASE_KERNEL == "auto" or importlib.util.find_spec("numba") is None:
+        return None
+    from . import _phase_numba
+
+    return _phase_numba if _phase_numba.AVAILABLE else None
+
+
+def load_phase_kernel() -> bool:
+    """Import numba and load the compiled phase search (compiling it in a fresh environment,
+    a few seconds), for a process that will fly many phases; whether it is loaded (False
+    without numba, or with :data:`PHASE_KERNEL` "numpy")."""
+    if PHASE_KERNEL == "numpy" or importlib.util.find_spec("numba") is None:
+        return False
+    from . import _phase_numba
+
+    if not _phase_numba.AVAILABLE:  # pragma: no cover - numba found but not importable
+        return False
+    for climb in (True, False):  # the argument types of every call
+        one = np.ones(1)
+        layers = _phase_numba.Layers(
+            climb, 1.0, 0.02, 0.04, 0.9, 10.0, False, math.inf, True, True, 0.0, 1.0, 0.0,
+            0.0, 1.0, False, MAX_SIN_GAMMA, *(one * 1e4, one, one * 340.0, one * 400.0,
+                                              one * 0.0, one * 1e5, one * 0.0, one * 0.0,
+                                              one * 0.0, one * 20.0, one * 80.0))
+        grid = np.linspace(0.0, 1.0, 3)
+        _phase_numba._search(layers, one * 50.0, one * 0.5, True, grid, grid, grid, 1, 0.1)
+    _LOADED[:] = [_phase_numba]
+    return True
+
+
+def _kernel_layers(kernel, layers: _Layers):
+    """``layers`` as the compiled search takes them (:data:`._phase_numba.Layers`)."""
+    ac = layers.ac
+    n = layers.w.size
+    per = lambda x: np.ascontiguousarray(np.broadcast_to(  # noqa: E731
+        np.asarray(x, dtype=float).reshape(-1), (n,)))
+    korn = layers.korn if layers.korn is not None else (0.0, 1.0)
+    cap = ac.max_climb_rate if layers.climb else ac.max_descent_rate
+    return kernel.Layers(
+        bool(layers.climb), float(ac.wing_area), float(ac.cd0), float(ac.cd2),
+        float(korn[0]), float(korn[1]), layers.korn is not None,
+        float(cap) if cap is not None else math.inf, bool(np.isfinite(layers.pb).any()),
+        ac.max_descent_rate is None, float(ac.hybridization / ac.electrical_efficiency),
+        float(layers.time_cost), float(layers.jbar_s), float(layers.metre),
+        float(layers.min_rate), bool(np.any(layers.cw)), MAX_SIN_GAMMA,
+        per(layers.w), per(layers.rho), per(layers.sound), per(layers.voc), per(layers.r),
+        per(layers.pb), per(layers.mu), per(layers.hw), per(layers.cw), per(layers.v_lo),
+        per(layers.v_hi))
+
+
+def _search_compiled(kernel, layers: _Layers, warm=None):
+    """:func:`_search` in compiled code."""
+    k = _kernel_layers(kernel, layers)
+    offsets = np.linspace(-1.5, 1.5, ZOOM_POINTS)
+    grid_v, grid_u = np.linspace(0.0, 1.0, GRID_V), np.linspace(0.0, 1.0, GRID_U)
+    if warm is not None:
+        v, u, best, fell = kernel._search(
+            k, np.ascontiguousarray(warm[0], dtype=float),
+            np.ascontiguousarray(warm[1], dtype=float), True, grid_v, grid_u, offsets,
+            WARM_ZOOMS, WARM_SPAN)
+        if not fell:
+            return v, u, best
+    empty = np.empty(k.w.size)
+    v, u, best, _ = kernel._search(k, empty, empty, False, grid_v, grid_u, offsets, ZOOMS,
+                                   WARM_SPAN)
+    return v, u, best
+
+
 def _search(layers: _Layers, warm=None):
     """The minimizing ``(v, u)`` of each layer: a grid, zoomed around each layer's best.
 
     ``warm``: ``(v, u)`` of each layer from a search at nearby prices; the zoom starts there
     at WARM_SPAN of the ranges, and falls back to the whole grid where a layer's best leaves
-    that first window (the optimum moved further than a warm start may assume)."""
+    that first window (the optimum moved further than a warm start may assume). In compiled
+    code where :func:`phase_kernel` has it (the same floats)."""
+    kernel = phase_kernel()
+    if kernel is not None:
+        return _search_compiled(kernel, layers, warm)
     lo, hi = layers.v_lo.reshape(-1, 1), layers.v_hi.reshape(-1, 1)
     n = lo.shape[0]
     rows = np.arange(n)

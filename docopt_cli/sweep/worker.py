@@ -175,6 +175,7 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
     results: dict[int, tuple] = {}
     groups: dict[tuple, list] = {}
     problems = {}
+    whole = 0
     for item in ready:
         cfg = item[1]
         try:
@@ -190,6 +191,12 @@ def _solve_rows(ctx, ready, stats) -> dict[int, dict[str, Any]]:
             groups.setdefault(tuple(sorted(options.items())), []).append(item)
         else:  # limits, reserves, wind: run_solve (and the optima it compares with)
             groups.setdefault(("scalar",), []).append(item)
+            if getattr(cfg.mission, "profile", None) == "whole":
+                whole += 1
+    if whole > 1:  # the compiled phase search: loaded once a worker process, same results
+        from ..flight.vertical import load_phase_kernel
+
+        load_phase_kernel()
     for key, items in groups.items():
         if key != ("scalar",):
             try:
