@@ -13,15 +13,17 @@ it and of the E-Fan X with a resistive pack, against the paper's solver on the s
 where they coincide.
 
 A third table times the whole flight (issue 23): each shipped whole-flight config as `solve`
-runs it (the altitude choice, the reserve by rule), and one fixed-altitude flight of each of
-the reference's examples beside the independent direct transcription of
-tests/reference_whole.py (SLSQP over piecewise-constant controls), in the same run. OpenAP's
+runs it (the altitude choice, the reserve by rule), with the numpy phase search and, side by
+side in the same run where numba is installed, the compiled one (a sweep's workers use it),
+and one fixed-altitude flight of each of the reference's examples beside the independent
+direct transcription of tests/reference_whole.py (SLSQP over piecewise-constant controls), in the same run. OpenAP's
 optimizer (opentop, CompleteFlight, CasADi/IPOPT collocation) takes about 90 s for an airliner
 flight on a machine like this one (the issue's measurement; opentop is not installed here).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import platform
 import statistics
@@ -100,15 +102,23 @@ def main():
                         sol.status.value))
 
     whole = []
+    from docopt_cli.flight import vertical
     from docopt_cli.runs import run_solve
 
+    compiled = vertical.load_phase_kernel()  # numba's import and the cached kernel's load
     for name in ("efanx-whole", "e430-whole", "air-taxi-whole"):
         cfg = load_config(ROOT / "configs" / f"{name}.yaml", SolveConfig)
-        run = run_solve(cfg)
-        t = timed(lambda: run_solve(cfg), max(3, repeat // 10))
+        times = {}
+        for mode in ("numpy", "compiled") if compiled else ("numpy",):
+            vertical.PHASE_KERNEL = mode  # the phase search's: the same floats either way
+            run = run_solve(cfg)
+            times[mode] = timed(lambda: run_solve(cfg), max(3, repeat // 10))
+        vertical.PHASE_KERNEL = "auto"
+        t, tc = times["numpy"], times.get("compiled", (math.nan, math.nan))
         # the candidates flown (those above the aircraft's ceiling are listed, not flown)
         n = max(sum(a["status"] != "above_ceiling" for a in run.solution.altitudes), 1)
-        whole.append((name, t[0], t[1], n, run.solution.cruise_altitude, run.solution.doc_usd))
+        whole.append((name, t[0], t[1], n, run.solution.cruise_altitude, run.solution.doc_usd,
+                      tc[0], t[0] / tc[0]))
     from tests import reference_whole as reference
     from tests.flight.against_reference import solve_dict
 
@@ -154,11 +164,12 @@ def main():
         print(f"| {g[0]} | {g[1]:.1f} | {g[2]:.1f} | {g[3]} | {g[4]} | {g[5]} |")
     print()
     print("| whole-flight config | solve [s] median | min | candidate altitudes flown | per "
-          "candidate [ms] | chosen [m] | DOC [USD] |")
-    print("|---|---|---|---|---|---|---|")
+          "candidate [ms] | chosen [m] | DOC [USD] | compiled phase search [s] median | "
+          "ratio |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for w in whole:
         print(f"| {w[0]} | {w[1]:.2f} | {w[2]:.2f} | {w[3]} | {w[1] / w[3] * 1e3:.0f} | "
-              f"{w[4]:.0f} | {w[5]:.4g} |")
+              f"{w[4]:.0f} | {w[5]:.4g} | {w[6]:.2f} | {w[7]:.2f}x |")
     print()
     print("| fixed-altitude whole flight | ours [ms] | direct transcription [s] | ratio | "
           "DOC ours | DOC transcription |")
