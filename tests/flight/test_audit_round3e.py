@@ -38,3 +38,25 @@ def test_a_reserve_draws_the_current_of_the_packs_circuit(resistance):
     assert math.isclose(flown.energy, volts * current * duration, rel_tol=1e-9)
     if resistance:  # the losses show: more than P / V
         assert flown.charge > p / volts * duration * (1 + 1e-4)
+
+
+@pytest.mark.parametrize("cap", [2, 3])
+def test_a_flight_that_does_not_settle_in_its_rounds_says_how_many(cap, monkeypatch):
+    """The climb-cruise-descent fixed point held to ``cap`` rounds (the E-Fan X needs about
+    five): no verdict (shooting_failed, no profile), the message naming the rounds it was
+    allowed and a distance still moving by more than the convergence test's tolerance; with
+    the real cap the same flight settles, in more rounds than ``cap``."""
+    import re
+
+    from docopt_cli.cruise import Status
+    from docopt_cli.flight import FlightPlan, solve_flight, whole
+    from tests.flight.test_whole import efanx
+
+    settled = solve_flight(efanx(), FlightPlan(0.0, 0.0))
+    assert settled.has_profile and settled.rounds > cap
+    monkeypatch.setattr(whole, "ROUNDS", cap)
+    flight = solve_flight(efanx(), FlightPlan(0.0, 0.0))
+    assert flight.status is Status.SHOOTING_FAILED and not flight.has_profile
+    assert f"did not settle in {cap} rounds" in flight.message
+    moved = float(re.search(r"still moved by ([0-9.e+-]+) m", flight.message).group(1))
+    assert moved > whole.ROUND_RTOL * 450e3
