@@ -49,3 +49,34 @@ def test_profile_longitudes_west_of_greenwich_are_negative_as_the_route_gives_th
         cols = profile_columns(load_config(path, SolveConfig), run.solution)
         np.testing.assert_allclose(cols["lon"], -10.0, atol=1e-9)
         np.testing.assert_allclose(cols["lat"][[0, -1]], [40.0, 43.0], atol=1e-9)
+
+
+def test_each_phase_of_a_whole_flight_meets_the_wind_of_the_time_it_is_flown(tmp_path):
+    """A file whose wind is the same everywhere but grows in time, a north wind of 5 m/s more
+    each hour from 00Z (linear between its two valid times, 00Z and 12Z): along a meridian
+    every layer of the climb and of the descent, and every cruise sample, meets a headwind of
+    5 m/s times the hours since 00Z at the time the profile says it is flown (departure
+    03:00Z), by hand; a descent read at any other time of the flight (its start, the
+    departure) would meet a wind several m/s away."""
+    from tests.weather.test_whole_flight import _config as whole_config
+    from tests.weather.test_whole_flight import _run
+
+    _uniform_file(tmp_path / "w.nc", east=0.0, north=0.0)
+    with xr.open_dataset(tmp_path / "w.nc") as ds:
+        grown = ds.load()
+    grown["v"][1] = -60.0  # from the north: 60 m/s at 12Z
+    grown.to_netcdf(tmp_path / "w2.nc", engine="netcdf4")
+    weather = {"file": "w2.nc", "departure": "2017-01-01T03:00Z", "hold_edges": True}
+    run = _run(whole_config(tmp_path, weather, route=MERIDIAN))
+    s = run.solution
+    assert s.success and run.weather["rounds"] >= 2
+    hours = 3.0 + np.asarray(s.time) / 3600.0
+    expected = 5.0 * hours
+    for name in ("climb", "cruise", "descent"):
+        rows = np.flatnonzero(s.phase == name)
+        # a layer flies the wind at its middle (a layer's time is a few tens of seconds:
+        # 0.05 m/s of this wind); the times are the last round's, settled to a second
+        np.testing.assert_allclose(s.headwind[rows], expected[rows], rtol=0, atol=0.08)
+    descent = s.phase == "descent"
+    assert np.ptp(expected[descent]) > 0.2  # the descent's own minutes show
+    assert np.min(expected[descent]) - expected[0] > 1.5  # far from the departure's wind
