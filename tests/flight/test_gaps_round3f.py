@@ -1,0 +1,77 @@
+"""Gaps before the sixth audit in the whole flight's reports (mutants planted by hand, each
+survived the suite): every expected figure is worked out here by hand from the polar, the
+paper's constant-voltage battery and the rule's minutes, not copied from the package."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from docopt_cli.flight import FlightPlan, Reserve, fly
+from docopt_cli.flight.mission import Arrival
+from tests.flight.test_whole import E430_CLIMB, e430, isa
+
+KWH = 3.6e6
+
+
+def test_the_reserve_block_reports_the_reserve_flights_own_charge_not_the_floor_under_it():
+    # the e430 (all electric, 133.2 V constant, eta 0.7, S 11.37 m^2, CD0 0.035, CD2 0.009,
+    # 4600 N) with a battery floor of 5 % under a reserve its short flight keeps anyway: the
+    # reserve's charge is what its 10 min and 5 km alternate at the final cruise airspeed
+    # draw, P t / U, whatever the floor (a mutant that reports the start charge, floor
+    # included, is off by the floor)
+    floor = 0.05 * E430_CLIMB.battery_charge_capacity
+    problem = e430(altitude=900.0, distance=15e3, reserve_charge=floor)
+    reserve = Reserve.by_rule("custom", alternate=5e3, minutes=600.0, speed="cruise")
+    sol = fly(problem, FlightPlan(), (900.0,), reserve=reserve)
+    assert sol.success
+    v = float(sol.cruise.airspeed[-1])
+    q = 0.5 * isa(900.0)[0] * v * v * 11.37
+    power = (q * 0.035 + 0.009 * 4600.0 ** 2 / q) * v / 0.7
+    seconds = 600 + 5e3 / v
+    charge = power * seconds / 133.2
+    block = sol.reserve
+    assert block["charge_ah"] == pytest.approx(charge / 3600.0, rel=1e-8)
+    assert block["energy_kwh"] == pytest.approx(charge * 133.2 / KWH, rel=1e-8)
+    assert block["duration_s"] == pytest.approx(seconds, rel=1e-12)
+    assert block["airspeed_mps"] == v
+    assert block["minutes"] == 10.0
+    # what must remain at landing is the floor plus the reserve flight, and it does
+    assert block["landing_charge_needed_ah"] == pytest.approx((floor + charge) / 3600.0,
+                                                              rel=1e-8)
+    assert sol.charge[-1] > floor + charge
+
+
+def _at_time_price(problem, price):
+    return dataclasses.replace(problem, costs=dataclasses.replace(problem.costs, time=price))
+
+
+def test_an_arrival_at_exactly_the_slowest_flights_time_is_met_at_no_time_price():
+    # docs/whole-flight.md: the flight time falls as the time price rises, the slowest sensible
+    # flight is the one with no time cost. Its own flight time is therefore reachable, at an
+    # implied price of 0 USD/h (a mutant that widens the "too late" test by the tolerance
+    # refuses it as infeasible)
+    problem = e430(altitude=900.0)
+    slowest = fly(_at_time_price(problem, 0.0), FlightPlan(), (900.0,))
+    assert slowest.success
+    sol = fly(problem, FlightPlan(), (900.0,), arrival=Arrival(flight_time=slowest.flight_time))
+    assert sol.success, sol.message
+    assert sol.flight_time == slowest.flight_time
+    assert sol.arrival["implied_time_cost_usd_per_h"] == 0.0
+    # priced at the config's own time cost: the zero-price flight's DOC plus its time at it
+    assert sol.doc_time[-1] == pytest.approx(problem.costs.time * sol.flight_time, rel=1e-12)
+
+
+def test_an_arrival_beyond_an_hour_is_quoted_in_hours_minutes_and_seconds():
+    # 7384 s is 2 h 3 min 4 s by hand (7384 = 2 * 3600 + 3 * 60 + 4); the e430's slowest
+    # sensible flight over 30 km takes well under that, so the time cannot be met and the
+    # verdict quotes it (minutes within the hour, not 123 of them)
+    problem = e430(altitude=900.0)
+    sol = fly(problem, FlightPlan(), (900.0,), arrival=Arrival(flight_time=7384.0))
+    assert not sol.success and str(sol.status) == "arrival_infeasible"
+    assert "no flight meets a flight time of 2 h 03 min 04 s (7384.0 s)" in sol.message
+    window = fly(problem, FlightPlan(), (900.0,), arrival=Arrival(after=3 * 3600.0 + 59.6))
+    assert not window.success
+    # 10859.6 s rounds to 10860 s = 3 h 01 min 00 s
+    assert "between 3 h 01 min 00 s (10859.6 s) and any" in window.message
