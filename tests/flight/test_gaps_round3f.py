@@ -8,9 +8,10 @@ import dataclasses
 
 import pytest
 
-from docopt_cli.flight import FlightPlan, Reserve, fly
+from docopt_cli.flight import FlightPlan, Hover, Reserve, fly, solve_flight
 from docopt_cli.flight.mission import Arrival
-from tests.flight.test_whole import E430_CLIMB, e430, isa
+from docopt_cli.model import Costs
+from tests.flight.test_whole import E430_CLIMB, TAXI, e430, isa, taxi
 
 KWH = 3.6e6
 
@@ -75,3 +76,21 @@ def test_an_arrival_beyond_an_hour_is_quoted_in_hours_minutes_and_seconds():
     assert not window.success
     # 10859.6 s rounds to 10860 s = 3 h 01 min 00 s
     assert "between 3 h 01 min 00 s (10859.6 s) and any" in window.message
+
+
+def test_a_fuel_only_vtol_with_an_empty_battery_hovers_on_its_fuel():
+    # the taxi as a thermal helicopter (hybridization 0, TSFC 1e-5 kg/(N s)), its battery
+    # empty and no battery reserve: the hover draws no charge, so it leaves exactly the reserve
+    # (0 Ah above 0 Ah), which is not "more than on board"; the take-off hover burns, by hand,
+    # S_fc W t = 1e-5 * 2177 g0 * 30 s of fuel (thrust W in hover, eq. 5 of the paper)
+    thermal = dataclasses.replace(TAXI, hybridization=0.0, tsfc=1e-5)
+    base = taxi()
+    problem = dataclasses.replace(base, aircraft=thermal, costs=Costs(0.2, 0.15 / KWH, 0.8),
+                                  mission=dataclasses.replace(base.mission, initial_charge=0.0,
+                                                              reserve_charge=0.0))
+    sol = solve_flight(problem, FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
+    assert sol.success, sol.message
+    assert sol.charge.max() == 0.0
+    hover = sol.phases[0]
+    assert hover["name"] == "hover_takeoff"
+    assert hover["fuel_kg"] == pytest.approx(1e-5 * 2177 * 9.80665 * 30.0, rel=1e-12)
