@@ -77,3 +77,115 @@ def test_a_holding_reserve_holds_1500_ft_above_the_destination_by_default():
                          "contingency": "5 %", "alternate": "12 km"}).core_reserve()
     assert r.holding_altitude == pytest.approx(304.8, abs=1e-9)
     assert (r.contingency, r.alternate) == (pytest.approx(0.05), 12e3)
+
+
+def test_a_cruise_altitude_at_the_departure_plus_the_hover_height_is_allowed():
+    # docs/whole-flight.md: with the departure and destination at the cruise altitude and no
+    # climb the whole flight is the cruise; the config refuses only a cruise altitude *below*
+    # the ends (with the hover height): 285 m + the 15 m hover is 300 m
+    ok = _config(altitude="300 m", departure_elevation="285 m", destination_elevation="0 m")
+    assert ok.mission.altitude == 300.0
+    with pytest.raises(ValidationError, match="below the departure or destination"):
+        _config(altitude="299.99 m", departure_elevation="285 m")
+    # a list whose highest candidate is exactly at the floor is allowed too
+    assert _config(altitude=["200 m", "300 m"],
+                   destination_elevation="285 m").mission.altitude_candidates == (200.0, 300.0)
+
+
+# --- the battery's and the wave drag's config (docs/configs.md) --------------------------------
+
+E430 = yaml.safe_load((CONFIGS / "aircraft" / "e430.yaml").read_text())
+
+
+def _aircraft(**keys):
+    from docopt_cli.config.solve import AircraftConfig
+
+    return AircraftConfig.model_validate({**E430, **keys})
+
+
+def test_a_constant_battery_voltage_runs_from_1_v_to_100_kv():
+    # docs/configs.md: "a number, 1 V to 100 kV (the paper's constant voltage)"
+    assert _aircraft(battery_voltage="1 V").battery_voltage == 1.0
+    assert _aircraft(battery_voltage="100 kV").battery_voltage == 1e5
+    for bad in ("0.99 V", "100.001 kV"):
+        with pytest.raises(ValidationError):
+            _aircraft(battery_voltage=bad)
+
+
+def test_a_voltage_table_runs_from_empty_to_full_strictly_increasing():
+    # "{state_of_charge: [0, ..., 1], volts: [...]} (a table, linear between points)"
+    ok = _aircraft(battery_voltage={"state_of_charge": [0, 0.5, 1], "volts": [100, 120, 140]})
+    assert ok.open_circuit_voltage().at(0.75)[0] == pytest.approx(130.0)
+    with pytest.raises(ValidationError, match="must run from 0 to 1"):
+        _aircraft(battery_voltage={"state_of_charge": [0, 0.9], "volts": [100, 140]})
+    with pytest.raises(ValidationError, match="must increase"):
+        _aircraft(battery_voltage={"state_of_charge": [0, 0.5, 0.5, 1],
+                                   "volts": [100, 110, 120, 140]})
+    with pytest.raises(ValidationError, match=r"volts must lie in \(0, 100 kV\]"):
+        _aircraft(battery_voltage={"state_of_charge": [0, 1], "volts": [0, 140]})
+    assert _aircraft(battery_voltage={"state_of_charge": [0, 1],
+                                      "volts": [1e-3, 1e5]}).open_circuit_voltage().values \
+        == (1e-3, 1e5)
+
+
+def test_a_voltage_range_may_be_flat_but_not_rise_as_it_empties():
+    # "empty must not exceed full": equal ends are a constant voltage written as a range
+    flat = _aircraft(battery_voltage={"full": "133.2 V", "empty": "133.2 V"})
+    assert flat.open_circuit_voltage().values == (133.2, 133.2)
+    with pytest.raises(ValidationError, match="empty must not exceed full"):
+        _aircraft(battery_voltage={"full": "133.2 V", "empty": "133.3 V"})
+
+
+def test_a_resistance_table_may_be_zero_and_up_to_1000_ohm():
+    # ResistanceTable: "ohms must lie in [0, 1000]" (a lossless end of the table is allowed)
+    ok = _aircraft(battery_resistance={"state_of_charge": [0, 1], "ohms": [0, 1000]})
+    assert ok.battery_resistance.table().values == (0.0, 1000.0)
+    with pytest.raises(ValidationError, match=r"ohms must lie in \[0, 1000\]"):
+        _aircraft(battery_resistance={"state_of_charge": [0, 1], "ohms": [0, 1000.5]})
+
+
+def test_the_woehler_curve_defaults_to_depth_0_8_and_exponent_1_5():
+    # docs/configs.md: "{pack_price, cycle_life, at_depth, exponent} (USD, cycles, depth 0.8
+    # and exponent 1.5 by default)"
+    from docopt_cli.config.battery import WoehlerConfig
+
+    core = WoehlerConfig(pack_price="20000 USD", cycle_life=3000).to_core()
+    assert (core.pack_price, core.cycle_life, core.at_depth, core.exponent) == \
+        (20000.0, 3000.0, 0.8, 1.5)
+
+
+def test_the_wave_drag_bounds_are_open_where_the_model_says():
+    # WaveDragConfig: thickness ratio in (0, 0.5), sweep in [0, 60) deg, airfoil factor in
+    # (0.5, 1.2], 0.87 by default (Korn's conventional sections)
+    from docopt_cli.config.battery import WaveDragConfig
+
+    ok = WaveDragConfig(sweep="59.9 deg", thickness_ratio=0.499)
+    assert ok.airfoil_factor == 0.87
+    assert WaveDragConfig(sweep=0, thickness_ratio=0.1, airfoil_factor=1.2).airfoil_factor == 1.2
+    for bad in (dict(sweep="60 deg", thickness_ratio=0.1),
+                dict(sweep=10, thickness_ratio=0.5),
+                dict(sweep=10, thickness_ratio=0.1, airfoil_factor=0.5)):
+        with pytest.raises(ValidationError):
+            WaveDragConfig(**bad)
+
+
+def test_a_cut_off_between_the_empty_and_full_voltage_is_allowed():
+    # "min_battery_voltage: must be below the full battery's voltage" (the full one, 400 V
+    # here, not the empty one's 300 V)
+    pack = {"battery_voltage": {"full": "400 V", "empty": "300 V"}}
+    assert _aircraft(**pack, min_battery_voltage="350 V").min_battery_voltage == 350.0
+    with pytest.raises(ValidationError, match="below the full battery's voltage"):
+        _aircraft(**pack, min_battery_voltage="400 V")
+
+
+def test_a_c_rate_is_a_current_of_that_many_capacities_an_hour():
+    # 13.32 kWh at 133.2 V is 100 Ah = 360,000 C; 3 C is 300 A
+    core = _aircraft(max_c_rate="3 /h", battery_resistance="0.01 ohm").to_core()
+    assert core.battery.max_current == pytest.approx(300.0, rel=1e-12)
+    assert core.battery.charge_capacity == pytest.approx(360000.0, rel=1e-12)
+
+
+def test_the_empty_mass_must_be_below_the_maximum_take_off_mass():
+    with pytest.raises(ValidationError, match="empty_mass must be below max_takeoff_mass"):
+        _aircraft(empty_mass="472 kg")
+    assert _aircraft(empty_mass="471.9 kg").empty_mass == 471.9
