@@ -189,3 +189,22 @@ def test_the_empty_mass_must_be_below_the_maximum_take_off_mass():
     with pytest.raises(ValidationError, match="empty_mass must be below max_takeoff_mass"):
         _aircraft(empty_mass="472 kg")
     assert _aircraft(empty_mass="471.9 kg").empty_mass == 471.9
+
+
+def test_the_least_vertical_rate_is_500_ft_per_minute_by_default():
+    # docs: 500 ft/min, the rate air traffic control expects (AIM 4-4-10): 500 * 0.3048 / 60
+    # = 2.54 m/s, and it reaches the core's flight plan
+    cfg = _config()
+    assert cfg.mission.min_vertical_rate == pytest.approx(2.54, abs=1e-12)
+    assert cfg.flight_plan().min_vertical_rate == pytest.approx(2.54, abs=1e-12)
+
+
+def test_a_hover_rises_at_most_1000_m_and_lasts_at_most_an_hour():
+    # HoverConfig: height in [0, 1000] m, take-off and landing times in [0, 3600] s
+    hover = {"takeoff": "1 h", "landing": 0, "height": "1000 m"}
+    ok = _config(hover=hover, altitude="1500 m")
+    assert (ok.mission.hover.takeoff, ok.mission.hover.height) == (3600.0, 1000.0)
+    for bad in ({**hover, "height": "1000.5 m"}, {**hover, "takeoff": "3601 s"},
+                {**hover, "landing": "3601 s"}):
+        with pytest.raises(ValidationError, match="less than or equal to"):
+            _config(hover=bad, altitude="1500 m")
