@@ -1,0 +1,87 @@
+"""Gaps before the sixth audit in the weather reader's units and plausibility checks (mutants
+planted by hand, each survived the suite): the factors are the units' definitions (the knot is
+1,852 m an hour, 0 degC is 273.15 K, a kilopascal 1,000 Pa and a millibar 100 Pa), the ranges
+docs/weather.md's ("winds within 250 m/s, temperatures 120 to 350 K")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from docopt_cli.weather import WeatherFileError, read_weather
+
+from .test_read import _dataset
+
+KNOT = 1852.0 / 3600.0
+
+
+def _write(tmp_path, ds, name="w.nc"):
+    path = tmp_path / name
+    ds.to_netcdf(path, engine="netcdf4")
+    return path
+
+
+@pytest.mark.parametrize("unit", ["knots", "knot", "kt", "kn"])
+def test_a_wind_in_knots_is_read_as_1852_m_an_hour(tmp_path, unit):
+    ds = _dataset()
+    raw = ds["u"].values.astype(float)
+    for v in ("u", "v"):
+        ds[v].attrs["units"] = unit
+    grid = read_weather(_write(tmp_path, ds, f"{unit}.nc")).grid(0)
+    # (time, level, lat, lon) with levels increasing in pressure: 500 hPa first, as written
+    # 850 then 500: the level axis reversed
+    np.testing.assert_allclose(grid.variables["u"].values, raw[:, ::-1] * KNOT, rtol=1e-6)
+
+
+@pytest.mark.parametrize(("unit", "offset"), [("degC", 273.15), ("celsius", 273.15),
+                                              ("K", 0.0), ("kelvin", 0.0)])
+def test_a_temperature_in_celsius_is_read_plus_273_15(tmp_path, unit, offset):
+    ds = _dataset()
+    celsius = np.array([-10.0, -40.0])[None, :, None, None] * np.ones(ds["u"].shape)
+    ds["t"] = (ds["u"].dims, celsius + (273.15 - offset), {"units": unit})
+    grid = read_weather(_write(tmp_path, ds)).grid(0)
+    t = grid.variables["t"].values
+    # 500 hPa (-40 degC) first, then 850 hPa (-10 degC)
+    np.testing.assert_allclose(t[:, 0], 233.15, rtol=1e-12)
+    np.testing.assert_allclose(t[:, 1], 263.15, rtol=1e-12)
+
+
+@pytest.mark.parametrize(("unit", "per_hpa"), [("kPa", 0.1), ("mbar", 1.0), ("mb", 1.0),
+                                               ("millibars", 1.0), ("hPa", 1.0),
+                                               ("Pa", 100.0)])
+def test_level_pressures_in_each_unit(tmp_path, unit, per_hpa):
+    # the same levels, 850 and 500 hPa, written in each unit (85 and 50 kPa, 85,000 Pa, ...)
+    ds = _dataset()
+    ds = ds.assign_coords(isobaricInhPa=ds["isobaricInhPa"].values * per_hpa)
+    ds["isobaricInhPa"].attrs["units"] = unit
+    grid = read_weather(_write(tmp_path, ds)).grid(0)
+    np.testing.assert_allclose(grid.variables["u"].pressure, [50000.0, 85000.0], rtol=1e-12)
+
+
+@pytest.mark.parametrize(("kelvin", "ok"), [(120.0, True), (350.0, True), (119.5, False),
+                                            (350.5, False)])
+def test_temperatures_from_120_to_350_k_are_plausible(tmp_path, kelvin, ok):
+    ds = _dataset()
+    ds["t"] = (ds["u"].dims, np.full(ds["u"].shape, 250.0), {"units": "K"})
+    ds["t"][0, 0, 0, 0] = kelvin
+    path = _write(tmp_path, ds)
+    if ok:
+        assert read_weather(path).grid(0).variables["t"].values.min() == min(kelvin, 250.0)
+    else:
+        with pytest.raises(WeatherFileError, match="outside the plausible 120 to 350"):
+            read_weather(path)
+
+
+@pytest.mark.parametrize(("speed", "ok"), [(-250.0, True), (250.0, True), (-250.5, False),
+                                           (250.5, False)])
+def test_winds_within_250_m_per_s_are_plausible(tmp_path, speed, ok):
+    ds = _dataset()
+    u = ds["u"].values.astype("float64")
+    u[0, 0, 0, 0] = speed
+    ds["u"] = (ds["u"].dims, u, {"units": "m s-1"})
+    path = _write(tmp_path, ds)
+    if ok:
+        assert speed in read_weather(path).grid(0).variables["u"].values
+    else:
+        with pytest.raises(WeatherFileError, match="outside the plausible -250 to 250"):
+            read_weather(path)
