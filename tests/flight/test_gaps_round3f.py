@@ -94,3 +94,14 @@ def test_a_fuel_only_vtol_with_an_empty_battery_hovers_on_its_fuel():
     hover = sol.phases[0]
     assert hover["name"] == "hover_takeoff"
     assert hover["fuel_kg"] == pytest.approx(1e-5 * 2177 * 9.80665 * 30.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(("departure", "destination", "hover"), [
+    (0.0, 800.0, None), (800.0, 0.0, None), (0.0, 590.0, Hover(30.0, 45.0, 15.0))])
+def test_a_cruise_below_either_end_is_refused_by_the_api(departure, destination, hover):
+    # solve_flight: "the cruise altitude is below the departure or destination (with the hover
+    # height)": at 600 m, an end at 800 m (or 590 m plus a 15 m hover) lies above it, whichever
+    # end it is
+    problem = taxi(altitude=600.0)
+    with pytest.raises(ValueError, match="is below the departure or destination"):
+        solve_flight(problem, FlightPlan(departure, destination, hover))
