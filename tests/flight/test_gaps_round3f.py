@@ -105,3 +105,30 @@ def test_a_cruise_below_either_end_is_refused_by_the_api(departure, destination,
     problem = taxi(altitude=600.0)
     with pytest.raises(ValueError, match="is below the departure or destination"):
         solve_flight(problem, FlightPlan(departure, destination, hover))
+
+
+def test_with_no_room_to_cruise_a_reserve_just_under_the_landing_charge_is_kept():
+    # the taxi over 14 km at 300 m: the climb and descent meet with no cruise between (as in
+    # tests/flight/test_audit_round3b.py); with no cruise to trade it, the reserve does not
+    # change the phases, so a reserve 1e-5 of the pack below what the flight lands with is
+    # kept (a verdict widened by a tolerance of 1e-3 of the pack refuses it), and one 1e-5
+    # above is not
+    from tests.flight.test_audit_round3b import _taxi as taxi_at
+
+    plan = FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0))
+    problem = taxi_at(altitude=300.0, distance=14e3)
+    free = solve_flight(problem, plan)
+    assert free.success and [p["distance_m"] for p in free.phases][2] == 0.0  # no cruise
+    cap = TAXI.battery_charge_capacity
+    land = float(free.charge[-1])
+
+    def with_reserve(r):
+        m = dataclasses.replace(problem.mission, reserve_charge=r)
+        return solve_flight(dataclasses.replace(problem, mission=m), plan)
+
+    kept = with_reserve(land - 1e-5 * cap)
+    assert kept.success, kept.message
+    assert float(kept.charge[-1]) == pytest.approx(land, rel=1e-9)
+    short = with_reserve(land + 1e-5 * cap)
+    assert not short.success and str(short.status) == "battery_depleted"
+    assert "with no room to cruise" in short.message
