@@ -132,3 +132,18 @@ def test_with_no_room_to_cruise_a_reserve_just_under_the_landing_charge_is_kept(
     short = with_reserve(land + 1e-5 * cap)
     assert not short.success and str(short.status) == "battery_depleted"
     assert "with no room to cruise" in short.message
+
+
+def test_a_hover_the_pack_cannot_power_is_a_phase_verdict_in_words():
+    # docs/errors.md's class 3 messages are sentences: the phase is named in words ("the hover
+    # takeoff cannot be flown at 0 m: ..."), not by its identifier; the pack here delivers at
+    # most 700 V * 100 A = 70 kW, far below the taxi's hover (momentum theory: some 400 kW)
+    from docopt_cli.battery import Battery, Table
+
+    pack = Battery(Table.constant(700.0), Table.constant(0.0), TAXI.battery_charge_capacity,
+                   max_current=100.0)
+    problem = dataclasses.replace(taxi(), aircraft=dataclasses.replace(TAXI, battery=pack))
+    sol = solve_flight(problem, FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
+    assert not sol.success and str(sol.status) == "phase_infeasible"
+    assert sol.message.startswith("the hover takeoff cannot be flown at 0 m: the hover needs ")
+    assert "which delivers at most 70 kW (max battery current)" in sol.message
