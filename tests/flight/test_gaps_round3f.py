@@ -5,6 +5,7 @@ paper's constant-voltage battery and the rule's minutes, not copied from the pac
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import pytest
 
@@ -147,3 +148,29 @@ def test_a_hover_the_pack_cannot_power_is_a_phase_verdict_in_words():
     assert not sol.success and str(sol.status) == "phase_infeasible"
     assert sol.message.startswith("the hover takeoff cannot be flown at 0 m: the hover needs ")
     assert "which delivers at most 70 kW (max battery current)" in sol.message
+
+
+def test_a_whole_flights_battery_loss_counts_its_hovers():
+    # the taxi on an 800 V, 0.05 ohm pack, from and to pads 15 m under its 600 m cruise: the
+    # hovers rise straight to the cruise altitude (no climb, no descent), so the flight's
+    # I^2 R loss is the cruise's plus the two hovers', each at a constant power by momentum
+    # theory, P = (W^1.5 / (FM sqrt(2 rho A)) + W h / t) / eta, drawn at the smaller root
+    # I = 2P / (V + sqrt(V^2 - 4RP)) for its t seconds (all electric: W does not change)
+    from docopt_cli.battery import Battery, Table
+
+    volts, ohms = 800.0, 0.05
+    pack = Battery(Table.constant(volts), Table.constant(ohms), TAXI.battery_charge_capacity)
+    problem = dataclasses.replace(taxi(), aircraft=dataclasses.replace(TAXI, battery=pack))
+    sol = solve_flight(problem, FlightPlan(585.0, 585.0, Hover(30.0, 45.0, 15.0)))
+    assert sol.success, sol.message
+    assert [p["name"] for p in sol.phases] == ["hover_takeoff", "cruise", "hover_landing"]
+    w, rho = 2177 * 9.80665, isa(585.0)[0]
+    induced = w ** 1.5 / (0.7 * math.sqrt(2 * rho * 39.6))
+
+    def loss(power, seconds):
+        i = 2 * power / (volts + math.sqrt(volts ** 2 - 4 * ohms * power))
+        return i * i * ohms * seconds
+
+    hovers = loss((induced + w * 15.0 / 30.0) / 0.85, 30.0) + loss(induced / 0.85, 45.0)
+    assert sol.battery_loss_energy - sol.cruise.battery_loss_energy == pytest.approx(
+        hovers, rel=1e-9)
