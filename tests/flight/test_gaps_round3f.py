@@ -174,3 +174,24 @@ def test_a_whole_flights_battery_loss_counts_its_hovers():
     hovers = loss((induced + w * 15.0 / 30.0) / 0.85, 30.0) + loss(induced / 0.85, 45.0)
     assert sol.battery_loss_energy - sol.cruise.battery_loss_energy == pytest.approx(
         hovers, rel=1e-9)
+
+
+def test_the_cruise_energy_of_a_sagging_pack_is_the_integral_of_its_voltage():
+    # the e430 on a pack whose open-circuit voltage falls from 140 V full to 120 V empty, with
+    # free electricity and a wear price per kWh (so the energy is not read off the electricity
+    # bill): the cruise's chemical energy is the integral of V_oc over the charge it draws,
+    # by hand 120 (q_a - q_b) + 10 (q_a^2 - q_b^2) / Q_cap for V_oc = 120 + 20 Q / Q_cap
+    from docopt_cli.battery import Battery, Table
+
+    cap = E430_CLIMB.battery_charge_capacity
+    pack = Battery(Table((0.0, 1.0), (120.0, 140.0)), Table.constant(0.0), cap)
+    problem = dataclasses.replace(e430(altitude=900.0),
+                                  aircraft=dataclasses.replace(E430_CLIMB, battery=pack),
+                                  costs=Costs(0.0005, 0.0, 0.0, battery_wear=0.1 / KWH))
+    sol = solve_flight(problem, FlightPlan())
+    assert sol.success, sol.message
+    qa, qb = float(sol.cruise.charge[0]), float(sol.cruise.charge[-1])
+    assert qa > qb
+    energy = 120.0 * (qa - qb) + 10.0 * (qa * qa - qb * qb) / cap
+    cruise = next(p for p in sol.phases if p["name"] == "cruise")
+    assert cruise["energy_kwh"] == pytest.approx(energy / KWH, rel=1e-12)
