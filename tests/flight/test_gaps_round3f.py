@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
 import pytest
 
 from docopt_cli.flight import FlightPlan, Hover, Reserve, fly, solve_flight
@@ -195,3 +196,28 @@ def test_the_cruise_energy_of_a_sagging_pack_is_the_integral_of_its_voltage():
     energy = 120.0 * (qa - qb) + 10.0 * (qa * qa - qb * qb) / cap
     cruise = next(p for p in sol.phases if p["name"] == "cruise")
     assert cruise["energy_kwh"] == pytest.approx(energy / KWH, rel=1e-12)
+
+
+@pytest.mark.parametrize("headwind", [8.0, -8.0])
+def test_the_climb_and_descent_ground_speed_is_what_covers_their_ground(headwind):
+    # kinematics: the ground the climb and descent cover in each interval of the profile is
+    # the ground speed times the time; in an 8 m/s head- or tailwind (3 m/s across) the
+    # reported ground speed (the mean of an interval's ends) must say so, within 0.5 % (a
+    # ground speed with the headwind's sign flipped is 16 m/s off); and at each row it is the
+    # wind triangle's: the horizontal airspeed sqrt(v^2 - v_z^2), crabbed into the crosswind,
+    # less the headwind
+    from docopt_cli.model import Wind
+
+    problem = e430(altitude=900.0, wind=Wind.constant(headwind, 3.0))
+    sol = solve_flight(problem, FlightPlan())
+    assert sol.success, sol.message
+    for name in ("climb", "descent"):
+        rows = np.flatnonzero(sol.phase == name)
+        dx, dt = np.diff(sol.distance[rows]), np.diff(sol.time[rows])
+        vg = 0.5 * (sol.ground_speed[rows][1:] + sol.ground_speed[rows][:-1])
+        np.testing.assert_allclose(vg, dx / dt, rtol=0.005)
+        assert np.all(sol.headwind[rows] == headwind)
+        assert np.all(sol.crosswind[rows] == 3.0)
+        v, vz = sol.airspeed[rows], sol.vertical_speed[rows]
+        np.testing.assert_allclose(sol.ground_speed[rows],
+                                   np.sqrt(v * v - vz * vz - 9.0) - headwind, rtol=1e-12)
