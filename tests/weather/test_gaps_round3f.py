@@ -85,3 +85,37 @@ def test_winds_within_250_m_per_s_are_plausible(tmp_path, speed, ok):
     else:
         with pytest.raises(WeatherFileError, match="outside the plausible -250 to 250"):
             read_weather(path)
+
+
+def test_a_level_at_zero_pressure_is_refused(tmp_path):
+    ds = _dataset(levels=(850.0, 0.0))
+    with pytest.raises(WeatherFileError, match="has pressures that are not positive"):
+        read_weather(_write(tmp_path, ds))
+
+
+def test_a_valid_time_given_twice_is_refused(tmp_path):
+    # "valid times must increase strictly"
+    ds = _dataset()
+    t0 = ds["time"].values[0]
+    ds = ds.assign_coords(time=np.array([t0, t0]))
+    with pytest.raises(WeatherFileError, match="valid times must increase strictly"):
+        read_weather(_write(tmp_path, ds))
+
+
+@pytest.mark.parametrize("lat", [(-60.0, 0.0, 91.0), (-91.0, 0.0, 60.0)])
+def test_latitudes_beyond_the_poles_are_refused(tmp_path, lat):
+    ds = _dataset(lat=lat)
+    with pytest.raises(WeatherFileError, match="latitudes must be within -90 to 90 deg"):
+        read_weather(_write(tmp_path, ds))
+    # and the poles themselves are latitudes
+    ok = _dataset(lat=(-90.0, 0.0, 90.0))
+    assert read_weather(_write(tmp_path, ok, "poles.nc")).grid(0).latitude.tolist() == \
+        [-90.0, 0.0, 90.0]
+
+
+def test_an_ensemble_member_numbered_twice_is_refused(tmp_path):
+    ds = _dataset().expand_dims(number=[3, 3])
+    with pytest.raises(WeatherFileError, match="must hold distinct whole numbers"):
+        read_weather(_write(tmp_path, ds))
+    ok = _dataset().expand_dims(number=[3, 5])
+    assert read_weather(_write(tmp_path, ok, "ok.nc")).members == (3, 5)
