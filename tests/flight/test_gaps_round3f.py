@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from docopt_cli.battery import Battery, Table
 from docopt_cli.flight import FlightPlan, Hover, Reserve, fly, solve_flight
 from docopt_cli.flight.mission import Arrival
 from docopt_cli.model import Costs
@@ -140,8 +141,6 @@ def test_a_hover_the_pack_cannot_power_is_a_phase_verdict_in_words():
     # docs/errors.md's class 3 messages are sentences: the phase is named in words ("the hover
     # takeoff cannot be flown at 0 m: ..."), not by its identifier; the pack here delivers at
     # most 700 V * 100 A = 70 kW, far below the taxi's hover (momentum theory: some 400 kW)
-    from docopt_cli.battery import Battery, Table
-
     pack = Battery(Table.constant(700.0), Table.constant(0.0), TAXI.battery_charge_capacity,
                    max_current=100.0)
     problem = dataclasses.replace(taxi(), aircraft=dataclasses.replace(TAXI, battery=pack))
@@ -157,8 +156,6 @@ def test_a_whole_flights_battery_loss_counts_its_hovers():
     # I^2 R loss is the cruise's plus the two hovers', each at a constant power by momentum
     # theory, P = (W^1.5 / (FM sqrt(2 rho A)) + W h / t) / eta, drawn at the smaller root
     # I = 2P / (V + sqrt(V^2 - 4RP)) for its t seconds (all electric: W does not change)
-    from docopt_cli.battery import Battery, Table
-
     volts, ohms = 800.0, 0.05
     pack = Battery(Table.constant(volts), Table.constant(ohms), TAXI.battery_charge_capacity)
     problem = dataclasses.replace(taxi(), aircraft=dataclasses.replace(TAXI, battery=pack))
@@ -182,8 +179,6 @@ def test_the_cruise_energy_of_a_sagging_pack_is_the_integral_of_its_voltage():
     # free electricity and a wear price per kWh (so the energy is not read off the electricity
     # bill): the cruise's chemical energy is the integral of V_oc over the charge it draws,
     # by hand 120 (q_a - q_b) + 10 (q_a^2 - q_b^2) / Q_cap for V_oc = 120 + 20 Q / Q_cap
-    from docopt_cli.battery import Battery, Table
-
     cap = E430_CLIMB.battery_charge_capacity
     pack = Battery(Table((0.0, 1.0), (120.0, 140.0)), Table.constant(0.0), cap)
     problem = dataclasses.replace(e430(altitude=900.0),
@@ -221,3 +216,28 @@ def test_the_climb_and_descent_ground_speed_is_what_covers_their_ground(headwind
         v, vz = sol.airspeed[rows], sol.vertical_speed[rows]
         np.testing.assert_allclose(sol.ground_speed[rows],
                                    np.sqrt(v * v - vz * vz - 9.0) - headwind, rtol=1e-12)
+
+
+def test_a_long_hover_on_a_sagging_pack_draws_the_closed_form_charge():
+    # a lossless pack whose open-circuit voltage is affine in the charge, V = a + B Q, at the
+    # hover's constant power P: dQ/dt = -P / (a + B Q), so a Q + B Q^2 / 2 falls by P t (a
+    # closed form); and with no resistance the chemical energy drawn is P t exactly. A 10 min
+    # hover of the taxi draws some 60 % of the pack, where the current rises by a half
+    from docopt_cli.flight.vertical import hover_phase
+    from tests.flight.test_audit_round3b import _hover_power
+    from tests.flight.test_audit_round3b import _taxi as taxi_at
+
+    cap = TAXI.battery_charge_capacity
+    a, b = 500.0, 400.0
+    pack = Battery(Table((0.0, 1.0), (a, a + b)), Table.constant(0.0), cap)
+    problem = taxi_at(dataclasses.replace(TAXI, battery=pack))
+    w, t = 2177 * 9.80665, 600.0
+    phase = hover_phase(problem, "hover_landing", 0.0, t, 0.0, w, cap, 1.225)
+    power = _hover_power(w, 1.225, 39.6, 0.7) / 0.85
+    slope = b / cap
+    c = a * cap + 0.5 * slope * cap * cap - power * t
+    q_end = (-a + math.sqrt(a * a + 2 * slope * c)) / slope
+    assert 0.5 < (cap - q_end) / cap < 0.7
+    assert phase.charge[-1] == pytest.approx(q_end, rel=1e-6)
+    assert phase.energy[-1] == pytest.approx(power * t, rel=1e-12)
+    assert phase.current[0] == pytest.approx((cap - q_end) / t, rel=1e-6)  # the mean
