@@ -1,0 +1,63 @@
+"""Gaps before the sixth audit in summary.json's figures (mutants planted by hand): each field
+is the definition docs/solve.md and docs/wind.md give it (a DOC rate by the hour, the mean
+ground speed as the distance over the time, the slowest airspeed of the flight in the air,
+not of its hovers, a lift coefficient past 1.4 warned of), worked out here from the solution's
+own arrays by plain arithmetic."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from docopt_cli.flight import FlightPlan, Hover, solve_flight
+from docopt_cli.reports.summary import solve_summary, warnings_for
+from tests.flight.test_whole import isa, taxi
+
+R = dataclasses.replace
+
+
+@pytest.fixture(scope="module")
+def flight():
+    problem = taxi()
+    sol = solve_flight(problem, FlightPlan(0.0, 0.0, Hover(30.0, 45.0, 15.0)))
+    assert sol.success
+    return problem, sol
+
+
+def test_a_whole_flights_summary_figures_are_their_definitions(flight):
+    problem, sol = flight
+    s = solve_summary(sol, problem)
+    t = float(sol.time[-1])
+    assert s["flight_time_s"] == pytest.approx(t, rel=1e-12)
+    assert s["doc_per_hour_usd"] == pytest.approx(s["doc_usd"] / t * 3600.0, rel=1e-12)
+    assert s["mean_ground_speed_mps"] == pytest.approx(40e3 / t, rel=1e-9)
+    # the hovers' rows have no airspeed: the slowest airspeed is the slowest in the air
+    flying = sol.airspeed[sol.airspeed > 0]
+    assert np.any(sol.airspeed == 0.0)
+    assert s["min_airspeed_mps"] == float(flying.min()) > 0.0
+    assert s["max_airspeed_mps"] == float(sol.airspeed.max())
+    # the paper's battery: the final state of charge is the charge left over the capacity
+    assert s["final_state_of_charge"] == pytest.approx(
+        float(sol.charge[-1]) / problem.aircraft.battery_charge_capacity, rel=1e-12)
+
+
+def test_a_lift_coefficient_past_1_4_is_warned_of(flight):
+    # C_L = 2 W / (rho v^2 S) at each flying sample (the ISA's density at its altitude, by
+    # hand); a wing area scaled to put the largest at 1.41, then 1.39 (the threshold is 1.4)
+    problem, sol = flight
+    flying = sol.airspeed > 0
+    rho = np.array([isa(h)[0] for h in sol.altitude[flying]])
+    s = problem.aircraft.wing_area
+    cl = float(np.max(2 * sol.weight[flying] / (rho * sol.airspeed[flying] ** 2 * s)))
+    assert cl < 1.4
+    assert not [w for w in warnings_for(sol, problem) if "lift coefficient" in w]
+    for target, said in ((1.41, True), (1.39, False)):
+        ac = R(problem.aircraft, wing_area=s * cl / target)
+        got = [w for w in warnings_for(sol, R(problem, aircraft=ac)) if "lift coefficient" in w]
+        assert bool(got) is said, (target, got)
+        if said:
+            assert got == ["the optimum needs a lift coefficient of 1.41: near or past stall "
+                           "for most wings"]
+
