@@ -61,3 +61,38 @@ def test_a_lift_coefficient_past_1_4_is_warned_of(flight):
             assert got == ["the optimum needs a lift coefficient of 1.41: near or past stall "
                            "for most wings"]
 
+
+
+def test_one_feasible_candidate_under_the_ceiling_is_no_choice_to_warn_of():
+    # the altitude warnings compare the cheapest with the others: with one feasible candidate
+    # (900 m) and the rest above the ceiling, no "cheapest cruise altitude" is said
+    from tests.reports.test_audit_round3b import _flight, _row
+
+    problem, sol = _flight()
+    table = (_row(900.0, sol.doc_usd), _row(3000.0, None, "above_ceiling"),
+             _row(3300.0, None, "above_ceiling"))
+    warned = [w for w in warnings_for(R(sol, altitudes=table), problem)
+              if "cheapest cruise altitude" in w]
+    assert warned == []
+
+
+@pytest.mark.parametrize(("mach", "said"), [(0.82, True), (0.79, False)])
+def test_a_cruise_past_mach_0_8_without_a_mach_limit_is_warned_of(mach, said):
+    # "past the drag-divergence Mach of most airframes": the warning starts past Mach 0.8; the
+    # E-Fan X cruise with its airspeeds scaled so that the fastest is Mach 0.82 or 0.79, the
+    # speed of sound at 8,000 m by hand from the ISA (tests/flight/test_whole.py's isa)
+    import math
+
+    import docopt_cli as d
+    from tests.problems import efanx_problem
+
+    problem = efanx_problem()
+    problem = R(problem, mission=R(problem.mission, altitude=8000.0))
+    sol = d.solve_cruise(problem)
+    temperature = 288.15 - 0.0065 * 8000.0
+    sound = math.sqrt(1.4 * 287.05287 * temperature)
+    scaled = R(sol, airspeed=sol.airspeed * (mach * sound / float(sol.airspeed.max())))
+    got = [w for w in warnings_for(scaled, problem) if "the optimum reaches Mach" in w]
+    assert bool(got) is said, got
+    if said:
+        assert got[0].startswith("the optimum reaches Mach 0.82 at 8000 m")
