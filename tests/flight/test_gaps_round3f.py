@@ -241,3 +241,20 @@ def test_a_long_hover_on_a_sagging_pack_draws_the_closed_form_charge():
     assert phase.charge[-1] == pytest.approx(q_end, rel=1e-6)
     assert phase.energy[-1] == pytest.approx(power * t, rel=1e-12)
     assert phase.current[0] == pytest.approx((cap - q_end) / t, rel=1e-6)  # the mean
+
+
+@pytest.mark.parametrize("top", [2100.0, 1700.0])
+def test_no_layer_of_a_climb_or_descent_is_thicker_than_200_m(top):
+    # vertical.py: "Largest altitude step of a climb or descent [m]; at least MIN_LAYERS
+    # layers": 2,100 m climbed in 200 m layers is 11 of them (10 would be 210 m thick), 1,700
+    # m is 9; never fewer than 8
+    from docopt_cli.flight.vertical import Prices, vertical_phase
+
+    problem = e430(altitude=top + 300.0)
+    prices = Prices(0.0, 0.0, 0.0)
+    up = vertical_phase(problem, "climb", 300.0, top + 300.0, 4600.0, 3.4e5, prices)
+    down = vertical_phase(problem, "descent", top + 300.0, 300.0, 4600.0, 3.4e5, prices)
+    for phase in (up, down):
+        steps = np.abs(np.diff(phase.altitude))
+        assert steps.max() <= 200.0 + 1e-9
+        assert len(steps) == math.ceil(top / 200.0)
