@@ -119,3 +119,13 @@ def test_an_ensemble_member_numbered_twice_is_refused(tmp_path):
         read_weather(_write(tmp_path, ds))
     ok = _dataset().expand_dims(number=[3, 5])
     assert read_weather(_write(tmp_path, ok, "ok.nc")).members == (3, 5)
+
+
+def test_forecast_steps_are_valid_times_after_the_reference_time(tmp_path):
+    # a forecast written as steps from a reference time (cfgrib's layout, no valid_time): the
+    # valid times are the reference plus each step, 2017-01-01T00Z + 0 h and + 6 h
+    ds = _dataset().rename({"time": "step"})
+    ds = ds.assign_coords(step=np.array([0, 6], dtype="timedelta64[h]").astype(
+        "timedelta64[ns]"), time=np.datetime64("2017-01-01T00:00", "ns"))
+    grid = read_weather(_write(tmp_path, ds)).grid(0)
+    assert grid.time.tolist() == [1483228800.0, 1483228800.0 + 6 * 3600.0]
