@@ -96,3 +96,27 @@ def test_a_cruise_past_mach_0_8_without_a_mach_limit_is_warned_of(mach, said):
     assert bool(got) is said, got
     if said:
         assert got[0].startswith("the optimum reaches Mach 0.82 at 8000 m")
+
+
+def test_the_largest_current_and_the_lowest_voltage_are_over_the_whole_profile():
+    # the E430 cruise on a pack that sags from 140 V to 120 V with 0.05 ohm: the current rises
+    # along the route as the voltage falls, so the largest is not the first; the summary's
+    # max_current_a and min_voltage_v are the extremes of the profile's columns
+    import docopt_cli as d
+    from docopt_cli.battery import Battery, Table
+    from tests.problems import e430_problem
+
+    base = e430_problem()
+    pack = Battery(Table((0.0, 1.0), (120.0, 140.0)), Table.constant(0.05),
+                   base.aircraft.battery_charge_capacity)
+    problem = R(base, aircraft=R(base.aircraft, battery=pack))
+    sol = d.solve_cruise(problem)
+    assert sol.success
+    assert sol.current[-1] > sol.current[0]
+    s = solve_summary(sol, problem)
+    assert s["max_current_a"] == float(sol.current.max())
+    assert s["min_voltage_v"] == float(sol.terminal_voltage.min())
+    # the terminal voltage is the open-circuit one less I R, by hand at the end
+    soc = float(sol.charge[-1]) / pack.charge_capacity
+    assert float(sol.terminal_voltage[-1]) == pytest.approx(
+        120.0 + 20.0 * soc - 0.05 * float(sol.current[-1]), rel=1e-12)
