@@ -120,3 +120,33 @@ def test_the_largest_current_and_the_lowest_voltage_are_over_the_whole_profile()
     soc = float(sol.charge[-1]) / pack.charge_capacity
     assert float(sol.terminal_voltage[-1]) == pytest.approx(
         120.0 + 20.0 * soc - 0.05 * float(sol.current[-1]), rel=1e-12)
+
+
+@pytest.mark.parametrize(("rise", "said"), [(0.100, False), (0.115, True)])
+def test_the_korn_warning_starts_at_drag_divergence_not_at_the_critical_mach(rise, said):
+    # docs/physics.md: drag divergence is "Mcrit + 0.108, where dCD/dM reaches 0.1" ((0.1 /
+    # 80)^(1/3) from the Korn quartic 20 (M - Mcrit)^4), "past it the model is an
+    # extrapolation": a cruise 0.100 past its critical Mach is not warned of, one 0.115 past
+    # it is. The E-Fan X cruise with its airspeeds scaled (by bisection) to that rise
+    import docopt_cli as d
+    from docopt_cli.model import WaveDrag
+    from docopt_cli.reports.summary import max_mach_drag_rise
+    from tests.problems import efanx_problem
+
+    base = efanx_problem()
+    problem = R(base, aircraft=R(base.aircraft, wave_drag=WaveDrag(0.26, 0.12, 0.87)),
+                mission=R(base.mission, altitude=8000.0))
+    sol = d.solve_cruise(problem)
+    assert sol.success
+
+    def scaled(k):
+        return R(sol, airspeed=sol.airspeed * k)
+
+    lo, hi = 0.5, 2.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if max_mach_drag_rise(scaled(mid), problem) < rise else (lo, mid)
+    flown = scaled(0.5 * (lo + hi))
+    assert max_mach_drag_rise(flown, problem) == pytest.approx(rise, abs=1e-9)
+    got = [w for w in warnings_for(flown, problem) if "past the critical Mach number" in w]
+    assert bool(got) is said, got
