@@ -258,3 +258,17 @@ def test_no_layer_of_a_climb_or_descent_is_thicker_than_200_m(top):
         steps = np.abs(np.diff(phase.altitude))
         assert steps.max() <= 200.0 + 1e-9
         assert len(steps) == math.ceil(top / 200.0)
+
+
+def test_a_climb_with_power_to_spare_is_held_at_the_steepest_path_of_30_degrees():
+    # vertical.py: the steepest flight path the search allows is sin(gamma) = 0.5 (30 deg);
+    # the e430 with 10 MW and no climb-rate limit climbs on that bound
+    from docopt_cli.flight.vertical import Prices, vertical_phase
+
+    strong = dataclasses.replace(E430_CLIMB, max_power=1e7, max_climb_rate=None)
+    problem = dataclasses.replace(e430(altitude=1500.0), aircraft=strong)
+    climb = vertical_phase(problem, "climb", 300.0, 1500.0, 4600.0, 3.4e5,
+                           Prices(0.0, 0.0, 0.0))
+    sin = climb.vertical_speed / climb.airspeed
+    assert sin.max() == pytest.approx(0.5, rel=1e-9)
+    assert "max_flight_path_angle" in "+".join(climb.limit)
