@@ -129,3 +129,12 @@ def test_forecast_steps_are_valid_times_after_the_reference_time(tmp_path):
         "timedelta64[ns]"), time=np.datetime64("2017-01-01T00:00", "ns"))
     grid = read_weather(_write(tmp_path, ds)).grid(0)
     assert grid.time.tolist() == [1483228800.0, 1483228800.0 + 6 * 3600.0]
+
+
+def test_one_forecast_step_is_a_valid_time_after_the_reference_time(tmp_path):
+    # one field, its time and step scalar coordinates (a single GRIB message's layout): the
+    # valid time is 2017-01-01T00Z + 6 h
+    ds = _dataset().isel(time=0).assign_coords(
+        step=np.timedelta64(6, "h").astype("timedelta64[ns]"))
+    grid = read_weather(_write(tmp_path, ds)).grid(0)
+    assert grid.time.tolist() == [1483228800.0 + 6 * 3600.0]
