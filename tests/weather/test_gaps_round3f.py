@@ -138,3 +138,14 @@ def test_one_forecast_step_is_a_valid_time_after_the_reference_time(tmp_path):
         step=np.timedelta64(6, "h").astype("timedelta64[ns]"))
     grid = read_weather(_write(tmp_path, ds)).grid(0)
     assert grid.time.tolist() == [1483228800.0 + 6 * 3600.0]
+
+
+def test_a_grid_across_greenwich_in_0_to_360_longitudes_is_read_in_order(tmp_path):
+    # 355, 0, 5, 10 deg E increase across the meridian (the first step, 0 - 355, is +5 deg
+    # round the globe): read as -5 to 10 deg, the values following their columns (u is
+    # lon180 / 10 + ..., tests/weather/test_read.py's field)
+    ds = _dataset(lon=(355.0, 0.0, 5.0, 10.0))
+    grid = read_weather(_write(tmp_path, ds)).grid(0)
+    assert grid.longitude.tolist() == [-5.0, 0.0, 5.0, 10.0]
+    u = grid.variables["u"].values[0, 0, 0]  # 500 hPa, the first latitude, at 00Z
+    np.testing.assert_allclose(np.diff(u), 0.5, rtol=1e-6)  # 5 deg / 10 a column
