@@ -272,3 +272,16 @@ def test_a_climb_with_power_to_spare_is_held_at_the_steepest_path_of_30_degrees(
     sin = climb.vertical_speed / climb.airspeed
     assert sin.max() == pytest.approx(0.5, rel=1e-9)
     assert "max_flight_path_angle" in "+".join(climb.limit)
+
+
+def test_a_descent_steeper_than_the_aircraft_may_fly_names_the_least_rate():
+    # the e430 may descend at 5 m/s at most: a least vertical speed of 6 m/s cannot be flown,
+    # and the verdict says so for the descent ("descends", not "climbs")
+    from docopt_cli.flight.vertical import PhaseInfeasible, Prices, vertical_phase
+
+    with pytest.raises(PhaseInfeasible) as info:
+        vertical_phase(e430(altitude=1500.0), "descent", 1500.0, 300.0, 4600.0, 3.4e5,
+                       Prices(0.0, 0.0, 0.0), min_rate=6.0)
+    assert info.value.reason == "no airspeed descends at 6 m/s or more within the aircraft's " \
+        "limits"
+    assert info.value.altitude == 1500.0  # the first layer already
