@@ -16,9 +16,10 @@ A third table times the whole flight (issue 23): each shipped whole-flight confi
 runs it (the altitude choice, the reserve by rule), with the numpy phase search and, side by
 side in the same run where numba is installed, the compiled one (a sweep's workers use it),
 and one fixed-altitude flight of each of the reference's examples beside the independent
-direct transcription of tests/reference_whole.py (SLSQP over piecewise-constant controls), in the same run. OpenAP's
-optimizer (opentop, CompleteFlight, CasADi/IPOPT collocation) takes about 90 s for an airliner
-flight on a machine like this one (the issue's measurement; opentop is not installed here).
+direct transcription of tests/reference_whole.py (SLSQP over piecewise-constant controls), in
+the same run. OpenAP's optimizer (opentop, CompleteFlight, CasADi/IPOPT collocation) takes
+about 90 s for an airliner flight on a machine like this one (the issue's measurement;
+opentop is not installed here).
 """
 
 from __future__ import annotations
