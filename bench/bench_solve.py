@@ -109,13 +109,21 @@ def main():
     compiled = vertical.load_phase_kernel()  # numba's import and the cached kernel's load
     for name in ("efanx-whole", "e430-whole", "air-taxi-whole"):
         cfg = load_config(ROOT / "configs" / f"{name}.yaml", SolveConfig)
-        times = {}
-        for mode in ("numpy", "compiled") if compiled else ("numpy",):
-            vertical.PHASE_KERNEL = mode  # the phase search's: the same floats either way
-            run = run_solve(cfg)
-            times[mode] = timed(lambda: run_solve(cfg), max(3, repeat // 10))
-        vertical.PHASE_KERNEL = "auto"
-        t, tc = times["numpy"], times.get("compiled", (math.nan, math.nan))
+        # the phase search's two forms (the same floats either way), alternated round by
+        # round so that the machine's drift falls on both alike
+        modes = ("numpy", "compiled") if compiled else ("numpy",)
+        samples: dict[str, list[float]] = {mode: [] for mode in modes}
+        for r in range(1 + max(5, repeat // 5)):
+            for mode in modes:
+                vertical.PHASE_KERNEL = mode
+                t0 = time.process_time()
+                run = run_solve(cfg)
+                if r:  # the first round warms up
+                    samples[mode].append(time.process_time() - t0)
+        vertical.PHASE_KERNEL = "numpy"  # as `doc-aero solve` runs (the tables below too)
+        t = statistics.median(samples["numpy"]), min(samples["numpy"])
+        tc = (statistics.median(samples["compiled"]), min(samples["compiled"])) if compiled \
+            else (math.nan, math.nan)
         # the candidates flown (those above the aircraft's ceiling are listed, not flown)
         n = max(sum(a["status"] != "above_ceiling" for a in run.solution.altitudes), 1)
         whole.append((name, t[0], t[1], n, run.solution.cruise_altitude, run.solution.doc_usd,
