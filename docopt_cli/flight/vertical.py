@@ -467,24 +467,35 @@ def phase_kernel():
 def load_phase_kernel() -> bool:
     """Import numba and load the compiled phase search (compiling it in a fresh environment,
     a few seconds), for a process that will fly many phases; whether it is loaded (False
-    without numba, or with :data:`PHASE_KERNEL` "numpy")."""
+    without numba, with :data:`PHASE_KERNEL` "numpy", or where numba fails to import or to
+    compile it: the numpy search then runs, with the same results)."""
     if PHASE_KERNEL == "numpy" or importlib.util.find_spec("numba") is None:
         return False
-    from . import _phase_numba
+    try:
+        from . import _phase_numba
 
+        if _phase_numba.AVAILABLE:
+            _warm_up(_phase_numba)
+    except Exception:  # an accelerator only: never the reason a flight fails
+        return False
     if not _phase_numba.AVAILABLE:  # pragma: no cover - numba found but not importable
         return False
+    _LOADED[:] = [_phase_numba]
+    return True
+
+
+def _warm_up(kernel) -> None:
+    """One tiny search of each kind, so that the kernel is compiled (or loaded from numba's
+    cache) for the argument types of every call."""
     for climb in (True, False):  # the argument types of every call
         one = np.ones(1)
-        layers = _phase_numba.Layers(
+        layers = kernel.Layers(
             climb, 1.0, 0.02, 0.04, 0.9, 10.0, False, math.inf, True, True, 0.0, 1.0, 0.0,
             0.0, 1.0, False, MAX_SIN_GAMMA, *(one * 1e4, one, one * 340.0, one * 400.0,
                                               one * 0.0, one * 1e5, one * 0.0, one * 0.0,
                                               one * 0.0, one * 20.0, one * 80.0))
         grid = np.linspace(0.0, 1.0, 3)
-        _phase_numba._search(layers, one * 50.0, one * 0.5, True, grid, grid, grid, 1, 0.1)
-    _LOADED[:] = [_phase_numba]
-    return True
+        kernel._search(layers, one * 50.0, one * 0.5, True, grid, grid, grid, 1, 0.1)
 
 
 def _kernel_layers(kernel, layers: _Layers):

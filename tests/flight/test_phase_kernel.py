@@ -129,3 +129,16 @@ def test_an_unknown_kernel_setting_is_refused(monkeypatch):
     monkeypatch.setattr(vertical, "PHASE_KERNEL", "fortran")
     with pytest.raises(ValueError, match="unknown PHASE_KERNEL 'fortran'"):
         vertical.phase_kernel()
+
+
+def test_a_kernel_that_fails_to_compile_leaves_the_numpy_search(monkeypatch):
+    """An accelerator only: where numba cannot compile the search, load_phase_kernel says so
+    and "auto" keeps numpy (the flight is flown, with the same results)."""
+    def broken(kernel):
+        raise RuntimeError("numba: cannot compile")
+
+    monkeypatch.setattr(vertical, "_LOADED", [])
+    monkeypatch.setattr(vertical, "_warm_up", broken)
+    monkeypatch.setattr(vertical, "PHASE_KERNEL", "auto")
+    assert not vertical.load_phase_kernel()
+    assert vertical.phase_kernel() is None
