@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
 from pathlib import Path
 
 import yaml
@@ -15,6 +17,21 @@ ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
 #: Fields that describe a run (or its wall time), not the case.
 RUN_ONLY = ("tool", "run_id", "config", "planning_time_s")
+
+
+def start_interruptible(args, **kwargs) -> subprocess.Popen:
+    """``subprocess.Popen(args, **kwargs)`` with SIGINT at its default in the child even where
+    this process ignores it: a suite started in the background of a shell without job control
+    inherits SIGINT ignored, and Python then keeps it ignored, so that the Ctrl-C tests' sweep
+    would never see the interrupt they send (and run to its end, exit 0)."""
+    ignored = signal.getsignal(signal.SIGINT) == signal.SIG_IGN
+    if ignored:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        return subprocess.Popen(args, **kwargs)
+    finally:
+        if ignored:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def write_sweep(folder: Path, text: str, name: str = "sweep.yaml") -> Path:

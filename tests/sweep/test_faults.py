@@ -22,7 +22,7 @@ from docopt_cli.config import ConfigError
 from docopt_cli.sweep import execute, load_sweep, run_sweep
 from docopt_cli.sweep.checkpoint import CHECKPOINT_NAME, FolderLock
 
-from .common import CONFIGS, ROOT, write_sweep
+from .common import CONFIGS, ROOT, start_interruptible, write_sweep
 
 WIND = "distance_km,headwind\n0,{a}\n500,{b}\n"
 
@@ -224,7 +224,7 @@ LONG = SLOW.replace("num: 60", "num: 600")
 def _start(tmp_path, workers=2, spec=SLOW):
     path = write_sweep(tmp_path, spec)
     out = tmp_path / "out"
-    proc = subprocess.Popen(
+    proc = start_interruptible(
         [sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out", str(out), "-q",
          "--workers", str(workers), "--cases-per-task", "2"],
         cwd=ROOT, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,

@@ -17,7 +17,7 @@ from docopt_cli.cli import app
 from docopt_cli.sweep import load_sweep, run_sweep
 from docopt_cli.sweep.checkpoint import CHECKPOINT_NAME
 
-from .common import CONFIGS, ROOT, write_sweep
+from .common import CONFIGS, ROOT, start_interruptible, write_sweep
 
 # Limits and a reserve: every case goes through the scalar solver (tens of ms each), so that
 # the sweep is still running when it is killed.
@@ -118,7 +118,7 @@ def test_ctrl_c_stops_with_130_and_resume_finishes(tmp_path):
     # before it arrived)
     path = write_sweep(tmp_path, SLOW.replace("num: 60", "num: 200"))
     out = tmp_path / "out"
-    proc = subprocess.Popen(
+    proc = start_interruptible(
         [sys.executable, "-m", "docopt_cli", "sweep", str(path), "--out", str(out), "-q",
          "--workers", "2", "--cases-per-task", "2"],
         cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
