@@ -10,7 +10,7 @@ grid is numpy's ``argmin``'s: the first least value in row-major order, a NaN be
 
 The first call in a fresh environment compiles the kernel (a few seconds); the code is cached on
 disk next to the module (numba's ``cache=True``), and :func:`.vertical.load_phase_kernel` loads
-it. The module imports numba only: the layers come in as their arrays.
+it. The module imports no other module of the package: the layers come in as their arrays.
 """
 
 from __future__ import annotations

@@ -284,7 +284,9 @@ def _drag(ac, korn, v, lift, rho, sound):
     d = qs * (ac.cd0 + ac.cd2 * cl * cl)
     if korn is not None:
         x = np.maximum(v / sound - korn[0] + cl / korn[1], 0.0)
-        d = d + qs * 20.0 * ((x * x) * (x * x))  # as the compiled search (numpy's ** differs)
+        # (x*x)*(x*x) as the compiled search: numpy's x**4 differs from it, and from libm's
+        # pow, in the last bit
+        d = d + qs * 20.0 * ((x * x) * (x * x))
     return d
 
 
@@ -382,7 +384,8 @@ class _Layers:
                     sin = np.where(disc >= 0.0, 2.0 * c / (w + np.sqrt(np.maximum(disc, 0.0))),
                                    MAX_SIN_GAMMA)
                     if self.korn is not None:
-                        cos = np.sqrt(1.0 - np.minimum(np.maximum(sin, 0.0), MAX_SIN_GAMMA) ** 2)
+                        m = np.minimum(np.maximum(sin, 0.0), MAX_SIN_GAMMA)
+                        cos = np.sqrt(1.0 - m * m)
                         wave = self.drag(v, w * cos) - d0 - k * cos * cos
                 power = sin * v
             else:
@@ -394,7 +397,8 @@ class _Layers:
                 c = d0 + k + wave
                 sin = 2.0 * c / (w + np.sqrt(w * w + 4.0 * k * c))
                 if self.korn is not None:
-                    cos = np.sqrt(1.0 - np.minimum(sin, MAX_SIN_GAMMA) ** 2)
+                    m = np.minimum(sin, MAX_SIN_GAMMA)
+                    cos = np.sqrt(1.0 - m * m)
                     wave = self.drag(v, w * cos) - d0 - k * cos * cos
             glide = sin * v
             self.glide = glide
@@ -430,7 +434,8 @@ class _Layers:
         horizontal = v * cos
         if np.any(self.cw):
             ok = ok & (horizontal > np.abs(self.cw))
-            vg = np.sqrt(np.maximum(horizontal ** 2 - self.cw ** 2, 0.0)) - self.hw
+            # squares as products, as the compiled search (a float's ** 2 is libm's pow)
+            vg = np.sqrt(np.maximum(horizontal * horizontal - self.cw * self.cw, 0.0)) - self.hw
         else:
             vg = horizontal - self.hw
         ok = ok & (vg > 0.0)
@@ -441,9 +446,10 @@ class _Layers:
                     span=np.maximum(hi - lo, 0.0) * np.ones_like(vz))
 
 
-#: The phase search: "auto" (compiled once :func:`load_phase_kernel` has loaded it, as a
-#: sweep's workers and the benchmark do), "compiled" (wherever numba is installed) or "numpy".
-#: The results are the same, float for float.
+#: The phase search: "auto" (compiled once :func:`load_phase_kernel` has loaded it, from then
+#: on in that process: a sweep's workers for tasks of two whole flights or more, the
+#: benchmark), "compiled" (wherever numba is installed; a numba that fails to
+#: compile then raises) or "numpy". The results are the same, float for float.
 PHASE_KERNEL = "auto"
 #: The compiled search's module, once :func:`load_phase_kernel` has loaded it.
 _LOADED: list = []
@@ -471,6 +477,8 @@ def load_phase_kernel() -> bool:
     compile it: the numpy search then runs, with the same results)."""
     if PHASE_KERNEL == "numpy" or importlib.util.find_spec("numba") is None:
         return False
+    if _LOADED:
+        return True
     try:
         from . import _phase_numba
 
@@ -521,6 +529,8 @@ def _kernel_layers(kernel, layers: _Layers):
 def _search_compiled(kernel, layers: _Layers, warm=None):
     """:func:`_search` in compiled code."""
     k = _kernel_layers(kernel, layers)
+    if warm is not None and not (np.size(warm[0]) == np.size(warm[1]) == k.w.size):
+        raise ValueError("a warm start needs one airspeed and one fraction a layer")
     offsets = np.linspace(-1.5, 1.5, ZOOM_POINTS)
     grid_v, grid_u = np.linspace(0.0, 1.0, GRID_V), np.linspace(0.0, 1.0, GRID_U)
     if warm is not None:

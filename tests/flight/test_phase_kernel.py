@@ -142,3 +142,36 @@ def test_a_kernel_that_fails_to_compile_leaves_the_numpy_search(monkeypatch):
     monkeypatch.setattr(vertical, "PHASE_KERNEL", "auto")
     assert not vertical.load_phase_kernel()
     assert vertical.phase_kernel() is None
+
+
+def _equal_searches(layers, monkeypatch):
+    cold_np, cold_c = _both(layers, monkeypatch=monkeypatch)
+    for a, b in zip(cold_np, cold_c):
+        assert np.array_equal(a, b, equal_nan=True)
+    return cold_np
+
+
+@pytest.mark.parametrize("climb", [True, False])
+def test_the_cases_random_aircraft_seldom_meet_are_the_same_too(climb, monkeypatch):
+    """Cases the random layers reach seldom or never, each checked to be reached: the E-Fan X
+    with a Korn rise active in the descent as in the climb (the drag above the polar's); a
+    climb without any power bound (no max_power, a lossless fuel-only aircraft); a constant
+    crosswind whose square a float's ** would round differently from cw * cw (the review's
+    20.348612693863807, for which x ** 2 != x * x)."""
+    wavy = dataclasses.replace(EFANX_CLIMB, wave_drag=WaveDrag(0.4, 0.14, 0.95))
+    mid = np.linspace(100.0, 9900.0, 25)
+    prices = Prices(2.4e-4, 0.0, 6.5e-3)
+    layers = _Layers(dataclasses.replace(efanx(), aircraft=wavy), climb,
+                     mid if climb else mid[::-1], np.full(25, 430000.0), np.full(25, 1.5e6),
+                     prices, MIN_VERTICAL_RATE, (0.0, 0.0))
+    v, u, _ = _equal_searches(layers, monkeypatch)
+    at = (v.reshape(-1, 1, 1), u.reshape(-1, 1, 1))
+    korn = layers.cost(*at, detail=True)["thrust"]
+    layers.korn = None  # the same points on the polar alone
+    assert np.any(korn > layers.cost(*at, detail=True)["thrust"] * (1 + 1e-6))
+    thermal = dataclasses.replace(EFANX_CLIMB, max_power=None, hybridization=0.0)
+    layers = _Layers(dataclasses.replace(efanx(), aircraft=thermal), climb,
+                     mid if climb else mid[::-1], np.full(25, 430000.0), np.full(25, 1.5e6),
+                     prices, MIN_VERTICAL_RATE, (3.0, 20.348612693863807))
+    assert not np.isfinite(layers.pb).any()  # no power bound at all
+    _equal_searches(layers, monkeypatch)
