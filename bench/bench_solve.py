@@ -117,9 +117,11 @@ def main():
             for mode in modes:
                 vertical.PHASE_KERNEL = mode
                 t0 = time.process_time()
-                run = run_solve(cfg)
+                out = run_solve(cfg)
                 if r:  # the first round warms up
                     samples[mode].append(time.process_time() - t0)
+                if mode == "numpy":
+                    run = out  # the table's altitude, DOC and candidates: as solve runs
         vertical.PHASE_KERNEL = "numpy"  # as `doc-aero solve` runs (the tables below too)
         t = statistics.median(samples["numpy"]), min(samples["numpy"])
         tc = (statistics.median(samples["compiled"]), min(samples["compiled"])) if compiled \
@@ -178,7 +180,8 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for w in whole:
         print(f"| {w[0]} | {w[1]:.2f} | {w[2]:.2f} | {w[3]} | {w[1] / w[3] * 1e3:.0f} | "
-              f"{w[4]:.0f} | {w[5]:.4g} | {w[6]:.2f} | {w[7]:.2f}x |")
+              f"{w[4]:.0f} | {w[5]:.4g} | {w[6]:.2f} | "
+              + (f"{w[7]:.2f}x |" if math.isfinite(w[7]) else "(no numba) |"))
     print()
     print("| fixed-altitude whole flight | ours [ms] | direct transcription [s] | ratio | "
           "DOC ours | DOC transcription |")
