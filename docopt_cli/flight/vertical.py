@@ -493,17 +493,16 @@ def load_phase_kernel() -> bool:
 
 
 def _warm_up(kernel) -> None:
-    """One tiny search of each kind, so that the kernel is compiled (or loaded from numba's
-    cache) for the argument types of every call."""
-    for climb in (True, False):  # the argument types of every call
-        one = np.ones(1)
-        layers = kernel.Layers(
-            climb, 1.0, 0.02, 0.04, 0.9, 10.0, False, math.inf, True, True, 0.0, 1.0, 0.0,
-            0.0, 1.0, False, MAX_SIN_GAMMA, *(one * 1e4, one, one * 340.0, one * 400.0,
-                                              one * 0.0, one * 1e5, one * 0.0, one * 0.0,
-                                              one * 0.0, one * 20.0, one * 80.0))
-        grid = np.linspace(0.0, 1.0, 3)
-        kernel._search(layers, one * 50.0, one * 0.5, True, grid, grid, grid, 1, 0.1)
+    """One tiny search, so that the kernel is compiled (or loaded from numba's cache) for the
+    argument types of every call (a climb's and a descent's are the same types)."""
+    one = np.ones(1)
+    layers = kernel.Layers(
+        True, 1.0, 0.02, 0.04, 0.9, 10.0, False, math.inf, True, True, 0.0, 1.0, 0.0,
+        0.0, 1.0, False, MAX_SIN_GAMMA, *(one * 1e4, one, one * 340.0, one * 400.0,
+                                          one * 0.0, one * 1e5, one * 0.0, one * 0.0,
+                                          one * 0.0, one * 20.0, one * 80.0))
+    grid = np.linspace(0.0, 1.0, 3)
+    kernel._search(layers, one * 50.0, one * 0.5, True, grid, grid, grid, 1, 0.1)
 
 
 def _kernel_layers(kernel, layers: _Layers):

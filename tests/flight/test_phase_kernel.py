@@ -40,6 +40,14 @@ def _both(layers, warm=None, monkeypatch=None):
     return out
 
 
+def _equal_searches(layers, monkeypatch, warm=None):
+    """The numpy search's ``(v, u, phi)``, after checking the compiled one's equal to it."""
+    ours, compiled = _both(layers, warm, monkeypatch=monkeypatch)
+    for a, b in zip(ours, compiled):
+        assert np.array_equal(a, b, equal_nan=True)
+    return ours
+
+
 def _random_layers(rng, climb):
     make = [efanx, e430, taxi][rng.integers(3)]
     base = make()
@@ -75,16 +83,12 @@ def _random_layers(rng, climb):
 def test_the_compiled_search_finds_numpys_points_float_for_float(seed, monkeypatch):
     rng = np.random.default_rng(seed)
     layers = _random_layers(rng, climb=bool(seed % 2))
-    cold_np, cold_c = _both(layers, monkeypatch=monkeypatch)
-    for a, b in zip(cold_np, cold_c):
-        assert np.array_equal(a, b, equal_nan=True)
+    cold_np = _equal_searches(layers, monkeypatch)
     # warm starts: one near the optimum (the window holds), one far (it falls back to cold)
     for shift in (1e-4, 0.2):
         v = np.clip(cold_np[0] * (1 + shift), layers.v_lo.ravel(), layers.v_hi.ravel())
         warm = (v, np.clip(cold_np[1] + shift, 0.0, 1.0))
-        warm_np, warm_c = _both(layers, warm, monkeypatch=monkeypatch)
-        for a, b in zip(warm_np, warm_c):
-            assert np.array_equal(a, b, equal_nan=True)
+        _equal_searches(layers, monkeypatch, warm)
 
 
 def test_a_layer_without_an_admissible_point_is_inf_in_both(monkeypatch):
@@ -95,10 +99,8 @@ def test_a_layer_without_an_admissible_point_is_inf_in_both(monkeypatch):
     mid = np.linspace(100.0, 11900.0, 60)
     layers = _Layers(weak, True, mid, np.full(60, 430000.0), np.full(60, 1.5e6),
                      Prices(2.4e-4, 0.0, 6.5e-3), MIN_VERTICAL_RATE, (0.0, 0.0))
-    a, b = _both(layers, monkeypatch=monkeypatch)
-    assert np.isinf(a[2]).any() and np.isfinite(a[2]).any()
-    for x, y in zip(a, b):
-        assert np.array_equal(x, y, equal_nan=True)
+    best = _equal_searches(layers, monkeypatch)[2]
+    assert np.isinf(best).any() and np.isfinite(best).any()
 
 
 @pytest.mark.parametrize(("make", "hover"), [(efanx, None), (e430, None),
@@ -142,13 +144,6 @@ def test_a_kernel_that_fails_to_compile_leaves_the_numpy_search(monkeypatch):
     monkeypatch.setattr(vertical, "PHASE_KERNEL", "auto")
     assert not vertical.load_phase_kernel()
     assert vertical.phase_kernel() is None
-
-
-def _equal_searches(layers, monkeypatch):
-    cold_np, cold_c = _both(layers, monkeypatch=monkeypatch)
-    for a, b in zip(cold_np, cold_c):
-        assert np.array_equal(a, b, equal_nan=True)
-    return cold_np
 
 
 @pytest.mark.parametrize("climb", [True, False])
