@@ -170,3 +170,15 @@ def test_the_cases_random_aircraft_seldom_meet_are_the_same_too(climb, monkeypat
                      prices, MIN_VERTICAL_RATE, (3.0, 20.348612693863807))
     assert not np.isfinite(layers.pb).any()  # no power bound at all
     _equal_searches(layers, monkeypatch)
+
+
+def test_a_warm_start_of_the_wrong_length_is_refused_before_the_compiled_search(monkeypatch):
+    """numba does not check bounds: a warm start of another phase's layer count would be read
+    past its end, so it is refused, naming what it needs."""
+    mid = np.linspace(100.0, 7900.0, 12)
+    layers = _Layers(efanx(), True, mid, np.full(12, 430000.0), np.full(12, 1.5e6),
+                     Prices(2.4e-4, 0.0, 6.5e-3), MIN_VERTICAL_RATE, (0.0, 0.0))
+    monkeypatch.setattr(vertical, "PHASE_KERNEL", "compiled")
+    with pytest.raises(ValueError, match="a warm start needs one airspeed and one fraction a "
+                                         "layer"):
+        _search(layers, (np.full(11, 150.0), np.full(11, 0.5)))
